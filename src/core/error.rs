@@ -1,0 +1,99 @@
+//! Error and warning types of the core.
+
+use std::fmt;
+
+/// One validation problem: the field, its value and what is allowed.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Problem {
+    /// Dotted path of the field (e.g. `gear.teeth_pinion`).
+    pub field: String,
+    /// The offending value (in the field's SI unit).
+    pub value: f64,
+    /// What would be accepted, in words.
+    pub allowed: String,
+}
+
+impl Problem {
+    /// A new problem for `field` with `value`, allowed range given in words.
+    pub fn new(field: &str, value: f64, allowed: &str) -> Self {
+        Self {
+            field: field.to_string(),
+            value,
+            allowed: allowed.to_string(),
+        }
+    }
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} = {}: must be {}",
+            self.field, self.value, self.allowed
+        )
+    }
+}
+
+/// Errors reading, editing or validating a scenario.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file is not valid TOML or a field has the wrong type or an unknown name.
+    #[error("scenario file: {0}")]
+    Parse(String),
+    /// The file was written by an unknown format version.
+    #[error(
+        "scenario format_version {found} is not supported (this build reads version {supported})"
+    )]
+    Version {
+        /// Version in the file.
+        found: i64,
+        /// Version this build reads.
+        supported: u32,
+    },
+    /// `--set` named a key that does not exist.
+    #[error("unknown scenario key `{0}`")]
+    UnknownKey(String),
+    /// `--set` gave a value of the wrong type.
+    #[error("`{key} = {value}`: expected {expected}")]
+    BadValue {
+        /// Dotted key.
+        key: String,
+        /// Text given.
+        value: String,
+        /// Expected type, in words.
+        expected: String,
+    },
+    /// No preset of that name.
+    #[error("unknown preset `{name}` (known: {known})")]
+    UnknownPreset {
+        /// Name asked for.
+        name: String,
+        /// Names available.
+        known: String,
+    },
+    /// One or more values are out of range.
+    #[error("invalid scenario:\n{}", list(.0))]
+    Invalid(Vec<Problem>),
+}
+
+fn list(p: &[Problem]) -> String {
+    p.iter()
+        .map(|p| format!("  - {p}"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// A model used outside its fitted or valid range: the result is computed but carries this.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Warning {
+    /// Short machine-readable kind (e.g. `sainsot_range`).
+    pub kind: &'static str,
+    /// Full message.
+    pub message: String,
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}

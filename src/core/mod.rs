@@ -1,0 +1,15 @@
+//! The numerical core: pure functions on plain data, SI units, no UI and no I/O.
+//!
+//! Data flow (physics.md, architecture.md): scenario → geometry → stiffness (TVMS) → …
+
+pub mod error;
+pub mod geometry;
+pub mod iso6336;
+pub mod pipeline;
+pub mod quadrature;
+pub mod scenario;
+pub mod tvms;
+
+pub use error::{Problem, ScenarioError, Warning};
+pub use pipeline::{GearwearError, StiffnessReport, stiffness_report, validate};
+pub use scenario::Scenario;
