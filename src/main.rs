@@ -1,1 +1,56 @@
-fn main() {}
+//! gearwear: opens the app window (native), starts the app in the page (wasm32), or runs a
+//! command-line subcommand (`gearwear --help`).
+
+#[cfg(not(target_arch = "wasm32"))]
+fn main() -> eframe::Result {
+    if let Some(code) = gearwear::cli::main_entry() {
+        std::process::exit(code);
+    }
+    env_logger::init();
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("gearwear")
+            .with_inner_size([1280.0, 800.0])
+            .with_min_inner_size([800.0, 500.0]),
+        ..Default::default()
+    };
+    eframe::run_native(
+        "gearwear",
+        options,
+        Box::new(|cc| Ok(Box::new(gearwear::GearwearApp::new(cc)))),
+    )
+}
+
+#[cfg(target_arch = "wasm32")]
+fn main() {
+    use wasm_bindgen::JsCast as _;
+    eframe::WebLogger::init(log::LevelFilter::Warn).ok();
+    let web_options = eframe::WebOptions::default();
+    wasm_bindgen_futures::spawn_local(async {
+        let document = web_sys::window()
+            .and_then(|w| w.document())
+            .expect("no document");
+        let canvas = document
+            .get_element_by_id("the_canvas_id")
+            .expect("no canvas element with id the_canvas_id")
+            .dyn_into::<web_sys::HtmlCanvasElement>()
+            .expect("the_canvas_id is not a canvas");
+        let start = eframe::WebRunner::new()
+            .start(
+                canvas,
+                web_options,
+                Box::new(|cc| Ok(Box::new(gearwear::GearwearApp::new(cc)))),
+            )
+            .await;
+        if let Some(loading) = document.get_element_by_id("loading_text") {
+            match start {
+                Ok(_) => loading.remove(),
+                Err(e) => {
+                    loading.set_inner_html(&format!(
+                        "<p>gearwear could not start: {e:?}</p><p>This page needs WebGL 2.</p>"
+                    ));
+                }
+            }
+        }
+    });
+}

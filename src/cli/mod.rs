@@ -1,1 +1,223 @@
+//! The command-line interface: headless runs over the same core as the app.
+//!
+//! Exit codes: 0 success, 2 invalid input (message on stderr), 1 failed run.
 
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+use serde_json::json;
+
+use crate::core::scenario::{PRESETS, Scenario};
+use crate::core::{GearwearError, ScenarioError, StiffnessReport, stiffness_report};
+
+/// gearwear: spur-gear dynamics under progressive tooth wear. Without a command it opens
+/// the app.
+#[derive(Debug, Parser)]
+#[command(name = "gearwear", version, about, long_about = None)]
+pub struct Cli {
+    /// What to run; omit to open the app window.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Time-varying mesh stiffness of the healthy pair (potential-energy method) and ISO 6336.
+    Tvms {
+        /// Scenario selection and overrides.
+        #[command(flatten)]
+        input: ScenarioArgs,
+        /// Mesh positions per mesh period (overrides numerics.tvms_points).
+        #[arg(long)]
+        points: Option<u32>,
+        /// Print one JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print the full scenario as TOML (to copy and edit).
+    Scenario {
+        /// Scenario selection and overrides.
+        #[command(flatten)]
+        input: ScenarioArgs,
+    },
+    /// List the presets with their sources.
+    Presets,
+}
+
+/// Where the scenario comes from.
+#[derive(Debug, Args)]
+pub struct ScenarioArgs {
+    /// Start from a preset (see `gearwear presets`).
+    #[arg(long, conflicts_with = "scenario")]
+    pub preset: Option<String>,
+    /// Start from a TOML scenario file.
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
+    /// Override one value: dotted key = value, e.g. `--set gear.module=0.004` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl ScenarioArgs {
+    /// Builds the scenario: preset or file, then every `--set` in order.
+    pub fn load(&self) -> Result<Scenario, ScenarioError> {
+        let mut s = match (&self.preset, &self.scenario) {
+            (_, Some(path)) => {
+                let text = std::fs::read_to_string(path).map_err(|e| {
+                    ScenarioError::Parse(format!("cannot read {}: {e}", path.display()))
+                })?;
+                Scenario::from_toml_str(&text)?
+            }
+            (Some(name), None) => Scenario::preset(name)?,
+            (None, None) => Scenario::default(),
+        };
+        for kv in &self.set {
+            let (k, v) = kv.split_once('=').ok_or_else(|| ScenarioError::BadValue {
+                key: kv.clone(),
+                value: String::new(),
+                expected: "KEY=VALUE".into(),
+            })?;
+            s.set(k.trim(), v)?;
+        }
+        Ok(s)
+    }
+}
+
+/// Parses the process arguments. `None` means: no subcommand, open the app.
+/// `Some(code)` means the command ran (or the arguments were wrong) and the process should
+/// exit with `code`.
+pub fn main_entry() -> Option<i32> {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return Some(code);
+        }
+    };
+    let command = cli.command?;
+    let mut out = std::io::stdout().lock();
+    let mut err = std::io::stderr().lock();
+    Some(run(command, &mut out, &mut err))
+}
+
+/// Runs one command, writing results to `out` and messages to `err`; returns the exit code.
+pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
+    let result = match command {
+        Command::Tvms {
+            input,
+            points,
+            json,
+        } => input.load().map_err(GearwearError::from).and_then(|mut s| {
+            if let Some(n) = points {
+                s.numerics.tvms_points = n;
+            }
+            let r = stiffness_report(&s)?;
+            Ok(if json {
+                tvms_json(&s, &r)
+            } else {
+                tvms_table(&s, &r)
+            })
+        }),
+        Command::Scenario { input } => input.load().map_err(GearwearError::from).and_then(|s| {
+            crate::core::validate(&s)?;
+            Ok(s.to_toml_string())
+        }),
+        Command::Presets => Ok(PRESETS
+            .iter()
+            .map(|p| format!("{:<12} {}\n", p.name, (p.build)().source))
+            .collect()),
+    };
+    match result {
+        Ok(text) => {
+            if out.write_all(text.as_bytes()).is_err() {
+                return 1;
+            }
+            0
+        }
+        Err(e) => {
+            let _ = writeln!(err, "error: {e}");
+            if e.is_input_error() { 2 } else { 1 }
+        }
+    }
+}
+
+fn tvms_json(s: &Scenario, r: &StiffnessReport) -> String {
+    let m = &r.mesh;
+    let v = json!({
+        "scenario": s.name,
+        "contact_ratio": r.pair.contact_ratio,
+        "mesh_period_rad": m.period_rad,
+        "hertz_n_per_m": m.hertz_n_per_m,
+        "line_of_action_m": r.pair.loa,
+        "mesh_stiffness": {
+            "angle_rad": m.angle_rad,
+            "k_n_per_m": m.k_n_per_m,
+            "pairs_in_contact": m.pairs_in_contact,
+        },
+        "summary": m.summary,
+        "iso6336": {
+            "c_prime_th": r.iso.c_prime_th,
+            "c_prime": r.iso.c_prime,
+            "c_gamma_alpha": r.iso.c_gamma_alpha,
+            "c_gamma_alpha_n_per_m": r.iso.c_gamma_alpha_n_per_m,
+            "unit": "N/(mm·µm)",
+        },
+        "warnings": r.warnings.iter().map(|w| w.message.clone()).collect::<Vec<_>>(),
+    });
+    let mut text = serde_json::to_string_pretty(&v).unwrap_or_default();
+    text.push('\n');
+    text
+}
+
+fn tvms_table(s: &Scenario, r: &StiffnessReport) -> String {
+    use std::fmt::Write as _;
+    let m = &r.mesh;
+    let mut t = String::new();
+    let g = &s.gear;
+    let _ = writeln!(
+        t,
+        "gearwear tvms — {} ({}/{} teeth, m {} mm, α0 {}°, W {} mm)",
+        s.name,
+        g.teeth_pinion,
+        g.teeth_gear,
+        g.module * 1e3,
+        g.pressure_angle_deg,
+        g.face_width * 1e3
+    );
+    let _ = writeln!(t, "contact ratio          {:.4}", r.pair.contact_ratio);
+    let _ = writeln!(t, "Hertz k_h              {:.4e} N/m", m.hertz_n_per_m);
+    let _ = writeln!(
+        t,
+        "single zone min / max  {:.4e} / {:.4e} N/m",
+        m.summary.single_min, m.summary.single_max
+    );
+    let _ = writeln!(
+        t,
+        "double zone min / max  {:.4e} / {:.4e} N/m",
+        m.summary.double_min, m.summary.double_max
+    );
+    let _ = writeln!(t, "mean                   {:.4e} N/m", m.summary.mean);
+    let _ = writeln!(
+        t,
+        "ISO 6336-1             c'_th {:.4}  c' {:.4}  c_γα {:.4} N/(mm·µm)  (c_γα·b = {:.4e} N/m)",
+        r.iso.c_prime_th, r.iso.c_prime, r.iso.c_gamma_alpha, r.iso.c_gamma_alpha_n_per_m
+    );
+    let _ = writeln!(t, "\n  angle [deg]   pairs   k_m [N/m]");
+    let step = (m.angle_rad.len() / 20).max(1);
+    for i in (0..m.angle_rad.len()).step_by(step) {
+        let _ = writeln!(
+            t,
+            "  {:>10.4}   {:>5}   {:.4e}",
+            m.angle_rad[i].to_degrees(),
+            m.pairs_in_contact[i],
+            m.k_n_per_m[i]
+        );
+    }
+    for w in &r.warnings {
+        let _ = writeln!(t, "warning: {}", w.message);
+    }
+    t
+}

@@ -449,7 +449,7 @@ impl GearPair {
                 "large enough that the pinion tip meets the gear above its base circle (involute interference)",
             ));
         }
-        if !(self.contact_ratio >= 1.0) {
+        if self.contact_ratio.is_nan() || self.contact_ratio < 1.0 {
             p.push(Problem::new(
                 "contact_ratio",
                 self.contact_ratio,

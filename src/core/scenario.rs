@@ -695,25 +695,49 @@ impl Scenario {
 
 fn positive(p: &mut Vec<Problem>, key: &str, v: f64, unit: &str) {
     if !(v.is_finite() && v > 0.0) {
-        p.push(Problem::new(key, v, &format!("a finite value > 0 {unit}")));
+        p.push(Problem::new(
+            key,
+            v,
+            &format!("a finite value > 0{}", with_unit(unit)),
+        ));
     }
 }
 
 fn non_negative(p: &mut Vec<Problem>, key: &str, v: f64, unit: &str) {
     if !(v.is_finite() && v >= 0.0) {
-        p.push(Problem::new(key, v, &format!("a finite value ≥ 0 {unit}")));
+        p.push(Problem::new(
+            key,
+            v,
+            &format!("a finite value ≥ 0{}", with_unit(unit)),
+        ));
     }
 }
 
 fn range_open(p: &mut Vec<Problem>, key: &str, v: f64, lo: f64, hi: f64, unit: &str) {
     if !(v.is_finite() && v > lo && v < hi) {
-        p.push(Problem::new(key, v, &format!("in ({lo}, {hi}) {unit}")));
+        p.push(Problem::new(
+            key,
+            v,
+            &format!("in ({lo}, {hi}){}", with_unit(unit)),
+        ));
     }
 }
 
 fn range_closed(p: &mut Vec<Problem>, key: &str, v: f64, lo: f64, hi: f64, unit: &str) {
     if !(v.is_finite() && v >= lo && v <= hi) {
-        p.push(Problem::new(key, v, &format!("in [{lo}, {hi}] {unit}")));
+        p.push(Problem::new(
+            key,
+            v,
+            &format!("in [{lo}, {hi}]{}", with_unit(unit)),
+        ));
+    }
+}
+
+fn with_unit(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
     }
 }
 

@@ -129,7 +129,11 @@ impl ToothModel {
         which: &'static str,
     ) -> Result<Self, TvmsError> {
         let profile = gear.tooth_profile(opts.slices, wear);
-        if let Some(i) = profile.half_thickness_m.iter().position(|&x| !(x > 0.0)) {
+        if let Some(i) = profile
+            .half_thickness_m
+            .iter()
+            .position(|&x| x.is_nan() || x <= 0.0)
+        {
             return Err(TvmsError::WornThrough {
                 which,
                 roll: profile.roll[i],

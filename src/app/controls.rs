@@ -1,0 +1,135 @@
+//! Left side panel: preset picker and the gear / material controls, each with its unit, a
+//! tooltip, and the validation messages that concern it.
+
+use egui::{RichText, Slider, Ui};
+
+use super::GearwearApp;
+use crate::core::Problem;
+use crate::core::scenario::{BeamModulus, PRESETS, Scenario};
+
+/// Colour of validation messages.
+const ERROR_COLOUR: egui::Color32 = egui::Color32::from_rgb(0xe0, 0x40, 0x40);
+
+pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
+    ui.add_space(4.0);
+    ui.horizontal(|ui| {
+        let mut chosen = None;
+        egui::ComboBox::from_label("Preset")
+            .selected_text(app.preset.clone())
+            .show_ui(ui, |ui| {
+                for p in PRESETS {
+                    if ui.selectable_label(app.preset == p.name, p.name).clicked() {
+                        chosen = Some(p.name);
+                    }
+                }
+            });
+        if let Some(name) = chosen {
+            // names come from PRESETS, so this cannot fail
+            let _ = app.load_preset(name);
+        }
+    });
+    ui.label(RichText::new(&app.scenario.source).small().weak());
+    ui.separator();
+
+    let problems = app.computed.problems.clone();
+    let s = &mut app.scenario;
+    let base = Scenario::preset(&app.preset).unwrap_or_default();
+
+    egui::CollapsingHeader::new("Gear pair")
+        .default_open(true)
+        .show(ui, |ui| {
+            let g = &mut s.gear;
+            teeth(ui, &mut g.teeth_pinion, "Pinion teeth z1", "Number of teeth of the driving pinion. Standard 20° full-depth teeth undercut below about 17.", "gear.teeth_pinion", &problems);
+            teeth(ui, &mut g.teeth_gear, "Gear teeth z2", "Number of teeth of the driven gear.", "gear.teeth_gear", &problems);
+            scaled(ui, &mut g.module, 1e3, 0.5..=12.0, "Module m [mm]", "Module m = pitch diameter / teeth. Typical 1–10 mm.", "gear.module", &problems);
+            scaled(ui, &mut g.pressure_angle_deg, 1.0, 14.5..=30.0, "Pressure angle α0 [°]", "Pressure angle of the generating rack; 20° is standard.", "gear.pressure_angle_deg", &problems);
+            scaled(ui, &mut g.face_width, 1e3, 2.0..=100.0, "Face width W [mm]", "Axial width of the teeth.", "gear.face_width", &problems);
+            scaled(ui, &mut g.bore_radius_pinion, 1e3, 1.0..=100.0, "Pinion bore r_int [mm]", "Inner radius of the pinion rim; must be below the root radius. Sets h_f = r_f/r_int of the Sainsot foundation term.", "gear.bore_radius_pinion", &problems);
+            scaled(ui, &mut g.bore_radius_gear, 1e3, 1.0..=200.0, "Gear bore r_int [mm]", "Inner radius of the gear rim; must be below the root radius.", "gear.bore_radius_gear", &problems);
+            scaled(ui, &mut g.addendum_coeff, 1.0, 0.5..=1.5, "Addendum coeff. ha* [-]", "Tooth addendum in modules (1.0 standard).", "gear.addendum_coeff", &problems);
+            show_problems(ui, &problems, "contact_ratio");
+            if ui.button("Reset gear pair").on_hover_text("Back to the preset's geometry").clicked() {
+                *g = base.gear.clone();
+            }
+        });
+
+    egui::CollapsingHeader::new("Material")
+        .default_open(true)
+        .show(ui, |ui| {
+            let m = &mut s.material;
+            scaled(ui, &mut m.youngs_modulus, 1e-9, 50.0..=400.0, "Young's modulus E [GPa]", "Steel ≈ 206–210 GPa.", "material.youngs_modulus", &problems);
+            scaled(ui, &mut m.poisson_ratio, 1.0, 0.01..=0.49, "Poisson ratio ν [-]", "Must lie in (0, 0.5); steel 0.3.", "material.poisson_ratio", &problems);
+            ui.horizontal(|ui| {
+                ui.label("Beam modulus E'")
+                    .on_hover_text("Plane stress E' = E for narrow teeth (Tian/Chen–Shao); plane strain E' = E/(1−ν²) for wide teeth.");
+                ui.radio_value(&mut m.beam_modulus, BeamModulus::PlaneStress, "E");
+                ui.radio_value(&mut m.beam_modulus, BeamModulus::PlaneStrain, "E/(1−ν²)");
+            });
+            if ui.button("Reset material").clicked() {
+                *m = base.material.clone();
+            }
+        });
+
+    egui::CollapsingHeader::new("Numerics")
+        .default_open(false)
+        .show(ui, |ui| {
+            let n = &mut s.numerics;
+            ui.add(Slider::new(&mut n.tvms_points, 50..=2000).text("TVMS points / mesh period"))
+                .on_hover_text("Mesh positions per mesh period (default 400).");
+            show_problems(ui, &problems, "numerics.tvms_points");
+            ui.add(Slider::new(&mut n.profile_slices, 50..=3000).text("Profile slices"))
+                .on_hover_text(
+                    "Slices of the involute flank in the potential-energy integrals (default 600).",
+                );
+            show_problems(ui, &problems, "numerics.profile_slices");
+        });
+
+    if !problems.is_empty() {
+        ui.separator();
+        ui.label(
+            RichText::new(format!(
+                "{} problem(s): the plots show the last valid scenario",
+                problems.len()
+            ))
+            .color(ERROR_COLOUR),
+        );
+    }
+}
+
+fn teeth(ui: &mut Ui, z: &mut u32, label: &str, tip: &str, key: &str, problems: &[Problem]) {
+    ui.add(Slider::new(z, 8..=150).text(label))
+        .on_hover_text(tip);
+    show_problems(ui, problems, key);
+}
+
+/// A slider that shows `value × factor` (display unit) and writes back only on change, so an
+/// untouched SI value never picks up rounding.
+#[allow(clippy::too_many_arguments)]
+fn scaled(
+    ui: &mut Ui,
+    value: &mut f64,
+    factor: f64,
+    range: std::ops::RangeInclusive<f64>,
+    label: &str,
+    tip: &str,
+    key: &str,
+    problems: &[Problem],
+) {
+    let mut shown = *value * factor;
+    let r = ui.add(
+        Slider::new(&mut shown, range)
+            .text(label)
+            .clamping(egui::SliderClamping::Never),
+    );
+    r.on_hover_text(tip);
+    if shown != *value * factor {
+        *value = shown / factor;
+    }
+    show_problems(ui, problems, key);
+}
+
+fn show_problems(ui: &mut Ui, problems: &[Problem], key: &str) {
+    for p in problems.iter().filter(|p| p.field == key) {
+        ui.label(RichText::new(format!("{p}")).color(ERROR_COLOUR).small());
+    }
+}

@@ -1,0 +1,122 @@
+//! The central views and the status line. Each view draws results computed before `ui` runs.
+
+mod profile;
+mod tvms;
+
+use egui::{RichText, Ui};
+
+use super::{Computed, ViewOptions};
+use crate::core::scenario::Scenario;
+
+/// One-line summary of what is shown (also read by the UI tests).
+pub(super) fn summary_text(c: &Computed) -> Option<String> {
+    let r = c.report.as_ref()?;
+    let s = &r.mesh.summary;
+    Some(format!(
+        "ε = {:.3}   k_m single min {:.3e} · single max {:.3e} · double max {:.3e} · mean {:.3e} N/m   ISO c_γα·b = {:.3e} N/m",
+        r.pair.contact_ratio,
+        s.single_min,
+        s.single_max,
+        s.double_max,
+        s.mean,
+        r.iso.c_gamma_alpha_n_per_m
+    ))
+}
+
+/// Hover text of a plot: the item's name, then x and y with their quantities and units
+/// (`y_scale` converts the plotted y back to the unit shown).
+pub(super) fn hover(
+    h: &egui_plot::HoverPosition<'_>,
+    x_name: &str,
+    x_unit: &str,
+    y_name: &str,
+    y_scale: f64,
+    y_unit: &str,
+) -> Option<String> {
+    let (name, pos) = match h {
+        egui_plot::HoverPosition::NearDataPoint {
+            plot_name,
+            position,
+            ..
+        } => (*plot_name, *position),
+        egui_plot::HoverPosition::Elsewhere { position } => ("", *position),
+    };
+    let head = if name.is_empty() {
+        String::new()
+    } else {
+        format!("{name}\n")
+    };
+    Some(format!(
+        "{head}{x_name} = {} {x_unit}\n{y_name} = {} {y_unit}",
+        number(pos.x),
+        number(pos.y * y_scale)
+    ))
+}
+
+/// A number with 4 significant digits, in scientific notation only when it is very large or
+/// very small.
+pub(super) fn number(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e5).contains(&a) {
+        format!("{v:.4e}")
+    } else {
+        format!("{v:.4}")
+    }
+}
+
+pub(super) fn status_line(ui: &mut Ui, s: &Scenario, c: &Computed) {
+    ui.horizontal_wrapped(|ui| {
+        if let Some(e) = &c.error {
+            ui.label(RichText::new(format!("error: {e}")).color(egui::Color32::RED));
+        } else if !c.problems.is_empty() {
+            ui.label(
+                RichText::new(format!(
+                    "{} invalid value(s) in “{}” — showing the last valid result ({})",
+                    c.problems.len(),
+                    s.name,
+                    c.report_scenario
+                ))
+                .color(egui::Color32::from_rgb(0xe0, 0x40, 0x40)),
+            );
+        } else if let Some(r) = &c.report {
+            ui.label(format!(
+                "{}: {}/{} teeth, m {} mm — TVMS by the potential-energy method, {} points per mesh period",
+                s.name,
+                s.gear.teeth_pinion,
+                s.gear.teeth_gear,
+                s.gear.module * 1e3,
+                r.mesh.angle_rad.len()
+            ));
+        }
+        if let Some(r) = &c.report {
+            for w in &r.warnings {
+                ui.label(RichText::new(format!("warning: {w}")).color(egui::Color32::from_rgb(0xd0, 0x90, 0x20)));
+            }
+        }
+    });
+}
+
+pub(super) fn central(ui: &mut Ui, c: &Computed, view: &mut ViewOptions) {
+    let Some(report) = &c.report else {
+        ui.label("No valid scenario yet.");
+        return;
+    };
+    if let Some(text) = summary_text(c) {
+        ui.label(RichText::new(text).strong());
+    }
+    ui.separator();
+    let width = ui.available_width();
+    egui::Panel::left("profile_view")
+        .resizable(true)
+        .default_size((width * 0.4).max(220.0))
+        .size_range(180.0..=width * 0.7)
+        .show(ui, |ui| {
+            let size = ui.available_size();
+            profile::ui(ui, report, size);
+            ui.add_space(6.0);
+            egui::ScrollArea::vertical().show(ui, |ui| profile::table(ui, report));
+        });
+    egui::CentralPanel::default().show(ui, |ui| {
+        tvms::ui(ui, report, view);
+    });
+}

@@ -1,0 +1,193 @@
+//! Pinion and gear tooth outlines meshing at the pitch point, with the line of action.
+
+use egui::{Color32, Ui};
+use egui_plot::{Line, LineStyle, Plot, PlotPoints, Points};
+
+use crate::core::StiffnessReport;
+
+pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, size: egui::Vec2) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Teeth at the pitch point:");
+        ui.colored_label(Color32::from_rgb(0x3a, 0x8e, 0xe6), "pinion");
+        ui.colored_label(Color32::from_rgb(0xe6, 0x8a, 0x3a), "gear");
+        ui.colored_label(Color32::from_rgb(0x30, 0xb0, 0x60), "path of contact A–D");
+    });
+    let pair = &r.pair;
+    let a = pair.centre_distance;
+    let mm = |p: [f64; 2]| [p[0] * 1e3, p[1] * 1e3];
+    // Pinion at the origin with tooth 0 on +y (through the pitch point); gear above it,
+    // turned so a tooth space faces the pinion tooth.
+    let pin = pair.pinion.gear_outline(24, [0.0, 0.0], 0.0);
+    let z2 = f64::from(pair.gear.teeth);
+    let gear = pair.gear.gear_outline(
+        24,
+        [0.0, a],
+        std::f64::consts::PI + std::f64::consts::PI / z2,
+    );
+    // Line of action through the pitch point, tangent to both base circles.
+    let a0 = pair.pinion.pressure_angle;
+    let rp1 = pair.pinion.pitch_radius;
+    let dir = [-a0.cos(), a0.sin()];
+    let n1 = [
+        pair.pinion.base_radius * a0.sin(),
+        pair.pinion.base_radius * a0.cos(),
+    ];
+    let at = |s: f64| [n1[0] + dir[0] * s, n1[1] + dir[1] * s];
+    let loa = &pair.loa;
+    let circle = |c: [f64; 2], r: f64| -> Vec<[f64; 2]> {
+        (0..=180)
+            .map(|i| {
+                let t = i as f64 / 180.0 * std::f64::consts::TAU;
+                mm([c[0] + r * t.cos(), c[1] + r * t.sin()])
+            })
+            .collect()
+    };
+    let pinion_colour = Color32::from_rgb(0x3a, 0x8e, 0xe6);
+    let gear_colour = Color32::from_rgb(0xe6, 0x8a, 0x3a);
+    // Default view: the mesh region.
+    let half = pair.pinion.module * 1e3 * 5.0;
+    let side = size.x.min(size.y * 0.62).max(150.0);
+    Plot::new("profile_plot")
+        .data_aspect(1.0)
+        .width(size.x)
+        .height(side)
+        .x_axis_label("x [mm]")
+        .y_axis_label("y [mm]")
+        .label_formatter(|h| super::hover(h, "x", "mm", "y", 1.0, "mm"))
+        .default_x_bounds(-half, half)
+        .default_y_bounds(rp1 * 1e3 - half, rp1 * 1e3 + half)
+        .show(ui, |p| {
+            p.line(
+                Line::new(
+                    "pinion",
+                    PlotPoints::from(pin.iter().map(|&q| mm(q)).collect::<Vec<_>>()),
+                )
+                .color(pinion_colour)
+                .width(1.5),
+            );
+            p.line(
+                Line::new(
+                    "gear",
+                    PlotPoints::from(gear.iter().map(|&q| mm(q)).collect::<Vec<_>>()),
+                )
+                .color(gear_colour)
+                .width(1.5),
+            );
+            p.line(
+                Line::new("pitch circles", PlotPoints::from(circle([0.0, 0.0], rp1)))
+                    .color(Color32::GRAY)
+                    .style(LineStyle::dashed_dense())
+                    .width(0.7),
+            );
+            p.line(
+                Line::new(
+                    "pitch circles",
+                    PlotPoints::from(circle([0.0, a], pair.gear.pitch_radius)),
+                )
+                .color(Color32::GRAY)
+                .style(LineStyle::dashed_dense())
+                .width(0.7),
+            );
+            p.line(
+                Line::new(
+                    "line of action N1–N2",
+                    PlotPoints::from(vec![mm(at(0.0)), mm(at(loa.n1n2))]),
+                )
+                .color(Color32::from_gray(150))
+                .width(0.8),
+            );
+            p.line(
+                Line::new(
+                    "path of contact A–D",
+                    PlotPoints::from(vec![mm(at(loa.start)), mm(at(loa.end))]),
+                )
+                .color(Color32::from_rgb(0x30, 0xb0, 0x60))
+                .width(3.0),
+            );
+            p.points(
+                Points::new(
+                    "A, B, P, C, D",
+                    PlotPoints::from(
+                        [
+                            loa.start,
+                            loa.single_start,
+                            loa.pitch,
+                            loa.single_end,
+                            loa.end,
+                        ]
+                        .iter()
+                        .map(|&s| mm(at(s)))
+                        .collect::<Vec<_>>(),
+                    ),
+                )
+                .radius(3.0)
+                .color(Color32::from_rgb(0x30, 0xb0, 0x60)),
+            );
+        });
+}
+
+/// Geometry table of both gears and the path of contact.
+pub(super) fn table(ui: &mut Ui, r: &StiffnessReport) {
+    let p = &r.pair;
+    let row = |ui: &mut Ui, name: &str, a: String, b: String| {
+        ui.label(name);
+        ui.label(a);
+        ui.label(b);
+        ui.end_row();
+    };
+    let mm = |v: f64| format!("{:.3}", v * 1e3);
+    egui::Grid::new("geometry_table")
+        .striped(true)
+        .num_columns(3)
+        .show(ui, |ui| {
+            ui.strong("radius [mm]");
+            ui.strong("pinion");
+            ui.strong("gear");
+            ui.end_row();
+            row(
+                ui,
+                "pitch r_p",
+                mm(p.pinion.pitch_radius),
+                mm(p.gear.pitch_radius),
+            );
+            row(
+                ui,
+                "base r_b",
+                mm(p.pinion.base_radius),
+                mm(p.gear.base_radius),
+            );
+            row(
+                ui,
+                "tip r_a",
+                mm(p.pinion.tip_radius),
+                mm(p.gear.tip_radius),
+            );
+            row(
+                ui,
+                "root r_f",
+                mm(p.pinion.root_radius),
+                mm(p.gear.root_radius),
+            );
+            row(
+                ui,
+                "bore r_int",
+                mm(p.pinion.bore_radius),
+                mm(p.gear.bore_radius),
+            );
+            row(
+                ui,
+                "root half angle θ_f [rad]",
+                format!("{:.4}", p.pinion.root_half_angle),
+                format!("{:.4}", p.gear.root_half_angle),
+            );
+        });
+    let l = &p.loa;
+    ui.label(format!(
+        "contact ratio ε = {:.4}; path of contact A–D = {} mm, base pitch p_b = {} mm; single contact B–C from {} to {} mm after A",
+        p.contact_ratio,
+        mm(l.end - l.start),
+        mm(l.base_pitch),
+        mm(l.single_start - l.start),
+        mm(l.single_end - l.start)
+    ));
+}

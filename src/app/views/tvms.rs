@@ -1,0 +1,143 @@
+//! Time-varying mesh stiffness: k_m(θ) over several mesh periods with the double-contact
+//! zones shaded and the ISO 6336 reference, or the stacked compliance components of one pair.
+
+use egui::{Color32, Ui};
+use egui_plot::{Corner, FilledArea, HLine, Legend, Line, LineStyle, Plot, PlotPoints, Span};
+
+use super::super::{TvmsMode, ViewOptions};
+use crate::core::StiffnessReport;
+
+/// One stacked layer: name, colour, and its compliance [m/N] of a pair.
+type Layer = (
+    &'static str,
+    Color32,
+    fn(&crate::core::tvms::PairCompliance) -> f64,
+);
+
+const ZONE: Color32 = Color32::from_rgba_premultiplied(0x50, 0x50, 0x90, 0x30);
+
+pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, view: &mut ViewOptions) {
+    ui.horizontal_wrapped(|ui| {
+        ui.selectable_value(&mut view.tvms_mode, TvmsMode::Mesh, "Mesh stiffness k_m(θ)");
+        ui.selectable_value(
+            &mut view.tvms_mode,
+            TvmsMode::Components,
+            "Pair components (stacked)",
+        );
+        if view.tvms_mode == TvmsMode::Mesh {
+            ui.add(egui::Slider::new(&mut view.periods, 1..=5).text("periods"));
+            ui.checkbox(&mut view.show_iso, "ISO 6336 c_γα·b");
+        }
+    });
+    match view.tvms_mode {
+        TvmsMode::Mesh => mesh(ui, r, view),
+        TvmsMode::Components => components(ui, r),
+    }
+}
+
+fn mesh(ui: &mut Ui, r: &StiffnessReport, view: &ViewOptions) {
+    let m = &r.mesh;
+    let t_deg = m.period_rad.to_degrees();
+    let eps = m.contact_ratio;
+    let n = m.angle_rad.len();
+    let periods = view.periods.max(1) as usize;
+    let mut pts: Vec<[f64; 2]> = Vec::with_capacity(n * periods + 1);
+    for p in 0..periods {
+        for i in 0..n {
+            pts.push([
+                m.angle_rad[i].to_degrees() + p as f64 * t_deg,
+                m.k_n_per_m[i] * 1e-8,
+            ]);
+        }
+    }
+    pts.push([periods as f64 * t_deg, m.k_n_per_m[0] * 1e-8]);
+    let iso = r.iso.c_gamma_alpha_n_per_m * 1e-8;
+    let mean = m.summary.mean * 1e-8;
+    Plot::new("tvms_plot")
+        .legend(Legend::default().position(Corner::RightBottom))
+        .width(ui.available_width())
+        .x_axis_label("pinion angle θ [°]  (from the start of contact of a pair)")
+        .y_axis_label("mesh stiffness k_m [10⁸ N/m]")
+        .include_y(0.0)
+        .include_y(m.summary.double_max * 1.15e-8)
+        .label_formatter(|h| super::hover(h, "θ", "°", "k", 1e8, "N/m"))
+        .show(ui, |p| {
+            for k in 0..periods {
+                let a = k as f64 * t_deg;
+                p.span(Span::new("double contact", a..=a + (eps - 1.0) * t_deg).fill(ZONE));
+            }
+            p.line(
+                Line::new("k_m (potential energy)", PlotPoints::from(pts))
+                    .width(2.0)
+                    .color(Color32::from_rgb(0x3a, 0x8e, 0xe6)),
+            );
+            p.hline(
+                HLine::new("mean", mean)
+                    .style(LineStyle::dashed_loose())
+                    .color(Color32::GRAY),
+            );
+            if view.show_iso {
+                p.hline(
+                    HLine::new("ISO 6336-1 c_γα·b", iso)
+                        .color(Color32::from_rgb(0xd0, 0x50, 0x50))
+                        .width(1.5),
+                );
+            }
+        });
+}
+
+fn components(ui: &mut Ui, r: &StiffnessReport) {
+    let e = &r.mesh.engagement;
+    let t_deg = r.mesh.period_rad.to_degrees();
+    let eps = r.mesh.contact_ratio;
+    let x: Vec<f64> = e.angle_rad.iter().map(|a| a.to_degrees()).collect();
+    // cumulative compliance [nm/N = 1e-9 m/N]: Hertz, bending, shear, axial, foundation (both teeth)
+    let layers: [Layer; 5] = [
+        ("Hertz", Color32::from_rgb(0x9b, 0x59, 0xb6), |c| c.hertz),
+        ("bending", Color32::from_rgb(0x3a, 0x8e, 0xe6), |c| {
+            c.pinion.beam.bending + c.gear.beam.bending
+        }),
+        ("shear", Color32::from_rgb(0x2e, 0xb8, 0x72), |c| {
+            c.pinion.beam.shear + c.gear.beam.shear
+        }),
+        ("axial", Color32::from_rgb(0xf1, 0xc4, 0x0f), |c| {
+            c.pinion.beam.axial + c.gear.beam.axial
+        }),
+        (
+            "fillet foundation",
+            Color32::from_rgb(0xe6, 0x7e, 0x22),
+            |c| c.pinion.foundation + c.gear.foundation,
+        ),
+    ];
+    let mut lower = vec![0.0; x.len()];
+    Plot::new("components_plot")
+        .legend(Legend::default().position(Corner::LeftTop))
+        .width(ui.available_width())
+        .x_axis_label("pinion angle from the pair's start of contact [°]")
+        .y_axis_label("pair compliance 1/k_j [nm/N] (stacked, in series)")
+        .include_y(0.0)
+        .label_formatter(|h| super::hover(h, "θ", "°", "1/k", 1e-9, "m/N"))
+        .show(ui, |p| {
+            p.span(Span::new("double contact", 0.0..=(eps - 1.0) * t_deg).fill(ZONE));
+            p.span(Span::new("double contact", t_deg..=eps * t_deg).fill(ZONE));
+            for (name, colour, f) in layers {
+                let upper: Vec<f64> = lower
+                    .iter()
+                    .zip(&e.compliance)
+                    .map(|(l, c)| l + f(c) * 1e9)
+                    .collect();
+                p.add(
+                    FilledArea::new(name, &x, &lower, &upper)
+                        .fill_color(colour.gamma_multiply(0.6))
+                        .stroke(egui::Stroke::new(1.0, colour)),
+                );
+                lower = upper;
+            }
+            let total: Vec<[f64; 2]> = x.iter().zip(&lower).map(|(&a, &b)| [a, b]).collect();
+            p.line(
+                Line::new("total 1/k_j", PlotPoints::from(total))
+                    .color(Color32::WHITE)
+                    .width(1.5),
+            );
+        });
+}

@@ -1,0 +1,96 @@
+//! The command-line interface, run as a user would run it.
+
+use std::process::Command;
+
+fn gearwear(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_gearwear"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn tvms_json_has_the_documented_fields() {
+    let (code, out, err) = gearwear(&["tvms", "--preset", "default", "--points", "200", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!((v["contact_ratio"].as_f64().unwrap() - 1.5437).abs() < 1e-4);
+    let k = v["mesh_stiffness"]["k_n_per_m"].as_array().unwrap();
+    let a = v["mesh_stiffness"]["angle_rad"].as_array().unwrap();
+    assert_eq!(k.len(), 200);
+    assert_eq!(a.len(), 200);
+    for key in ["single_min", "single_max", "double_max", "mean"] {
+        assert!(v["summary"][key].as_f64().unwrap() > 1e8, "{key}");
+    }
+    for key in [
+        "c_prime_th",
+        "c_prime",
+        "c_gamma_alpha",
+        "c_gamma_alpha_n_per_m",
+    ] {
+        assert!(v["iso6336"][key].as_f64().unwrap() > 0.0, "{key}");
+    }
+    assert!(v["warnings"].is_array());
+}
+
+#[test]
+fn set_overrides_change_the_result_and_bad_input_exits_2() {
+    let (_, base, _) = gearwear(&["tvms", "--json"]);
+    let (code, wide, _) = gearwear(&["tvms", "--json", "--set", "gear.face_width=0.032"]);
+    assert_eq!(code, 0);
+    let m = |s: &str| {
+        serde_json::from_str::<serde_json::Value>(s).unwrap()["summary"]["mean"]
+            .as_f64()
+            .unwrap()
+    };
+    // every compliance term scales with 1/W: doubling W doubles k_m
+    assert!((m(&wide) / m(&base) - 2.0).abs() < 1e-9);
+
+    let (code, out, err) = gearwear(&[
+        "tvms",
+        "--set",
+        "gear.teeth_pinion=12",
+        "--set",
+        "material.poisson_ratio=0.6",
+    ]);
+    assert_eq!(code, 2);
+    assert!(out.is_empty());
+    assert!(
+        err.contains("gear.teeth_pinion = 12") && err.contains("material.poisson_ratio = 0.6"),
+        "{err}"
+    );
+    let (code, _, err) = gearwear(&["tvms", "--set", "gear.teeth=3"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("gear.teeth"), "{err}");
+    let (code, _, err) = gearwear(&["tvms", "--preset", "nope"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("bgu-17-38"), "{err}");
+    let (code, _, err) = gearwear(&["tvms", "--scenario", "/nonexistent/file.toml"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cannot read"), "{err}");
+}
+
+#[test]
+fn scenario_prints_toml_that_reads_back() {
+    let (code, out, _) = gearwear(&["scenario", "--preset", "bgu-17-38"]);
+    assert_eq!(code, 0);
+    let s = gearwear::core::Scenario::from_toml_str(&out).unwrap();
+    assert_eq!(s, gearwear::core::Scenario::preset("bgu-17-38").unwrap());
+    let dir = std::env::temp_dir().join(format!("gearwear-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("s.toml");
+    std::fs::write(&path, out).unwrap();
+    let (code, table, _) = gearwear(&["tvms", "--scenario", path.to_str().unwrap()]);
+    assert_eq!(code, 0);
+    assert!(table.contains("17/38 teeth"), "{table}");
+    std::fs::write(&path, "[gear]\nteeth_pinon = 3\n").unwrap();
+    let (code, _, err) = gearwear(&["tvms", "--scenario", path.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("teeth_pinon"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,100 @@
+//! UI tests: the real app driven headless through AccessKit (egui_kittest).
+
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use gearwear::GearwearApp;
+
+fn harness() -> Harness<'static, GearwearApp> {
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(
+            |ui, app: &mut GearwearApp| app.ui_contents(ui),
+            GearwearApp::default(),
+        )
+}
+
+fn summary(h: &Harness<'_, GearwearApp>) -> String {
+    let node = h.get_by_label_contains("k_m single min");
+    node.value().unwrap_or_default()
+}
+
+#[test]
+fn starts_on_the_default_preset_and_shows_the_summary() {
+    let mut h = harness();
+    h.run();
+    assert_eq!(h.state().preset, "default");
+    let s = summary(&h);
+    assert!(s.contains("ε = 1.544"), "summary: {s:?}");
+    assert!(s.contains("mean 3.040e8"), "{s}");
+    h.get_by_label_contains("400 points per mesh period");
+}
+
+#[test]
+fn changing_the_teeth_count_changes_the_mean_stiffness() {
+    let mut h = harness();
+    h.run();
+    let before = summary(&h);
+    h.get_by_role_and_label(Role::Slider, "Pinion teeth z1")
+        .set_value_accesskit(25.0);
+    h.run();
+    assert_eq!(h.state().scenario.gear.teeth_pinion, 25);
+    let after = summary(&h);
+    assert_ne!(before, after);
+    let mean = |s: &str| -> f64 {
+        let i = s.find("mean ").unwrap() + 5;
+        s[i..].split_whitespace().next().unwrap().parse().unwrap()
+    };
+    // the displayed mean is the core's mean of the edited scenario (4 printed digits)
+    let mut s = gearwear::core::Scenario::default();
+    s.gear.teeth_pinion = 25;
+    let core_mean = gearwear::core::stiffness_report(&s)
+        .unwrap()
+        .mesh
+        .summary
+        .mean;
+    assert!(
+        (mean(&after) - core_mean).abs() / core_mean < 1e-3,
+        "{after} vs {core_mean}"
+    );
+    assert!(
+        (mean(&after) - mean(&before)).abs() > 1e6,
+        "{before} -> {after}"
+    );
+}
+
+#[test]
+fn invalid_value_shows_its_message_and_keeps_the_last_plot() {
+    let mut h = harness();
+    h.run();
+    let before = summary(&h);
+    h.get_by_role_and_label(Role::Slider, "Poisson ratio ν [-]")
+        .set_value_accesskit(0.0);
+    h.run();
+    h.run();
+    assert!(!h.state().computed.problems.is_empty());
+    h.get_by_label_contains("material.poisson_ratio = 0: must be in (0, 0.5)");
+    h.get_by_label_contains("showing the last valid result");
+    // the summary (and plots) still show the last valid scenario
+    assert_eq!(summary(&h), before);
+}
+
+#[test]
+fn preset_switch_and_tvms_mode() {
+    let mut app = GearwearApp::default();
+    app.load_preset("bgu-17-38").unwrap();
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    h.run();
+    assert!(summary(&h).contains("ε = 1.6"), "{}", summary(&h));
+    // the 17-tooth pinion carries an undercut warning in the status line
+    h.get_by_label_contains("slight undercut");
+    h.get_by_label("Pair components (stacked)").click();
+    h.run();
+    assert_eq!(
+        h.state().view.tvms_mode,
+        gearwear::app::TvmsMode::Components
+    );
+    assert!(h.query_all_by_role(Role::Slider).count() >= 8);
+}
