@@ -21,10 +21,32 @@ fn main() -> eframe::Result {
     )
 }
 
+/// Shows a panic message on the page itself (not only in the console), so a user sees what
+/// went wrong and can report it.
+#[cfg(target_arch = "wasm32")]
+fn install_panic_hook() {
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        previous(info);
+        if let Some(doc) = web_sys::window().and_then(|w| w.document()) {
+            if let Some(el) = doc.get_element_by_id("loading_text") {
+                el.remove();
+            }
+            if let Some(el) = doc.get_element_by_id("panic_message") {
+                el.set_text_content(Some(&format!(
+                    "gearwear stopped with an internal error:\n{info}\n\nReload the page to start again; your scenario is kept in the browser's storage."
+                )));
+                let _ = el.set_attribute("style", "display: block");
+            }
+        }
+    }));
+}
+
 #[cfg(target_arch = "wasm32")]
 fn main() {
     use wasm_bindgen::JsCast as _;
     eframe::WebLogger::init(log::LevelFilter::Warn).ok();
+    install_panic_hook();
     let web_options = eframe::WebOptions::default();
     wasm_bindgen_futures::spawn_local(async {
         let document = web_sys::window()

@@ -47,7 +47,13 @@ pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, size: egui::Vec2) {
     // Default view: the mesh region.
     let half = pair.pinion.module * 1e3 * 5.0;
     let side = size.x.min(size.y * 0.62).max(150.0);
-    Plot::new("profile_plot")
+    // The id follows the pair size, so the view re-centres when the geometry changes.
+    let key = (
+        pair.pinion.teeth,
+        pair.gear.teeth,
+        (pair.pinion.module * 1e7).round() as i64,
+    );
+    Plot::new(("profile_plot", key))
         .data_aspect(1.0)
         .width(size.x)
         .height(side)

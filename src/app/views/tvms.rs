@@ -14,7 +14,7 @@ type Layer = (
     fn(&crate::core::tvms::PairCompliance) -> f64,
 );
 
-const ZONE: Color32 = Color32::from_rgba_premultiplied(0x50, 0x50, 0x90, 0x30);
+const ZONE: Color32 = Color32::from_rgba_premultiplied(0x40, 0x40, 0x90, 0x48);
 
 pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, view: &mut ViewOptions) {
     ui.horizontal_wrapped(|ui| {
@@ -41,7 +41,7 @@ fn mesh(ui: &mut Ui, r: &StiffnessReport, view: &ViewOptions) {
     let eps = m.contact_ratio;
     let n = m.angle_rad.len();
     let periods = view.periods.max(1) as usize;
-    let mut pts: Vec<[f64; 2]> = Vec::with_capacity(n * periods + 1);
+    let mut pts: Vec<[f64; 2]> = Vec::with_capacity(n * periods);
     for p in 0..periods {
         for i in 0..n {
             pts.push([
@@ -50,7 +50,6 @@ fn mesh(ui: &mut Ui, r: &StiffnessReport, view: &ViewOptions) {
             ]);
         }
     }
-    pts.push([periods as f64 * t_deg, m.k_n_per_m[0] * 1e-8]);
     let iso = r.iso.c_gamma_alpha_n_per_m * 1e-8;
     let mean = m.summary.mean * 1e-8;
     Plot::new("tvms_plot")
@@ -110,6 +109,7 @@ fn components(ui: &mut Ui, r: &StiffnessReport) {
         ),
     ];
     let mut lower = vec![0.0; x.len()];
+    let text_colour = ui.visuals().strong_text_color();
     Plot::new("components_plot")
         .legend(Legend::default().position(Corner::LeftTop))
         .width(ui.available_width())

@@ -1,0 +1,111 @@
+// Browser smoke test of the release web build, in headless Debian Chromium via playwright-core.
+// Usage: node tests/e2e/smoke.mjs DIST_DIR [SCREENSHOT_DIR]
+// Serves DIST_DIR on 127.0.0.1 (random port), opens the page and checks: no page or console
+// errors, the app starts (the loading element is removed), the canvas is not blank, and a drag
+// on the first slider changes the picture. Prints "N passed, M failed" and exits non-zero on failure.
+import { createServer } from 'node:http';
+import { readFile, mkdir, writeFile } from 'node:fs/promises';
+import { createRequire } from 'node:module';
+import { extname, join, resolve } from 'node:path';
+import { inflateSync } from 'node:zlib';
+
+const require = createRequire(new URL('../../web/package.json', import.meta.url));
+const { chromium } = require('playwright-core');
+
+const dist = resolve(process.argv[2] ?? 'dist');
+const shots = resolve(process.argv[3] ?? 'target/screenshots');
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.svg': 'image/svg+xml', '.png': 'image/png' };
+
+const server = createServer(async (req, res) => {
+  const path = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+  const file = join(dist, path === '/' ? 'index.html' : path);
+  if (!file.startsWith(dist)) { res.writeHead(403).end(); return; }
+  try {
+    const body = await readFile(file);
+    res.writeHead(200, { 'content-type': types[extname(file)] ?? 'application/octet-stream' }).end(body);
+  } catch { res.writeHead(404).end('not found'); }
+});
+await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
+const url = `http://127.0.0.1:${server.address().port}/`;
+
+// Minimal PNG decoder (8-bit RGB/RGBA, non-interlaced: what Chromium writes).
+function decodePng(buf) {
+  let pos = 8, width = 0, height = 0, channels = 4; const idat = [];
+  while (pos < buf.length) {
+    const len = buf.readUInt32BE(pos); const type = buf.toString('ascii', pos + 4, pos + 8);
+    const data = buf.subarray(pos + 8, pos + 8 + len);
+    if (type === 'IHDR') { width = data.readUInt32BE(0); height = data.readUInt32BE(4); channels = data[9] === 6 ? 4 : 3; }
+    if (type === 'IDAT') idat.push(data);
+    pos += 12 + len;
+  }
+  const raw = inflateSync(Buffer.concat(idat)); const stride = width * channels;
+  const out = Buffer.alloc(height * stride);
+  for (let y = 0; y < height; y++) {
+    const f = raw[y * (stride + 1)]; const src = raw.subarray(y * (stride + 1) + 1, (y + 1) * (stride + 1));
+    for (let x = 0; x < stride; x++) {
+      const a = x >= channels ? out[y * stride + x - channels] : 0;
+      const b = y > 0 ? out[(y - 1) * stride + x] : 0;
+      const c = x >= channels && y > 0 ? out[(y - 1) * stride + x - channels] : 0;
+      let v = src[x];
+      if (f === 1) v += a; else if (f === 2) v += b; else if (f === 3) v += (a + b) >> 1;
+      else if (f === 4) { const p = a + b - c; const pa = Math.abs(p - a), pb = Math.abs(p - b), pc = Math.abs(p - c); v += pa <= pb && pa <= pc ? a : pb <= pc ? b : c; }
+      out[y * stride + x] = v & 255;
+    }
+  }
+  return { width, height, channels, pixels: out };
+}
+function colourStats(png) {
+  const { pixels, channels } = png; const seen = new Map(); const n = pixels.length / channels;
+  for (let i = 0; i < pixels.length; i += channels) {
+    const key = (pixels[i] << 16) | (pixels[i + 1] << 8) | pixels[i + 2];
+    seen.set(key, (seen.get(key) ?? 0) + 1);
+  }
+  const top = Math.max(...seen.values());
+  return { distinct: seen.size, nonBackground: 1 - top / n };
+}
+function differingPixels(a, b) {
+  let d = 0; for (let i = 0; i < a.pixels.length; i += a.channels) if (a.pixels[i] !== b.pixels[i] || a.pixels[i + 1] !== b.pixels[i + 1] || a.pixels[i + 2] !== b.pixels[i + 2]) d++;
+  return d;
+}
+
+let passed = 0, failed = 0;
+const check = (name, ok, detail = '') => { if (ok) { passed++; console.log(`ok   ${name}`); } else { failed++; console.log(`FAIL ${name} ${detail}`); } };
+
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+});
+try {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(`console.error: ${m.text()}`); });
+  const t0 = Date.now();
+  await page.goto(url);
+  await page.waitForSelector('#the_canvas_id');
+  let started = true;
+  try { await page.waitForSelector('#loading_text', { state: 'detached', timeout: 30000 }); } catch { started = false; }
+  check('app starts (loading element removed)', started, `after ${Date.now() - t0} ms`);
+  check('page title', (await page.title()).startsWith('gearwear'), await page.title());
+  await page.waitForTimeout(1500);
+  await mkdir(shots, { recursive: true });
+  const before = await page.screenshot();
+  await writeFile(join(shots, 'web.png'), before);
+  const a = decodePng(before); const st = colourStats(a);
+  check('canvas is not blank', st.distinct > 50 && st.nonBackground > 0.05, JSON.stringify(st));
+  // drag the first slider of the side panel ("Pinion teeth z1")
+  await page.mouse.move(40, 120); await page.mouse.down(); await page.mouse.move(110, 120, { steps: 8 }); await page.mouse.up();
+  await page.waitForTimeout(800);
+  const after = await page.screenshot();
+  await writeFile(join(shots, 'web-after-drag.png'), after);
+  const changed = differingPixels(a, decodePng(after));
+  check('a slider drag changes the picture', changed > 2000, `${changed} pixels changed`);
+  const panic = await page.locator('#panic_message').isVisible();
+  check('no panic message on the page', !panic);
+  check('no page or console errors', errors.length === 0, errors.join(' | '));
+} finally {
+  await browser.close();
+  server.close();
+}
+console.log(`${passed} passed, ${failed} failed`);
+process.exit(failed === 0 ? 0 : 1);
