@@ -2,6 +2,7 @@
 //!
 //! Data flow (physics.md, architecture.md): scenario → geometry → stiffness (TVMS) → …
 
+pub mod contact;
 pub mod error;
 pub mod geometry;
 pub mod iso6336;

@@ -136,7 +136,7 @@ fn components(ui: &mut Ui, r: &StiffnessReport) {
             let total: Vec<[f64; 2]> = x.iter().zip(&lower).map(|(&a, &b)| [a, b]).collect();
             p.line(
                 Line::new("total 1/k_j", PlotPoints::from(total))
-                    .color(Color32::WHITE)
+                    .color(text_colour)
                     .width(1.5),
             );
         });
