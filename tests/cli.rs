@@ -94,3 +94,30 @@ fn scenario_prints_toml_that_reads_back() {
     assert!(err.contains("teeth_pinon"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn wear_json_lists_the_checkpoints() {
+    let (code, out, err) = gearwear(&["wear", "--revs", "0,1e6", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let cps = v["checkpoints"].as_array().unwrap();
+    assert_eq!(cps.len(), 2);
+    assert_eq!(cps[1]["revolutions"].as_f64(), Some(1e6));
+    for side in ["pinion", "gear"] {
+        let f = &cps[1][side];
+        let n = f["position"].as_array().unwrap().len();
+        assert_eq!(f["depth_m"].as_array().unwrap().len(), n);
+        let max = f["max_depth_m"].as_f64().unwrap();
+        assert!(max > 1e-6 && max < 1e-4, "{side}: {max}");
+        assert!(f["max_at"].as_f64().is_some());
+    }
+    for kind in ["geometric", "loaded"] {
+        assert!(cps[1]["tvms_summary"][kind]["mean"].as_f64().unwrap() > 0.0);
+    }
+    let (code, _, err) = gearwear(&["wear", "--revs", "1e5,many"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("revs[1]"), "{err}");
+    let (code, _, err) = gearwear(&["wear", "--set", "wear.coefficient=-1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("wear.coefficient"), "{err}");
+}

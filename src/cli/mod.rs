@@ -36,6 +36,18 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Archard wear of both flanks over revolutions, with the worn mesh stiffness.
+    Wear {
+        /// Scenario selection and overrides.
+        #[command(flatten)]
+        input: ScenarioArgs,
+        /// Pinion revolutions at which to record the worn state, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "0,5e5,1e6,2e6,3e6")]
+        revs: Vec<String>,
+        /// Print one JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print the full scenario as TOML (to copy and edit).
     Scenario {
         /// Scenario selection and overrides.
@@ -121,6 +133,17 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 tvms_table(&s, &r)
             })
         }),
+        Command::Wear { input, revs, json } => {
+            input.load().map_err(GearwearError::from).and_then(|s| {
+                let revs = parse_revs(&revs)?;
+                let r = crate::core::wear_run(&s, &revs)?;
+                Ok(if json {
+                    wear_json(&r)
+                } else {
+                    wear_table(&s, &r)
+                })
+            })
+        }
         Command::Scenario { input } => input.load().map_err(GearwearError::from).and_then(|s| {
             crate::core::validate(&s)?;
             Ok(s.to_toml_string())
@@ -142,6 +165,110 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             if e.is_input_error() { 2 } else { 1 }
         }
     }
+}
+
+fn parse_revs(revs: &[String]) -> Result<Vec<f64>, GearwearError> {
+    revs.iter()
+        .enumerate()
+        .map(|(i, r)| {
+            r.trim().parse::<f64>().map_err(|_| {
+                GearwearError::Wear(crate::core::wear::WearError::BadCheckpoints(format!(
+                    "revs[{i}] = `{r}` is not a number"
+                )))
+            })
+        })
+        .collect()
+}
+
+fn flank_json(f: &crate::core::wear::FlankDepth) -> serde_json::Value {
+    json!({
+        "position": f.roll,
+        "position_kind": "roll parameter t = tan(pressure angle at the point), root to tip",
+        "radius_m": f.radius_m,
+        "depth_m": f.depth_m,
+        "max_depth_m": f.max_depth_m,
+        "max_at": f.max_at_roll,
+        "max_at_radius_m": f.max_at_radius_m,
+    })
+}
+
+fn wear_json(r: &crate::core::wear::WearResult) -> String {
+    let cps: Vec<_> = r
+        .checkpoints
+        .iter()
+        .map(|c| {
+            json!({
+                "revolutions": c.revolutions,
+                "steps": c.steps,
+                "pinion": flank_json(&c.pinion),
+                "gear": flank_json(&c.gear),
+                "tvms_summary": {
+                    "geometric": c.geometric.summary,
+                    "loaded": c.loaded,
+                },
+            })
+        })
+        .collect();
+    let v = json!({
+        "checkpoints": cps,
+        "warnings": r.warnings.iter().map(|w| w.message.clone()).collect::<Vec<_>>(),
+    });
+    let mut text = serde_json::to_string_pretty(&v).unwrap_or_default();
+    text.push('\n');
+    text
+}
+
+fn wear_table(s: &Scenario, r: &crate::core::wear::WearResult) -> String {
+    use std::fmt::Write as _;
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "gearwear wear — {} (k = {:.3e} m²/N, T_p = {} N·m, {} rpm)",
+        s.name, s.wear.coefficient, s.operating.pinion_torque, s.operating.speed_rpm
+    );
+    let _ = writeln!(
+        t,
+        "{:>12} {:>6} {:>14} {:>14} {:>14} {:>14} {:>12}",
+        "revolutions",
+        "steps",
+        "pinion max µm",
+        "at r [mm]",
+        "gear max µm",
+        "at r [mm]",
+        "k_m mean"
+    );
+    for c in &r.checkpoints {
+        let _ = writeln!(
+            t,
+            "{:>12.4e} {:>6} {:>14.3} {:>14.3} {:>14.3} {:>14.3} {:>12.4e}",
+            c.revolutions,
+            c.steps,
+            c.pinion.max_depth_m * 1e6,
+            c.pinion.max_at_radius_m * 1e3,
+            c.gear.max_depth_m * 1e6,
+            c.gear.max_at_radius_m * 1e3,
+            c.geometric.summary.mean
+        );
+    }
+    let _ = writeln!(
+        t,
+        "\n{:>12} {:>14} {:>16} {:>16}",
+        "revolutions", "loaded F/δ mean", "static TE mean µm", "static TE p-p µm"
+    );
+    for c in &r.checkpoints {
+        let _ = writeln!(
+            t,
+            "{:>12.4e} {:>14.4e} {:>16.3} {:>16.3}",
+            c.revolutions,
+            c.loaded.mean,
+            c.loaded.mean_transmission_error_m * 1e6,
+            c.loaded.transmission_error_ptp_m * 1e6
+        );
+    }
+    for w in &r.warnings {
+        let _ = writeln!(t, "warning: {}", w.message);
+    }
+    t
 }
 
 fn tvms_json(s: &Scenario, r: &StiffnessReport) -> String {

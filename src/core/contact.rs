@@ -97,6 +97,8 @@ pub struct ContactAnalysis {
     pub loaded_stiffness_n_per_m: Vec<f64>,
     /// Pairs carrying load at θ_i [-].
     pub loaded_pairs: Vec<u8>,
+    /// Pairs geometrically in contact at θ_i (with or without load) [-].
+    pub pairs_in_contact: Vec<u8>,
     /// Mesh positions per period N [-].
     pub points: usize,
     /// Mesh period T [rad].
@@ -178,6 +180,7 @@ pub fn analyse_contact(
     let mut te = vec![0.0; n];
     let mut kl = vec![0.0; n];
     let mut loaded = vec![0u8; n];
+    let mut in_contact = vec![0u8; n];
     let mut buf: Vec<(f64, f64)> = Vec::with_capacity(4);
     for i in 0..n {
         buf.clear();
@@ -191,6 +194,7 @@ pub fn analyse_contact(
         kl[i] = op.normal_force / delta;
         let mut j = i;
         while j < j_len {
+            in_contact[i] += 1;
             let c = &mut eng[j];
             c.force_n = (c.stiffness_n_per_m * (delta - c.deviation_m)).max(0.0);
             if c.force_n > 0.0 {
@@ -212,6 +216,7 @@ pub fn analyse_contact(
         transmission_error_m: te,
         loaded_stiffness_n_per_m: kl,
         loaded_pairs: loaded,
+        pairs_in_contact: in_contact,
         points: n,
         period_rad: period,
         normal_force: op.normal_force,

@@ -10,7 +10,8 @@ pub mod pipeline;
 pub mod quadrature;
 pub mod scenario;
 pub mod tvms;
+pub mod wear;
 
 pub use error::{Problem, ScenarioError, Warning};
-pub use pipeline::{GearwearError, StiffnessReport, stiffness_report, validate};
+pub use pipeline::{GearwearError, StiffnessReport, stiffness_report, validate, wear_run};
 pub use scenario::Scenario;

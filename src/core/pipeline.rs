@@ -5,6 +5,7 @@ use crate::core::geometry::{FlankWear, GearPair};
 use crate::core::iso6336::{Iso6336Input, Iso6336Stiffness, iso6336_stiffness};
 use crate::core::scenario::Scenario;
 use crate::core::tvms::{MeshStiffness, TvmsError, TvmsOptions, mesh_stiffness};
+use crate::core::wear::{WearError, WearResult, WearSimulation};
 
 /// Any error of a gearwear run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -15,12 +16,18 @@ pub enum GearwearError {
     /// The stiffness calculation failed (CLI exit code 1).
     #[error(transparent)]
     Tvms(#[from] TvmsError),
+    /// The wear simulation failed or its checkpoints are invalid.
+    #[error(transparent)]
+    Wear(#[from] WearError),
 }
 
 impl GearwearError {
     /// True for errors caused by the input (as opposed to a failed run).
     pub fn is_input_error(&self) -> bool {
-        matches!(self, GearwearError::Scenario(_))
+        matches!(
+            self,
+            GearwearError::Scenario(_) | GearwearError::Wear(WearError::BadCheckpoints(_))
+        )
     }
 }
 
@@ -72,4 +79,17 @@ pub fn stiffness_report(s: &Scenario) -> Result<StiffnessReport, GearwearError> 
         iso,
         warnings,
     })
+}
+
+/// Runs the wear simulation of `s` and records the worn states at `revolutions` (pinion
+/// revolutions). Validation warnings come first in the result's warnings.
+pub fn wear_run(s: &Scenario, revolutions: &[f64]) -> Result<WearResult, GearwearError> {
+    let (pair, mut warnings) = validate(s)?;
+    let mut r = WearSimulation::run(&pair, s, revolutions)?;
+    if let Some(first) = r.checkpoints.first() {
+        warnings.extend(first.geometric.warnings.iter().cloned());
+    }
+    warnings.append(&mut r.warnings);
+    r.warnings = warnings;
+    Ok(r)
 }
