@@ -4,6 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:-target/screenshots/native.png}"
 bin="${2:-target/debug/gearwear}"
+shift $(( $# > 2 ? 2 : $# ))   # remaining arguments go to the app, e.g. --view wear
 mkdir -p "$(dirname "$out")"
 display=":$((90 + RANDOM % 9))"
 export XDG_RUNTIME_DIR="$(mktemp -d)"; chmod 700 "$XDG_RUNTIME_DIR"
@@ -14,7 +15,7 @@ cleanup() { [ -n "$app" ] && kill "$app" 2>/dev/null; kill "$xvfb" 2>/dev/null; 
 trap cleanup EXIT
 sleep 1
 # a private data dir so a stored scenario does not change the picture
-HOME="$XDG_RUNTIME_DIR" DISPLAY="$display" "$bin" >/dev/null 2>&1 &
+HOME="$XDG_RUNTIME_DIR" DISPLAY="$display" "$bin" "$@" >/dev/null 2>&1 &
 app=$!
 sleep "${WAIT:-6}"
 DISPLAY="$display" xwd -root -silent | convert xwd:- "png:$out"

@@ -3,9 +3,10 @@
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> eframe::Result {
-    if let Some(code) = gearwear::cli::main_entry() {
-        std::process::exit(code);
-    }
+    let start = match gearwear::cli::main_entry() {
+        gearwear::cli::Entry::Exit(code) => std::process::exit(code),
+        gearwear::cli::Entry::App(start) => start,
+    };
     env_logger::init();
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
@@ -17,7 +18,7 @@ fn main() -> eframe::Result {
     eframe::run_native(
         "gearwear",
         options,
-        Box::new(|cc| Ok(Box::new(gearwear::GearwearApp::new(cc)))),
+        Box::new(move |cc| Ok(Box::new(gearwear::GearwearApp::with_start(cc, &start)))),
     )
 }
 

@@ -14,6 +14,12 @@ fn harness() -> Harness<'static, GearwearApp> {
         )
 }
 
+/// Runs a few frames. (`Harness::run` waits for the UI to stop repainting, which it does not
+/// while a background wear run reports progress.)
+fn settle(h: &mut Harness<'_, GearwearApp>) {
+    h.run_steps(3);
+}
+
 fn summary(h: &Harness<'_, GearwearApp>) -> String {
     let node = h.get_by_label_contains("k_m single min");
     node.value().unwrap_or_default()
@@ -22,7 +28,7 @@ fn summary(h: &Harness<'_, GearwearApp>) -> String {
 #[test]
 fn starts_on_the_default_preset_and_shows_the_summary() {
     let mut h = harness();
-    h.run();
+    settle(&mut h);
     assert_eq!(h.state().preset, "default");
     let s = summary(&h);
     assert!(s.contains("ε = 1.544"), "summary: {s:?}");
@@ -33,11 +39,11 @@ fn starts_on_the_default_preset_and_shows_the_summary() {
 #[test]
 fn changing_the_teeth_count_changes_the_mean_stiffness() {
     let mut h = harness();
-    h.run();
+    settle(&mut h);
     let before = summary(&h);
     h.get_by_role_and_label(Role::Slider, "Pinion teeth z1")
         .set_value_accesskit(25.0);
-    h.run();
+    settle(&mut h);
     assert_eq!(h.state().scenario.gear.teeth_pinion, 25);
     let after = summary(&h);
     assert_ne!(before, after);
@@ -66,12 +72,12 @@ fn changing_the_teeth_count_changes_the_mean_stiffness() {
 #[test]
 fn invalid_value_shows_its_message_and_keeps_the_last_plot() {
     let mut h = harness();
-    h.run();
+    settle(&mut h);
     let before = summary(&h);
     h.get_by_role_and_label(Role::Slider, "Poisson ratio ν [-]")
         .set_value_accesskit(0.0);
-    h.run();
-    h.run();
+    settle(&mut h);
+    settle(&mut h);
     assert!(!h.state().computed.problems.is_empty());
     h.get_by_label_contains("material.poisson_ratio = 0: must be in (0, 0.5)");
     h.get_by_label_contains("showing the last valid result");
@@ -86,15 +92,81 @@ fn preset_switch_and_tvms_mode() {
     let mut h = Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
         .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
-    h.run();
+    settle(&mut h);
     assert!(summary(&h).contains("ε = 1.6"), "{}", summary(&h));
     // the 17-tooth pinion carries an undercut warning in the status line
     h.get_by_label_contains("slight undercut");
     h.get_by_label("Pair components (stacked)").click();
-    h.run();
+    settle(&mut h);
     assert_eq!(
         h.state().view.tvms_mode,
         gearwear::app::TvmsMode::Components
     );
     assert!(h.query_all_by_role(Role::Slider).count() >= 8);
+}
+
+#[test]
+fn wear_view_follows_the_scrubber() {
+    let mut app = GearwearApp::default();
+    let ctx = egui::Context::default();
+    app.wait_for_wear(&ctx);
+    assert!(app.wear_is_current());
+    let n = app.computed.wear.as_ref().unwrap().checkpoints.len();
+    assert_eq!(n, gearwear::app::jobs::APP_INTERVALS + 1);
+    app.view.tab = gearwear::app::Tab::Wear;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    settle(&mut h);
+    h.get_by_label_contains("N = 3.000e6 rev: max wear pinion");
+    // scrub back to checkpoint 5 (1.5e6 revolutions): the summary follows
+    h.get_by_role_and_label(Role::Slider, "checkpoint")
+        .set_value_accesskit(5.0);
+    settle(&mut h);
+    assert_eq!(h.state().view.checkpoint, 5);
+    h.get_by_label_contains("N = 1.500e6 rev: max wear pinion");
+    h.get_by_label("Static transmission error").click();
+    settle(&mut h);
+    assert!(h.state().view.show_te);
+}
+
+#[test]
+fn changing_the_wear_coefficient_reruns_wear_and_keeps_the_old_result_meanwhile() {
+    let mut app = GearwearApp::default();
+    let ctx = egui::Context::default();
+    app.wait_for_wear(&ctx);
+    let old = app
+        .computed
+        .wear
+        .as_ref()
+        .unwrap()
+        .checkpoints
+        .last()
+        .unwrap()
+        .pinion
+        .max_depth_m;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    settle(&mut h);
+    h.get_by_role_and_label(Role::Slider, "Wear coeff. k [m²/N]")
+        .set_value_accesskit(1e-16);
+    settle(&mut h);
+    // the new run is pending or running; the previous result is still shown
+    assert!(!h.state().wear_is_current());
+    assert!(h.state().computed.wear.is_some());
+    let ctx = h.ctx.clone();
+    h.state_mut().wait_for_wear(&ctx);
+    let new = h
+        .state()
+        .computed
+        .wear
+        .as_ref()
+        .unwrap()
+        .checkpoints
+        .last()
+        .unwrap()
+        .pinion
+        .max_depth_m;
+    assert!(new > 1.3 * old, "{old} -> {new}");
 }

@@ -5,7 +5,7 @@ use egui::{RichText, Slider, Ui};
 
 use super::GearwearApp;
 use crate::core::Problem;
-use crate::core::scenario::{BeamModulus, PRESETS, Scenario};
+use crate::core::scenario::{BeamModulus, PRESETS, Scenario, WearPressure};
 
 /// Colour of validation messages.
 const ERROR_COLOUR: egui::Color32 = egui::Color32::from_rgb(0xe0, 0x40, 0x40);
@@ -67,6 +67,40 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
             });
             if ui.button("Reset material").clicked() {
                 *m = base.material.clone();
+            }
+        });
+
+    egui::CollapsingHeader::new("Wear and operating point")
+        .default_open(true)
+        .show(ui, |ui| {
+            let w = &mut s.wear;
+            ui.add(
+                Slider::new(&mut w.coefficient, 1e-19..=1e-14)
+                    .logarithmic(true)
+                    .text("Wear coeff. k [m²/N]")
+                    .custom_formatter(|v, _| format!("{v:.2e}")),
+            )
+            .on_hover_text("Dimensional Archard coefficient k = K/H (volume per unit load and sliding distance). Mild wear of lubricated steel: about 1e-18 to 1e-16 m²/N.");
+            show_problems(ui, &problems, "wear.coefficient");
+            ui.add(
+                Slider::new(&mut w.horizon_revolutions, 1e4..=1e8)
+                    .logarithmic(true)
+                    .text("Horizon [pinion rev]")
+                    .custom_formatter(|v, _| format!("{v:.2e}")),
+            )
+            .on_hover_text("Wear is simulated from 0 to this many pinion revolutions; the scrubber below shows 11 checkpoints.");
+            show_problems(ui, &problems, "wear.horizon_revolutions");
+            ui.horizontal(|ui| {
+                ui.label("Pressure in h += k·p·s").on_hover_text("Peak Hertz pressure p_max, or the mean pressure (π/4)·p_max.");
+                ui.radio_value(&mut w.pressure, WearPressure::Max, "p_max");
+                ui.radio_value(&mut w.pressure, WearPressure::Mean, "mean");
+            });
+            let o = &mut s.operating;
+            scaled(ui, &mut o.pinion_torque, 1.0, 1.0..=500.0, "Pinion torque T_p [N·m]", "Torque on the pinion; the normal load is T_p / r_b1.", "operating.pinion_torque", &problems);
+            scaled(ui, &mut o.speed_rpm, 1.0, 100.0..=6000.0, "Pinion speed [rpm]", "Pinion speed: sets rolling and sliding speeds.", "operating.speed_rpm", &problems);
+            if ui.button("Reset wear and operating point").clicked() {
+                s.wear = base.wear.clone();
+                s.operating = base.operating.clone();
             }
         });
 

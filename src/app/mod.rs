@@ -2,12 +2,18 @@
 //! re-implements it.
 
 mod controls;
+pub mod jobs;
 mod views;
 
 use serde::{Deserialize, Serialize};
 
 use crate::core::scenario::{PRESETS, Scenario};
+use crate::core::wear::WearResult;
 use crate::core::{GearwearError, Problem, ScenarioError, StiffnessReport, stiffness_report};
+use jobs::WearJob;
+
+/// Quiet time after the last control change before a wear run starts [s].
+const DEBOUNCE_S: f64 = 0.15;
 
 /// Key of the persisted app state.
 pub const APP_KEY: &str = "gearwear-app";
@@ -22,6 +28,16 @@ pub enum TvmsMode {
     Components,
 }
 
+/// The central view.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Tab {
+    /// Geometry and healthy mesh stiffness.
+    #[default]
+    Stiffness,
+    /// Wear depth, worn profile and worn mesh stiffness.
+    Wear,
+}
+
 /// View settings that persist with the scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -32,6 +48,14 @@ pub struct ViewOptions {
     pub periods: u32,
     /// Draw the ISO 6336 c_γα·b reference line.
     pub show_iso: bool,
+    /// Central view.
+    pub tab: Tab,
+    /// Wear checkpoint selected by the scrubber (index into the checkpoints).
+    pub checkpoint: usize,
+    /// Depth exaggeration of the worn tooth outline [-].
+    pub exaggeration: f64,
+    /// Show the static transmission error instead of the mesh stiffness in the wear view.
+    pub show_te: bool,
 }
 
 impl Default for ViewOptions {
@@ -40,6 +64,10 @@ impl Default for ViewOptions {
             tvms_mode: TvmsMode::Mesh,
             periods: 3,
             show_iso: true,
+            tab: Tab::Stiffness,
+            checkpoint: jobs::APP_INTERVALS,
+            exaggeration: 50.0,
+            show_te: false,
         }
     }
 }
@@ -57,6 +85,16 @@ pub struct Computed {
     pub problems: Vec<Problem>,
     /// Any other error of the current scenario.
     pub error: Option<String>,
+    /// Last finished wear run (kept while a new one runs).
+    pub wear: Option<WearResult>,
+    /// Scenario of `wear`.
+    pub wear_key: Option<Scenario>,
+    /// Error of the last wear run.
+    pub wear_error: Option<String>,
+    /// Running wear job.
+    pub job: Option<WearJob>,
+    /// Time of the first frame that saw the scenario differ from `wear_key` [s].
+    pending_since: Option<f64>,
 }
 
 /// The gearwear app.
@@ -87,7 +125,28 @@ impl Default for GearwearApp {
     }
 }
 
+/// How the app opens (from the command line on native).
+#[derive(Debug, Clone, Default)]
+pub struct StartOptions {
+    /// Open on the wear view.
+    pub wear_view: bool,
+    /// Open on this preset instead of the stored scenario.
+    pub preset: Option<String>,
+}
+
 impl GearwearApp {
+    /// Creates the app with start options applied after restoring the stored state.
+    pub fn with_start(cc: &eframe::CreationContext<'_>, start: &StartOptions) -> Self {
+        let mut app = Self::new(cc);
+        if let Some(p) = &start.preset {
+            let _ = app.load_preset(p);
+        }
+        if start.wear_view {
+            app.view.tab = Tab::Wear;
+        }
+        app
+    }
+
     /// Creates the app, restoring the last session's scenario if there is one.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
         let mut app: Self = cc
@@ -140,6 +199,86 @@ impl GearwearApp {
         }
     }
 
+    /// True when the wear result belongs to the current scenario.
+    pub fn wear_is_current(&self) -> bool {
+        self.computed.wear_key.as_ref() == Some(&self.scenario)
+    }
+
+    /// Starts, polls and finishes the wear job (debounced after control changes).
+    pub fn update_jobs(&mut self, ctx: &egui::Context, now: f64) {
+        let c = &mut self.computed;
+        let valid = c.problems.is_empty() && c.error.is_none();
+        if let Some(job) = &mut c.job {
+            if job.key != self.scenario {
+                // the scenario moved on: drop the outdated run, keep the last result
+                c.job = None;
+            } else if let Some(outcome) = job.poll(ctx, 8.0) {
+                c.job = None;
+                match outcome {
+                    Ok(r) => {
+                        c.wear = Some(r);
+                        c.wear_key = Some(self.scenario.clone());
+                        c.wear_error = None;
+                    }
+                    Err(e) => {
+                        c.wear_error = Some(e);
+                        c.wear_key = Some(self.scenario.clone());
+                    }
+                }
+                c.pending_since = None;
+            }
+        }
+        if c.job.is_none() && valid && c.wear_key.as_ref() != Some(&self.scenario) {
+            let since = *c.pending_since.get_or_insert(now);
+            if now - since >= DEBOUNCE_S {
+                match WearJob::start(&self.scenario, ctx) {
+                    Ok(j) => c.job = Some(j),
+                    Err(e) => {
+                        c.wear_error = Some(e);
+                        c.wear_key = Some(self.scenario.clone());
+                    }
+                }
+                c.pending_since = None;
+            } else {
+                ctx.request_repaint_after(std::time::Duration::from_secs_f64(DEBOUNCE_S));
+            }
+        }
+    }
+
+    /// Runs the wear job for the current scenario to its end (tests and headless use).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn wait_for_wear(&mut self, ctx: &egui::Context) {
+        self.refresh();
+        if self.wear_is_current() {
+            return;
+        }
+        if self
+            .computed
+            .job
+            .as_ref()
+            .is_none_or(|j| j.key != self.scenario)
+        {
+            match WearJob::start(&self.scenario, ctx) {
+                Ok(j) => self.computed.job = Some(j),
+                Err(e) => {
+                    self.computed.wear_error = Some(e);
+                    return;
+                }
+            }
+        }
+        if let Some(mut job) = self.computed.job.take() {
+            let outcome = job.wait();
+            self.computed.wear_key = Some(self.scenario.clone());
+            match outcome {
+                Ok(r) => {
+                    self.computed.wear = Some(r);
+                    self.computed.wear_error = None;
+                }
+                Err(e) => self.computed.wear_error = Some(e),
+            }
+        }
+    }
+
     /// The whole UI inside `ui` (used by the eframe app and by the UI tests).
     pub fn ui_contents(&mut self, ui: &mut egui::Ui) {
         egui::Panel::top("top_bar").show(ui, |ui| {
@@ -154,6 +293,9 @@ impl GearwearApp {
         egui::Panel::bottom("status").show(ui, |ui| {
             views::status_line(ui, &self.scenario, &self.computed);
         });
+        egui::Panel::bottom("scrubber").show(ui, |ui| {
+            views::scrubber(ui, &self.scenario, &mut self.computed, &mut self.view);
+        });
         egui::Panel::left("controls")
             .resizable(true)
             .default_size(290.0)
@@ -164,6 +306,8 @@ impl GearwearApp {
             });
         // Controls changed above: recompute before drawing the views (same frame).
         self.refresh();
+        let now = ui.input(|i| i.time);
+        self.update_jobs(&ui.ctx().clone(), now);
         egui::CentralPanel::default().show(ui, |ui| {
             views::central(ui, &self.computed, &mut self.view);
         });

@@ -19,6 +19,21 @@ pub struct Cli {
     /// What to run; omit to open the app window.
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// With no command: the view the app opens on (stiffness or wear).
+    #[arg(long, value_parser = ["stiffness", "wear"])]
+    pub view: Option<String>,
+    /// With no command: open on this preset instead of the last session's scenario.
+    #[arg(long)]
+    pub preset: Option<String>,
+}
+
+/// What `main` should do after parsing the arguments.
+#[derive(Debug)]
+pub enum Entry {
+    /// Open the app window with these start options.
+    App(crate::app::StartOptions),
+    /// Exit with this code (a command ran, or the arguments were wrong).
+    Exit(i32),
 }
 
 /// Subcommands.
@@ -97,22 +112,29 @@ impl ScenarioArgs {
     }
 }
 
-/// Parses the process arguments. `None` means: no subcommand, open the app.
-/// `Some(code)` means the command ran (or the arguments were wrong) and the process should
-/// exit with `code`.
-pub fn main_entry() -> Option<i32> {
+/// Parses the process arguments and runs a subcommand if one is given.
+pub fn main_entry() -> Entry {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() { 2 } else { 0 };
             let _ = e.print();
-            return Some(code);
+            return Entry::Exit(code);
         }
     };
-    let command = cli.command?;
+    let Some(command) = cli.command else {
+        if let Some(Err(e)) = cli.preset.as_deref().map(Scenario::preset) {
+            eprintln!("error: {e}");
+            return Entry::Exit(2);
+        }
+        return Entry::App(crate::app::StartOptions {
+            wear_view: cli.view.as_deref() == Some("wear"),
+            preset: cli.preset,
+        });
+    };
     let mut out = std::io::stdout().lock();
     let mut err = std::io::stderr().lock();
-    Some(run(command, &mut out, &mut err))
+    Entry::Exit(run(command, &mut out, &mut err))
 }
 
 /// Runs one command, writing results to `out` and messages to `err`; returns the exit code.

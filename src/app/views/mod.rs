@@ -2,10 +2,11 @@
 
 mod profile;
 mod tvms;
+mod wear;
 
 use egui::{RichText, Ui};
 
-use super::{Computed, ViewOptions};
+use super::{Computed, Tab, ViewOptions};
 use crate::core::scenario::Scenario;
 
 /// One-line summary of what is shown (also read by the UI tests).
@@ -96,11 +97,69 @@ pub(super) fn status_line(ui: &mut Ui, s: &Scenario, c: &Computed) {
     });
 }
 
+/// The wear scrubber: picks the checkpoint every wear view shows, with the job's progress.
+pub(super) fn scrubber(ui: &mut Ui, s: &Scenario, c: &mut Computed, view: &mut ViewOptions) {
+    ui.horizontal(|ui| {
+        let n = c.wear.as_ref().map_or(0, |w| w.checkpoints.len());
+        ui.label("Wear scrubber");
+        if n > 0 {
+            view.checkpoint = view.checkpoint.min(n - 1);
+            let revs = c
+                .wear
+                .as_ref()
+                .map_or(0.0, |w| w.checkpoints[view.checkpoint].revolutions);
+            ui.add(
+                egui::Slider::new(&mut view.checkpoint, 0..=n - 1)
+                    .text("checkpoint")
+                    .custom_formatter(|v, _| format!("{}", v as usize)),
+            )
+            .on_hover_text("Pick the worn state shown by every wear view");
+            ui.label(RichText::new(format!("N = {revs:.3e} pinion revolutions")).strong());
+        } else {
+            ui.label("(no wear result yet)");
+        }
+        if let Some(job) = &mut c.job {
+            let (frac, text) = match job.progress {
+                Some(p) => (
+                    (p.revolutions / p.horizon.max(1.0)) as f32,
+                    format!(
+                        "wear step {} — {:.2e} / {:.2e} revolutions, checkpoint {}/{}",
+                        p.steps, p.revolutions, p.horizon, p.checkpoints.0, p.checkpoints.1
+                    ),
+                ),
+                None => (0.0, "wear: starting".to_string()),
+            };
+            ui.add(egui::ProgressBar::new(frac).text(text).desired_width(360.0));
+            if ui.button("Cancel").clicked() {
+                job.cancel();
+                c.job = None;
+                c.wear_key = Some(s.clone());
+                c.wear_error = Some("wear run cancelled; change a value to run again".into());
+            }
+        } else if !c.problems.is_empty() {
+            ui.label("wear waits for a valid scenario");
+        } else if c.wear_key.as_ref() != Some(s) {
+            ui.label("wear: queued");
+        }
+        if let Some(e) = &c.wear_error {
+            ui.label(RichText::new(e).color(egui::Color32::from_rgb(0xe0, 0x40, 0x40)));
+        }
+    });
+}
+
 pub(super) fn central(ui: &mut Ui, c: &Computed, view: &mut ViewOptions) {
     let Some(report) = &c.report else {
         ui.label("No valid scenario yet.");
         return;
     };
+    ui.horizontal(|ui| {
+        ui.selectable_value(&mut view.tab, Tab::Stiffness, "Geometry & stiffness");
+        ui.selectable_value(&mut view.tab, Tab::Wear, "Wear");
+    });
+    if view.tab == Tab::Wear {
+        wear::ui(ui, report, c, view);
+        return;
+    }
     if let Some(text) = summary_text(c) {
         ui.label(RichText::new(text).strong());
     }
