@@ -121,3 +121,71 @@ fn wear_json_lists_the_checkpoints() {
     assert_eq!(code, 2);
     assert!(err.contains("wear.coefficient"), "{err}");
 }
+
+#[test]
+fn simulate_modes_and_friction_commands() {
+    let dir = std::env::temp_dir().join(format!("gearwear-sim-{}", std::process::id()));
+    let (code, out, err) = gearwear(&[
+        "simulate",
+        "--revs",
+        "0,2e6",
+        "--duration",
+        "0.1",
+        "--set",
+        "numerics.transient_revolutions=2",
+        "--json",
+        "--csv",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!((v["mesh_frequency_hz"].as_f64().unwrap() - 475.0).abs() < 1e-9);
+    assert!(v["natural_frequencies_hz"].as_array().unwrap().len() >= 6);
+    let cps = v["checkpoints"].as_array().unwrap();
+    assert_eq!(cps.len(), 2);
+    for c in cps {
+        let h = c["harmonics"]["gear_y"].as_array().unwrap();
+        assert_eq!(h.len(), 5);
+        assert!(h.iter().all(|a| a.as_f64().unwrap().is_finite()));
+        assert!(c["rms"]["gear_y"].as_f64().unwrap() > 0.0);
+    }
+    let csv = std::fs::read_to_string(dir.join("signals_01.csv")).unwrap();
+    assert!(
+        csv.lines()
+            .nth(1)
+            .unwrap()
+            .starts_with("time_s,accel_pinion_y_m_s2")
+    );
+    assert!(csv.lines().count() > 1000);
+    assert!(dir.join("spectrum_00.csv").exists());
+    std::fs::remove_dir_all(&dir).ok();
+
+    let (code, out, _) = gearwear(&["modes"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("mesh frequency 475.00 Hz"), "{out}");
+
+    let (code, out, _) = gearwear(&[
+        "friction", "--sr", "0.5", "--ph-gpa", "0.9", "--ve", "4", "--r", "4.5e-3", "--s-um",
+        "0.5", "--nu0-cp", "30",
+    ]);
+    assert_eq!(code, 0);
+    let mu: f64 = out.trim().parse().unwrap();
+    assert!(mu > 0.01 && mu < 0.1);
+    let (code, _, err) = gearwear(&[
+        "friction", "--sr", "0.5", "--ph-gpa", "-1", "--ve", "4", "--r", "4.5e-3", "--s-um", "0.5",
+        "--nu0-cp", "30",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--ph-gpa"), "{err}");
+    let (code, _, err) = gearwear(&[
+        "simulate",
+        "--set",
+        "numerics.time_step=2e-4",
+        "--revs",
+        "0",
+        "--duration",
+        "0.05",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("time step too large"), "{err}");
+}

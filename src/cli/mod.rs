@@ -63,6 +63,58 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Wear checkpoints through the 8-DOF dynamic model: mesh-harmonic amplitudes of the Y
+    /// accelerations against revolutions.
+    Simulate {
+        /// Scenario selection and overrides.
+        #[command(flatten)]
+        input: ScenarioArgs,
+        /// Pinion revolutions of the wear checkpoints, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "0,5e5,1e6,2e6,3e6")]
+        revs: Vec<String>,
+        /// Simulated time kept per checkpoint [s] (default: numerics.analysis_revolutions).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Output sampling rate [Hz] (default: numerics.output_rate).
+        #[arg(long)]
+        fs: Option<f64>,
+        /// Print one JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Write the time signals and spectra of each checkpoint as CSV files into this folder.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
+    /// Natural frequencies of the linearised healthy system, with the mesh harmonics.
+    Modes {
+        /// Scenario selection and overrides.
+        #[command(flatten)]
+        input: ScenarioArgs,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The Xu 2007 EHL friction coefficient at one point (inputs in the regression's units).
+    Friction {
+        /// Slide-to-roll ratio [-].
+        #[arg(long, allow_hyphen_values = true)]
+        sr: f64,
+        /// Maximum Hertz pressure [GPa].
+        #[arg(long)]
+        ph_gpa: f64,
+        /// Entraining velocity [m/s].
+        #[arg(long)]
+        ve: f64,
+        /// Effective radius of curvature [m].
+        #[arg(long)]
+        r: f64,
+        /// Composite RMS roughness [µm].
+        #[arg(long)]
+        s_um: f64,
+        /// Dynamic viscosity at inlet temperature [cP = mPa·s].
+        #[arg(long)]
+        nu0_cp: f64,
+    },
     /// Print the full scenario as TOML (to copy and edit).
     Scenario {
         /// Scenario selection and overrides.
@@ -166,6 +218,115 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 })
             })
         }
+        Command::Simulate {
+            input,
+            revs,
+            duration,
+            fs,
+            json,
+            csv,
+        } => input.load().map_err(GearwearError::from).and_then(|s| {
+            let revs = parse_revs(&revs)?;
+            let r = crate::core::simulate_sweep(&s, &revs, duration, fs)?;
+            if let Some(dir) = &csv {
+                write_csv(dir, &r).map_err(|e| {
+                    GearwearError::Scenario(ScenarioError::Parse(format!(
+                        "cannot write CSV into {}: {e}",
+                        dir.display()
+                    )))
+                })?;
+            }
+            Ok(if json {
+                simulate_json(&r)
+            } else {
+                simulate_table(&s, &r)
+            })
+        }),
+        Command::Modes { input, json } => input.load().map_err(GearwearError::from).and_then(|s| {
+            let (_, p) = crate::core::pipeline::healthy_problem(&s)?;
+            let m = crate::core::modal::modes(&p);
+            let fm = p.mesh_frequency();
+            Ok(if json {
+                let v = json!({
+                    "mesh_frequency_hz": fm,
+                    "natural_frequencies_hz": m.iter().map(|x| x.frequency_hz).collect::<Vec<_>>(),
+                    "modes": m,
+                    "dof_names": crate::core::modal::DOF_NAMES,
+                });
+                format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default())
+            } else {
+                use std::fmt::Write as _;
+                let mut t = format!(
+                    "mesh frequency {fm:.2} Hz (harmonics 2x {:.1}, 3x {:.1} Hz)\n",
+                    2.0 * fm,
+                    3.0 * fm
+                );
+                let _ = writeln!(
+                    t,
+                    "{:>4} {:>12} {:>10}  dominant DOF",
+                    "mode", "f [Hz]", "f / f_mesh"
+                );
+                for (i, md) in m.iter().enumerate() {
+                    let (d, _) = md
+                        .shape
+                        .iter()
+                        .enumerate()
+                        .map(|(i, v)| (i, v.abs() * if i < 4 { 0.03 } else { 1.0 }))
+                        .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+                    let _ = writeln!(
+                        t,
+                        "{:>4} {:>12.2} {:>10.3}  {}",
+                        i + 1,
+                        md.frequency_hz,
+                        md.frequency_hz / fm,
+                        crate::core::modal::DOF_NAMES[d]
+                    );
+                }
+                t
+            })
+        }),
+        Command::Friction {
+            sr,
+            ph_gpa,
+            ve,
+            r,
+            s_um,
+            nu0_cp,
+        } => {
+            let bad = [
+                ("sr", sr),
+                ("ph-gpa", ph_gpa),
+                ("ve", ve),
+                ("r", r),
+                ("s-um", s_um),
+                ("nu0-cp", nu0_cp),
+            ]
+            .iter()
+            .find(|(k, v)| !v.is_finite() || (*k != "sr" && *v <= 0.0))
+            .map(|(k, v)| {
+                format!(
+                    "--{k} = {v}: must be a finite number{}",
+                    if *k == "sr" { "" } else { " > 0" }
+                )
+            });
+            match bad {
+                Some(msg) => Err(GearwearError::Scenario(ScenarioError::Parse(msg))),
+                None => {
+                    let mu = crate::core::friction::xu2007(
+                        &crate::core::friction::FrictionInput {
+                            slide_to_roll: sr,
+                            hertz_pressure_pa: ph_gpa * 1e9,
+                            entraining_speed: ve,
+                            viscosity_pa_s: nu0_cp * 1e-3,
+                            radius_m: r,
+                            roughness_m: s_um * 1e-6,
+                        },
+                        None,
+                    );
+                    Ok(format!("{mu:.6}\n"))
+                }
+            }
+        }
         Command::Scenario { input } => input.load().map_err(GearwearError::from).and_then(|s| {
             crate::core::validate(&s)?;
             Ok(s.to_toml_string())
@@ -187,6 +348,118 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             if e.is_input_error() { 2 } else { 1 }
         }
     }
+}
+
+fn simulate_json(r: &crate::core::SimulationReport) -> String {
+    let cps: Vec<_> = r
+        .states
+        .iter()
+        .map(|st| {
+            json!({
+                "revolutions": st.revolutions,
+                "harmonics": { "gear_y": st.harmonics_gear_y, "pinion_y": st.harmonics_pinion_y, "unit": "m/s²" },
+                "rms": { "gear_y": st.rms_gear_y, "pinion_y": st.rms_pinion_y },
+                "contact_loss_fraction": st.signals.contact_loss_fraction,
+                "sample_rate_hz": st.signals.sample_rate_hz,
+                "warnings": st.signals.warnings.iter().map(|w| w.message.clone()).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let v = json!({
+        "mesh_frequency_hz": r.mesh_frequency_hz,
+        "natural_frequencies_hz": r.modes.iter().map(|m| m.frequency_hz).collect::<Vec<_>>(),
+        "checkpoints": cps,
+        "warnings": r.warnings.iter().map(|w| w.message.clone()).collect::<Vec<_>>(),
+    });
+    format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default())
+}
+
+fn simulate_table(s: &Scenario, r: &crate::core::SimulationReport) -> String {
+    use std::fmt::Write as _;
+    let mut t = format!(
+        "gearwear simulate — {}: mesh frequency {:.2} Hz; natural frequencies {} Hz\n",
+        s.name,
+        r.mesh_frequency_hz,
+        r.modes
+            .iter()
+            .map(|m| format!("{:.0}", m.frequency_hz))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        t,
+        "{:>12} {:>12} {:>12} {:>12} {:>12} {:>10}",
+        "revolutions", "gear_y 1x", "2x", "3x", "rms", "[m/s²]"
+    );
+    for st in &r.states {
+        let h = &st.harmonics_gear_y;
+        let _ = writeln!(
+            t,
+            "{:>12.4e} {:>12.4} {:>12.4} {:>12.4} {:>12.4}",
+            st.revolutions, h[0], h[1], h[2], st.rms_gear_y
+        );
+    }
+    for w in &r.warnings {
+        let _ = writeln!(t, "warning: {}", w.message);
+    }
+    t
+}
+
+fn write_csv(dir: &std::path::Path, r: &crate::core::SimulationReport) -> std::io::Result<()> {
+    use std::io::Write as _;
+    std::fs::create_dir_all(dir)?;
+    for (i, st) in r.states.iter().enumerate() {
+        let g = &st.signals;
+        let mut f = std::io::BufWriter::new(std::fs::File::create(
+            dir.join(format!("signals_{i:02}.csv")),
+        )?);
+        writeln!(f, "# revolutions = {}", st.revolutions)?;
+        writeln!(
+            f,
+            "time_s,accel_pinion_y_m_s2,accel_gear_y_m_s2,accel_pinion_x_m_s2,accel_gear_x_m_s2,dte_m,mesh_force_n,friction_force_n,mu,k_mesh_n_per_m,speed_pinion_rad_s,speed_gear_rad_s"
+        )?;
+        for k in 0..g.time_s.len() {
+            writeln!(
+                f,
+                "{},{},{},{},{},{},{},{},{},{},{},{}",
+                g.time_s[k],
+                g.accel_pinion_y[k],
+                g.accel_gear_y[k],
+                g.accel_pinion_x[k],
+                g.accel_gear_x[k],
+                g.dte_m[k],
+                g.mesh_force_n[k],
+                g.friction_force_n[k],
+                g.mu[k],
+                g.k_mesh_n_per_m[k],
+                g.speed_pinion[k],
+                g.speed_gear[k]
+            )?;
+        }
+        let (fr, a) = crate::core::spectrum::amplitude_spectrum(
+            &g.accel_gear_y,
+            g.sample_rate_hz,
+            crate::core::spectrum::Window::Hann,
+        );
+        let (_, ap) = crate::core::spectrum::amplitude_spectrum(
+            &g.accel_pinion_y,
+            g.sample_rate_hz,
+            crate::core::spectrum::Window::Hann,
+        );
+        let mut f = std::io::BufWriter::new(std::fs::File::create(
+            dir.join(format!("spectrum_{i:02}.csv")),
+        )?);
+        writeln!(
+            f,
+            "# revolutions = {}, Hann window, amplitude spectrum",
+            st.revolutions
+        )?;
+        writeln!(f, "frequency_hz,gear_y_m_s2,pinion_y_m_s2")?;
+        for k in 0..fr.len() {
+            writeln!(f, "{},{},{}", fr[k], a[k], ap[k])?;
+        }
+    }
+    Ok(())
 }
 
 fn parse_revs(revs: &[String]) -> Result<Vec<f64>, GearwearError> {

@@ -3,15 +3,22 @@
 //! Data flow (physics.md, architecture.md): scenario → geometry → stiffness (TVMS) → …
 
 pub mod contact;
+pub mod dynamics;
 pub mod error;
+pub mod friction;
 pub mod geometry;
 pub mod iso6336;
+pub mod modal;
 pub mod pipeline;
 pub mod quadrature;
 pub mod scenario;
+pub mod spectrum;
 pub mod tvms;
 pub mod wear;
 
 pub use error::{Problem, ScenarioError, Warning};
-pub use pipeline::{GearwearError, StiffnessReport, stiffness_report, validate, wear_run};
+pub use pipeline::{
+    GearwearError, SimulationReport, StiffnessReport, simulate_sweep, stiffness_report, validate,
+    wear_run,
+};
 pub use scenario::Scenario;

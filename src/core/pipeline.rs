@@ -1,11 +1,16 @@
 //! Scenario → results: validation and the stiffness chain, as the CLI and the app call it.
 
+use crate::core::dynamics::{
+    DynamicsError, DynamicsOptions, DynamicsProblem, DynamicsResult, MeshTables, simulate,
+};
 use crate::core::error::{ScenarioError, Warning};
 use crate::core::geometry::{FlankWear, GearPair};
 use crate::core::iso6336::{Iso6336Input, Iso6336Stiffness, iso6336_stiffness};
+use crate::core::modal::{Mode, modes};
 use crate::core::scenario::Scenario;
+use crate::core::spectrum::mesh_harmonics;
 use crate::core::tvms::{MeshStiffness, TvmsError, TvmsOptions, mesh_stiffness};
-use crate::core::wear::{WearError, WearResult, WearSimulation};
+use crate::core::wear::{WearCheckpoint, WearError, WearResult, WearSimulation};
 
 /// Any error of a gearwear run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -19,6 +24,9 @@ pub enum GearwearError {
     /// The wear simulation failed or its checkpoints are invalid.
     #[error(transparent)]
     Wear(#[from] WearError),
+    /// The dynamic simulation failed (e.g. diverged).
+    #[error(transparent)]
+    Dynamics(#[from] DynamicsError),
 }
 
 impl GearwearError {
@@ -92,4 +100,170 @@ pub fn wear_run(s: &Scenario, revolutions: &[f64]) -> Result<WearResult, Gearwea
     warnings.append(&mut r.warnings);
     r.warnings = warnings;
     Ok(r)
+}
+
+/// Harmonic amplitudes and signals of one worn state.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SimulatedState {
+    /// Pinion revolutions of the wear checkpoint [-].
+    pub revolutions: f64,
+    /// Amplitudes of mesh harmonics 1..=5 of ÿ_g [m/s²].
+    pub harmonics_gear_y: Vec<f64>,
+    /// Amplitudes of mesh harmonics 1..=5 of ÿ_p [m/s²].
+    pub harmonics_pinion_y: Vec<f64>,
+    /// RMS of ÿ_g (mean removed) [m/s²].
+    pub rms_gear_y: f64,
+    /// RMS of ÿ_p (mean removed) [m/s²].
+    pub rms_pinion_y: f64,
+    /// The time signals.
+    pub signals: DynamicsResult,
+}
+
+/// A wear sweep through the dynamic model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationReport {
+    /// Mesh frequency at the reference speed [Hz].
+    pub mesh_frequency_hz: f64,
+    /// Natural frequencies of the linearised healthy system [Hz].
+    pub modes: Vec<Mode>,
+    /// The wear run.
+    pub wear: WearResult,
+    /// One dynamic state per wear checkpoint.
+    pub states: Vec<SimulatedState>,
+    /// Warnings of every stage.
+    pub warnings: Vec<Warning>,
+}
+
+/// Time settings of a sweep: kept duration [s] and transient [s] (from the scenario's
+/// revolution counts unless given).
+pub fn dynamics_options(
+    s: &Scenario,
+    duration: Option<f64>,
+    output_rate: Option<f64>,
+) -> DynamicsOptions {
+    let rev_s = 60.0 / s.operating.speed_rpm;
+    DynamicsOptions {
+        time_step: s.numerics.time_step,
+        output_rate: output_rate.unwrap_or(s.numerics.output_rate),
+        duration: duration.unwrap_or(s.numerics.analysis_revolutions * rev_s),
+        transient: s.numerics.transient_revolutions * rev_s,
+    }
+}
+
+/// Simulates one worn state.
+pub fn simulate_state(
+    s: &Scenario,
+    pair: &GearPair,
+    cp: &WearCheckpoint,
+    opts: &DynamicsOptions,
+) -> Result<SimulatedState, GearwearError> {
+    let tables = MeshTables::new(
+        s,
+        &cp.geometric,
+        &cp.contact,
+        DynamicsProblem::friction_mode(s),
+    );
+    let problem = DynamicsProblem::new(s, pair, tables, cp.contact.transmission_error_m[0]);
+    let sig = simulate(&problem, opts)?;
+    let per_rev = s.numerics.samples_per_rev as usize;
+    let z = pair.pinion.teeth;
+    let rms = |x: &[f64]| {
+        let m = x.iter().sum::<f64>() / x.len().max(1) as f64;
+        (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / x.len().max(1) as f64).sqrt()
+    };
+    Ok(SimulatedState {
+        revolutions: cp.revolutions,
+        harmonics_gear_y: mesh_harmonics(&sig.accel_gear_y, &sig.pinion_angle_rad, z, per_rev, 5),
+        harmonics_pinion_y: mesh_harmonics(
+            &sig.accel_pinion_y,
+            &sig.pinion_angle_rad,
+            z,
+            per_rev,
+            5,
+        ),
+        rms_gear_y: rms(&sig.accel_gear_y),
+        rms_pinion_y: rms(&sig.accel_pinion_y),
+        signals: sig,
+    })
+}
+
+/// The linearised problem of the healthy scenario (for modes and checks).
+pub fn healthy_problem(s: &Scenario) -> Result<(GearPair, DynamicsProblem), GearwearError> {
+    let r = wear_run(
+        &Scenario {
+            wear: crate::core::scenario::WearParams {
+                coefficient: 0.0,
+                ..s.wear.clone()
+            },
+            ..s.clone()
+        },
+        &[0.0],
+    )?;
+    let (pair, _) = validate(s)?;
+    let cp = &r.checkpoints[0];
+    let tables = MeshTables::new(
+        s,
+        &cp.geometric,
+        &cp.contact,
+        DynamicsProblem::friction_mode(s),
+    );
+    let p = DynamicsProblem::new(s, &pair, tables, cp.contact.transmission_error_m[0]);
+    Ok((pair, p))
+}
+
+/// Wear checkpoints → dynamics → mesh-harmonic amplitudes (the chapter's Figure 8 chain).
+/// Native builds simulate the states in parallel.
+pub fn simulate_sweep(
+    s: &Scenario,
+    revolutions: &[f64],
+    duration: Option<f64>,
+    output_rate: Option<f64>,
+) -> Result<SimulationReport, GearwearError> {
+    let wear = wear_run(s, revolutions)?;
+    let (pair, _) = validate(s)?;
+    let opts = dynamics_options(s, duration, output_rate);
+    let (_, healthy) = healthy_problem(s)?;
+    let modes = modes(&healthy);
+    let mut warnings = wear.warnings.clone();
+    if let Some(top) = modes.last() {
+        let steps = 1.0 / (top.frequency_hz * opts.time_step);
+        if steps < 20.0 {
+            warnings.push(Warning {
+                kind: "time_step",
+                message: format!(
+                    "time step {:.2e} s gives only {steps:.1} steps per period of the highest natural frequency ({:.0} Hz); use ≤ {:.2e} s",
+                    opts.time_step, top.frequency_hz, 1.0 / (20.0 * top.frequency_hz)
+                ),
+            });
+        }
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    let states: Result<Vec<_>, _> = {
+        use rayon::prelude::*;
+        wear.checkpoints
+            .par_iter()
+            .map(|cp| simulate_state(s, &pair, cp, &opts))
+            .collect()
+    };
+    #[cfg(target_arch = "wasm32")]
+    let states: Result<Vec<_>, _> = wear
+        .checkpoints
+        .iter()
+        .map(|cp| simulate_state(s, &pair, cp, &opts))
+        .collect();
+    let states = states?;
+    for st in &states {
+        for w in &st.signals.warnings {
+            if !warnings.iter().any(|x| x.message == w.message) {
+                warnings.push(w.clone());
+            }
+        }
+    }
+    Ok(SimulationReport {
+        mesh_frequency_hz: f64::from(pair.pinion.teeth) * s.operating.speed_rpm / 60.0,
+        modes,
+        wear,
+        states,
+        warnings,
+    })
 }

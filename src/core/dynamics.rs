@@ -1,0 +1,643 @@
+//! Eight-degree-of-freedom spur-gear dynamics (physics.md §7): motor, pinion, gear and load
+//! rotations θ_m, θ_p, θ_g, θ_L, and pinion and gear translations x_p, y_p, x_g, y_g (y along
+//! the line of action, x along the sliding-friction direction).
+//!
+//! * Mesh deflection along the line of action: δ = r_bp θ_p − r_bg θ_g + y_p − y_g.
+//! * Per pair j in contact (δ > e_j): F_j = max(k_j (δ − e_j) + c_j δ̇, 0), with the worn pair
+//!   stiffness k_j and the wear deviation e_j of the checkpoint, and c_j = c_m k_j / k̄_m so the
+//!   pairs together give the mesh damping c_m = 2 ζ_m √(k̄_m m_e),
+//!   m_e = J_p J_g / (J_p r_bg² + J_g r_bp²). Contact loss is allowed.
+//! * Friction per pair F_f,j = μ_j F_j λ_j, λ_j = sign(U_p − U_g); moment −F_f,j R1,j on the
+//!   pinion and +F_f,j R2,j on the gear (this sign makes friction dissipate,
+//!   P = −μ F |U_p − U_g|), force −F_f,j on the pinion body and +F_f,j on the gear body in x.
+//! * J_m θ̈_m = T_m − k_c1(θ_m − θ_p) − c_c1(θ̇_m − θ̇_p)
+//!   J_p θ̈_p = k_c1(θ_m − θ_p) + c_c1(θ̇_m − θ̇_p) − r_bp ΣF_j − Σ F_f,j R1,j
+//!   J_g θ̈_g = r_bg ΣF_j + Σ F_f,j R2,j − k_c2(θ_g − θ_L) − c_c2(θ̇_g − θ̇_L)
+//!   J_L θ̈_L = k_c2(θ_g − θ_L) + c_c2(θ̇_g − θ̇_L) − T_L
+//!   m_p ÿ_p + c_p ẏ_p + k_p y_p = −ΣF_j,  m_g ÿ_g + c_g ẏ_g + k_g y_g = +ΣF_j
+//!   m_p ẍ_p + c_p ẋ_p + k_p x_p = −ΣF_f,j,  m_g ẍ_g + c_g ẋ_g + k_g x_g = +ΣF_f,j
+//! * Drive: speed regulator T_m = T_L z_p/z_g + K_ω(ω_ref − θ̇_m) (default), or a prescribed
+//!   motor speed (θ̈_m = 0).
+//!
+//! The mesh position is the pinion angle itself: θ_p mod T (T = 2π/z1) from the start of contact
+//! of a pair, so speed fluctuations move the stiffness excitation as they should.
+//!
+//! **Integrator**: classical fixed-step Runge–Kutta 4 with the per-pair tables (stiffness,
+//! deviation, friction coefficient, moment arms) interpolated linearly in the engagement angle.
+//! Fixed steps keep the cost per simulated second predictable (no step rejections at the
+//! stiffness jumps and contact-loss kinks, where an adaptive method would shrink its step), the
+//! output comes out at exact multiples of the step, and the design order (4) is verified on a
+//! smooth case by the test suite. The step must resolve the highest natural frequency
+//! (a warning is given below 20 steps per period); a diverging state is reported as an error.
+//!
+//! **Friction table**: μ_j is evaluated from the Xu 2007 regression at the quasi-static Hertz
+//! pressure of the pair at each engagement point (not at the instantaneous dynamic load), which
+//! keeps transcendental functions out of the time loop; with the dynamic load within a few
+//! percent of the static one, μ (≈ linear in P_h) changes by the same few percent.
+
+use crate::core::contact::ContactAnalysis;
+use crate::core::error::Warning;
+use crate::core::friction::{FrictionInput, xu2007};
+use crate::core::geometry::GearPair;
+use crate::core::scenario::{DriveModel, FrictionModel, Scenario};
+use crate::core::tvms::MeshStiffness;
+
+/// Most pairs in contact at once that the model tracks (ε < 4).
+pub const MAX_PAIRS: usize = 4;
+
+/// Errors of the dynamic simulation.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DynamicsError {
+    /// The state became non-finite or exploded.
+    #[error(
+        "dynamics diverged at t = {time_s:.6} s: time step too large ({time_step:.3e} s) for this system; lower numerics.time_step"
+    )]
+    Diverged {
+        /// Time of detection [s].
+        time_s: f64,
+        /// Step used [s].
+        time_step: f64,
+    },
+    /// Bad run settings.
+    #[error("{field} = {value}: must be {allowed}")]
+    BadSetting {
+        /// Name of the setting.
+        field: &'static str,
+        /// Value given.
+        value: f64,
+        /// Allowed range in words.
+        allowed: &'static str,
+    },
+}
+
+/// Friction used in the dynamic model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrictionMode {
+    /// Xu 2007 regression, tabulated over the engagement.
+    Xu2007,
+    /// A constant coefficient.
+    Constant(f64),
+    /// No friction.
+    Off,
+}
+
+/// Per-pair tables over the engagement θ ∈ [0, ε T) on the grid j·T/N.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshTables {
+    /// Grid spacing T/N [rad].
+    pub dtheta: f64,
+    /// Mesh period T [rad].
+    pub period: f64,
+    /// Engagement length ε T [rad].
+    pub engagement: f64,
+    /// Pair stiffness k_j [N/m].
+    pub stiffness: Vec<f64>,
+    /// Profile deviation e_j [m].
+    pub deviation: Vec<f64>,
+    /// Friction coefficient μ_j [-].
+    pub mu: Vec<f64>,
+    /// Sliding direction λ_j = sign(U_p − U_g) [-].
+    pub lambda: Vec<f64>,
+    /// Friction moment arm on the pinion R1 = r_b1 t1 [m].
+    pub arm_pinion: Vec<f64>,
+    /// Friction moment arm on the gear R2 = r_b2 t2 [m].
+    pub arm_gear: Vec<f64>,
+    /// Mean mesh stiffness k̄_m [N/m].
+    pub mean_stiffness: f64,
+    /// Comparison mode: a constant mesh stiffness [N/m], no deviations, no friction.
+    pub constant_mesh_stiffness: Option<f64>,
+}
+
+impl MeshTables {
+    /// Tables from a (worn) state: pair stiffness from `mesh`, deviations, pressure and
+    /// kinematics from the quasi-static `contact` analysis at the same grid.
+    pub fn new(
+        s: &Scenario,
+        mesh: &MeshStiffness,
+        contact: &ContactAnalysis,
+        friction: FrictionMode,
+    ) -> Self {
+        let eng = &contact.engagement;
+        let mu = eng
+            .iter()
+            .map(|c| match friction {
+                FrictionMode::Off => 0.0,
+                FrictionMode::Constant(m) => m,
+                FrictionMode::Xu2007 => xu2007(
+                    &FrictionInput {
+                        slide_to_roll: c.slide_to_roll,
+                        hertz_pressure_pa: c.p_max_pa,
+                        entraining_speed: c.entraining_speed,
+                        viscosity_pa_s: s.lubricant.viscosity,
+                        radius_m: c.radius_pinion_m * c.radius_gear_m
+                            / (c.radius_pinion_m + c.radius_gear_m),
+                        roughness_m: s.lubricant.roughness_rms,
+                    },
+                    None,
+                ),
+            })
+            .collect();
+        Self {
+            dtheta: mesh.period_rad / mesh.k_n_per_m.len() as f64,
+            period: mesh.period_rad,
+            engagement: mesh.contact_ratio * mesh.period_rad,
+            stiffness: mesh.engagement.k_n_per_m.clone(),
+            deviation: eng.iter().map(|c| c.deviation_m).collect(),
+            mu,
+            lambda: eng
+                .iter()
+                .map(|c| (c.rolling_speed_pinion - c.rolling_speed_gear).signum())
+                .collect(),
+            arm_pinion: eng.iter().map(|c| c.radius_pinion_m).collect(),
+            arm_gear: eng.iter().map(|c| c.radius_gear_m).collect(),
+            mean_stiffness: mesh.summary.mean,
+            constant_mesh_stiffness: None,
+        }
+    }
+
+    /// Comparison mode: the mesh acts as one spring of constant stiffness `k_mesh` [N/m]
+    /// (F = max(k δ + c_m δ̇, 0)), without deviations and without friction — the reference
+    /// case with no parametric excitation.
+    pub fn with_constant_mesh_stiffness(mut self, k_mesh: f64) -> Self {
+        self.constant_mesh_stiffness = Some(k_mesh);
+        self.mean_stiffness = k_mesh;
+        self
+    }
+}
+
+/// Run settings of one simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DynamicsOptions {
+    /// Integration step Δt [s].
+    pub time_step: f64,
+    /// Output sampling rate [Hz] (rounded to a whole number of steps per sample).
+    pub output_rate: f64,
+    /// Simulated time kept in the output, after the transient [s].
+    pub duration: f64,
+    /// Simulated time discarded first [s].
+    pub transient: f64,
+}
+
+/// The physical system of one simulation (SI units).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DynamicsProblem {
+    /// Mesh tables of the state.
+    pub tables: MeshTables,
+    /// Base radii r_bp, r_bg [m].
+    pub base_radius: [f64; 2],
+    /// Tooth numbers z_p, z_g [-].
+    pub teeth: [f64; 2],
+    /// Inertias J_m, J_p, J_g, J_L [kg·m²].
+    pub inertia: [f64; 4],
+    /// Masses m_p, m_g [kg].
+    pub mass: [f64; 2],
+    /// Coupling stiffness k_c1, k_c2 [N·m/rad].
+    pub coupling_stiffness: [f64; 2],
+    /// Coupling damping c_c1, c_c2 [N·m·s/rad].
+    pub coupling_damping: [f64; 2],
+    /// Bearing stiffness of pinion and gear [N/m].
+    pub bearing_stiffness: [f64; 2],
+    /// Bearing damping of pinion and gear [N·s/m].
+    pub bearing_damping: [f64; 2],
+    /// Mesh damping c_m [N·s/m].
+    pub mesh_damping: f64,
+    /// Pinion torque T_p [N·m] (load torque T_L = T_p z_g/z_p).
+    pub pinion_torque: f64,
+    /// Reference pinion speed ω_ref [rad/s].
+    pub speed: f64,
+    /// Drive model.
+    pub drive: DriveModel,
+    /// Speed-regulator gain K_ω [N·m·s/rad].
+    pub regulator_gain: f64,
+    /// Static transmission error at θ_p = 0 (equilibrium start) [m].
+    pub static_deflection: f64,
+}
+
+impl DynamicsProblem {
+    /// The system of scenario `s` around the state `tables`, starting from the static
+    /// deflection `static_deflection` [m] (the quasi-static transmission error at θ = 0).
+    pub fn new(s: &Scenario, pair: &GearPair, tables: MeshTables, static_deflection: f64) -> Self {
+        let y = &s.system;
+        let (rbp, rbg) = (pair.pinion.base_radius, pair.gear.base_radius);
+        let me = y.inertia_pinion * y.inertia_gear
+            / (y.inertia_pinion * rbg * rbg + y.inertia_gear * rbp * rbp);
+        let cm = 2.0 * y.mesh_damping_ratio * (tables.mean_stiffness * me).sqrt();
+        Self {
+            base_radius: [rbp, rbg],
+            teeth: [f64::from(pair.pinion.teeth), f64::from(pair.gear.teeth)],
+            inertia: [
+                y.inertia_motor,
+                y.inertia_pinion,
+                y.inertia_gear,
+                y.inertia_load,
+            ],
+            mass: [y.mass_pinion, y.mass_gear],
+            coupling_stiffness: [y.coupling_stiffness_input, y.coupling_stiffness_output],
+            coupling_damping: [y.coupling_damping_input, y.coupling_damping_output],
+            bearing_stiffness: [y.bearing_stiffness_pinion, y.bearing_stiffness_gear],
+            bearing_damping: [y.bearing_damping_pinion, y.bearing_damping_gear],
+            mesh_damping: cm,
+            pinion_torque: s.operating.pinion_torque,
+            speed: s.operating.speed_rpm * std::f64::consts::TAU / 60.0,
+            drive: s.operating.drive,
+            regulator_gain: s.operating.regulator_gain,
+            static_deflection,
+            tables,
+        }
+    }
+
+    /// Friction mode a scenario asks for.
+    pub fn friction_mode(s: &Scenario) -> FrictionMode {
+        match s.lubricant.friction_model {
+            FrictionModel::Xu2007 => FrictionMode::Xu2007,
+            FrictionModel::Constant => FrictionMode::Constant(s.lubricant.constant_friction),
+        }
+    }
+
+    /// Load torque T_L = T_p z_g / z_p [N·m].
+    pub fn load_torque(&self) -> f64 {
+        self.pinion_torque * self.teeth[1] / self.teeth[0]
+    }
+
+    /// Mesh frequency at the reference speed f_m = z_p ω/(2π) [Hz].
+    pub fn mesh_frequency(&self) -> f64 {
+        self.teeth[0] * self.speed / std::f64::consts::TAU
+    }
+
+    /// The static-equilibrium state at θ_p = 0, all shafts at the reference speed.
+    pub fn equilibrium(&self) -> State {
+        let [rbp, rbg] = self.base_radius;
+        let f = self.pinion_torque / rbp;
+        let yp = -f / self.bearing_stiffness[0];
+        let yg = f / self.bearing_stiffness[1];
+        let thp = 0.0;
+        let thm = self.pinion_torque / self.coupling_stiffness[0];
+        let thg = (rbp * thp + yp - yg - self.static_deflection) / rbg;
+        let thl = thg - self.load_torque() / self.coupling_stiffness[1];
+        let wg = self.speed * self.teeth[0] / self.teeth[1];
+        let mut s = [0.0; 16];
+        s[..8].copy_from_slice(&[thm, thp, thg, thl, 0.0, yp, 0.0, yg]);
+        s[8..].copy_from_slice(&[self.speed, self.speed, wg, wg, 0.0, 0.0, 0.0, 0.0]);
+        s
+    }
+
+    /// Right-hand side ds/dt of the 16 first-order equations; fills `m` with the mesh values.
+    pub fn rhs(&self, s: &State, ds: &mut State, m: &mut MeshValues) {
+        let tb = &self.tables;
+        let [rbp, rbg] = self.base_radius;
+        let q = &s[..8];
+        let v = &s[8..];
+        let delta = rbp * q[1] - rbg * q[2] + q[5] - q[7];
+        let ddelta = rbp * v[1] - rbg * v[2] + v[5] - v[7];
+        let phi = q[1].rem_euclid(tb.period);
+        let inv = 1.0 / tb.dtheta;
+        let last = tb.stiffness.len() - 1;
+        let cscale = self.mesh_damping / tb.mean_stiffness;
+        let (mut sum_f, mut sum_ff, mut mom_p, mut mom_g, mut km) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut mu_f = 0.0;
+        let mut theta = phi;
+        let mut k_pair = 0;
+        if let Some(k) = tb.constant_mesh_stiffness {
+            if delta > 0.0 {
+                sum_f = (k * delta + self.mesh_damping * ddelta).max(0.0);
+            }
+            km = k;
+            m.pair_force[0] = sum_f;
+            k_pair = 1;
+            theta = f64::INFINITY;
+        }
+        while theta < tb.engagement && k_pair < MAX_PAIRS {
+            let x = theta * inv;
+            let i = (x as usize).min(last.saturating_sub(1));
+            let w = x - i as f64;
+            let lerp = |a: &[f64]| a[i] + w * (a[(i + 1).min(last)] - a[i]);
+            let k = lerp(&tb.stiffness);
+            let e = lerp(&tb.deviation);
+            km += k;
+            let comp = delta - e;
+            let mut f = 0.0;
+            if comp > 0.0 {
+                f = (k * comp + cscale * k * ddelta).max(0.0);
+            }
+            let mu = lerp(&tb.mu);
+            let ff = mu * f * tb.lambda[i];
+            sum_f += f;
+            sum_ff += ff;
+            mu_f += mu * f;
+            mom_p -= ff * lerp(&tb.arm_pinion);
+            mom_g += ff * lerp(&tb.arm_gear);
+            m.pair_force[k_pair] = f;
+            k_pair += 1;
+            theta += tb.period;
+        }
+        for p in m.pair_force.iter_mut().skip(k_pair) {
+            *p = 0.0;
+        }
+        let [jm, jp, jg, jl] = self.inertia;
+        let [kc1, kc2] = self.coupling_stiffness;
+        let [cc1, cc2] = self.coupling_damping;
+        let t_c1 = kc1 * (q[0] - q[1]) + cc1 * (v[0] - v[1]);
+        let t_c2 = kc2 * (q[2] - q[3]) + cc2 * (v[2] - v[3]);
+        let tl = self.load_torque();
+        let tm = match self.drive {
+            DriveModel::SpeedRegulator => {
+                self.pinion_torque + self.regulator_gain * (self.speed - v[0])
+            }
+            DriveModel::PrescribedMotorSpeed => 0.0,
+        };
+        ds[..8].copy_from_slice(v);
+        ds[8] = match self.drive {
+            DriveModel::SpeedRegulator => (tm - t_c1) / jm,
+            DriveModel::PrescribedMotorSpeed => 0.0,
+        };
+        ds[9] = (t_c1 - rbp * sum_f + mom_p) / jp;
+        ds[10] = (rbg * sum_f + mom_g - t_c2) / jg;
+        ds[11] = (t_c2 - tl) / jl;
+        let [mp, mg] = self.mass;
+        let [kp, kg] = self.bearing_stiffness;
+        let [cp, cg] = self.bearing_damping;
+        ds[12] = (-sum_ff - cp * v[4] - kp * q[4]) / mp;
+        ds[13] = (-sum_f - cp * v[5] - kp * q[5]) / mp;
+        ds[14] = (sum_ff - cg * v[6] - kg * q[6]) / mg;
+        ds[15] = (sum_f - cg * v[7] - kg * q[7]) / mg;
+        m.delta = delta;
+        m.mesh_force = sum_f;
+        m.friction_force = sum_ff;
+        m.mu_eff = if sum_f > 0.0 { mu_f / sum_f } else { 0.0 };
+        m.k_mesh = km;
+        m.motor_torque = match self.drive {
+            DriveModel::SpeedRegulator => tm,
+            // the torque the prescribed motor must deliver is what the coupling transmits
+            DriveModel::PrescribedMotorSpeed => t_c1,
+        };
+        m.friction_power = mom_p * v[1] + mom_g * v[2] - sum_ff * v[4] + sum_ff * v[6];
+        m.mesh_power = sum_f * ddelta;
+        m.damping_power = cc1 * (v[0] - v[1]).powi(2)
+            + cc2 * (v[2] - v[3]).powi(2)
+            + cp * (v[4] * v[4] + v[5] * v[5])
+            + cg * (v[6] * v[6] + v[7] * v[7]);
+    }
+}
+
+/// State [θ_m, θ_p, θ_g, θ_L, x_p, y_p, x_g, y_g, then their rates] (rad, m, rad/s, m/s).
+pub type State = [f64; 16];
+
+/// Mesh quantities evaluated with the right-hand side.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MeshValues {
+    /// Mesh deflection δ (dynamic transmission error along the line of action) [m].
+    pub delta: f64,
+    /// Total mesh force ΣF_j [N].
+    pub mesh_force: f64,
+    /// Per-pair mesh force F_j, pairs ordered by engagement angle [N].
+    pub pair_force: [f64; MAX_PAIRS],
+    /// Total friction force ΣF_f,j (signed) [N].
+    pub friction_force: f64,
+    /// Load-weighted friction coefficient Σ μ_j F_j / ΣF_j [-].
+    pub mu_eff: f64,
+    /// Mesh stiffness of the pairs in contact Σ k_j [N/m].
+    pub k_mesh: f64,
+    /// Motor torque T_m [N·m].
+    pub motor_torque: f64,
+    /// Power of the friction forces (≤ 0: dissipated) [W].
+    pub friction_power: f64,
+    /// Power into the mesh ΣF_j δ̇ [W].
+    pub mesh_power: f64,
+    /// Power dissipated in coupling and bearing dampers [W].
+    pub damping_power: f64,
+}
+
+/// Sampled output of a simulation.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct DynamicsResult {
+    /// Sample times, from the end of the transient [s].
+    pub time_s: Vec<f64>,
+    /// Output sampling rate actually used [Hz].
+    pub sample_rate_hz: f64,
+    /// Pinion angle θ_p (unwrapped) [rad].
+    pub pinion_angle_rad: Vec<f64>,
+    /// ÿ_p [m/s²].
+    pub accel_pinion_y: Vec<f64>,
+    /// ÿ_g [m/s²].
+    pub accel_gear_y: Vec<f64>,
+    /// ẍ_p [m/s²].
+    pub accel_pinion_x: Vec<f64>,
+    /// ẍ_g [m/s²].
+    pub accel_gear_x: Vec<f64>,
+    /// Dynamic transmission error δ [m].
+    pub dte_m: Vec<f64>,
+    /// Total mesh force [N].
+    pub mesh_force_n: Vec<f64>,
+    /// Per-pair mesh forces [N].
+    pub pair_force_n: Vec<[f64; MAX_PAIRS]>,
+    /// Total friction force [N].
+    pub friction_force_n: Vec<f64>,
+    /// Load-weighted friction coefficient μ(t) [-].
+    pub mu: Vec<f64>,
+    /// Mesh stiffness k_m(t) [N/m].
+    pub k_mesh_n_per_m: Vec<f64>,
+    /// Pinion speed [rad/s].
+    pub speed_pinion: Vec<f64>,
+    /// Gear speed [rad/s].
+    pub speed_gear: Vec<f64>,
+    /// Mean powers over the kept record.
+    pub power: PowerBalance,
+    /// Fraction of samples with fewer loaded pairs than pairs in geometric contact [-].
+    pub contact_loss_fraction: f64,
+    /// Integration steps taken [-].
+    pub steps: usize,
+    /// Validity warnings.
+    pub warnings: Vec<Warning>,
+}
+
+/// Mean powers over the kept record [W] (input = output + dissipated + stored-energy drift).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct PowerBalance {
+    /// Motor power T_m θ̇_m [W].
+    pub input_w: f64,
+    /// Load power T_L θ̇_L [W].
+    pub output_w: f64,
+    /// Coupling and bearing damping [W].
+    pub damping_w: f64,
+    /// Friction dissipation (positive) [W].
+    pub friction_w: f64,
+    /// Net power into the mesh springs and dampers [W].
+    pub mesh_w: f64,
+}
+
+/// Integrates the problem from its static equilibrium.
+pub fn simulate(p: &DynamicsProblem, o: &DynamicsOptions) -> Result<DynamicsResult, DynamicsError> {
+    simulate_from(p, o, p.equilibrium())
+}
+
+/// Integrates the problem from state `s0`.
+pub fn simulate_from(
+    p: &DynamicsProblem,
+    o: &DynamicsOptions,
+    s0: State,
+) -> Result<DynamicsResult, DynamicsError> {
+    let dt = o.time_step;
+    if !(dt.is_finite() && dt > 0.0 && dt <= 1e-3) {
+        return Err(DynamicsError::BadSetting {
+            field: "numerics.time_step",
+            value: dt,
+            allowed: "in (0, 1e-3] s",
+        });
+    }
+    if !(o.duration.is_finite() && o.duration > 0.0 && o.duration <= 100.0) {
+        return Err(DynamicsError::BadSetting {
+            field: "duration",
+            value: o.duration,
+            allowed: "in (0, 100] s",
+        });
+    }
+    if !(o.transient.is_finite() && o.transient >= 0.0 && o.transient <= 100.0) {
+        return Err(DynamicsError::BadSetting {
+            field: "transient",
+            value: o.transient,
+            allowed: "in [0, 100] s",
+        });
+    }
+    if !(o.output_rate.is_finite() && o.output_rate > 0.0) {
+        return Err(DynamicsError::BadSetting {
+            field: "numerics.output_rate",
+            value: o.output_rate,
+            allowed: "> 0 Hz",
+        });
+    }
+    let mut warnings = Vec::new();
+    let every = ((1.0 / (o.output_rate * dt)).round() as usize).max(1);
+    if 1.0 / (o.output_rate * dt) < 0.5 {
+        warnings.push(Warning {
+            kind: "output_rate",
+            message: format!(
+                "output rate {} Hz exceeds the integration rate; sampling every step ({:.0} Hz)",
+                o.output_rate,
+                1.0 / dt
+            ),
+        });
+    }
+    let n_transient = (o.transient / dt).round() as usize;
+    let n_keep = ((o.duration / dt).round() as usize).max(1);
+    let n_out = n_keep / every + 1;
+    let mut r = DynamicsResult {
+        sample_rate_hz: 1.0 / (every as f64 * dt),
+        ..DynamicsResult::default()
+    };
+    for v in [
+        &mut r.time_s,
+        &mut r.pinion_angle_rad,
+        &mut r.accel_pinion_y,
+        &mut r.accel_gear_y,
+        &mut r.accel_pinion_x,
+        &mut r.accel_gear_x,
+        &mut r.dte_m,
+        &mut r.mesh_force_n,
+        &mut r.friction_force_n,
+        &mut r.mu,
+        &mut r.k_mesh_n_per_m,
+        &mut r.speed_pinion,
+        &mut r.speed_gear,
+    ] {
+        v.reserve_exact(n_out);
+    }
+    r.pair_force_n.reserve_exact(n_out);
+    let mut s = s0;
+    let (mut k1, mut k2, mut k3, mut k4) = ([0.0; 16], [0.0; 16], [0.0; 16], [0.0; 16]);
+    let mut tmp = [0.0; 16];
+    let mut mv = MeshValues::default();
+    let limit_speed = 10.0 * p.speed.abs() + 100.0;
+    let tl = p.load_torque();
+    let mut power = PowerBalance::default();
+    let mut n_power = 0usize;
+    let mut lost = 0usize;
+    let total = n_transient + n_keep;
+    for step in 0..=total {
+        if step >= n_transient && (step - n_transient).is_multiple_of(every) {
+            let mut ds = [0.0; 16];
+            p.rhs(&s, &mut ds, &mut mv);
+            r.time_s.push((step - n_transient) as f64 * dt);
+            r.pinion_angle_rad.push(s[1]);
+            r.accel_pinion_x.push(ds[12]);
+            r.accel_pinion_y.push(ds[13]);
+            r.accel_gear_x.push(ds[14]);
+            r.accel_gear_y.push(ds[15]);
+            r.dte_m.push(mv.delta);
+            r.mesh_force_n.push(mv.mesh_force);
+            r.pair_force_n.push(mv.pair_force);
+            r.friction_force_n.push(mv.friction_force);
+            r.mu.push(mv.mu_eff);
+            r.k_mesh_n_per_m.push(mv.k_mesh);
+            r.speed_pinion.push(s[9]);
+            r.speed_gear.push(s[10]);
+            let in_contact = if p.tables.constant_mesh_stiffness.is_some() {
+                1
+            } else {
+                count_in_contact(&p.tables, s[1])
+            };
+            let loaded = mv.pair_force.iter().filter(|&&f| f > 0.0).count();
+            if loaded < in_contact {
+                lost += 1;
+            }
+            power.input_w += mv.motor_torque * s[8];
+            power.output_w += tl * s[11];
+            power.damping_w += mv.damping_power;
+            power.friction_w -= mv.friction_power;
+            power.mesh_w += mv.mesh_power;
+            n_power += 1;
+        }
+        if step == total {
+            break;
+        }
+        p.rhs(&s, &mut k1, &mut mv);
+        for i in 0..16 {
+            tmp[i] = s[i] + 0.5 * dt * k1[i];
+        }
+        p.rhs(&tmp, &mut k2, &mut mv);
+        for i in 0..16 {
+            tmp[i] = s[i] + 0.5 * dt * k2[i];
+        }
+        p.rhs(&tmp, &mut k3, &mut mv);
+        for i in 0..16 {
+            tmp[i] = s[i] + dt * k3[i];
+        }
+        p.rhs(&tmp, &mut k4, &mut mv);
+        for i in 0..16 {
+            s[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        if step % 64 == 0 {
+            let bad = s.iter().any(|x| !x.is_finite())
+                || s[9].abs() > limit_speed
+                || (p.base_radius[0] * s[1] - p.base_radius[1] * s[2] + s[5] - s[7]).abs() > 1e-2;
+            if bad {
+                return Err(DynamicsError::Diverged {
+                    time_s: step as f64 * dt,
+                    time_step: dt,
+                });
+            }
+        }
+    }
+    if n_power > 0 {
+        let n = n_power as f64;
+        power.input_w /= n;
+        power.output_w /= n;
+        power.damping_w /= n;
+        power.friction_w /= n;
+        power.mesh_w /= n;
+    }
+    r.power = power;
+    r.contact_loss_fraction = lost as f64 / r.time_s.len().max(1) as f64;
+    r.steps = total;
+    r.warnings = warnings;
+    Ok(r)
+}
+
+fn count_in_contact(t: &MeshTables, theta_p: f64) -> usize {
+    let mut theta = theta_p.rem_euclid(t.period);
+    let mut n = 0;
+    while theta < t.engagement && n < MAX_PAIRS {
+        n += 1;
+        theta += t.period;
+    }
+    n
+}

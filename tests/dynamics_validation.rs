@@ -1,0 +1,297 @@
+//! Validation of the 8-DOF dynamic model, the modal analysis and the harmonic extraction.
+
+use gearwear::core::dynamics::{
+    DynamicsError, DynamicsOptions, DynamicsProblem, MeshTables, simulate, simulate_from,
+};
+use gearwear::core::modal::modes;
+use gearwear::core::pipeline::healthy_problem;
+use gearwear::core::scenario::{DriveModel, Scenario};
+use gearwear::core::spectrum::{Window, amplitude_spectrum, mesh_harmonics};
+use std::f64::consts::TAU;
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+fn problem(s: &Scenario) -> DynamicsProblem {
+    healthy_problem(s).unwrap().1
+}
+
+fn mean(x: &[f64]) -> f64 {
+    x.iter().sum::<f64>() / x.len() as f64
+}
+
+/// Slow speed and strong damping: the dynamic transmission error follows the quasi-static one.
+/// With a constant mesh stiffness its mean is F/k̄_m; with the TVMS it is the mean of the
+/// quasi-static F/k_m(θ) of the contact analysis. Tolerance 1 % (the bound).
+#[test]
+fn quasi_static_limit() {
+    let mut s = Scenario::default();
+    s.operating.speed_rpm = 30.0;
+    s.system.mesh_damping_ratio = 0.5;
+    s.system.bearing_damping_pinion = 2e4;
+    s.system.bearing_damping_gear = 2e4;
+    let p = problem(&s);
+    let f = s.operating.pinion_torque / p.base_radius[0];
+    let o = DynamicsOptions {
+        time_step: 5e-6,
+        output_rate: 2000.0,
+        duration: 2.0,
+        transient: 0.2,
+    };
+    // constant stiffness
+    let k = p.tables.mean_stiffness;
+    let pc = DynamicsProblem {
+        tables: p.tables.clone().with_constant_mesh_stiffness(k),
+        ..p.clone()
+    };
+    let r = simulate(&pc, &o).unwrap();
+    assert!(
+        rel(mean(&r.dte_m), f / k) < 0.01,
+        "{} vs {}",
+        mean(&r.dte_m),
+        f / k
+    );
+    // time-varying stiffness: mean of the quasi-static transmission error over whole mesh periods
+    let wear = gearwear::core::wear_run(&s, &[0.0]).unwrap();
+    let qs = mean(&wear.checkpoints[0].contact.transmission_error_m);
+    let r = simulate(&p, &o).unwrap();
+    assert!(rel(mean(&r.dte_m), qs) < 0.01, "{} vs {qs}", mean(&r.dte_m));
+}
+
+/// Free vibration of the linearised model (constant k, no friction, no damping, no speed
+/// regulation) from a small kick: the spectral peaks of ÿ_g sit at the eigen-analysis
+/// frequencies within 1 % (resolution 1 Hz over 1 s; the modes are at hundreds to thousands of Hz).
+#[test]
+fn free_vibration_matches_the_modes() {
+    let mut s = Scenario::default();
+    s.lubricant.friction_model = gearwear::core::scenario::FrictionModel::Constant;
+    s.lubricant.constant_friction = 0.0;
+    s.operating.regulator_gain = 0.0;
+    s.system.mesh_damping_ratio = 0.0;
+    for k in [
+        "coupling_damping_input",
+        "coupling_damping_output",
+        "bearing_damping_pinion",
+        "bearing_damping_gear",
+    ] {
+        s.set(&format!("system.{k}"), "0").unwrap();
+    }
+    let p = problem(&s);
+    let k = p.tables.mean_stiffness;
+    let p = DynamicsProblem {
+        tables: p.tables.clone().with_constant_mesh_stiffness(k),
+        ..p
+    };
+    let m = modes(&p);
+    let mut s0 = p.equilibrium();
+    s0[13] += 2e-3; // ẏ_p
+    s0[9] += 0.5; // θ̇_p
+    let o = DynamicsOptions {
+        time_step: 2e-6,
+        output_rate: 50_000.0,
+        duration: 1.0,
+        transient: 0.0,
+    };
+    let r = simulate_from(&p, &o, s0).unwrap();
+    assert_eq!(r.contact_loss_fraction, 0.0);
+    let (f, a) = amplitude_spectrum(&r.accel_gear_y, r.sample_rate_hz, Window::Hann);
+    // local maxima above 1 % of the largest peak (ignoring < 20 Hz)
+    let top = a.iter().skip(20).copied().fold(0.0, f64::max);
+    let peaks: Vec<f64> = (21..a.len() - 1)
+        .filter(|&i| a[i] > a[i - 1] && a[i] >= a[i + 1] && a[i] > 0.01 * top)
+        .map(|i| f[i])
+        .collect();
+    assert!(!peaks.is_empty());
+    for pk in &peaks {
+        let near = m
+            .iter()
+            .map(|md| rel(*pk, md.frequency_hz))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            near < 0.01,
+            "peak at {pk} Hz has no mode within 1 % ({:?})",
+            m.iter().map(|x| x.frequency_hz).collect::<Vec<_>>()
+        );
+    }
+    // and the dominant mesh mode shows up
+    let mesh_mode = m
+        .iter()
+        .max_by(|a, b| a.shape[5].abs().total_cmp(&b.shape[5].abs()))
+        .unwrap()
+        .frequency_hz;
+    assert!(
+        peaks.iter().any(|pk| rel(*pk, mesh_mode) < 0.01),
+        "{mesh_mode} not in {peaks:?}"
+    );
+}
+
+/// Constant mesh stiffness, no friction, no wear: no parametric excitation, so the mesh
+/// harmonics of ÿ_g vanish (below 1e-6 of the TVMS case); with the TVMS they appear.
+#[test]
+fn mesh_harmonics_need_the_tvms() {
+    let mut s = Scenario::default();
+    s.lubricant.friction_model = gearwear::core::scenario::FrictionModel::Constant;
+    s.lubricant.constant_friction = 0.0;
+    let p = problem(&s);
+    let o = DynamicsOptions {
+        time_step: 2.5e-6,
+        output_rate: 20_000.0,
+        duration: 0.4,
+        transient: 0.2,
+    };
+    let z = s.gear.teeth_pinion;
+    let tv = simulate(&p, &o).unwrap();
+    let h_tv = mesh_harmonics(&tv.accel_gear_y, &tv.pinion_angle_rad, z, 1024, 3);
+    let k = p.tables.mean_stiffness;
+    let pc = DynamicsProblem {
+        tables: p.tables.clone().with_constant_mesh_stiffness(k),
+        ..p
+    };
+    let c = simulate(&pc, &o).unwrap();
+    let h_c = mesh_harmonics(&c.accel_gear_y, &c.pinion_angle_rad, z, 1024, 3);
+    assert!(h_tv[0] > 1.0, "1x with TVMS: {} m/s²", h_tv[0]);
+    for (h, a) in h_c.iter().enumerate() {
+        assert!(
+            *a < 1e-6 * h_tv[0],
+            "harmonic {}: {a} vs {}",
+            h + 1,
+            h_tv[0]
+        );
+    }
+}
+
+/// On a smooth case (constant stiffness, no friction, no contact loss) the error of RK4 falls
+/// 16-fold when the step halves: observed order between 3.5 and 4.5.
+#[test]
+fn integrator_order_is_four() {
+    let mut s = Scenario::default();
+    s.lubricant.friction_model = gearwear::core::scenario::FrictionModel::Constant;
+    s.lubricant.constant_friction = 0.0;
+    let p = problem(&s);
+    let k = p.tables.mean_stiffness;
+    let p = DynamicsProblem {
+        tables: p.tables.clone().with_constant_mesh_stiffness(k),
+        ..p
+    };
+    let mut s0 = p.equilibrium();
+    s0[13] += 1e-3;
+    let end = |dt: f64| {
+        let o = DynamicsOptions {
+            time_step: dt,
+            output_rate: 1.0 / dt,
+            duration: 4e-3,
+            transient: 0.0,
+        };
+        let r = simulate_from(&p, &o, s0).unwrap();
+        *r.dte_m.last().unwrap()
+    };
+    let dt = 4e-6;
+    let (a, b, c) = (end(dt), end(dt / 2.0), end(dt / 4.0));
+    let order = ((a - b) / (b - c)).abs().log2();
+    assert!(order > 3.5 && order < 4.5, "observed order {order}");
+}
+
+/// Steady state: mean input power = output power + dissipation (dampers, friction, mesh) to
+/// 1 % of the dissipation (the stored energy returns to its value over whole mesh periods).
+#[test]
+fn power_balance() {
+    let s = Scenario::default();
+    let p = problem(&s);
+    let rev = 60.0 / s.operating.speed_rpm;
+    let o = DynamicsOptions {
+        time_step: 2.5e-6,
+        output_rate: 20_000.0,
+        duration: 4.0 * rev,
+        transient: 4.0 * rev,
+    };
+    let r = simulate(&p, &o).unwrap();
+    let b = r.power;
+    let dissipated = b.damping_w + b.friction_w + b.mesh_w;
+    assert!(b.friction_w > 0.0, "friction must dissipate: {b:?}");
+    assert!(dissipated > 0.0);
+    let residual = b.input_w - b.output_w - dissipated;
+    assert!(
+        residual.abs() < 0.01 * dissipated,
+        "{b:?}, residual {residual}"
+    );
+    // and the loss is a plausible fraction of the transmitted power (friction ~0.1–2 %)
+    assert!(b.friction_w / b.input_w < 0.05);
+}
+
+/// A synthetic sum of mesh harmonics on a shaft with ±3 % speed fluctuation: the
+/// angle-synchronous extraction recovers each amplitude to 0.1 %.
+#[test]
+fn harmonic_extraction_recovers_synthetic_sines() {
+    let fs = 20_000.0;
+    let z = 19u32;
+    let w = TAU * 25.0;
+    let amps = [3.0, 1.2, 0.4, 0.15, 0.05];
+    let n = (2.0 * fs) as usize;
+    let angle: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = i as f64 / fs;
+            w * t + 0.03 * w / (TAU * 2.0) * (TAU * 2.0 * t).sin()
+        })
+        .collect();
+    let x: Vec<f64> = angle
+        .iter()
+        .map(|&a| {
+            amps.iter()
+                .enumerate()
+                .map(|(h, amp)| amp * ((h + 1) as f64 * f64::from(z) * a + 0.3 * h as f64).sin())
+                .sum::<f64>()
+                + 0.7
+        })
+        .collect();
+    let h = mesh_harmonics(&x, &angle, z, 2048, 5);
+    for (got, want) in h.iter().zip(amps) {
+        assert!(rel(*got, want) < 1e-3, "{got} vs {want}");
+    }
+}
+
+#[test]
+fn divergence_is_an_error_not_a_nan_plot() {
+    let s = Scenario::default();
+    let p = problem(&s);
+    let o = DynamicsOptions {
+        time_step: 2e-4,
+        output_rate: 5000.0,
+        duration: 0.05,
+        transient: 0.0,
+    };
+    match simulate(&p, &o) {
+        Err(DynamicsError::Diverged { .. }) => {}
+        other => panic!(
+            "expected divergence, got {:?}",
+            other.map(|r| r.dte_m.len())
+        ),
+    }
+    let o = DynamicsOptions {
+        time_step: -1.0,
+        ..o
+    };
+    assert!(matches!(
+        simulate(&p, &o),
+        Err(DynamicsError::BadSetting { .. })
+    ));
+}
+
+#[test]
+fn prescribed_motor_speed_drive_runs_and_modes_drop_the_motor() {
+    let mut s = Scenario::default();
+    s.operating.drive = DriveModel::PrescribedMotorSpeed;
+    let p = problem(&s);
+    let m = modes(&p);
+    assert_eq!(m.len(), 7);
+    assert!(m.iter().all(|x| x.shape[0] == 0.0));
+    let o = DynamicsOptions {
+        time_step: 2.5e-6,
+        output_rate: 20_000.0,
+        duration: 0.05,
+        transient: 0.0,
+    };
+    let r = simulate(&p, &o).unwrap();
+    assert!(r.dte_m.iter().all(|v| v.is_finite()));
+    let _ = MeshTables::clone(&p.tables);
+}
