@@ -105,9 +105,17 @@ fn preset_switch_and_tvms_mode() {
     assert!(h.query_all_by_role(Role::Slider).count() >= 8);
 }
 
+/// An app whose dynamic runs are short (the UI tests run unoptimised).
+fn quick_app() -> GearwearApp {
+    let mut app = GearwearApp::default();
+    app.scenario.numerics.transient_revolutions = 1.0;
+    app.scenario.numerics.analysis_revolutions = 2.0;
+    app
+}
+
 #[test]
 fn wear_view_follows_the_scrubber() {
-    let mut app = GearwearApp::default();
+    let mut app = quick_app();
     let ctx = egui::Context::default();
     app.wait_for_wear(&ctx);
     assert!(app.wear_is_current());
@@ -132,7 +140,7 @@ fn wear_view_follows_the_scrubber() {
 
 #[test]
 fn changing_the_wear_coefficient_reruns_wear_and_keeps_the_old_result_meanwhile() {
-    let mut app = GearwearApp::default();
+    let mut app = quick_app();
     let ctx = egui::Context::default();
     app.wait_for_wear(&ctx);
     let old = app
@@ -169,4 +177,46 @@ fn changing_the_wear_coefficient_reruns_wear_and_keeps_the_old_result_meanwhile(
         .pinion
         .max_depth_m;
     assert!(new > 1.3 * old, "{old} -> {new}");
+}
+
+#[test]
+fn dynamics_view_shows_harmonics_and_follows_the_scrubber() {
+    let mut app = quick_app();
+    let ctx = egui::Context::default();
+    app.wait_for_wear(&ctx);
+    let d = app
+        .computed
+        .dynamics
+        .as_ref()
+        .expect("dynamics computed with the wear run");
+    assert_eq!(d.states.len(), gearwear::app::jobs::APP_INTERVALS + 1);
+    assert!(
+        d.states
+            .iter()
+            .all(|s| s.harmonics_gear_y.iter().all(|a| a.is_finite()))
+    );
+    app.view.tab = gearwear::app::Tab::Dynamics;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    settle(&mut h);
+    h.get_by_label_contains("N = 3.000e6 rev · mesh frequency 475.0 Hz");
+    h.get_by_role_and_label(Role::Slider, "checkpoint")
+        .set_value_accesskit(0.0);
+    settle(&mut h);
+    h.get_by_label_contains("N = 0.000e0 rev · mesh frequency 475.0 Hz");
+    // the second signal over one mesh cycle, and every channel renders
+    h.get_by_label("over one mesh cycle").click();
+    settle(&mut h);
+    assert!(h.state().view.one_cycle);
+    for ch in [
+        gearwear::app::Channel::Dte,
+        gearwear::app::Channel::MeshForce,
+        gearwear::app::Channel::FrictionForce,
+        gearwear::app::Channel::Mu,
+        gearwear::app::Channel::Stiffness,
+    ] {
+        h.state_mut().view.channel = ch;
+        settle(&mut h);
+    }
 }

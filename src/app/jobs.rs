@@ -1,9 +1,115 @@
-//! Background work of the app: the wear simulation. Native: a worker thread that sends
-//! progress messages; web: the same stepper advanced in time slices of each frame. Either way
-//! the last result stays on screen until the new one is ready, and a job can be cancelled.
+//! Background work of the app: the wear simulation, then the dynamic model at every wear
+//! checkpoint. Native: a worker thread that sends progress messages; web: the same steps
+//! advanced in time slices of each frame (one checkpoint's dynamics per frame). Either way the
+//! last result stays on screen until the new one is ready, and a job can be cancelled.
 
 use crate::core::Scenario;
+use crate::core::geometry::GearPair;
+use crate::core::modal::Mode;
+use crate::core::pipeline::{SimulatedState, dynamics_options, healthy_problem, simulate_state};
 use crate::core::wear::{WearProgress, WearResult, WearSimulation};
+
+/// Everything the background job produces.
+#[derive(Debug, Clone)]
+pub struct JobResult {
+    /// The wear run.
+    pub wear: WearResult,
+    /// Dynamics of each checkpoint.
+    pub states: Vec<SimulatedState>,
+    /// Natural frequencies of the healthy linearised system.
+    pub modes: Vec<Mode>,
+    /// Mesh frequency [Hz].
+    pub mesh_frequency_hz: f64,
+}
+
+/// Where a job is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Progress {
+    /// Wear steps.
+    Wear(WearProgress),
+    /// Dynamics of checkpoint `done` of `total`.
+    Dynamics {
+        /// Checkpoints simulated.
+        done: usize,
+        /// Checkpoints in all.
+        total: usize,
+    },
+}
+
+/// The steps of a job, shared by the thread (native) and the frame slices (web).
+#[derive(Debug)]
+struct Pipeline {
+    scenario: Scenario,
+    pair: GearPair,
+    wear: Option<WearSimulation>,
+    result: Option<WearResult>,
+    states: Vec<SimulatedState>,
+    modes: Vec<Mode>,
+}
+
+impl Pipeline {
+    fn new(scenario: &Scenario) -> Result<Self, String> {
+        let (pair, _) = crate::core::validate(scenario).map_err(|e| e.to_string())?;
+        let revs = app_checkpoints(scenario.wear.horizon_revolutions, APP_INTERVALS);
+        let sim = WearSimulation::new(&pair, scenario, &revs).map_err(|e| e.to_string())?;
+        let (_, healthy) = healthy_problem(scenario).map_err(|e| e.to_string())?;
+        Ok(Self {
+            scenario: scenario.clone(),
+            pair,
+            wear: Some(sim),
+            result: None,
+            states: Vec::new(),
+            modes: crate::core::modal::modes(&healthy),
+        })
+    }
+
+    /// One unit of work; `Some` when finished.
+    fn step(&mut self) -> Result<Option<JobResult>, String> {
+        if let Some(sim) = &mut self.wear {
+            if sim.step().map_err(|e| e.to_string())? {
+                let sim = self.wear.take().expect("present");
+                let mut r = sim.finish();
+                if let Ok((_, w)) = crate::core::validate(&self.scenario) {
+                    let mut all = w;
+                    all.append(&mut r.warnings);
+                    r.warnings = all;
+                }
+                self.result = Some(r);
+            }
+            return Ok(None);
+        }
+        let Some(r) = &self.result else {
+            return Err("no wear result".into());
+        };
+        let i = self.states.len();
+        if i < r.checkpoints.len() {
+            let o = dynamics_options(&self.scenario, None, None);
+            let st = simulate_state(&self.scenario, &self.pair, &r.checkpoints[i], &o)
+                .map_err(|e| e.to_string())?;
+            self.states.push(st);
+            return Ok(None);
+        }
+        Ok(Some(JobResult {
+            wear: self.result.take().expect("present"),
+            states: std::mem::take(&mut self.states),
+            modes: std::mem::take(&mut self.modes),
+            mesh_frequency_hz: f64::from(self.pair.pinion.teeth)
+                * self.scenario.operating.speed_rpm
+                / 60.0,
+        }))
+    }
+
+    fn progress(&self) -> Progress {
+        match (&self.wear, &self.result) {
+            (Some(sim), _) => Progress::Wear(sim.progress()),
+            (None, Some(r)) => Progress::Dynamics {
+                done: self.states.len(),
+                total: r.checkpoints.len(),
+            },
+            (None, None) => Progress::Dynamics { done: 0, total: 0 },
+        }
+    }
+}
 
 /// Revolutions of the checkpoints the app records: 0 to the horizon in `n` equal steps.
 pub fn app_checkpoints(horizon: f64, n: usize) -> Vec<f64> {
@@ -14,25 +120,25 @@ pub fn app_checkpoints(horizon: f64, n: usize) -> Vec<f64> {
 pub const APP_INTERVALS: usize = 10;
 
 /// What a finished job hands back.
-pub type JobOutcome = Result<WearResult, String>;
+pub type JobOutcome = Result<JobResult, String>;
 
 /// A running wear simulation.
 pub struct WearJob {
     /// Scenario the job computes.
     pub key: Scenario,
     /// Last progress report.
-    pub progress: Option<WearProgress>,
+    pub progress: Option<Progress>,
     #[cfg(not(target_arch = "wasm32"))]
     rx: std::sync::mpsc::Receiver<Msg>,
     #[cfg(not(target_arch = "wasm32"))]
     cancel: std::sync::Arc<std::sync::atomic::AtomicBool>,
     #[cfg(target_arch = "wasm32")]
-    sim: Option<WearSimulation>,
+    sim: Option<Pipeline>,
 }
 
 #[cfg(not(target_arch = "wasm32"))]
 enum Msg {
-    Progress(WearProgress),
+    Progress(Progress),
     Done(JobOutcome),
 }
 
@@ -47,9 +153,7 @@ impl std::fmt::Debug for WearJob {
 impl WearJob {
     /// Starts the wear simulation of `scenario` (validated by the caller).
     pub fn start(scenario: &Scenario, ctx: &egui::Context) -> Result<Self, String> {
-        let (pair, _) = crate::core::validate(scenario).map_err(|e| e.to_string())?;
-        let revs = app_checkpoints(scenario.wear.horizon_revolutions, APP_INTERVALS);
-        let sim = WearSimulation::new(&pair, scenario, &revs).map_err(|e| e.to_string())?;
+        let sim = Pipeline::new(scenario)?;
         #[cfg(not(target_arch = "wasm32"))]
         {
             use std::sync::atomic::{AtomicBool, Ordering};
@@ -66,14 +170,14 @@ impl WearJob {
                             return;
                         }
                         match sim.step() {
-                            Ok(true) => break Ok(sim.finish()),
-                            Ok(false) => {
+                            Ok(Some(r)) => break Ok(r),
+                            Ok(None) => {
                                 if tx.send(Msg::Progress(sim.progress())).is_err() {
                                     return;
                                 }
                                 ctx.request_repaint();
                             }
-                            Err(e) => break Err(e.to_string()),
+                            Err(e) => break Err(e),
                         }
                     };
                     let _ = tx.send(Msg::Done(outcome));
@@ -121,9 +225,12 @@ impl WearJob {
             let start = web_time::Instant::now();
             loop {
                 match sim.step() {
-                    Ok(true) => return self.sim.take().map(|s| Ok(s.finish())),
-                    Ok(false) => {}
-                    Err(e) => return Some(Err(e.to_string())),
+                    Ok(Some(r)) => {
+                        self.sim = None;
+                        return Some(Ok(r));
+                    }
+                    Ok(None) => {}
+                    Err(e) => return Some(Err(e)),
                 }
                 self.progress = Some(sim.progress());
                 if start.elapsed().as_secs_f64() * 1e3 > budget_ms {

@@ -5,6 +5,9 @@ mod controls;
 pub mod jobs;
 mod views;
 
+/// The signal choices of the dynamics view.
+pub use views::Channel;
+
 use serde::{Deserialize, Serialize};
 
 use crate::core::scenario::{PRESETS, Scenario};
@@ -36,6 +39,8 @@ pub enum Tab {
     Stiffness,
     /// Wear depth, worn profile and worn mesh stiffness.
     Wear,
+    /// Time signals, spectrum and mesh harmonics of the dynamic model.
+    Dynamics,
 }
 
 /// View settings that persist with the scenario.
@@ -56,6 +61,14 @@ pub struct ViewOptions {
     pub exaggeration: f64,
     /// Show the static transmission error instead of the mesh stiffness in the wear view.
     pub show_te: bool,
+    /// Dynamics view: show ÿ_g.
+    pub show_gear_y: bool,
+    /// Dynamics view: show ÿ_p.
+    pub show_pinion_y: bool,
+    /// Dynamics view: the second signal.
+    pub channel: views::Channel,
+    /// Dynamics view: plot the second signal over one mesh cycle.
+    pub one_cycle: bool,
 }
 
 impl Default for ViewOptions {
@@ -68,6 +81,10 @@ impl Default for ViewOptions {
             checkpoint: jobs::APP_INTERVALS,
             exaggeration: 50.0,
             show_te: false,
+            show_gear_y: true,
+            show_pinion_y: false,
+            channel: views::Channel::Dte,
+            one_cycle: false,
         }
     }
 }
@@ -87,6 +104,8 @@ pub struct Computed {
     pub error: Option<String>,
     /// Last finished wear run (kept while a new one runs).
     pub wear: Option<WearResult>,
+    /// Dynamics of the checkpoints of `wear`, with the modes and mesh frequency.
+    pub dynamics: Option<jobs::JobResult>,
     /// Scenario of `wear`.
     pub wear_key: Option<Scenario>,
     /// Error of the last wear run.
@@ -128,8 +147,8 @@ impl Default for GearwearApp {
 /// How the app opens (from the command line on native).
 #[derive(Debug, Clone, Default)]
 pub struct StartOptions {
-    /// Open on the wear view.
-    pub wear_view: bool,
+    /// Open on this view.
+    pub tab: Option<Tab>,
     /// Open on this preset instead of the stored scenario.
     pub preset: Option<String>,
 }
@@ -141,8 +160,8 @@ impl GearwearApp {
         if let Some(p) = &start.preset {
             let _ = app.load_preset(p);
         }
-        if start.wear_view {
-            app.view.tab = Tab::Wear;
+        if let Some(t) = start.tab {
+            app.view.tab = t;
         }
         app
     }
@@ -216,7 +235,8 @@ impl GearwearApp {
                 c.job = None;
                 match outcome {
                     Ok(r) => {
-                        c.wear = Some(r);
+                        c.wear = Some(r.wear.clone());
+                        c.dynamics = Some(r);
                         c.wear_key = Some(self.scenario.clone());
                         c.wear_error = None;
                     }
@@ -271,7 +291,8 @@ impl GearwearApp {
             self.computed.wear_key = Some(self.scenario.clone());
             match outcome {
                 Ok(r) => {
-                    self.computed.wear = Some(r);
+                    self.computed.wear = Some(r.wear.clone());
+                    self.computed.dynamics = Some(r);
                     self.computed.wear_error = None;
                 }
                 Err(e) => self.computed.wear_error = Some(e),

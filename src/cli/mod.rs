@@ -19,8 +19,8 @@ pub struct Cli {
     /// What to run; omit to open the app window.
     #[command(subcommand)]
     pub command: Option<Command>,
-    /// With no command: the view the app opens on (stiffness or wear).
-    #[arg(long, value_parser = ["stiffness", "wear"])]
+    /// With no command: the view the app opens on.
+    #[arg(long, value_parser = ["stiffness", "wear", "dynamics"])]
     pub view: Option<String>,
     /// With no command: open on this preset instead of the last session's scenario.
     #[arg(long)]
@@ -180,7 +180,12 @@ pub fn main_entry() -> Entry {
             return Entry::Exit(2);
         }
         return Entry::App(crate::app::StartOptions {
-            wear_view: cli.view.as_deref() == Some("wear"),
+            tab: match cli.view.as_deref() {
+                Some("wear") => Some(crate::app::Tab::Wear),
+                Some("dynamics") => Some(crate::app::Tab::Dynamics),
+                Some(_) => Some(crate::app::Tab::Stiffness),
+                None => None,
+            },
             preset: cli.preset,
         });
     };

@@ -281,64 +281,104 @@ impl DynamicsProblem {
         s
     }
 
-    /// Right-hand side ds/dt of the 16 first-order equations; fills `m` with the mesh values.
-    pub fn rhs(&self, s: &State, ds: &mut State, m: &mut MeshValues) {
-        let tb = &self.tables;
+    /// The per-pair tables packed for the time loop: one cache-friendly row per grid node.
+    pub fn packed(&self) -> PackedTables {
+        let t = &self.tables;
+        let nodes = (0..t.stiffness.len())
+            .map(|i| {
+                let ml = t.mu[i] * t.lambda[i];
+                [
+                    t.stiffness[i],
+                    t.deviation[i],
+                    ml,
+                    ml * t.arm_pinion[i],
+                    ml * t.arm_gear[i],
+                    t.mu[i],
+                ]
+            })
+            .collect();
+        PackedTables {
+            nodes,
+            inv_dtheta: 1.0 / t.dtheta,
+            period: t.period,
+            inv_period: 1.0 / t.period,
+            engagement: t.engagement,
+            inv_inertia: self.inertia.map(|j| 1.0 / j),
+            inv_mass: self.mass.map(|m| 1.0 / m),
+            load_torque: self.load_torque(),
+            damping_per_stiffness: self.mesh_damping / t.mean_stiffness,
+        }
+    }
+
+    /// Right-hand side ds/dt of the 16 first-order equations; fills `m` with the mesh values
+    /// (and, when `full`, the power terms used for the balance).
+    #[inline]
+    pub fn rhs(
+        &self,
+        pk: &PackedTables,
+        s: &State,
+        ds: &mut State,
+        m: &mut MeshValues,
+        full: bool,
+    ) {
         let [rbp, rbg] = self.base_radius;
         let q = &s[..8];
         let v = &s[8..];
         let delta = rbp * q[1] - rbg * q[2] + q[5] - q[7];
         let ddelta = rbp * v[1] - rbg * v[2] + v[5] - v[7];
-        let phi = q[1].rem_euclid(tb.period);
-        let inv = 1.0 / tb.dtheta;
-        let last = tb.stiffness.len() - 1;
-        let cscale = self.mesh_damping / tb.mean_stiffness;
-        let (mut sum_f, mut sum_ff, mut mom_p, mut mom_g, mut km) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        let mut mu_f = 0.0;
-        let mut theta = phi;
+        // θ_p mod T; truncation instead of floor() (a libm call on baseline x86-64), fixed up
+        // for negative angles
+        let mut phi = q[1] - pk.period * ((q[1] * pk.inv_period) as i64 as f64);
+        if phi < 0.0 {
+            phi += pk.period;
+        }
+        let last = pk.nodes.len() - 1;
+        let cscale = pk.damping_per_stiffness;
+        let (mut sum_f, mut sum_ff, mut mom_p, mut mom_g, mut km, mut mu_f) =
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         let mut k_pair = 0;
-        if let Some(k) = tb.constant_mesh_stiffness {
+        if let Some(k) = self.tables.constant_mesh_stiffness {
             if delta > 0.0 {
                 sum_f = (k * delta + self.mesh_damping * ddelta).max(0.0);
             }
             km = k;
             m.pair_force[0] = sum_f;
             k_pair = 1;
-            theta = f64::INFINITY;
-        }
-        while theta < tb.engagement && k_pair < MAX_PAIRS {
-            let x = theta * inv;
-            let i = (x as usize).min(last.saturating_sub(1));
-            let w = x - i as f64;
-            let lerp = |a: &[f64]| a[i] + w * (a[(i + 1).min(last)] - a[i]);
-            let k = lerp(&tb.stiffness);
-            let e = lerp(&tb.deviation);
-            km += k;
-            let comp = delta - e;
-            let mut f = 0.0;
-            if comp > 0.0 {
-                f = (k * comp + cscale * k * ddelta).max(0.0);
+        } else {
+            let mut theta = phi;
+            while theta < pk.engagement && k_pair < MAX_PAIRS {
+                let x = theta * pk.inv_dtheta;
+                let i = (x as usize).min(last.saturating_sub(1));
+                let w = x - i as f64;
+                let (a, b) = (&pk.nodes[i], &pk.nodes[i + 1]);
+                let k = a[0] + w * (b[0] - a[0]);
+                let e = a[1] + w * (b[1] - a[1]);
+                km += k;
+                let comp = delta - e;
+                let f = if comp > 0.0 {
+                    (k * (comp + cscale * ddelta)).max(0.0)
+                } else {
+                    0.0
+                };
+                sum_f += f;
+                sum_ff += f * (a[2] + w * (b[2] - a[2]));
+                mom_p -= f * (a[3] + w * (b[3] - a[3]));
+                mom_g += f * (a[4] + w * (b[4] - a[4]));
+                mu_f += f * (a[5] + w * (b[5] - a[5]));
+                m.pair_force[k_pair] = f;
+                k_pair += 1;
+                theta += pk.period;
             }
-            let mu = lerp(&tb.mu);
-            let ff = mu * f * tb.lambda[i];
-            sum_f += f;
-            sum_ff += ff;
-            mu_f += mu * f;
-            mom_p -= ff * lerp(&tb.arm_pinion);
-            mom_g += ff * lerp(&tb.arm_gear);
-            m.pair_force[k_pair] = f;
-            k_pair += 1;
-            theta += tb.period;
         }
         for p in m.pair_force.iter_mut().skip(k_pair) {
             *p = 0.0;
         }
-        let [jm, jp, jg, jl] = self.inertia;
+        let [ijm, ijp, ijg, ijl] = pk.inv_inertia;
         let [kc1, kc2] = self.coupling_stiffness;
         let [cc1, cc2] = self.coupling_damping;
         let t_c1 = kc1 * (q[0] - q[1]) + cc1 * (v[0] - v[1]);
         let t_c2 = kc2 * (q[2] - q[3]) + cc2 * (v[2] - v[3]);
-        let tl = self.load_torque();
+        let tl = pk.load_torque;
         let tm = match self.drive {
             DriveModel::SpeedRegulator => {
                 self.pinion_torque + self.regulator_gain * (self.speed - v[0])
@@ -347,19 +387,22 @@ impl DynamicsProblem {
         };
         ds[..8].copy_from_slice(v);
         ds[8] = match self.drive {
-            DriveModel::SpeedRegulator => (tm - t_c1) / jm,
+            DriveModel::SpeedRegulator => (tm - t_c1) * ijm,
             DriveModel::PrescribedMotorSpeed => 0.0,
         };
-        ds[9] = (t_c1 - rbp * sum_f + mom_p) / jp;
-        ds[10] = (rbg * sum_f + mom_g - t_c2) / jg;
-        ds[11] = (t_c2 - tl) / jl;
-        let [mp, mg] = self.mass;
+        ds[9] = (t_c1 - rbp * sum_f + mom_p) * ijp;
+        ds[10] = (rbg * sum_f + mom_g - t_c2) * ijg;
+        ds[11] = (t_c2 - tl) * ijl;
+        let [imp, img] = pk.inv_mass;
         let [kp, kg] = self.bearing_stiffness;
         let [cp, cg] = self.bearing_damping;
-        ds[12] = (-sum_ff - cp * v[4] - kp * q[4]) / mp;
-        ds[13] = (-sum_f - cp * v[5] - kp * q[5]) / mp;
-        ds[14] = (sum_ff - cg * v[6] - kg * q[6]) / mg;
-        ds[15] = (sum_f - cg * v[7] - kg * q[7]) / mg;
+        ds[12] = (-sum_ff - cp * v[4] - kp * q[4]) * imp;
+        ds[13] = (-sum_f - cp * v[5] - kp * q[5]) * imp;
+        ds[14] = (sum_ff - cg * v[6] - kg * q[6]) * img;
+        ds[15] = (sum_f - cg * v[7] - kg * q[7]) * img;
+        if !full {
+            return;
+        }
         m.delta = delta;
         m.mesh_force = sum_f;
         m.friction_force = sum_ff;
@@ -377,6 +420,20 @@ impl DynamicsProblem {
             + cp * (v[4] * v[4] + v[5] * v[5])
             + cg * (v[6] * v[6] + v[7] * v[7]);
     }
+}
+
+/// Per-pair tables packed for the time loop (rows [k, e, μλ, μλR1, μλR2, μ] per grid node).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PackedTables {
+    nodes: Vec<[f64; 6]>,
+    inv_dtheta: f64,
+    period: f64,
+    inv_period: f64,
+    engagement: f64,
+    inv_inertia: [f64; 4],
+    inv_mass: [f64; 2],
+    load_torque: f64,
+    damping_per_stiffness: f64,
 }
 
 /// State [θ_m, θ_p, θ_g, θ_L, x_p, y_p, x_g, y_g, then their rates] (rad, m, rad/s, m/s).
@@ -542,6 +599,14 @@ pub fn simulate_from(
         v.reserve_exact(n_out);
     }
     r.pair_force_n.reserve_exact(n_out);
+    let pk = p.packed();
+    if pk.nodes.len() < 2 {
+        return Err(DynamicsError::BadSetting {
+            field: "numerics.tvms_points",
+            value: pk.nodes.len() as f64,
+            allowed: "enough for 2 table nodes",
+        });
+    }
     let mut s = s0;
     let (mut k1, mut k2, mut k3, mut k4) = ([0.0; 16], [0.0; 16], [0.0; 16], [0.0; 16]);
     let mut tmp = [0.0; 16];
@@ -555,7 +620,7 @@ pub fn simulate_from(
     for step in 0..=total {
         if step >= n_transient && (step - n_transient).is_multiple_of(every) {
             let mut ds = [0.0; 16];
-            p.rhs(&s, &mut ds, &mut mv);
+            p.rhs(&pk, &s, &mut ds, &mut mv, true);
             r.time_s.push((step - n_transient) as f64 * dt);
             r.pinion_angle_rad.push(s[1]);
             r.accel_pinion_x.push(ds[12]);
@@ -589,19 +654,19 @@ pub fn simulate_from(
         if step == total {
             break;
         }
-        p.rhs(&s, &mut k1, &mut mv);
+        p.rhs(&pk, &s, &mut k1, &mut mv, false);
         for i in 0..16 {
             tmp[i] = s[i] + 0.5 * dt * k1[i];
         }
-        p.rhs(&tmp, &mut k2, &mut mv);
+        p.rhs(&pk, &tmp, &mut k2, &mut mv, false);
         for i in 0..16 {
             tmp[i] = s[i] + 0.5 * dt * k2[i];
         }
-        p.rhs(&tmp, &mut k3, &mut mv);
+        p.rhs(&pk, &tmp, &mut k3, &mut mv, false);
         for i in 0..16 {
             tmp[i] = s[i] + dt * k3[i];
         }
-        p.rhs(&tmp, &mut k4, &mut mv);
+        p.rhs(&pk, &tmp, &mut k4, &mut mv, false);
         for i in 0..16 {
             s[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }

@@ -323,8 +323,8 @@ impl Default for NumericsParams {
             profile_slices: 600,
             time_step: 2.5e-6,
             output_rate: 20_000.0,
-            transient_revolutions: 20.0,
-            analysis_revolutions: 40.0,
+            transient_revolutions: 10.0,
+            analysis_revolutions: 20.0,
             samples_per_rev: 1024,
         }
     }

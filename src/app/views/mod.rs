@@ -1,8 +1,11 @@
 //! The central views and the status line. Each view draws results computed before `ui` runs.
 
+mod dynamics;
 mod profile;
 mod tvms;
 mod wear;
+
+pub use dynamics::Channel;
 
 use egui::{RichText, Ui};
 
@@ -52,6 +55,44 @@ pub(super) fn hover(
         number(pos.x),
         number(pos.y * y_scale)
     ))
+}
+
+/// Grid spacer with 1-2-5 steps: about four labelled ticks across the axis (egui_plot's
+/// default powers of ten leave wide axes with a single label).
+pub(super) fn nice_grid() -> Box<dyn Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark>> {
+    egui_plot::uniform_grid_spacer(|input: egui_plot::GridInput| {
+        let range = (input.bounds.1 - input.bounds.0)
+            .abs()
+            .max(f64::MIN_POSITIVE);
+        // about four labels, and never closer than egui_plot's 60-80 px label spacing
+        let raw = (range / 4.0).max(input.base_step_size * 8.0);
+        let p = 10f64.powf(raw.log10().floor());
+        let m = raw / p;
+        let large = p * if m < 1.5 {
+            1.0
+        } else if m < 3.5 {
+            2.0
+        } else if m < 7.5 {
+            5.0
+        } else {
+            10.0
+        };
+        [large / 10.0, large / 2.0, large]
+    })
+}
+
+/// Tick labels with as many decimals as the tick step needs.
+pub(super) fn tick_label(
+    mark: egui_plot::GridMark,
+    _range: &std::ops::RangeInclusive<f64>,
+) -> String {
+    let v = mark.value;
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e5).contains(&a) {
+        return format!("{v:.1e}");
+    }
+    let decimals = (-(mark.step_size.log10().floor())).clamp(0.0, 6.0) as usize;
+    format!("{v:.decimals$}")
 }
 
 /// A number with 4 significant digits, in scientific notation only when it is very large or
@@ -120,12 +161,16 @@ pub(super) fn scrubber(ui: &mut Ui, s: &Scenario, c: &mut Computed, view: &mut V
         }
         if let Some(job) = &mut c.job {
             let (frac, text) = match job.progress {
-                Some(p) => (
-                    (p.revolutions / p.horizon.max(1.0)) as f32,
+                Some(super::jobs::Progress::Wear(p)) => (
+                    0.3 * (p.revolutions / p.horizon.max(1.0)) as f32,
                     format!(
                         "wear step {} — {:.2e} / {:.2e} revolutions, checkpoint {}/{}",
                         p.steps, p.revolutions, p.horizon, p.checkpoints.0, p.checkpoints.1
                     ),
+                ),
+                Some(super::jobs::Progress::Dynamics { done, total }) => (
+                    0.3 + 0.7 * done as f32 / total.max(1) as f32,
+                    format!("dynamics {done}/{total} checkpoints"),
                 ),
                 None => (0.0, "wear: starting".to_string()),
             };
@@ -155,10 +200,12 @@ pub(super) fn central(ui: &mut Ui, c: &Computed, view: &mut ViewOptions) {
     ui.horizontal(|ui| {
         ui.selectable_value(&mut view.tab, Tab::Stiffness, "Geometry & stiffness");
         ui.selectable_value(&mut view.tab, Tab::Wear, "Wear");
+        ui.selectable_value(&mut view.tab, Tab::Dynamics, "Dynamics & spectra");
     });
-    if view.tab == Tab::Wear {
-        wear::ui(ui, report, c, view);
-        return;
+    match view.tab {
+        Tab::Wear => return wear::ui(ui, report, c, view),
+        Tab::Dynamics => return dynamics::ui(ui, c, view),
+        Tab::Stiffness => {}
     }
     if let Some(text) = summary_text(c) {
         ui.label(RichText::new(text).strong());

@@ -54,6 +54,8 @@ pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, size: egui::Vec2) {
         (pair.pinion.module * 1e7).round() as i64,
     );
     Plot::new(("profile_plot", key))
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
         .data_aspect(1.0)
         .width(size.x)
         .height(side)

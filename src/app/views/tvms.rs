@@ -53,6 +53,8 @@ fn mesh(ui: &mut Ui, r: &StiffnessReport, view: &ViewOptions) {
     let iso = r.iso.c_gamma_alpha_n_per_m * 1e-8;
     let mean = m.summary.mean * 1e-8;
     Plot::new("tvms_plot")
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
         .legend(Legend::default().position(Corner::RightBottom))
         .width(ui.available_width())
         .x_axis_label("pinion angle θ [°]  (from the start of contact of a pair)")
@@ -111,6 +113,8 @@ fn components(ui: &mut Ui, r: &StiffnessReport) {
     let mut lower = vec![0.0; x.len()];
     let text_colour = ui.visuals().strong_text_color();
     Plot::new("components_plot")
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
         .legend(Legend::default().position(Corner::LeftTop))
         .width(ui.available_width())
         .x_axis_label("pinion angle from the pair's start of contact [°]")

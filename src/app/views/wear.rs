@@ -127,6 +127,8 @@ fn depth_plot(
     ));
     let pitch = gear.pitch_radius * 1e3;
     Plot::new(id)
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
         .height(height.max(120.0))
         .legend(Legend::default().position(Corner::RightTop))
         .width(ui.available_width())
@@ -198,6 +200,8 @@ fn outline_plot(
         1.6 * m,
     );
     Plot::new("worn_outline")
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
         .height(height.max(120.0))
         .data_aspect(1.0)
         .legend(Legend::default().position(Corner::LeftTop))
@@ -244,6 +248,8 @@ fn tvms_plot(ui: &mut Ui, healthy: &WearCheckpoint, cp: &WearCheckpoint, height:
             .collect()
     };
     Plot::new("wear_tvms")
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
         .height(height.max(120.0))
         .width(ui.available_width())
         .legend(Legend::default().position(Corner::RightBottom))
@@ -299,6 +305,8 @@ fn te_plot(ui: &mut Ui, healthy: &WearCheckpoint, cp: &WearCheckpoint, height: f
             .collect()
     };
     Plot::new("wear_te")
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
         .height(height.max(120.0))
         .width(ui.available_width())
         .legend(Legend::default().position(Corner::RightBottom))

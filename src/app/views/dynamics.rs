@@ -1,0 +1,321 @@
+//! Dynamics views: time signals with linked time axes, the spectrum with mesh harmonics and
+//! natural frequencies marked, the 1×/2×/3× harmonic bars at the selected checkpoint with their
+//! trend against revolutions, and the contact parameters over one mesh cycle.
+
+use egui::{Color32, RichText, Ui};
+use egui_plot::{Bar, BarChart, Corner, Legend, Line, LineStyle, Plot, PlotPoints, VLine};
+use serde::{Deserialize, Serialize};
+
+use super::super::{Computed, ViewOptions};
+use crate::core::dynamics::DynamicsResult;
+use crate::core::spectrum::{Window, amplitude_spectrum, to_db};
+
+/// The second signal plot's quantity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Channel {
+    /// Dynamic transmission error.
+    #[default]
+    Dte,
+    /// Total mesh force.
+    MeshForce,
+    /// Total friction force.
+    FrictionForce,
+    /// Friction coefficient.
+    Mu,
+    /// Mesh stiffness.
+    Stiffness,
+}
+
+impl Channel {
+    const ALL: [Channel; 5] = [
+        Channel::Dte,
+        Channel::MeshForce,
+        Channel::FrictionForce,
+        Channel::Mu,
+        Channel::Stiffness,
+    ];
+
+    fn label(self) -> &'static str {
+        match self {
+            Channel::Dte => "DTE δ [µm]",
+            Channel::MeshForce => "mesh force [N]",
+            Channel::FrictionForce => "friction force [N]",
+            Channel::Mu => "friction coefficient μ [-]",
+            Channel::Stiffness => "mesh stiffness k_m [10⁸ N/m]",
+        }
+    }
+
+    fn values(self, r: &DynamicsResult) -> Vec<f64> {
+        match self {
+            Channel::Dte => r.dte_m.iter().map(|v| v * 1e6).collect(),
+            Channel::MeshForce => r.mesh_force_n.clone(),
+            Channel::FrictionForce => r.friction_force_n.clone(),
+            Channel::Mu => r.mu.clone(),
+            Channel::Stiffness => r.k_mesh_n_per_m.iter().map(|v| v * 1e-8).collect(),
+        }
+    }
+}
+
+const HARMONIC_COLOURS: [Color32; 3] = [
+    Color32::from_rgb(0x3a, 0x8e, 0xe6),
+    Color32::from_rgb(0xe6, 0x8a, 0x3a),
+    Color32::from_rgb(0x30, 0xb0, 0x60),
+];
+
+pub(super) fn ui(ui: &mut Ui, c: &Computed, view: &mut ViewOptions) {
+    let Some(d) = &c.dynamics else {
+        ui.label(if c.job.is_some() {
+            "Dynamics are being computed…"
+        } else {
+            "No dynamics result yet."
+        });
+        return;
+    };
+    if d.states.is_empty() {
+        ui.label("No checkpoint was simulated.");
+        return;
+    }
+    let sel = view.checkpoint.min(d.states.len() - 1);
+    let st = &d.states[sel];
+    let r = &st.signals;
+    let h = &st.harmonics_gear_y;
+    ui.label(
+        RichText::new(format!(
+            "N = {:.3e} rev · mesh frequency {:.1} Hz · ÿ_g harmonics 1× {:.3} · 2× {:.3} · 3× {:.3} m/s² · RMS {:.1} m/s² · contact loss {:.1} % of samples",
+            st.revolutions,
+            d.mesh_frequency_hz,
+            h[0],
+            h[1],
+            h[2],
+            st.rms_gear_y,
+            100.0 * r.contact_loss_fraction
+        ))
+        .strong(),
+    );
+    ui.separator();
+    let width = ui.available_width();
+    egui::Panel::left("dyn_signals")
+        .resizable(true)
+        .default_size(width * 0.5)
+        .size_range(220.0..=width * 0.75)
+        .show(ui, |ui| {
+            let hgt = (ui.available_height() - 60.0) / 2.0;
+            ui.horizontal_wrapped(|ui| {
+                ui.label("Acceleration along the line of action:");
+                ui.checkbox(&mut view.show_gear_y, "ÿ_g");
+                ui.checkbox(&mut view.show_pinion_y, "ÿ_p");
+            });
+            let link = ui.make_persistent_id("dyn_time_link");
+            let t_end = r.time_s.last().copied().unwrap_or(0.0);
+            let t0 = (t_end - 8.0 / d.mesh_frequency_hz).max(0.0);
+            Plot::new(("dyn_accel", sel))
+                .x_grid_spacer(super::nice_grid())
+                .x_axis_formatter(super::tick_label)
+                .height(hgt.max(120.0))
+                .width(ui.available_width())
+                .link_axis(link, [true, false])
+                .link_cursor(link, [true, false])
+                .default_x_bounds(t0, t_end)
+                .legend(Legend::default().position(Corner::RightTop))
+                .x_axis_label("time t [s]")
+                .y_axis_label("acceleration [m/s²]")
+                .label_formatter(|hp| super::hover(hp, "t", "s", "a", 1.0, "m/s²"))
+                .show(ui, |p| {
+                    if view.show_gear_y {
+                        p.line(
+                            Line::new("ÿ_g", series(&r.time_s, &r.accel_gear_y))
+                                .color(HARMONIC_COLOURS[1])
+                                .width(1.2),
+                        );
+                    }
+                    if view.show_pinion_y {
+                        p.line(
+                            Line::new("ÿ_p", series(&r.time_s, &r.accel_pinion_y))
+                                .color(HARMONIC_COLOURS[0])
+                                .width(1.2),
+                        );
+                    }
+                });
+            ui.horizontal_wrapped(|ui| {
+                egui::ComboBox::from_label("signal")
+                    .selected_text(view.channel.label())
+                    .show_ui(ui, |ui| {
+                        for ch in Channel::ALL {
+                            ui.selectable_value(&mut view.channel, ch, ch.label());
+                        }
+                    });
+                ui.checkbox(&mut view.one_cycle, "over one mesh cycle");
+            });
+            let values = view.channel.values(r);
+            if view.one_cycle {
+                cycle_plot(
+                    ui,
+                    r,
+                    &values,
+                    view.channel.label(),
+                    d.mesh_frequency_hz,
+                    hgt,
+                );
+            } else {
+                Plot::new(("dyn_channel", sel))
+                    .x_grid_spacer(super::nice_grid())
+                    .x_axis_formatter(super::tick_label)
+                    .height(hgt.max(120.0))
+                    .width(ui.available_width())
+                    .link_axis(link, [true, false])
+                    .link_cursor(link, [true, false])
+                    .default_x_bounds(t0, t_end)
+                    .x_axis_label("time t [s]")
+                    .y_axis_label(view.channel.label())
+                    .label_formatter(|hp| super::hover(hp, "t", "s", "value", 1.0, ""))
+                    .show(ui, |p| {
+                        p.line(
+                            Line::new(view.channel.label(), series(&r.time_s, &values))
+                                .color(ui_colour())
+                                .width(1.2),
+                        );
+                    });
+            }
+        });
+    egui::CentralPanel::default().show(ui, |ui| {
+        let hgt = (ui.available_height() - 40.0) / 2.0;
+        spectrum_plot(ui, r, d, hgt);
+        ui.columns(2, |cols| {
+            bars_plot(&mut cols[0], &st.harmonics_gear_y, hgt);
+            trend_plot(&mut cols[1], d, st.revolutions, hgt);
+        });
+    });
+}
+
+fn ui_colour() -> Color32 {
+    Color32::from_rgb(0x9b, 0x59, 0xb6)
+}
+
+fn series(t: &[f64], y: &[f64]) -> PlotPoints<'static> {
+    PlotPoints::from(t.iter().zip(y).map(|(a, b)| [*a, *b]).collect::<Vec<_>>())
+}
+
+fn cycle_plot(ui: &mut Ui, r: &DynamicsResult, values: &[f64], label: &str, fm: f64, hgt: f32) {
+    // the last whole mesh cycle, against the pinion angle within the cycle
+    let n = r.time_s.len();
+    let per = ((r.sample_rate_hz / fm).round() as usize).max(2);
+    let start = n.saturating_sub(per + 1);
+    let a0 = r.pinion_angle_rad.get(start).copied().unwrap_or(0.0);
+    let pts: Vec<[f64; 2]> = (start..n)
+        .map(|i| [(r.pinion_angle_rad[i] - a0).to_degrees(), values[i]])
+        .collect();
+    Plot::new("dyn_cycle")
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
+        .height(hgt.max(120.0))
+        .width(ui.available_width())
+        .x_axis_label("pinion angle within the last mesh cycle [°]")
+        .y_axis_label(label)
+        .label_formatter(|hp| super::hover(hp, "θ", "°", "value", 1.0, ""))
+        .show(ui, |p| {
+            p.line(
+                Line::new(label, PlotPoints::from(pts))
+                    .color(ui_colour())
+                    .width(1.5),
+            );
+        });
+}
+
+fn spectrum_plot(ui: &mut Ui, r: &DynamicsResult, d: &super::super::jobs::JobResult, hgt: f32) {
+    let (f, a) = amplitude_spectrum(&r.accel_gear_y, r.sample_rate_hz, Window::Hann);
+    let fmax = 7000.0_f64.min(r.sample_rate_hz / 2.0);
+    let pts: Vec<[f64; 2]> = f
+        .iter()
+        .zip(&a)
+        .take_while(|(f, _)| **f <= fmax)
+        .map(|(f, a)| [*f, to_db(*a, 1.0)])
+        .collect();
+    ui.label("Spectrum of ÿ_g (Hann window), dB re 1 m/s²: mesh harmonics (grey) and natural frequencies (red, dashed)");
+    Plot::new("dyn_spectrum")
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
+        .height(hgt.max(120.0))
+        .width(ui.available_width())
+        .include_x(0.0)
+        .include_x(fmax)
+        .x_axis_label("frequency f [Hz]")
+        .y_axis_label("amplitude [dB re 1 m/s²]")
+        .label_formatter(|hp| super::hover(hp, "f", "Hz", "L", 1.0, "dB"))
+        .show(ui, |p| {
+            let mut k = 1.0;
+            while k * d.mesh_frequency_hz <= fmax {
+                p.vline(
+                    VLine::new("mesh harmonics", k * d.mesh_frequency_hz)
+                        .color(Color32::from_gray(120))
+                        .width(0.8),
+                );
+                k += 1.0;
+            }
+            for m in d.modes.iter().filter(|m| m.frequency_hz <= fmax) {
+                p.vline(
+                    VLine::new("natural frequencies", m.frequency_hz)
+                        .color(Color32::from_rgb(0xd0, 0x40, 0x40))
+                        .style(LineStyle::dashed_dense()),
+                );
+            }
+            p.line(
+                Line::new("ÿ_g", PlotPoints::from(pts))
+                    .color(HARMONIC_COLOURS[0])
+                    .width(1.2),
+            );
+        });
+}
+
+fn bars_plot(ui: &mut Ui, h: &[f64], hgt: f32) {
+    ui.label("ÿ_g mesh harmonics at this checkpoint");
+    let bars: Vec<Bar> = (0..3)
+        .map(|i| {
+            Bar::new((i + 1) as f64, h[i])
+                .width(0.6)
+                .fill(HARMONIC_COLOURS[i])
+                .name(format!("{}×", i + 1))
+        })
+        .collect();
+    Plot::new("dyn_bars")
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
+        .height(hgt.max(100.0))
+        .include_y(0.0)
+        .x_axis_label("harmonic of the mesh frequency")
+        .y_axis_label("amplitude [m/s²]")
+        .show(ui, |p| {
+            p.bar_chart(BarChart::new("harmonics", bars));
+        });
+}
+
+fn trend_plot(ui: &mut Ui, d: &super::super::jobs::JobResult, current: f64, hgt: f32) {
+    ui.label("Trend against accumulated wear");
+    Plot::new("dyn_trend")
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
+        .height(hgt.max(100.0))
+        .include_y(0.0)
+        .legend(Legend::default().position(Corner::LeftTop))
+        .x_axis_label("pinion revolutions")
+        .y_axis_label("ÿ_g amplitude [m/s²]")
+        .label_formatter(|hp| super::hover(hp, "N", "rev", "a", 1.0, "m/s²"))
+        .show(ui, |p| {
+            for (i, colour) in HARMONIC_COLOURS.iter().enumerate() {
+                let pts: Vec<[f64; 2]> = d
+                    .states
+                    .iter()
+                    .map(|s| [s.revolutions, s.harmonics_gear_y[i]])
+                    .collect();
+                p.line(
+                    Line::new(format!("{}×", i + 1), PlotPoints::from(pts))
+                        .color(*colour)
+                        .width(2.0),
+                );
+            }
+            p.vline(
+                VLine::new("selected", current)
+                    .color(Color32::GRAY)
+                    .style(LineStyle::dashed_loose()),
+            );
+        });
+}
