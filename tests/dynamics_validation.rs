@@ -295,3 +295,50 @@ fn prescribed_motor_speed_drive_runs_and_modes_drop_the_motor() {
     assert!(r.dte_m.iter().all(|v| v.is_finite()));
     let _ = MeshTables::clone(&p.tables);
 }
+
+/// |SR| reaches about 1.4 at the ends of contact of the default pair: the Xu regression is
+/// flagged as extrapolated, and with the clamp μ there is the regression's value at |SR| = 1.
+#[test]
+fn friction_extrapolation_warns_and_the_clamp_limits_sr() {
+    let s = Scenario::default();
+    let r = gearwear::core::wear_run(&s, &[0.0]).unwrap();
+    let c = &r.checkpoints[0].contact;
+    let w = MeshTables::friction_warning(&s, c).expect("warning");
+    assert!(w.message.contains("extrapolated"));
+    let mut clamped = s.clone();
+    clamped.lubricant.slide_to_roll_clamp = 1.0;
+    let w = MeshTables::friction_warning(&clamped, c).expect("warning");
+    assert!(w.message.contains("clamped to 1"));
+    let mode = DynamicsProblem::friction_mode(&s);
+    let a = MeshTables::new(&s, &r.checkpoints[0].geometric, c, mode);
+    let b = MeshTables::new(&clamped, &r.checkpoints[0].geometric, c, mode);
+    let e = &c.engagement[0];
+    assert!(e.slide_to_roll.abs() > 1.0);
+    let at_one = gearwear::core::friction::xu2007(
+        &gearwear::core::friction::FrictionInput {
+            slide_to_roll: 1.0,
+            hertz_pressure_pa: e.p_max_pa,
+            entraining_speed: e.entraining_speed,
+            viscosity_pa_s: s.lubricant.viscosity,
+            radius_m: e.radius_pinion_m * e.radius_gear_m / (e.radius_pinion_m + e.radius_gear_m),
+            roughness_m: s.lubricant.roughness_rms,
+        },
+        None,
+    );
+    assert!(
+        (b.mu[0] - at_one).abs() < 1e-12 * at_one,
+        "{} vs {at_one}",
+        b.mu[0]
+    );
+    assert!((a.mu[0] - b.mu[0]).abs() > 1e-3 * a.mu[0]);
+    // μ vanishes where the pair passes the pitch point and changes sign continuously there
+    let i = c
+        .engagement
+        .iter()
+        .enumerate()
+        .min_by(|x, y| x.1.slide_to_roll.abs().total_cmp(&y.1.slide_to_roll.abs()))
+        .unwrap()
+        .0;
+    assert!(a.mu[i] < 0.1 * a.mu[0]);
+    assert!(a.lambda[i - 2] != a.lambda[i + 2]);
+}

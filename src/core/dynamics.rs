@@ -133,7 +133,8 @@ impl MeshTables {
                             / (c.radius_pinion_m + c.radius_gear_m),
                         roughness_m: s.lubricant.roughness_rms,
                     },
-                    None,
+                    (s.lubricant.slide_to_roll_clamp > 0.0)
+                        .then_some(s.lubricant.slide_to_roll_clamp),
                 ),
             })
             .collect();
@@ -153,6 +154,36 @@ impl MeshTables {
             mean_stiffness: mesh.summary.mean,
             constant_mesh_stiffness: None,
         }
+    }
+
+    /// A warning when the Xu 2007 regression is used at large slide-to-roll ratios (its fitted
+    /// range is not published; |SR| > 1 is treated as extrapolation), saying whether |SR| was
+    /// clamped.
+    pub fn friction_warning(s: &Scenario, contact: &ContactAnalysis) -> Option<Warning> {
+        if s.lubricant.friction_model != FrictionModel::Xu2007 {
+            return None;
+        }
+        let max_sr = contact
+            .engagement
+            .iter()
+            .map(|c| c.slide_to_roll.abs())
+            .fold(0.0, f64::max);
+        if max_sr <= 1.0 {
+            return None;
+        }
+        let clamp = s.lubricant.slide_to_roll_clamp;
+        Some(Warning {
+            kind: "xu_range",
+            message: if clamp > 0.0 {
+                format!(
+                    "Xu 2007 friction: |SR| reaches {max_sr:.2}; clamped to {clamp} (lubricant.slide_to_roll_clamp)"
+                )
+            } else {
+                format!(
+                    "Xu 2007 friction extrapolated: |SR| reaches {max_sr:.2} near the ends of contact (fitted range not published; set lubricant.slide_to_roll_clamp to clamp)"
+                )
+            },
+        })
     }
 
     /// Comparison mode: the mesh acts as one spring of constant stiffness `k_mesh` [N/m]
@@ -312,7 +343,7 @@ impl DynamicsProblem {
 
     /// Right-hand side ds/dt of the 16 first-order equations; fills `m` with the mesh values
     /// (and, when `full`, the power terms used for the balance).
-    #[inline]
+    #[inline(always)]
     pub fn rhs(
         &self,
         pk: &PackedTables,
@@ -353,25 +384,31 @@ impl DynamicsProblem {
                 let (a, b) = (&pk.nodes[i], &pk.nodes[i + 1]);
                 let k = a[0] + w * (b[0] - a[0]);
                 let e = a[1] + w * (b[1] - a[1]);
-                km += k;
                 let comp = delta - e;
                 let f = if comp > 0.0 {
                     (k * (comp + cscale * ddelta)).max(0.0)
                 } else {
                     0.0
                 };
-                sum_f += f;
-                sum_ff += f * (a[2] + w * (b[2] - a[2]));
-                mom_p -= f * (a[3] + w * (b[3] - a[3]));
-                mom_g += f * (a[4] + w * (b[4] - a[4]));
-                mu_f += f * (a[5] + w * (b[5] - a[5]));
-                m.pair_force[k_pair] = f;
+                if f > 0.0 {
+                    sum_f += f;
+                    sum_ff += f * (a[2] + w * (b[2] - a[2]));
+                    mom_p -= f * (a[3] + w * (b[3] - a[3]));
+                    mom_g += f * (a[4] + w * (b[4] - a[4]));
+                }
+                if full {
+                    km += k;
+                    mu_f += f * (a[5] + w * (b[5] - a[5]));
+                    m.pair_force[k_pair] = f;
+                }
                 k_pair += 1;
                 theta += pk.period;
             }
         }
-        for p in m.pair_force.iter_mut().skip(k_pair) {
-            *p = 0.0;
+        if full {
+            for p in m.pair_force.iter_mut().skip(k_pair) {
+                *p = 0.0;
+            }
         }
         let [ijm, ijp, ijg, ijl] = pk.inv_inertia;
         let [kc1, kc2] = self.coupling_stiffness;

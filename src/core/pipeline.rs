@@ -164,7 +164,10 @@ pub fn simulate_state(
         DynamicsProblem::friction_mode(s),
     );
     let problem = DynamicsProblem::new(s, pair, tables, cp.contact.transmission_error_m[0]);
-    let sig = simulate(&problem, opts)?;
+    let mut sig = simulate(&problem, opts)?;
+    if let Some(w) = MeshTables::friction_warning(s, &cp.contact) {
+        sig.warnings.push(w);
+    }
     let per_rev = s.numerics.samples_per_rev as usize;
     let z = pair.pinion.teeth;
     let rms = |x: &[f64]| {

@@ -112,6 +112,8 @@ pub struct LubricantParams {
     pub friction_model: FrictionModel,
     /// Coefficient used when `friction_model = "constant"` [-].
     pub constant_friction: f64,
+    /// Clamp |SR| to this value in the Xu 2007 regression (0 = no clamp) [-].
+    pub slide_to_roll_clamp: f64,
 }
 
 /// Contact pressure used in the Archard update (physics.md §5.3).
@@ -263,6 +265,7 @@ impl Default for LubricantParams {
             roughness_rms: 0.5e-6,
             friction_model: FrictionModel::Xu2007,
             constant_friction: 0.06,
+            slide_to_roll_clamp: 0.0,
         }
     }
 }
