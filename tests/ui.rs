@@ -220,3 +220,17 @@ fn dynamics_view_shows_harmonics_and_follows_the_scrubber() {
         settle(&mut h);
     }
 }
+
+#[test]
+fn the_wear_result_is_handed_out_before_the_dynamics() {
+    let app = quick_app();
+    let ctx = egui::Context::default();
+    let mut job = gearwear::app::jobs::WearJob::start(&app.scenario, &ctx).unwrap();
+    let done = job.wait().unwrap();
+    let partial = job.partial.take().expect("wear stage reported on its own");
+    assert_eq!(partial.checkpoints.len(), done.wear.checkpoints.len());
+    assert_eq!(
+        partial.checkpoints.last().unwrap().pinion.max_depth_m,
+        done.wear.checkpoints.last().unwrap().pinion.max_depth_m
+    );
+}

@@ -45,6 +45,8 @@ struct Pipeline {
     result: Option<WearResult>,
     states: Vec<SimulatedState>,
     modes: Vec<Mode>,
+    /// The wear result, handed out once as soon as the wear stage ends.
+    wear_event: Option<WearResult>,
 }
 
 impl Pipeline {
@@ -60,6 +62,7 @@ impl Pipeline {
             result: None,
             states: Vec::new(),
             modes: crate::core::modal::modes(&healthy),
+            wear_event: None,
         })
     }
 
@@ -74,6 +77,7 @@ impl Pipeline {
                     all.append(&mut r.warnings);
                     r.warnings = all;
                 }
+                self.wear_event = Some(r.clone());
                 self.result = Some(r);
             }
             return Ok(None);
@@ -128,6 +132,8 @@ pub struct WearJob {
     pub key: Scenario,
     /// Last progress report.
     pub progress: Option<Progress>,
+    /// The wear result of this job, as soon as the wear stage is done (before the dynamics).
+    pub partial: Option<WearResult>,
     #[cfg(not(target_arch = "wasm32"))]
     rx: std::sync::mpsc::Receiver<Msg>,
     #[cfg(not(target_arch = "wasm32"))]
@@ -139,6 +145,7 @@ pub struct WearJob {
 #[cfg(not(target_arch = "wasm32"))]
 enum Msg {
     Progress(Progress),
+    Wear(WearResult),
     Done(JobOutcome),
 }
 
@@ -172,6 +179,11 @@ impl WearJob {
                         match sim.step() {
                             Ok(Some(r)) => break Ok(r),
                             Ok(None) => {
+                                if let Some(w) = sim.wear_event.take()
+                                    && tx.send(Msg::Wear(w)).is_err()
+                                {
+                                    return;
+                                }
                                 if tx.send(Msg::Progress(sim.progress())).is_err() {
                                     return;
                                 }
@@ -187,6 +199,7 @@ impl WearJob {
             Ok(Self {
                 key: scenario.clone(),
                 progress: None,
+                partial: None,
                 rx,
                 cancel,
             })
@@ -197,6 +210,7 @@ impl WearJob {
             Ok(Self {
                 key: scenario.clone(),
                 progress: None,
+                partial: None,
                 sim: Some(sim),
             })
         }
@@ -211,6 +225,7 @@ impl WearJob {
             loop {
                 match self.rx.try_recv() {
                     Ok(Msg::Progress(p)) => self.progress = Some(p),
+                    Ok(Msg::Wear(w)) => self.partial = Some(w),
                     Ok(Msg::Done(o)) => return Some(o),
                     Err(std::sync::mpsc::TryRecvError::Empty) => return None,
                     Err(std::sync::mpsc::TryRecvError::Disconnected) => {
@@ -232,6 +247,9 @@ impl WearJob {
                     Ok(None) => {}
                     Err(e) => return Some(Err(e)),
                 }
+                if let Some(w) = sim.wear_event.take() {
+                    self.partial = Some(w);
+                }
                 self.progress = Some(sim.progress());
                 if start.elapsed().as_secs_f64() * 1e3 > budget_ms {
                     ctx.request_repaint();
@@ -247,6 +265,7 @@ impl WearJob {
         loop {
             match self.rx.recv() {
                 Ok(Msg::Progress(p)) => self.progress = Some(p),
+                Ok(Msg::Wear(w)) => self.partial = Some(w),
                 Ok(Msg::Done(o)) => return o,
                 Err(_) => return Err("the wear thread stopped unexpectedly".into()),
             }

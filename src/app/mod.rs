@@ -231,21 +231,28 @@ impl GearwearApp {
             if job.key != self.scenario {
                 // the scenario moved on: drop the outdated run, keep the last result
                 c.job = None;
-            } else if let Some(outcome) = job.poll(ctx, 8.0) {
-                c.job = None;
-                match outcome {
-                    Ok(r) => {
-                        c.wear = Some(r.wear.clone());
-                        c.dynamics = Some(r);
-                        c.wear_key = Some(self.scenario.clone());
-                        c.wear_error = None;
-                    }
-                    Err(e) => {
-                        c.wear_error = Some(e);
-                        c.wear_key = Some(self.scenario.clone());
-                    }
+            } else {
+                let outcome = job.poll(ctx, 8.0);
+                // the wear stage is shown as soon as it ends, before the dynamics
+                if let Some(w) = job.partial.take() {
+                    c.wear = Some(w);
                 }
-                c.pending_since = None;
+                if let Some(outcome) = outcome {
+                    c.job = None;
+                    match outcome {
+                        Ok(r) => {
+                            c.wear = Some(r.wear.clone());
+                            c.dynamics = Some(r);
+                            c.wear_key = Some(self.scenario.clone());
+                            c.wear_error = None;
+                        }
+                        Err(e) => {
+                            c.wear_error = Some(e);
+                            c.wear_key = Some(self.scenario.clone());
+                        }
+                    }
+                    c.pending_since = None;
+                }
             }
         }
         if c.job.is_none() && valid && c.wear_key.as_ref() != Some(&self.scenario) {
