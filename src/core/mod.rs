@@ -13,6 +13,7 @@ pub mod pipeline;
 pub mod quadrature;
 pub mod scenario;
 pub mod spectrum;
+pub mod tsa;
 pub mod tvms;
 pub mod wear;
 
