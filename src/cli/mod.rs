@@ -115,6 +115,42 @@ pub enum Command {
         #[arg(long)]
         nu0_cp: f64,
     },
+    /// Time Synchronous Averaging of a recorded vibration signal with its tachometer.
+    Tsa {
+        /// Recording file.
+        #[arg(long)]
+        input: PathBuf,
+        /// File format (CSV for now).
+        #[arg(long, default_value = "csv", value_parser = ["csv"])]
+        format: String,
+        /// Sample rate [Hz] (or give --time-col).
+        #[arg(long)]
+        fs: Option<f64>,
+        /// 0-based column of the time [s].
+        #[arg(long)]
+        time_col: Option<usize>,
+        /// 0-based column of the vibration signal.
+        #[arg(long, default_value_t = 1)]
+        vib_col: usize,
+        /// 0-based column of the raw tach waveform.
+        #[arg(long)]
+        tach_col: Option<usize>,
+        /// File of tach pulse times [s], one per line (instead of --tach-col).
+        #[arg(long)]
+        pulses: Option<PathBuf>,
+        /// Tach pulses per revolution of the averaged shaft.
+        #[arg(long, default_value_t = 1)]
+        ppr: usize,
+        /// Teeth of the gear on the averaged shaft (mesh order = teeth).
+        #[arg(long)]
+        teeth: u32,
+        /// Angle samples per revolution.
+        #[arg(long, default_value_t = 1024)]
+        samples_per_rev: usize,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print the full scenario as TOML (to copy and edit).
     Scenario {
         /// Scenario selection and overrides.
@@ -332,6 +368,30 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 }
             }
         }
+        Command::Tsa {
+            input,
+            format: _,
+            fs,
+            time_col,
+            vib_col,
+            tach_col,
+            pulses,
+            ppr,
+            teeth,
+            samples_per_rev,
+            json,
+        } => run_tsa(
+            &input,
+            fs,
+            time_col,
+            vib_col,
+            tach_col,
+            pulses.as_deref(),
+            ppr,
+            teeth,
+            samples_per_rev,
+            json,
+        ),
         Command::Scenario { input } => input.load().map_err(GearwearError::from).and_then(|s| {
             crate::core::validate(&s)?;
             Ok(s.to_toml_string())
@@ -352,6 +412,150 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             let _ = writeln!(err, "error: {e}");
             if e.is_input_error() { 2 } else { 1 }
         }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_tsa(
+    input: &std::path::Path,
+    fs: Option<f64>,
+    time_col: Option<usize>,
+    vib_col: usize,
+    tach_col: Option<usize>,
+    pulses: Option<&std::path::Path>,
+    ppr: usize,
+    teeth: u32,
+    samples_per_rev: usize,
+    json: bool,
+) -> Result<String, GearwearError> {
+    use crate::core::recording::{CsvLayout, read_csv};
+    use crate::core::tsa::{
+        Interpolation, crest_factor, kurtosis, pulse_times, rms, synchronous_average,
+    };
+    let bad = |m: String| GearwearError::Scenario(ScenarioError::Parse(m));
+    let file = std::fs::File::open(input)
+        .map_err(|e| bad(format!("cannot read {}: {e}", input.display())))?;
+    let rec = read_csv(
+        file,
+        &CsvLayout {
+            time_col,
+            vib_col,
+            tach_col,
+            sample_rate: fs,
+        },
+    )
+    .map_err(|e| bad(format!("{}: {e}", input.display())))?;
+    let mut warnings = Vec::new();
+    let p = match (pulses, &rec.tach) {
+        (Some(path), _) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| bad(format!("cannot read {}: {e}", path.display())))?;
+            let mut v = Vec::new();
+            for (i, l) in text.lines().enumerate() {
+                let l = l.trim();
+                if l.is_empty() || l.starts_with('#') {
+                    continue;
+                }
+                v.push(l.parse::<f64>().map_err(|_| {
+                    bad(format!(
+                        "{} line {}: `{l}` is not a time in s",
+                        path.display(),
+                        i + 1
+                    ))
+                })?);
+            }
+            v
+        }
+        (None, Some(tach)) => {
+            let (lo, hi) = tach
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                    (a.min(v), b.max(v))
+                });
+            if hi.is_nan() || lo.is_nan() || hi <= lo {
+                return Err(bad("the tach column is constant: no pulses".into()));
+            }
+            let (l, h) = (lo + 0.3 * (hi - lo), lo + 0.7 * (hi - lo));
+            warnings.push(format!(
+                "tach thresholds {l:.4} / {h:.4} (30 % / 70 % of the tach range)"
+            ));
+            pulse_times(tach, rec.sample_rate, l, h).map_err(|e| bad(e.to_string()))?
+        }
+        (None, None) => return Err(bad("give --tach-col or --pulses".into())),
+    };
+    let r = synchronous_average(
+        &rec.vibration,
+        rec.sample_rate,
+        &p,
+        ppr,
+        samples_per_rev,
+        None,
+        Interpolation::Cubic,
+    )
+    .map_err(|e| bad(e.to_string()))?;
+    let n = r.average.len() as f64;
+    let harm: Vec<f64> = (1..=3)
+        .map(|h| {
+            let order = h * teeth as usize;
+            if order >= r.average.len() / 2 {
+                return 0.0;
+            }
+            let (mut re, mut im) = (0.0, 0.0);
+            for (j, v) in r.average.iter().enumerate() {
+                let a = std::f64::consts::TAU * order as f64 * j as f64 / n;
+                re += v * a.cos();
+                im -= v * a.sin();
+            }
+            2.0 * (re * re + im * im).sqrt() / n
+        })
+        .collect();
+    let rev_times: Vec<f64> = p
+        .windows(ppr + 1)
+        .step_by(ppr)
+        .map(|w| w[ppr] - w[0])
+        .collect();
+    let rpm = |dt: f64| 60.0 / dt;
+    let (mut smin, mut smax) = (f64::INFINITY, 0.0f64);
+    for &dt in &rev_times {
+        smin = smin.min(rpm(dt));
+        smax = smax.max(rpm(dt));
+    }
+    let mean_rpm = r.mean_speed_rev_s * 60.0;
+    let peak = r.average.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    if json {
+        let v = json!({
+            "revolutions_averaged": r.revolutions,
+            "samples_per_rev": r.samples_per_rev,
+            "mesh_harmonics": harm,
+            "indicators": { "rms": rms(&r.average), "peak": peak, "crest_factor": crest_factor(&r.average), "kurtosis": kurtosis(&r.average) },
+            "speed_rpm": { "mean": mean_rpm, "min": smin, "max": smax },
+            "warnings": warnings,
+        });
+        Ok(format!(
+            "{}\n",
+            serde_json::to_string_pretty(&v).unwrap_or_default()
+        ))
+    } else {
+        Ok(format!(
+            "TSA of {}: {} revolutions × {} samples, speed {:.1} rpm (min {:.1}, max {:.1})\nmesh harmonics 1x {:.5} 2x {:.5} 3x {:.5}\nRMS {:.5}  peak {:.5}  crest {:.3}  kurtosis {:.3}\n{}",
+            input.display(),
+            r.revolutions,
+            r.samples_per_rev,
+            mean_rpm,
+            smin,
+            smax,
+            harm[0],
+            harm[1],
+            harm[2],
+            rms(&r.average),
+            peak,
+            crest_factor(&r.average),
+            kurtosis(&r.average),
+            warnings
+                .iter()
+                .map(|w| format!("note: {w}\n"))
+                .collect::<String>()
+        ))
     }
 }
 

@@ -11,6 +11,7 @@ pub mod iso6336;
 pub mod modal;
 pub mod pipeline;
 pub mod quadrature;
+pub mod recording;
 pub mod scenario;
 pub mod spectrum;
 pub mod tsa;
