@@ -430,7 +430,8 @@ fn run_tsa(
 ) -> Result<String, GearwearError> {
     use crate::core::recording::{CsvLayout, read_csv};
     use crate::core::tsa::{
-        Interpolation, crest_factor, kurtosis, pulse_times, rms, synchronous_average,
+        Interpolation, crest_factor, kurtosis, order_amplitude, pulse_times, rms,
+        synchronous_average,
     };
     let bad = |m: String| GearwearError::Scenario(ScenarioError::Parse(m));
     let file = std::fs::File::open(input)
@@ -493,21 +494,8 @@ fn run_tsa(
         Interpolation::Cubic,
     )
     .map_err(|e| bad(e.to_string()))?;
-    let n = r.average.len() as f64;
     let harm: Vec<f64> = (1..=3)
-        .map(|h| {
-            let order = h * teeth as usize;
-            if order >= r.average.len() / 2 {
-                return 0.0;
-            }
-            let (mut re, mut im) = (0.0, 0.0);
-            for (j, v) in r.average.iter().enumerate() {
-                let a = std::f64::consts::TAU * order as f64 * j as f64 / n;
-                re += v * a.cos();
-                im -= v * a.sin();
-            }
-            2.0 * (re * re + im * im).sqrt() / n
-        })
+        .map(|h| order_amplitude(&r.average, h * teeth as usize))
         .collect();
     let rev_times: Vec<f64> = p
         .windows(ppr + 1)

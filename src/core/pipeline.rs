@@ -170,10 +170,7 @@ pub fn simulate_state(
     }
     let per_rev = s.numerics.samples_per_rev as usize;
     let z = pair.pinion.teeth;
-    let rms = |x: &[f64]| {
-        let m = x.iter().sum::<f64>() / x.len().max(1) as f64;
-        (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / x.len().max(1) as f64).sqrt()
-    };
+    let rms = crate::core::tsa::rms;
     Ok(SimulatedState {
         revolutions: cp.revolutions,
         harmonics_gear_y: mesh_harmonics(&sig.accel_gear_y, &sig.pinion_angle_rad, z, per_rev, 5),

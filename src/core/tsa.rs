@@ -214,3 +214,19 @@ pub fn crest_factor(x: &[f64]) -> f64 {
     let m = x.iter().sum::<f64>() / n;
     x.iter().map(|v| (v - m).abs()).fold(0.0, f64::max) / rms(x)
 }
+
+/// Amplitude of shaft order `order` in one averaged revolution: 2|X_order|/N_s (single DFT
+/// bin); 0 at or above the Nyquist order N_s/2 [unit of the average].
+pub fn order_amplitude(average: &[f64], order: usize) -> f64 {
+    if order >= average.len() / 2 {
+        return 0.0;
+    }
+    let n = average.len() as f64;
+    let (mut re, mut im) = (0.0, 0.0);
+    for (j, v) in average.iter().enumerate() {
+        let a = std::f64::consts::TAU * order as f64 * j as f64 / n;
+        re += v * a.cos();
+        im -= v * a.sin();
+    }
+    2.0 * (re * re + im * im).sqrt() / n
+}
