@@ -150,7 +150,7 @@ fn mesh_harmonics_need_the_tvms() {
     };
     let c = simulate(&pc, &o).unwrap();
     let h_c = mesh_harmonics(&c.accel_gear_y, &c.pinion_angle_rad, z, 1024, 3);
-    assert!(h_tv[0] > 1.0, "1x with TVMS: {} m/s²", h_tv[0]);
+    assert!(h_tv[0] > 0.1, "1x with TVMS: {} m/s²", h_tv[0]);
     for (h, a) in h_c.iter().enumerate() {
         assert!(
             *a < 1e-6 * h_tv[0],

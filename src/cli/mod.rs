@@ -115,41 +115,99 @@ pub enum Command {
         #[arg(long)]
         nu0_cp: f64,
     },
-    /// Time Synchronous Averaging of a recorded vibration signal with its tachometer.
+    /// Time Synchronous Averaging of a recorded vibration signal with its tachometer:
+    /// mesh harmonics, condition indicators and speed.
     Tsa {
         /// Recording file.
         #[arg(long)]
         input: PathBuf,
-        /// File format (CSV for now).
-        #[arg(long, default_value = "csv", value_parser = ["csv"])]
+        /// File format: csv (delimited text), phm09 (PHM 2009 gearbox, 3 columns, 66.67 kHz,
+        /// 10 pulses/rev), wav.
+        #[arg(long, default_value = "csv", value_parser = ["csv", "phm09", "wav"])]
         format: String,
-        /// Sample rate [Hz] (or give --time-col).
+        /// Sample rate [Hz] for CSV without a time column.
         #[arg(long)]
         fs: Option<f64>,
-        /// 0-based column of the time [s].
+        /// CSV: 0-based column of the time [s].
         #[arg(long)]
         time_col: Option<usize>,
-        /// 0-based column of the vibration signal.
+        /// 0-based column (CSV) or channel (WAV) of the vibration signal.
         #[arg(long, default_value_t = 1)]
         vib_col: usize,
-        /// 0-based column of the raw tach waveform.
+        /// 0-based column (CSV) or channel (WAV) of the raw tach waveform.
         #[arg(long)]
         tach_col: Option<usize>,
-        /// File of tach pulse times [s], one per line (instead of --tach-col).
+        /// PHM 2009: accelerometer to use.
+        #[arg(long, default_value = "input", value_parser = ["input", "output"])]
+        phm_channel: String,
+        /// File of tach pulse times [s], one per line (instead of a tach channel).
         #[arg(long)]
         pulses: Option<PathBuf>,
-        /// Tach pulses per revolution of the averaged shaft.
-        #[arg(long, default_value_t = 1)]
-        ppr: usize,
+        /// Tach pulses per revolution of the averaged shaft (PHM 2009: 10).
+        #[arg(long)]
+        ppr: Option<usize>,
         /// Teeth of the gear on the averaged shaft (mesh order = teeth).
         #[arg(long)]
         teeth: u32,
-        /// Angle samples per revolution.
-        #[arg(long, default_value_t = 1024)]
-        samples_per_rev: usize,
+        /// Angle samples per revolution (default: a power of two ≥ 12 × teeth and ≥ 256).
+        #[arg(long)]
+        samples_per_rev: Option<usize>,
+        /// Average at most this many revolutions.
+        #[arg(long)]
+        max_revs: Option<usize>,
+        /// Interpolation at the resampling instants.
+        #[arg(long, default_value = "cubic", value_parser = ["linear", "cubic", "sinc"])]
+        interpolation: String,
         /// Print JSON.
         #[arg(long)]
         json: bool,
+    },
+    /// Virtual test rig: simulate wear checkpoints and write what an accelerometer and a
+    /// tachometer would record (speed fluctuation, noise, tones), as CSV or WAV.
+    Rig {
+        /// Scenario selection and overrides.
+        #[command(flatten)]
+        input: ScenarioArgs,
+        /// Pinion revolutions of the wear checkpoints, comma separated; one file each.
+        #[arg(long, value_delimiter = ',', default_value = "0")]
+        revs: Vec<String>,
+        /// Output file (.csv or .wav); with several checkpoints `-<revs>` is added to the stem.
+        #[arg(long)]
+        out: PathBuf,
+        /// Length of each recording in revolutions of the tach shaft.
+        #[arg(long, default_value_t = 60.0)]
+        length_revs: f64,
+        /// Sensor sample rate [Hz].
+        #[arg(long, default_value_t = 50_000.0)]
+        fs: f64,
+        /// Peak speed fluctuation as a fraction of the mean (0.05 = ±5 %).
+        #[arg(long, default_value_t = 0.02)]
+        fluctuation: f64,
+        /// Frequency of a sinusoidal speed fluctuation [Hz]; see --random-bandwidth.
+        #[arg(long, default_value_t = 1.0)]
+        fluctuation_hz: f64,
+        /// Use slow random fluctuation with content below this frequency [Hz] instead.
+        #[arg(long)]
+        random_bandwidth: Option<f64>,
+        /// Signal-to-noise ratio [dB]; omit for 10 dB, `inf` for none.
+        #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
+        snr_db: f64,
+        /// Interfering tone `FREQ_HZ:REL_AMPLITUDE` (amplitude relative to the signal RMS),
+        /// repeatable.
+        #[arg(long = "tone")]
+        tones: Vec<String>,
+        /// Tach pulses per revolution.
+        #[arg(long, default_value_t = 1)]
+        ppr: usize,
+        /// Shaft carrying the tach.
+        #[arg(long, default_value = "pinion", value_parser = ["pinion", "gear"])]
+        shaft: String,
+        /// Accelerometer: gear or pinion bearing, Y direction.
+        #[arg(long, default_value = "gear", value_parser = ["gear", "pinion"])]
+        channel: String,
+        /// Seed of the noise and random fluctuation.
+        #[arg(long, default_value_t = 2009)]
+        seed: u64,
     },
     /// Print the full scenario as TOML (to copy and edit).
     Scenario {
@@ -370,28 +428,121 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         }
         Command::Tsa {
             input,
-            format: _,
+            format,
             fs,
             time_col,
             vib_col,
             tach_col,
+            phm_channel,
             pulses,
             ppr,
             teeth,
             samples_per_rev,
+            max_revs,
+            interpolation,
             json,
-        } => run_tsa(
-            &input,
+        } => run_tsa(&TsaArgs {
+            input,
+            format,
             fs,
             time_col,
             vib_col,
             tach_col,
-            pulses.as_deref(),
+            phm_channel,
+            pulses,
             ppr,
             teeth,
             samples_per_rev,
+            max_revs,
+            interpolation,
             json,
-        ),
+        }),
+        Command::Rig {
+            input,
+            revs,
+            out,
+            length_revs,
+            fs,
+            fluctuation,
+            fluctuation_hz,
+            random_bandwidth,
+            snr_db,
+            tones,
+            ppr,
+            shaft,
+            channel,
+            seed,
+        } => input.load().map_err(GearwearError::from).and_then(|s| {
+            let bad = GearwearError::Input;
+            let revs = parse_revs(&revs)?;
+            let mut tone_list = Vec::new();
+            for t in &tones {
+                let (f, a) = t
+                    .split_once(':')
+                    .and_then(|(f, a)| Some((f.trim().parse().ok()?, a.trim().parse().ok()?)))
+                    .ok_or_else(|| bad(format!("--tone `{t}`: expected FREQ_HZ:REL_AMPLITUDE")))?;
+                tone_list.push(crate::core::rig::Tone {
+                    frequency_hz: f,
+                    relative_amplitude: a,
+                });
+            }
+            use crate::core::rig::{Channel, Fluctuation, RigSettings, Shaft};
+            let rig = RigSettings {
+                channel: if channel == "pinion" { Channel::PinionY } else { Channel::GearY },
+                shaft: if shaft == "gear" { Shaft::Gear } else { Shaft::Pinion },
+                pulses_per_rev: ppr,
+                revolutions: length_revs,
+                sample_rate_hz: fs,
+                speed_fluctuation: fluctuation,
+                fluctuation: match random_bandwidth {
+                    Some(b) => Fluctuation::Random { bandwidth_hz: b },
+                    None => Fluctuation::Sine {
+                        frequency_hz: fluctuation_hz,
+                    },
+                },
+                snr_db: snr_db.is_finite().then_some(snr_db),
+                tones: tone_list,
+                seed,
+                ..RigSettings::default()
+            };
+            let recs = crate::core::pipeline::rig_sweep(&s, &revs, &rig)?;
+            let mut text = String::new();
+            for (rv, r) in revs.iter().zip(&recs) {
+                let path = if revs.len() == 1 {
+                    out.clone()
+                } else {
+                    let stem = out.file_stem().and_then(|x| x.to_str()).unwrap_or("rig");
+                    let ext = out.extension().and_then(|x| x.to_str()).unwrap_or("csv");
+                    out.with_file_name(format!("{stem}-{rv}.{ext}"))
+                };
+                let wav = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("wav"));
+                let res = std::fs::File::create(&path)
+                    .map_err(|e| e.to_string())
+                    .and_then(|f| {
+                        if wav {
+                            crate::core::recording::write_wav(std::io::BufWriter::new(f), &r.recording)
+                                .map_err(|e| e.to_string())
+                        } else {
+                            crate::core::recording::write_csv(f, &r.recording).map_err(|e| e.to_string())
+                        }
+                    });
+                res.map_err(|e| bad(format!("cannot write {}: {e}", path.display())))?;
+                text.push_str(&format!(
+                    "{}: {} samples at {} Hz, {:.1} rpm tach shaft ({} teeth, {} pulses/rev), noise σ {:.4} m/s²; TSA with --ppr {} --teeth {}{}\n",
+                    path.display(),
+                    r.recording.vibration.len(),
+                    r.recording.sample_rate,
+                    r.mean_speed_rpm,
+                    r.shaft_teeth,
+                    r.pulses_per_rev,
+                    r.noise_sigma,
+                    r.pulses_per_rev,
+                    r.shaft_teeth,
+                    if wav { " --format wav --vib-col 0 --tach-col 1" } else { " --time-col 0 --vib-col 1 --tach-col 2" },
+                ));
+            }
+            Ok(text)
+        }),
         Command::Scenario { input } => input.load().map_err(GearwearError::from).and_then(|s| {
             crate::core::validate(&s)?;
             Ok(s.to_toml_string())
@@ -415,40 +566,56 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn run_tsa(
-    input: &std::path::Path,
+struct TsaArgs {
+    input: PathBuf,
+    format: String,
     fs: Option<f64>,
     time_col: Option<usize>,
     vib_col: usize,
     tach_col: Option<usize>,
-    pulses: Option<&std::path::Path>,
-    ppr: usize,
+    phm_channel: String,
+    pulses: Option<PathBuf>,
+    ppr: Option<usize>,
     teeth: u32,
-    samples_per_rev: usize,
+    samples_per_rev: Option<usize>,
+    max_revs: Option<usize>,
+    interpolation: String,
     json: bool,
-) -> Result<String, GearwearError> {
-    use crate::core::recording::{CsvLayout, read_csv};
-    use crate::core::tsa::{
-        Interpolation, crest_factor, kurtosis, order_amplitude, pulse_times, rms,
-        synchronous_average,
+}
+
+fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
+    use crate::core::recording::{
+        CsvLayout, PHM09_PULSES_PER_REV, Phm09Channel, read_csv, read_phm09, read_wav,
     };
-    let bad = |m: String| GearwearError::Scenario(ScenarioError::Parse(m));
+    use crate::core::tsa::Interpolation;
+    use crate::core::tsa_report::{TsaSettings, analyse};
+    let bad = GearwearError::Input;
+    let input = &a.input;
     let file = std::fs::File::open(input)
         .map_err(|e| bad(format!("cannot read {}: {e}", input.display())))?;
-    let rec = read_csv(
-        file,
-        &CsvLayout {
-            time_col,
-            vib_col,
-            tach_col,
-            sample_rate: fs,
-        },
-    )
+    let rec = match a.format.as_str() {
+        "phm09" => read_phm09(
+            file,
+            if a.phm_channel == "output" {
+                Phm09Channel::Output
+            } else {
+                Phm09Channel::Input
+            },
+        ),
+        "wav" => read_wav(file, a.vib_col, a.tach_col),
+        _ => read_csv(
+            file,
+            &CsvLayout {
+                time_col: a.time_col,
+                vib_col: a.vib_col,
+                tach_col: a.tach_col,
+                sample_rate: a.fs,
+            },
+        ),
+    }
     .map_err(|e| bad(format!("{}: {e}", input.display())))?;
-    let mut warnings = Vec::new();
-    let p = match (pulses, &rec.tach) {
-        (Some(path), _) => {
+    let pulse_list = match &a.pulses {
+        Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| bad(format!("cannot read {}: {e}", path.display())))?;
             let mut v = Vec::new();
@@ -457,66 +624,50 @@ fn run_tsa(
                 if l.is_empty() || l.starts_with('#') {
                     continue;
                 }
-                v.push(l.parse::<f64>().map_err(|_| {
-                    bad(format!(
-                        "{} line {}: `{l}` is not a time in s",
-                        path.display(),
-                        i + 1
-                    ))
-                })?);
+                v.push(
+                    l.parse::<f64>()
+                        .ok()
+                        .filter(|t| t.is_finite())
+                        .ok_or_else(|| {
+                            bad(format!(
+                                "{} line {}: `{l}` is not a time in s",
+                                path.display(),
+                                i + 1
+                            ))
+                        })?,
+                );
             }
-            v
+            Some(v)
         }
-        (None, Some(tach)) => {
-            let (lo, hi) = tach
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                    (a.min(v), b.max(v))
-                });
-            if hi.is_nan() || lo.is_nan() || hi <= lo {
-                return Err(bad("the tach column is constant: no pulses".into()));
-            }
-            let (l, h) = (lo + 0.3 * (hi - lo), lo + 0.7 * (hi - lo));
-            warnings.push(format!(
-                "tach thresholds {l:.4} / {h:.4} (30 % / 70 % of the tach range)"
-            ));
-            pulse_times(tach, rec.sample_rate, l, h).map_err(|e| bad(e.to_string()))?
-        }
-        (None, None) => return Err(bad("give --tach-col or --pulses".into())),
+        None => None,
     };
-    let r = synchronous_average(
-        &rec.vibration,
-        rec.sample_rate,
-        &p,
-        ppr,
-        samples_per_rev,
-        None,
-        Interpolation::Cubic,
-    )
-    .map_err(|e| bad(e.to_string()))?;
-    let harm: Vec<f64> = (1..=3)
-        .map(|h| order_amplitude(&r.average, h * teeth as usize))
-        .collect();
-    let rev_times: Vec<f64> = p
-        .windows(ppr + 1)
-        .step_by(ppr)
-        .map(|w| w[ppr] - w[0])
-        .collect();
-    let rpm = |dt: f64| 60.0 / dt;
-    let (mut smin, mut smax) = (f64::INFINITY, 0.0f64);
-    for &dt in &rev_times {
-        smin = smin.min(rpm(dt));
-        smax = smax.max(rpm(dt));
-    }
-    let mean_rpm = r.mean_speed_rev_s * 60.0;
-    let peak = r.average.iter().map(|v| v.abs()).fold(0.0, f64::max);
-    if json {
+    let settings = TsaSettings {
+        pulses_per_rev: a.ppr.unwrap_or(if a.format == "phm09" {
+            PHM09_PULSES_PER_REV
+        } else {
+            1
+        }),
+        teeth: a.teeth,
+        samples_per_rev: a.samples_per_rev,
+        max_revolutions: a.max_revs,
+        interpolation: match a.interpolation.as_str() {
+            "linear" => Interpolation::Linear,
+            "sinc" => Interpolation::Sinc,
+            _ => Interpolation::Cubic,
+        },
+        ..TsaSettings::default()
+    };
+    let r = analyse(&rec, pulse_list.as_deref(), &settings, None)
+        .map_err(|e| bad(format!("{}: {e}", input.display())))?;
+    let warnings: Vec<String> = r.warnings.iter().map(|w| w.message.clone()).collect();
+    if a.json {
         let v = json!({
-            "revolutions_averaged": r.revolutions,
+            "revolutions_averaged": r.revolutions_averaged,
             "samples_per_rev": r.samples_per_rev,
-            "mesh_harmonics": harm,
-            "indicators": { "rms": rms(&r.average), "peak": peak, "crest_factor": crest_factor(&r.average), "kurtosis": kurtosis(&r.average) },
-            "speed_rpm": { "mean": mean_rpm, "min": smin, "max": smax },
+            "pulses": r.pulses,
+            "mesh_harmonics": r.mesh_harmonics,
+            "indicators": r.indicators,
+            "speed_rpm": r.speed_rpm,
             "warnings": warnings,
         });
         Ok(format!(
@@ -524,26 +675,32 @@ fn run_tsa(
             serde_json::to_string_pretty(&v).unwrap_or_default()
         ))
     } else {
-        Ok(format!(
-            "TSA of {}: {} revolutions × {} samples, speed {:.1} rpm (min {:.1}, max {:.1})\nmesh harmonics 1x {:.5} 2x {:.5} 3x {:.5}\nRMS {:.5}  peak {:.5}  crest {:.3}  kurtosis {:.3}\n{}",
+        use std::fmt::Write as _;
+        let mut t = format!(
+            "TSA of {}: {} revolutions × {} samples, speed {:.1} rpm (min {:.1}, max {:.1})\nmesh harmonics 1x {:.5} 2x {:.5} 3x {:.5}\n",
             input.display(),
-            r.revolutions,
+            r.revolutions_averaged,
             r.samples_per_rev,
-            mean_rpm,
-            smin,
-            smax,
-            harm[0],
-            harm[1],
-            harm[2],
-            rms(&r.average),
-            peak,
-            crest_factor(&r.average),
-            kurtosis(&r.average),
-            warnings
-                .iter()
-                .map(|w| format!("note: {w}\n"))
-                .collect::<String>()
-        ))
+            r.speed_rpm.mean,
+            r.speed_rpm.min,
+            r.speed_rpm.max,
+            r.mesh_harmonics[0],
+            r.mesh_harmonics[1],
+            r.mesh_harmonics[2],
+        );
+        for (name, v) in r.indicators.table() {
+            let _ = writeln!(
+                t,
+                "{name:<15} {}",
+                v.map_or("undefined (no variation)".to_string(), |x| format!(
+                    "{x:.5}"
+                ))
+            );
+        }
+        for w in &warnings {
+            let _ = writeln!(t, "note: {w}");
+        }
+        Ok(t)
     }
 }
 

@@ -30,12 +30,19 @@
 //! smooth case by the test suite. The step must resolve the highest natural frequency
 //! (a warning is given below 20 steps per period); a diverging state is reported as an error.
 //!
+//! **Outputs**: every D-th step is an output sample (D = step rate / output rate). The
+//! accelerations pass through the anti-alias FIR of [`crate::core::decimation`] first (flat to
+//! 0.35 f_o, 80 dB down from 0.65 f_o), so the stiffness-jump content far above the output
+//! band does not fold onto the mesh harmonics; the other outputs (angles, speeds, δ, forces, μ,
+//! k_m) are point samples.
+//!
 //! **Friction table**: μ_j is evaluated from the Xu 2007 regression at the quasi-static Hertz
 //! pressure of the pair at each engagement point (not at the instantaneous dynamic load), which
 //! keeps transcendental functions out of the time loop; with the dynamic load within a few
 //! percent of the static one, μ (≈ linear in P_h) changes by the same few percent.
 
 use crate::core::contact::ContactAnalysis;
+use crate::core::decimation::antialias_taps;
 use crate::core::error::Warning;
 use crate::core::friction::{FrictionInput, xu2007};
 use crate::core::geometry::GearPair;
@@ -654,16 +661,26 @@ pub fn simulate_from(
     let mut n_power = 0usize;
     let mut lost = 0usize;
     let total = n_transient + n_keep;
-    for step in 0..=total {
-        if step >= n_transient && (step - n_transient).is_multiple_of(every) {
+    // anti-alias FIR on the accelerations (core::decimation), centred on each output step:
+    // the ring holds the last 2H+1 step accelerations; the filtered value of output step c is
+    // formed H steps later, so the run goes H steps past the last output.
+    let taps = antialias_taps(every);
+    let half = (taps.len() - 1) / 2;
+    let ring_len = taps.len();
+    let mut ring = vec![[0.0f64; 4]; ring_len];
+    let total_ext = total + half;
+    for step in 0..=total_ext {
+        p.rhs(&pk, &s, &mut k1, &mut mv, false);
+        let acc = [k1[12], k1[13], k1[14], k1[15]];
+        if step == 0 {
+            ring.iter_mut().for_each(|r| *r = acc); // history before the start: the first value
+        }
+        ring[step % ring_len] = acc;
+        if step <= total && step >= n_transient && (step - n_transient).is_multiple_of(every) {
             let mut ds = [0.0; 16];
             p.rhs(&pk, &s, &mut ds, &mut mv, true);
             r.time_s.push((step - n_transient) as f64 * dt);
             r.pinion_angle_rad.push(s[1]);
-            r.accel_pinion_x.push(ds[12]);
-            r.accel_pinion_y.push(ds[13]);
-            r.accel_gear_x.push(ds[14]);
-            r.accel_gear_y.push(ds[15]);
             r.dte_m.push(mv.delta);
             r.mesh_force_n.push(mv.mesh_force);
             r.pair_force_n.push(mv.pair_force);
@@ -688,10 +705,26 @@ pub fn simulate_from(
             power.mesh_w += mv.mesh_power;
             n_power += 1;
         }
-        if step == total {
+        if step >= half {
+            let c = step - half;
+            if c <= total && c >= n_transient && (c - n_transient).is_multiple_of(every) {
+                let mut f = [0.0f64; 4];
+                // ring slot of step c − H + m is (c − H + m) mod L = (step + 1 + m) mod L
+                for (m, t) in taps.iter().enumerate() {
+                    let v = &ring[(step + 1 + m) % ring_len];
+                    for q in 0..4 {
+                        f[q] += t * v[q];
+                    }
+                }
+                r.accel_pinion_x.push(f[0]);
+                r.accel_pinion_y.push(f[1]);
+                r.accel_gear_x.push(f[2]);
+                r.accel_gear_y.push(f[3]);
+            }
+        }
+        if step == total_ext {
             break;
         }
-        p.rhs(&pk, &s, &mut k1, &mut mv, false);
         for i in 0..16 {
             tmp[i] = s[i] + 0.5 * dt * k1[i];
         }

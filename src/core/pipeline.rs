@@ -27,6 +27,9 @@ pub enum GearwearError {
     /// The dynamic simulation failed (e.g. diverged).
     #[error(transparent)]
     Dynamics(#[from] DynamicsError),
+    /// A recording, a setting or a file given on the command line is unusable (exit code 2).
+    #[error("{0}")]
+    Input(String),
 }
 
 impl GearwearError {
@@ -34,7 +37,9 @@ impl GearwearError {
     pub fn is_input_error(&self) -> bool {
         matches!(
             self,
-            GearwearError::Scenario(_) | GearwearError::Wear(WearError::BadCheckpoints(_))
+            GearwearError::Scenario(_)
+                | GearwearError::Input(_)
+                | GearwearError::Wear(WearError::BadCheckpoints(_))
         )
     }
 }
@@ -266,4 +271,42 @@ pub fn simulate_sweep(
         states,
         warnings,
     })
+}
+
+/// Error of a virtual-rig run.
+impl From<crate::core::rig::RigError> for GearwearError {
+    fn from(e: crate::core::rig::RigError) -> Self {
+        match e {
+            crate::core::rig::RigError::TooShort(_) => {
+                GearwearError::Dynamics(DynamicsError::BadSetting {
+                    field: "duration",
+                    value: f64::NAN,
+                    allowed: "at least one whole pinion revolution for the rig",
+                })
+            }
+            e => GearwearError::Input(e.to_string()),
+        }
+    }
+}
+
+/// Virtual-rig recordings of the wear checkpoints at `revolutions`: each checkpoint is
+/// simulated at an output rate of at least twice the rig's sample rate (so the rig resamples a
+/// signal that holds everything it can record), then recorded (see [`crate::core::rig`]).
+pub fn rig_sweep(
+    s: &Scenario,
+    revolutions: &[f64],
+    rig: &crate::core::rig::RigSettings,
+) -> Result<Vec<crate::core::rig::RigRecording>, GearwearError> {
+    let (pair, _) = validate(s)?;
+    let wear = wear_run(s, revolutions)?;
+    let rate = s.numerics.output_rate.max(2.0 * rig.sample_rate_hz);
+    let opts = dynamics_options(s, None, Some(rate));
+    let teeth = [pair.pinion.teeth, pair.gear.teeth];
+    wear.checkpoints
+        .iter()
+        .map(|cp| {
+            let st = simulate_state(s, &pair, cp, &opts)?;
+            Ok(crate::core::rig::record(&st.signals, teeth, rig)?)
+        })
+        .collect()
 }

@@ -79,7 +79,7 @@ pub fn to_db(a: f64, reference: f64) -> f64 {
 
 /// Six-point Lagrange (quintic) interpolation of uniform samples `y` at fractional index u.
 /// Amplitude error for a sine with ≥ 8 samples per period: < 0.1 % (0.02 % at 10 samples).
-fn lagrange6(y: &[f64], u: f64) -> f64 {
+pub(crate) fn lagrange6(y: &[f64], u: f64) -> f64 {
     let n = y.len();
     if n < 6 {
         let i = (u.floor().max(0.0) as usize).min(n - 2);
@@ -105,6 +105,13 @@ fn lagrange6(y: &[f64], u: f64) -> f64 {
 /// Resamples `x` (uniform in time) at `per_rev` equal steps of the shaft angle `angle` [rad]
 /// (monotonic increasing, same length) over as many whole revolutions as fit; returns the
 /// resampled signal and the number of revolutions M.
+///
+/// The angle is used as a once-per-revolution tachometer would be: the instants t_k at which
+/// it passes a₀ + 2πk are found (linear interpolation between samples), and inside each
+/// revolution the phase is taken linear in time, t_{k,j} = t_k + (j/N_s)(t_{k+1} − t_k). The
+/// shaft's own torsional vibration at the mesh frequency and above (and its aliases in the
+/// point-sampled angle) then does not phase-modulate the resampling, which it would if each
+/// target angle were inverted through the vibrating angle samples.
 pub fn angle_resample(x: &[f64], angle: &[f64], per_rev: usize) -> (Vec<f64>, usize) {
     let n = x.len().min(angle.len());
     if n < 4 || per_rev < 2 {
@@ -113,44 +120,123 @@ pub fn angle_resample(x: &[f64], angle: &[f64], per_rev: usize) -> (Vec<f64>, us
     let tau = std::f64::consts::TAU;
     let a0 = angle[0];
     let revs = ((angle[n - 1] - a0) / tau).floor() as usize;
-    let mut out = Vec::with_capacity(revs * per_rev);
+    // fractional sample index of each whole-revolution crossing
+    let mut marks = Vec::with_capacity(revs + 1);
     let mut j = 0usize;
-    for k in 0..revs * per_rev {
-        let target = a0 + tau * k as f64 / per_rev as f64;
+    for k in 0..=revs {
+        let target = a0 + tau * k as f64;
         while j + 2 < n && angle[j + 1] < target {
             j += 1;
         }
         let (aj, aj1) = (angle[j], angle[j + 1]);
-        let u = j as f64
-            + if aj1 > aj {
-                ((target - aj) / (aj1 - aj)).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-        out.push(lagrange6(&x[..n], u));
+        let frac = if aj1 > aj {
+            ((target - aj) / (aj1 - aj)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        marks.push(j as f64 + frac);
+    }
+    let mut out = Vec::with_capacity(revs * per_rev);
+    for k in 0..revs {
+        let (u0, u1) = (marks[k], marks[k + 1]);
+        for jj in 0..per_rev {
+            let u = u0 + (u1 - u0) * jj as f64 / per_rev as f64;
+            out.push(lagrange6(&x[..n], u));
+        }
     }
     (out, revs)
 }
 
-/// Amplitudes of mesh harmonics h = 1..=`count` of signal `x` with pinion angle `angle`,
-/// pinion teeth `z`, `per_rev` samples per revolution (see the module docs).
+/// Fractional sample index of each whole-revolution crossing a₀ + 2πk of `angle`, k = 0..=M.
+fn revolution_marks(angle: &[f64]) -> Vec<f64> {
+    let n = angle.len();
+    let tau = std::f64::consts::TAU;
+    let a0 = angle[0];
+    let revs = ((angle[n - 1] - a0) / tau).floor().max(0.0) as usize;
+    let mut marks = Vec::with_capacity(revs + 1);
+    let mut j = 0usize;
+    for k in 0..=revs {
+        let target = a0 + tau * k as f64;
+        while j + 2 < n && angle[j + 1] < target {
+            j += 1;
+        }
+        let (aj, aj1) = (angle[j], angle[j + 1]);
+        let frac = if aj1 > aj {
+            ((target - aj) / (aj1 - aj)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        marks.push(j as f64 + frac);
+    }
+    marks
+}
+
+/// Order tracking without interpolation of the signal, against a once-per-revolution tach:
+/// the instants at which the pinion angle passes a₀ + 2πk are found (linear interpolation of
+/// the angle samples), and the shaft phase φ [rev] between them is a cubic Hermite curve
+/// through those marks (slopes by centred differences), as a rig's TSA would build it. The
+/// body's own torsional vibration is deliberately *not* used as phase: at the mesh
+/// frequency and above it phase-modulates the large high-order content onto the mesh orders
+/// (on the default pair, using the raw angle turned a 2× of 0.10 m/s² into 0.74 m/s²).
+/// A_h = 2 |∫₀^M x e^{−i2π h z φ} dφ| / M is a sum over the samples themselves, each weighted
+/// by dφ/di. For a constant speed with a whole number of samples per revolution this is
+/// exactly the DFT bin, slow speed fluctuation is followed by the cubic phase, and no value
+/// between samples is ever needed, so the large content near the Nyquist frequency
+/// (the stiffness-jump response) cannot leak into the mesh orders through interpolation
+/// error (interpolating resampling gave 5–35 % errors on the default pair). `per_rev` is
+/// kept for the callers' N_s and unused.
 pub fn mesh_harmonics(x: &[f64], angle: &[f64], z: u32, per_rev: usize, count: usize) -> Vec<f64> {
-    let (y, revs) = angle_resample(x, angle, per_rev);
-    if revs == 0 {
+    let _ = per_rev;
+    let n = x.len().min(angle.len());
+    if n < 4 {
         return vec![0.0; count];
     }
-    let l = y.len();
-    let mut buf: Vec<Complex<f64>> = y.iter().map(|&v| Complex::new(v, 0.0)).collect();
-    FftPlanner::new().plan_fft_forward(l).process(&mut buf);
-    (1..=count)
-        .map(|h| {
-            let bin = h * z as usize * revs;
-            if bin < l / 2 {
-                2.0 * buf[bin].norm() / l as f64
-            } else {
-                0.0
-            }
+    let marks = revolution_marks(&angle[..n]);
+    let m = marks.len() - 1;
+    if m == 0 {
+        return vec![0.0; count];
+    }
+    let tau = std::f64::consts::TAU;
+    // slope dφ/du at each mark [rev per sample]: centred differences, one-sided at the ends
+    let slope: Vec<f64> = (0..=m)
+        .map(|k| {
+            let (a, b) = (k.saturating_sub(1), (k + 1).min(m));
+            (b - a) as f64 / (marks[b] - marks[a])
         })
+        .collect();
+    let mut acc = vec![(0.0f64, 0.0f64); count];
+    let mut wsum = 0.0;
+    for k in 0..m {
+        let (u0, u1) = (marks[k], marks[k + 1]);
+        let hk = u1 - u0;
+        if hk <= 0.0 {
+            continue;
+        }
+        let (d0, d1) = (slope[k] * hk, slope[k + 1] * hk);
+        let mut i = u0.ceil() as usize;
+        while (i as f64) < u1 && i < n {
+            // cubic Hermite φ(s) on s ∈ [0, 1) with φ(0) = 0, φ(1) = 1, φ'(0) = d0, φ'(1) = d1
+            let t = (i as f64 - u0) / hk;
+            let (t2, t3) = (t * t, t * t * t);
+            let phi = k as f64 + (-2.0 * t3 + 3.0 * t2) + d0 * (t3 - 2.0 * t2 + t) + d1 * (t3 - t2);
+            let dphi = ((-6.0 * t2 + 6.0 * t)
+                + d0 * (3.0 * t2 - 4.0 * t + 1.0)
+                + d1 * (3.0 * t2 - 2.0 * t))
+                / hk; // [rev per sample]
+            for (h, a) in acc.iter_mut().enumerate() {
+                let arg = tau * ((h + 1) as f64 * z as f64) * phi;
+                a.0 += dphi * x[i] * arg.cos();
+                a.1 -= dphi * x[i] * arg.sin();
+            }
+            wsum += dphi;
+            i += 1;
+        }
+    }
+    if wsum <= 0.0 {
+        return vec![0.0; count];
+    }
+    acc.iter()
+        .map(|(re, im)| 2.0 * (re * re + im * im).sqrt() / wsum)
         .collect()
 }
 
@@ -177,5 +263,47 @@ mod tests {
         let (_, a) = amplitude_spectrum(&x, fs, Window::FlatTop);
         let peak = a.iter().copied().fold(0.0, f64::max);
         assert!((peak - 3.0).abs() < 3.0 * 1.2e-3, "{peak}");
+    }
+}
+
+#[cfg(test)]
+mod order_tracking_tests {
+    use super::*;
+
+    /// Synchronous content only, at a speed with a non-integer number of samples per
+    /// revolution (810.6), with components near the Nyquist frequency 300–3000× larger than
+    /// the mesh harmonics: the harmonics come back within 1.5 % (a sum over samples of a
+    /// window that does not start and end on samples leaks O(1/N) of the large components;
+    /// 1.5 % of the 2× value is 5e-6 of the largest one). Interpolating resampling gave
+    /// errors of 5–35 % here.
+    #[test]
+    fn mesh_harmonics_ignore_large_near_nyquist_orders() {
+        let fs = 20_000.0;
+        let rev_hz = 25.0 * 0.987;
+        let n = 16_001;
+        let tau = std::f64::consts::TAU;
+        let comps = [
+            (19.0, 0.66),
+            (38.0, 0.10),
+            (57.0, 0.66),
+            (380.0, 300.0),
+            (342.0, 200.0),
+            (304.0, 100.0),
+            (7.0, 3.0),
+        ];
+        let x: Vec<f64> = (0..n)
+            .map(|i| {
+                let ph = rev_hz * i as f64 / fs;
+                comps
+                    .iter()
+                    .map(|(o, a)| a * (tau * o * ph + 0.1 * o).sin())
+                    .sum()
+            })
+            .collect();
+        let angle: Vec<f64> = (0..n).map(|i| tau * rev_hz * i as f64 / fs + 0.3).collect();
+        let h = mesh_harmonics(&x, &angle, 19, 1024, 3);
+        for (got, want) in h.iter().zip([0.66, 0.10, 0.66]) {
+            assert!((got / want - 1.0).abs() < 1.5e-2, "{h:?}");
+        }
     }
 }

@@ -8,6 +8,17 @@
 //!   steps t_{k,j} (phase k + j/N_s) with linear or cubic (Catmull–Rom) interpolation of the
 //!   signal, and the M revolutions are averaged: x̄_j = (1/M) Σ_k x(t_{k,j}). Asynchronous noise
 //!   falls as 1/√M (its variance as 1/M).
+//! * [`resampled_revolutions`]: the individual resampled revolutions (for overlays).
+//! * [`order_spectrum`]: order amplitudes of the averaged revolution (rustfft), 2|X_k|/N_s.
+//! * [`decompose`]: regular, residual and difference signals by zeroing orders of the FFT of the
+//!   average (PHM-BGU `SA_filtering.m` does the same): the **regular** signal keeps shaft orders
+//!   1..S, the mesh harmonics h·z and their sidebands h·z ± 1..B; the **residual** is the
+//!   average minus its mean, shaft orders and mesh harmonics (sidebands kept); the
+//!   **difference** is the residual minus the sidebands too.
+//! * [`speed_from_pulses`]: instantaneous speed per revolution from the pulse times.
+
+use rustfft::FftPlanner;
+use rustfft::num_complex::Complex;
 
 /// Interpolation of the signal at the resampling instants.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -16,6 +27,9 @@ pub enum Interpolation {
     Linear,
     /// Catmull–Rom cubic through four samples.
     Cubic,
+    /// Windowed sinc (Lanczos kernel, 8 lobes, 16 samples): near-exact for content up to
+    /// about 0.4 × the sample rate, where the cubic already loses several per cent.
+    Sinc,
 }
 
 /// Errors of the TSA chain.
@@ -31,6 +45,9 @@ pub enum TsaError {
         /// Allowed range in words.
         allowed: &'static str,
     },
+    /// No tach signal to take pulses from.
+    #[error("{0}")]
+    NoTach(String),
     /// Fewer pulses than one whole revolution needs.
     #[error("found {found} tach pulses; at least {needed} are needed for one whole revolution")]
     TooFewPulses {
@@ -101,7 +118,147 @@ fn sample_at(x: &[f64], u: f64, how: Interpolation) -> f64 {
                 + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t * t
                 + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t * t * t)
         }
+        Interpolation::Sinc => lanczos(x, i, t),
     }
+}
+
+/// Lanczos-8 interpolation at sample i + t (t in [0, 1]): Σ_k x_k L(u − k) over the 16
+/// nearest samples, L(d) = sinc(d)·sinc(d/8), weights normalised to sum 1 (so a constant is
+/// exact); samples beyond the ends are clamped to the end values.
+fn lanczos(x: &[f64], i: usize, t: f64) -> f64 {
+    const A: isize = 8;
+    if t == 0.0 {
+        return x[i];
+    }
+    let n = x.len() as isize;
+    let pi = std::f64::consts::PI;
+    // sin(π(t − k)) = ±sin(πt): one sine for all taps, and sin(π(t − k)/8) by recurrence-free
+    // direct evaluation of the 16 window terms
+    let s_t = (pi * t).sin();
+    let (mut sum, mut wsum) = (0.0, 0.0);
+    for k in (1 - A)..=A {
+        let d = t - k as f64;
+        let sign = if k.rem_euclid(2) == 0 { 1.0 } else { -1.0 };
+        let w = sign * s_t / (pi * d) * (pi * d / A as f64).sin() / (pi * d / A as f64);
+        let idx = (i as isize + k).clamp(0, n - 1) as usize;
+        sum += w * x[idx];
+        wsum += w;
+    }
+    sum / wsum
+}
+
+/// Resamples whole revolution `k` (0-based, counted from the first pulse) at N_s equal angle
+/// steps, handing (j, x(t_{k,j})) to `sink`. `p` must hold pulses up to (k+1)·ppr.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn resample_revolution(
+    x: &[f64],
+    fs: f64,
+    p: &[f64],
+    ppr: usize,
+    k: usize,
+    how: Interpolation,
+    mut sink: impl FnMut(usize, f64),
+    samples_per_rev: usize,
+) {
+    let step = ppr as f64 / samples_per_rev as f64;
+    for j in 0..samples_per_rev {
+        // phase in pulses from the first pulse: k·ppr + j·ppr/N_s
+        let phase = (k * ppr) as f64 + j as f64 * step;
+        let i = (phase.floor() as usize).min(p.len() - 2);
+        let frac = phase - i as f64;
+        let t = p[i] + frac * (p[i + 1] - p[i]);
+        sink(j, sample_at(x, t * fs, how));
+    }
+}
+
+/// Pulses inside the record (0 ≤ t ≤ last sample), checked strictly increasing, and the number
+/// of whole revolutions they span.
+fn usable_pulses(
+    x_len: usize,
+    fs: f64,
+    pulses: &[f64],
+    ppr: usize,
+) -> Result<(Vec<f64>, usize), TsaError> {
+    let t_end = (x_len.max(1) - 1) as f64 / fs;
+    let p: Vec<f64> = pulses
+        .iter()
+        .copied()
+        .filter(|t| t.is_finite() && *t >= 0.0 && *t <= t_end)
+        .collect();
+    if p.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(TsaError::BadSetting {
+            field: "pulse times",
+            value: f64::NAN,
+            allowed: "strictly increasing",
+        });
+    }
+    let whole = p.len().saturating_sub(1) / ppr.max(1);
+    if whole == 0 {
+        return Err(TsaError::TooFewPulses {
+            found: p.len(),
+            needed: ppr + 1,
+        });
+    }
+    Ok((p, whole))
+}
+
+/// The first `count` whole revolutions resampled one by one (same resampling as
+/// [`synchronous_average`]), for an overlay of revolutions on their average.
+#[allow(clippy::too_many_arguments)]
+pub fn resampled_revolutions(
+    x: &[f64],
+    fs: f64,
+    pulses: &[f64],
+    ppr: usize,
+    samples_per_rev: usize,
+    count: usize,
+    how: Interpolation,
+) -> Result<Vec<Vec<f64>>, TsaError> {
+    if !(fs.is_finite() && fs > 0.0) || ppr == 0 || samples_per_rev < 4 || x.len() < 4 {
+        return Err(TsaError::BadSetting {
+            field: "resampling settings",
+            value: f64::NAN,
+            allowed: "fs > 0, ppr ≥ 1, N_s ≥ 4, ≥ 4 samples",
+        });
+    }
+    let (p, whole) = usable_pulses(x.len(), fs, pulses, ppr)?;
+    Ok((0..count.min(whole))
+        .map(|k| {
+            let mut rev = vec![0.0; samples_per_rev];
+            resample_revolution(x, fs, &p, ppr, k, how, |j, v| rev[j] = v, samples_per_rev);
+            rev
+        })
+        .collect())
+}
+
+/// Average of whole revolutions `revs` (0-based, counted from the first pulse); the range is
+/// cut to the revolutions the record holds [unit of x].
+pub fn average_of_revolutions(
+    x: &[f64],
+    fs: f64,
+    pulses: &[f64],
+    ppr: usize,
+    samples_per_rev: usize,
+    revs: std::ops::Range<usize>,
+    how: Interpolation,
+) -> Result<Vec<f64>, TsaError> {
+    if !(fs.is_finite() && fs > 0.0) || ppr == 0 || samples_per_rev < 4 || x.len() < 4 {
+        return Err(TsaError::BadSetting {
+            field: "resampling settings",
+            value: f64::NAN,
+            allowed: "fs > 0, ppr ≥ 1, N_s ≥ 4, ≥ 4 samples",
+        });
+    }
+    let (p, whole) = usable_pulses(x.len(), fs, pulses, ppr)?;
+    let revs = revs.start.min(whole)..revs.end.min(whole);
+    let m = revs.len().max(1) as f64;
+    let mut avg = vec![0.0; samples_per_rev];
+    for k in revs {
+        resample_revolution(x, fs, &p, ppr, k, how, |j, v| avg[j] += v, samples_per_rev);
+    }
+    avg.iter_mut().for_each(|a| *a /= m);
+    Ok(avg)
 }
 
 /// Averages `max_revs` (or all whole) revolutions of signal `x` (sampled at `fs` [Hz], time 0
@@ -144,38 +301,11 @@ pub fn synchronous_average(
             allowed: "at least 4 samples",
         });
     }
-    // pulses inside the record, increasing
-    let t_end = (x.len() - 1) as f64 / fs;
-    let p: Vec<f64> = pulses
-        .iter()
-        .copied()
-        .filter(|t| t.is_finite() && *t >= 0.0 && *t <= t_end)
-        .collect();
-    if p.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(TsaError::BadSetting {
-            field: "pulse times",
-            value: f64::NAN,
-            allowed: "strictly increasing",
-        });
-    }
-    let whole = p.len().saturating_sub(1) / ppr;
-    if whole == 0 {
-        return Err(TsaError::TooFewPulses {
-            found: p.len(),
-            needed: ppr + 1,
-        });
-    }
+    let (p, whole) = usable_pulses(x.len(), fs, pulses, ppr)?;
     let m = max_revs.map_or(whole, |r| r.min(whole)).max(1);
     let mut avg = vec![0.0; samples_per_rev];
     for k in 0..m {
-        for (j, a) in avg.iter_mut().enumerate() {
-            // phase in pulses from the first pulse: k·ppr + j·ppr/N_s
-            let phase = (k * ppr) as f64 + j as f64 * ppr as f64 / samples_per_rev as f64;
-            let i = (phase.floor() as usize).min(p.len() - 2);
-            let frac = phase - i as f64;
-            let t = p[i] + frac * (p[i + 1] - p[i]);
-            *a += sample_at(x, t * fs, how);
-        }
+        resample_revolution(x, fs, &p, ppr, k, how, |j, v| avg[j] += v, samples_per_rev);
     }
     for a in &mut avg {
         *a /= m as f64;
@@ -188,32 +318,7 @@ pub fn synchronous_average(
     })
 }
 
-/// Kurtosis E[(x − x̄)⁴] / σ⁴ [-] (3 for Gaussian noise, 1.5 for a sine).
-pub fn kurtosis(x: &[f64]) -> f64 {
-    let n = x.len() as f64;
-    let m = x.iter().sum::<f64>() / n;
-    let (mut m2, mut m4) = (0.0, 0.0);
-    for v in x {
-        let d = (v - m) * (v - m);
-        m2 += d;
-        m4 += d * d;
-    }
-    (m4 / n) / (m2 / n).powi(2)
-}
-
-/// RMS about the mean [unit of x].
-pub fn rms(x: &[f64]) -> f64 {
-    let n = x.len() as f64;
-    let m = x.iter().sum::<f64>() / n;
-    (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / n).sqrt()
-}
-
-/// Crest factor: peak |x − x̄| over RMS [-] (√2 for a sine).
-pub fn crest_factor(x: &[f64]) -> f64 {
-    let n = x.len() as f64;
-    let m = x.iter().sum::<f64>() / n;
-    x.iter().map(|v| (v - m).abs()).fold(0.0, f64::max) / rms(x)
-}
+pub use crate::core::indicators::{crest_factor, kurtosis, rms};
 
 /// Amplitude of shaft order `order` in one averaged revolution: 2|X_order|/N_s (single DFT
 /// bin); 0 at or above the Nyquist order N_s/2 [unit of the average].
@@ -229,4 +334,130 @@ pub fn order_amplitude(average: &[f64], order: usize) -> f64 {
         im -= v * a.sin();
     }
     2.0 * (re * re + im * im).sqrt() / n
+}
+
+/// Order amplitudes of one averaged revolution by FFT (rustfft): entry k is the amplitude of
+/// shaft order k, 2|X_k|/N_s (|X_0|/N_s for the mean), k = 0..=N_s/2 [unit of the average].
+pub fn order_spectrum(average: &[f64]) -> Vec<f64> {
+    let n = average.len();
+    if n < 2 {
+        return vec![];
+    }
+    let mut buf: Vec<Complex<f64>> = average.iter().map(|&v| Complex::new(v, 0.0)).collect();
+    FftPlanner::new().plan_fft_forward(n).process(&mut buf);
+    (0..=n / 2)
+        .map(|k| {
+            let a = buf[k].norm() / n as f64;
+            if k == 0 || (n.is_multiple_of(2) && k == n / 2) {
+                a
+            } else {
+                2.0 * a
+            }
+        })
+        .collect()
+}
+
+/// Which orders [`decompose`] treats as regular.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct DecomposeSettings {
+    /// Mesh order z (teeth on the averaged shaft) [-].
+    pub mesh_order: usize,
+    /// Shaft orders 1..=S removed from the residual [-].
+    pub shaft_orders: usize,
+    /// Sidebands h·z ± 1..=B about every mesh harmonic removed from the difference signal [-].
+    pub sideband_orders: usize,
+}
+
+/// Regular, residual and difference signals of one averaged revolution [unit of the average].
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Decomposition {
+    /// Shaft orders, mesh harmonics and their sidebands only.
+    pub regular: Vec<f64>,
+    /// Average minus mean, shaft orders and mesh harmonics.
+    pub residual: Vec<f64>,
+    /// Residual minus the sidebands.
+    pub difference: Vec<f64>,
+}
+
+/// Splits an averaged revolution into regular, residual and difference signals by zeroing
+/// orders of its FFT (both the positive and the mirrored negative order).
+pub fn decompose(average: &[f64], settings: &DecomposeSettings) -> Result<Decomposition, TsaError> {
+    let n = average.len();
+    let z = settings.mesh_order;
+    if z == 0 || z >= n / 2 {
+        return Err(TsaError::BadSetting {
+            field: "mesh order",
+            value: z as f64,
+            allowed: "≥ 1 and below half the samples per revolution",
+        });
+    }
+    // class of each order 0..=n/2: 0 = other, 1 = shaft/mesh (removed from residual), 2 = sideband
+    let half = n / 2;
+    let mut class = vec![0u8; half + 1];
+    class[0] = 1;
+    for c in class
+        .iter_mut()
+        .take(settings.shaft_orders.min(half) + 1)
+        .skip(1)
+    {
+        *c = 1;
+    }
+    let mut h = z;
+    while h <= half {
+        class[h] = 1;
+        for b in 1..=settings.sideband_orders {
+            for k in [h.checked_sub(b), Some(h + b)].into_iter().flatten() {
+                if k <= half && class[k] == 0 {
+                    class[k] = 2;
+                }
+            }
+        }
+        h += z;
+    }
+    let mut spec: Vec<Complex<f64>> = average.iter().map(|&v| Complex::new(v, 0.0)).collect();
+    let mut planner = FftPlanner::new();
+    planner.plan_fft_forward(n).process(&mut spec);
+    let inverse = planner.plan_fft_inverse(n);
+    let order_of = |i: usize| if i <= half { i } else { n - i };
+    let build = |keep: &dyn Fn(u8) -> bool| {
+        let mut b: Vec<Complex<f64>> = spec
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let cl = class[order_of(i)];
+                if i != 0 && keep(cl) {
+                    *c
+                } else {
+                    Complex::new(0.0, 0.0)
+                }
+            })
+            .collect();
+        inverse.process(&mut b);
+        b.iter().map(|c| c.re / n as f64).collect::<Vec<f64>>()
+    };
+    Ok(Decomposition {
+        regular: build(&|c| c >= 1),
+        residual: build(&|c| c != 1),
+        difference: build(&|c| c == 0),
+    })
+}
+
+/// Amplitudes of mesh harmonics 1..=count from an order spectrum (0 beyond its end) [unit].
+pub fn mesh_harmonics(orders: &[f64], mesh_order: usize, count: usize) -> Vec<f64> {
+    (1..=count)
+        .map(|h| orders.get(h * mesh_order).copied().unwrap_or(0.0))
+        .collect()
+}
+
+/// Speed of each whole revolution from the pulse times: (mid time [s], speed [rpm]).
+pub fn speed_from_pulses(pulses: &[f64], ppr: usize) -> Vec<(f64, f64)> {
+    if ppr == 0 {
+        return vec![];
+    }
+    pulses
+        .windows(ppr + 1)
+        .step_by(ppr)
+        .filter(|w| w[ppr] > w[0])
+        .map(|w| (0.5 * (w[0] + w[ppr]), 60.0 / (w[ppr] - w[0])))
+        .collect()
 }
