@@ -12,8 +12,8 @@ const MESH: [f64; 3] = [2.0, 0.8, 0.3];
 /// A steady, exactly revolution-periodic stand-in for a simulated response: mesh harmonics
 /// `MESH` [m/s²] of ÿ_g on a 19-tooth pinion at 1500 rpm, 100 kHz, 20 revolutions, plus a
 /// large 26th mesh harmonic (12.35 kHz, the size the default pair's stiffness jumps excite).
-/// The model's own response is not exactly periodic per revolution (see the note in
-/// core::rig), so the rig chain is validated on this known signal.
+/// A known signal lets the tolerances be tight; the model's own response goes through the
+/// rig in `rig_records_the_model_response`.
 fn healthy_state() -> (Scenario, SimulatedState) {
     let s = Scenario::default();
     let (pair, _) = validate(&s).unwrap();
@@ -214,5 +214,49 @@ fn bad_rig_settings_are_errors() {
     ] {
         let e = record(&st.signals, teeth, &bad).unwrap_err();
         assert!(e.to_string().contains("must be"), "{e}");
+    }
+}
+
+/// The default pair's simulated response (friction on) through `rig_sweep` (simulated at
+/// 100 kHz for a 50 kHz rig), no fluctuation or noise: the TSA gives back the model's own
+/// mesh harmonics within 3 % (measured 1.2 %, 0.2 %, 0.02 %: the stiffness-jump content at
+/// the 26th–30th mesh harmonic is ~600× the 1× and is resampled twice, by the rig's angle
+/// table and by the TSA).
+#[test]
+fn rig_records_the_model_response() {
+    let s = Scenario::default();
+    let rig = RigSettings {
+        speed_fluctuation: 0.0,
+        snr_db: None,
+        revolutions: 60.0,
+        ..RigSettings::default()
+    };
+    let recs = gearwear::core::pipeline::rig_sweep(&s, &[0.0], &rig).unwrap();
+    let r = analyse(
+        &recs[0].recording,
+        None,
+        &TsaSettings {
+            teeth: s.gear.teeth_pinion,
+            ..TsaSettings::default()
+        },
+        None,
+    )
+    .unwrap();
+    let (pair, _) = validate(&s).unwrap();
+    let wear = gearwear::core::wear_run(&s, &[0.0]).unwrap();
+    let st = simulate_state(
+        &s,
+        &pair,
+        &wear.checkpoints[0],
+        &dynamics_options(&s, None, None),
+    )
+    .unwrap();
+    for h in 0..3 {
+        let (a, m) = (r.mesh_harmonics[h], st.harmonics_gear_y[h]);
+        assert!(
+            (a / m - 1.0).abs() < 0.03,
+            "{}x: TSA {a} vs model {m}",
+            h + 1
+        );
     }
 }

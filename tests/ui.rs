@@ -234,3 +234,39 @@ fn the_wear_result_is_handed_out_before_the_dynamics() {
         done.wear.checkpoints.last().unwrap().pinion.max_depth_m
     );
 }
+
+/// The TSA view on the virtual rig: the summary names M and N_s, the indicator table shows,
+/// the trend over the checkpoints is built; then a dropped-in recording (the CSV sample)
+/// switches the source and is analysed; a broken file gives its message, not a panic.
+#[test]
+fn tsa_view_on_the_rig_and_on_a_recording() {
+    let mut app = quick_app();
+    let ctx = egui::Context::default();
+    app.wait_for_wear(&ctx);
+    app.view.tab = gearwear::app::Tab::Tsa;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    settle(&mut h);
+    h.get_by_label_contains("revolutions × ");
+    h.get_by_label("FM4");
+    h.get_by_label("NA4");
+    assert_eq!(
+        h.state().computed.tsa.trend.len(),
+        gearwear::app::jobs::APP_INTERVALS + 1
+    );
+    let bytes = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/rig_sample.csv"
+    ))
+    .unwrap();
+    h.state_mut().open_recording("rig_sample.csv", bytes);
+    h.state_mut().view.tsa.file_teeth = 19;
+    settle(&mut h);
+    h.get_by_label_contains("recording rig_sample.csv");
+    h.get_by_label_contains("revolutions × ");
+    h.state_mut()
+        .open_recording("broken.wav", b"RIFF----WAVEnope".to_vec());
+    settle(&mut h);
+    h.get_by_label_contains("broken.wav: WAV:");
+}

@@ -41,6 +41,8 @@ pub enum Tab {
     Wear,
     /// Time signals, spectrum and mesh harmonics of the dynamic model.
     Dynamics,
+    /// Time Synchronous Averaging and condition indicators (virtual rig or recording).
+    Tsa,
 }
 
 /// View settings that persist with the scenario.
@@ -69,6 +71,8 @@ pub struct ViewOptions {
     pub channel: views::Channel,
     /// Dynamics view: plot the second signal over one mesh cycle.
     pub one_cycle: bool,
+    /// TSA view settings.
+    pub tsa: views::tsa::TsaOptions,
 }
 
 impl Default for ViewOptions {
@@ -85,6 +89,7 @@ impl Default for ViewOptions {
             show_pinion_y: false,
             channel: views::Channel::Dte,
             one_cycle: false,
+            tsa: views::tsa::TsaOptions::default(),
         }
     }
 }
@@ -114,6 +119,8 @@ pub struct Computed {
     pub job: Option<WearJob>,
     /// Time of the first frame that saw the scenario differ from `wear_key` [s].
     pending_since: Option<f64>,
+    /// TSA view results and the opened recording.
+    pub tsa: views::tsa::TsaCache,
 }
 
 /// The gearwear app.
@@ -307,6 +314,59 @@ impl GearwearApp {
         }
     }
 
+    /// Opens a recording for the TSA view (bytes and file name; the extension picks the
+    /// format) and switches to that view.
+    pub fn open_recording(&mut self, name: &str, bytes: Vec<u8>) {
+        self.computed.tsa.arrived(name.to_string(), Ok(bytes));
+        self.computed.tsa.file_changed = false;
+        self.view.tsa.source = views::tsa::TsaSource::File;
+        self.view.tab = Tab::Tsa;
+    }
+
+    /// A file dropped on the window: a recording for the TSA view (native: read at once;
+    /// web: read asynchronously by the browser and taken on a later frame).
+    fn take_dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped = ctx.input(|i| i.raw.dropped_files.clone());
+        for f in dropped {
+            let name = f.path().file_name().map_or_else(
+                || "recording".to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            #[cfg(not(target_arch = "wasm32"))]
+            {
+                let read = f.bytes();
+                self.computed.tsa.arrived(name, read);
+            }
+            #[cfg(target_arch = "wasm32")]
+            {
+                let slot = self.computed.tsa.pending.clone();
+                let ctx = ctx.clone();
+                wasm_bindgen_futures::spawn_local(async move {
+                    let read = f.bytes_async().await;
+                    if let Ok(mut v) = slot.lock() {
+                        v.push((name, read));
+                    }
+                    ctx.request_repaint();
+                });
+            }
+        }
+        let arrived: Vec<_> = self
+            .computed
+            .tsa
+            .pending
+            .lock()
+            .map(|mut v| std::mem::take(&mut *v))
+            .unwrap_or_default();
+        for (name, read) in arrived {
+            self.computed.tsa.arrived(name, read);
+        }
+        if self.computed.tsa.file_changed {
+            self.computed.tsa.file_changed = false;
+            self.view.tsa.source = views::tsa::TsaSource::File;
+            self.view.tab = Tab::Tsa;
+        }
+    }
+
     /// The whole UI inside `ui` (used by the eframe app and by the UI tests).
     pub fn ui_contents(&mut self, ui: &mut egui::Ui) {
         egui::Panel::top("top_bar").show(ui, |ui| {
@@ -336,8 +396,9 @@ impl GearwearApp {
         self.refresh();
         let now = ui.input(|i| i.time);
         self.update_jobs(&ui.ctx().clone(), now);
+        self.take_dropped_files(ui.ctx());
         egui::CentralPanel::default().show(ui, |ui| {
-            views::central(ui, &self.computed, &mut self.view);
+            views::central(ui, &mut self.computed, &mut self.view);
         });
     }
 }

@@ -20,7 +20,7 @@ pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
     /// With no command: the view the app opens on.
-    #[arg(long, value_parser = ["stiffness", "wear", "dynamics"])]
+    #[arg(long, value_parser = ["stiffness", "wear", "dynamics", "tsa"])]
     pub view: Option<String>,
     /// With no command: open on this preset instead of the last session's scenario.
     #[arg(long)]
@@ -277,6 +277,7 @@ pub fn main_entry() -> Entry {
             tab: match cli.view.as_deref() {
                 Some("wear") => Some(crate::app::Tab::Wear),
                 Some("dynamics") => Some(crate::app::Tab::Dynamics),
+                Some("tsa") => Some(crate::app::Tab::Tsa),
                 Some(_) => Some(crate::app::Tab::Stiffness),
                 None => None,
             },

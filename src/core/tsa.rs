@@ -4,7 +4,7 @@
 //!   each edge time is placed by linear interpolation between the two samples that straddle
 //!   the upper threshold (sub-sample accuracy).
 //! * [`synchronous_average`]: the shaft phase is interpolated linearly through the pulse times
-//!   (one pulse = 1/PPR revolution); each whole revolution k is resampled at N_s equal angle
+//!   (one pulse = 1/PPR revolution; more pulses per revolution follow faster speed changes); each whole revolution k is resampled at N_s equal angle
 //!   steps t_{k,j} (phase k + j/N_s) with linear or cubic (Catmull–Rom) interpolation of the
 //!   signal, and the M revolutions are averaged: x̄_j = (1/M) Σ_k x(t_{k,j}). Asynchronous noise
 //!   falls as 1/√M (its variance as 1/M).
@@ -132,17 +132,25 @@ fn lanczos(x: &[f64], i: usize, t: f64) -> f64 {
     }
     let n = x.len() as isize;
     let pi = std::f64::consts::PI;
-    // sin(π(t − k)) = ±sin(πt): one sine for all taps, and sin(π(t − k)/8) by recurrence-free
-    // direct evaluation of the 16 window terms
+    // sin(π(t − k)) = (−1)^k sin(πt): one sine for all taps; the window terms
+    // sin(π(t − k)/8) for k = 1−A..A step by −π/8 in angle, so they follow by rotation from
+    // the first one (two multiplications each instead of a sine)
     let s_t = (pi * t).sin();
+    let (sr, cr) = (pi / A as f64).sin_cos();
+    let first = t - (1 - A) as f64;
+    let (mut sw, mut cw) = (pi * first / A as f64).sin_cos();
     let (mut sum, mut wsum) = (0.0, 0.0);
     for k in (1 - A)..=A {
         let d = t - k as f64;
         let sign = if k.rem_euclid(2) == 0 { 1.0 } else { -1.0 };
-        let w = sign * s_t / (pi * d) * (pi * d / A as f64).sin() / (pi * d / A as f64);
+        let w = sign * s_t * sw * A as f64 / (pi * pi * d * d);
         let idx = (i as isize + k).clamp(0, n - 1) as usize;
         sum += w * x[idx];
         wsum += w;
+        // angle − π/8
+        let (s2, c2) = (sw * cr - cw * sr, cw * cr + sw * sr);
+        sw = s2;
+        cw = c2;
     }
     sum / wsum
 }
@@ -460,4 +468,32 @@ pub fn speed_from_pulses(pulses: &[f64], ppr: usize) -> Vec<(f64, f64)> {
         .filter(|w| w[ppr] > w[0])
         .map(|w| (0.5 * (w[0] + w[ppr]), 60.0 / (w[ppr] - w[0])))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Lanczos-8 interpolator reproduces a sine at 0.3 × the sample rate to 0.3 %
+    /// between samples (where the Catmull–Rom cubic is off by several per cent), and a
+    /// constant exactly.
+    #[test]
+    fn lanczos_interpolates_high_frequencies() {
+        let f = 0.3;
+        let x: Vec<f64> = (0..200)
+            .map(|i| (std::f64::consts::TAU * f * i as f64).sin())
+            .collect();
+        let mut worst: f64 = 0.0;
+        let mut worst_cubic: f64 = 0.0;
+        for k in 0..400 {
+            let u = 50.0 + k as f64 * 0.25 + 0.1;
+            let truth = (std::f64::consts::TAU * f * u).sin();
+            worst = worst.max((sample_at(&x, u, Interpolation::Sinc) - truth).abs());
+            worst_cubic = worst_cubic.max((sample_at(&x, u, Interpolation::Cubic) - truth).abs());
+        }
+        assert!(worst < 3e-3, "sinc {worst}");
+        assert!(worst_cubic > 10.0 * worst, "cubic {worst_cubic}");
+        let c = vec![2.5; 40];
+        assert!((sample_at(&c, 20.37, Interpolation::Sinc) - 2.5).abs() < 1e-12);
+    }
 }

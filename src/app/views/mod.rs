@@ -2,6 +2,7 @@
 
 mod dynamics;
 mod profile;
+pub(super) mod tsa;
 mod tvms;
 mod wear;
 
@@ -192,21 +193,32 @@ pub(super) fn scrubber(ui: &mut Ui, s: &Scenario, c: &mut Computed, view: &mut V
     });
 }
 
-pub(super) fn central(ui: &mut Ui, c: &Computed, view: &mut ViewOptions) {
-    let Some(report) = &c.report else {
+pub(super) fn central(ui: &mut Ui, c: &mut Computed, view: &mut ViewOptions) {
+    if c.report.is_none() {
         ui.label("No valid scenario yet.");
         return;
-    };
+    }
     ui.horizontal(|ui| {
         ui.selectable_value(&mut view.tab, Tab::Stiffness, "Geometry & stiffness");
         ui.selectable_value(&mut view.tab, Tab::Wear, "Wear");
         ui.selectable_value(&mut view.tab, Tab::Dynamics, "Dynamics & spectra");
+        ui.selectable_value(&mut view.tab, Tab::Tsa, "TSA & indicators");
     });
     match view.tab {
-        Tab::Wear => return wear::ui(ui, report, c, view),
+        Tab::Wear => {
+            if let Some(report) = &c.report {
+                wear::ui(ui, report, c, view);
+            }
+            return;
+        }
         Tab::Dynamics => return dynamics::ui(ui, c, view),
+        Tab::Tsa => {
+            let cp = view.checkpoint;
+            return tsa::ui(ui, c, &mut view.tsa, cp);
+        }
         Tab::Stiffness => {}
     }
+    let Some(report) = &c.report else { return };
     if let Some(text) = summary_text(c) {
         ui.label(RichText::new(text).strong());
     }

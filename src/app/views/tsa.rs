@@ -1,0 +1,621 @@
+//! TSA view: the same TSA + indicator chain (core::tsa_report) on the virtual rig's recording
+//! of the selected wear checkpoint or on an opened / dragged-in recording: the resampled
+//! revolutions over their average, the order spectrum with the mesh orders marked, the
+//! indicators, the TSA mesh harmonics against revolutions beside the model's noise-free ones,
+//! and the noise floor of the average against M.
+
+use egui::{Color32, RichText, Ui};
+use egui_plot::{Corner, Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine};
+use serde::{Deserialize, Serialize};
+
+use super::super::Computed;
+use crate::core::indicators::Na4Baseline;
+use crate::core::recording::{
+    CsvLayout, PHM09_PULSES_PER_REV, Phm09Channel, Recording, read_csv, read_phm09, read_wav,
+};
+use crate::core::rig::{Fluctuation, RigSettings, record};
+use crate::core::tsa::Interpolation;
+use crate::core::tsa_report::{TsaReport, TsaSettings, analyse, noise_floor_vs_m};
+
+const COLOURS: [Color32; 3] = [
+    Color32::from_rgb(0x3a, 0x8e, 0xe6),
+    Color32::from_rgb(0xe6, 0x8a, 0x3a),
+    Color32::from_rgb(0x30, 0xb0, 0x60),
+];
+
+/// Where the TSA input comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum TsaSource {
+    /// The virtual rig's recording of the selected checkpoint.
+    #[default]
+    Rig,
+    /// An opened or dragged-in recording.
+    File,
+}
+
+/// Settings of the TSA view (persisted).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TsaOptions {
+    /// Input.
+    pub source: TsaSource,
+    /// Rig: peak speed fluctuation [%].
+    pub fluctuation_pct: f64,
+    /// Rig: frequency of the sinusoidal speed fluctuation [Hz].
+    pub fluctuation_hz: f64,
+    /// Rig: add noise.
+    pub noise: bool,
+    /// Rig: signal-to-noise ratio [dB].
+    pub snr_db: f64,
+    /// Rig: recording length [revolutions of the pinion].
+    pub revolutions: f64,
+    /// Rig: tach pulses per revolution [-].
+    pub ppr: usize,
+    /// Rig: seed.
+    pub seed: u64,
+    /// Interpolation at the resampling instants.
+    pub interpolation: Interpolation,
+    /// Revolutions averaged at most (0 = all) [-].
+    pub max_revs: usize,
+    /// File: pulses per revolution of the averaged shaft [-].
+    pub file_ppr: usize,
+    /// File: teeth on the averaged shaft [-].
+    pub file_teeth: u32,
+    /// File (CSV): 0-based columns of time, vibration, tach.
+    pub csv_cols: [usize; 3],
+    /// File (WAV): 0-based channels of vibration and tach.
+    pub wav_channels: [usize; 2],
+}
+
+impl Default for TsaOptions {
+    fn default() -> Self {
+        Self {
+            source: TsaSource::Rig,
+            fluctuation_pct: 1.0,
+            fluctuation_hz: 1.0,
+            noise: true,
+            snr_db: 30.0,
+            revolutions: 60.0,
+            ppr: 1,
+            seed: 2009,
+            interpolation: Interpolation::Cubic,
+            max_revs: 0,
+            file_ppr: PHM09_PULSES_PER_REV,
+            file_teeth: 32,
+            csv_cols: [0, 1, 2],
+            wav_channels: [0, 1],
+        }
+    }
+}
+
+/// A recording the user opened.
+#[derive(Debug, Clone)]
+pub struct LoadedFile {
+    /// File name.
+    pub name: String,
+    /// Raw bytes (kept so a change of column settings re-reads it).
+    pub bytes: std::sync::Arc<Vec<u8>>,
+}
+
+/// One checkpoint of the TSA trend: revolutions, TSA 1×/2×/3×, model 1×/2×/3× [m/s²], NA4.
+pub type TrendPoint = (f64, [f64; 3], [f64; 3], Option<f64>);
+
+/// Files read asynchronously (web), waiting to be taken: name and bytes or error.
+pub type PendingFiles = std::sync::Arc<std::sync::Mutex<Vec<(String, Result<Vec<u8>, String>)>>>;
+
+/// Results of the TSA view for one set of inputs (not persisted).
+#[derive(Debug, Default)]
+pub struct TsaCache {
+    key: Option<String>,
+    /// Report of the selected record, or the message why there is none.
+    pub report: Option<Result<TsaReport, String>>,
+    /// Noise floor of the average against M.
+    pub floor: Vec<(usize, f64)>,
+    /// (revolutions, TSA 1×2×3×, model 1×2×3×, NA4) per checkpoint (rig source).
+    pub trend: Vec<TrendPoint>,
+    /// The opened recording.
+    pub file: Option<LoadedFile>,
+    /// Why the last dropped file could not be read.
+    pub file_error: Option<String>,
+    /// A new file arrived (the app switches to this view).
+    pub file_changed: bool,
+    /// Files read asynchronously by the browser, waiting to be taken.
+    pub pending: PendingFiles,
+}
+
+impl TsaCache {
+    /// Takes the bytes of a dropped file (or the error reading it).
+    pub fn arrived(&mut self, name: String, read: Result<Vec<u8>, String>) {
+        match read {
+            Ok(bytes) => {
+                self.file = Some(LoadedFile {
+                    name,
+                    bytes: std::sync::Arc::new(bytes),
+                });
+                self.file_error = None;
+                self.key = None;
+            }
+            Err(e) => self.file_error = Some(format!("cannot read {name}: {e}")),
+        }
+        self.file_changed = true;
+    }
+}
+
+fn load_file(f: &LoadedFile, o: &TsaOptions) -> Result<Recording, String> {
+    let lower = f.name.to_lowercase();
+    let bytes = &f.bytes[..];
+    let r = if lower.ends_with(".wav") {
+        read_wav(bytes, o.wav_channels[0], Some(o.wav_channels[1]))
+    } else if lower.ends_with(".csv") {
+        read_csv(
+            bytes,
+            &CsvLayout {
+                time_col: Some(o.csv_cols[0]),
+                vib_col: o.csv_cols[1],
+                tach_col: Some(o.csv_cols[2]),
+                sample_rate: None,
+            },
+        )
+    } else {
+        read_phm09(bytes, Phm09Channel::Input)
+    };
+    r.map_err(|e| format!("{}: {e}", f.name))
+}
+
+fn rig_settings(o: &TsaOptions, fs: f64) -> RigSettings {
+    RigSettings {
+        pulses_per_rev: o.ppr,
+        revolutions: o.revolutions,
+        sample_rate_hz: fs,
+        speed_fluctuation: o.fluctuation_pct / 100.0,
+        fluctuation: Fluctuation::Sine {
+            frequency_hz: o.fluctuation_hz,
+        },
+        snr_db: o.noise.then_some(o.snr_db),
+        seed: o.seed,
+        ..RigSettings::default()
+    }
+}
+
+/// Recomputes the cache when its inputs changed (rig: a few ms per checkpoint).
+fn refresh(c: &mut Computed, o: &TsaOptions, checkpoint: usize) {
+    let key = format!(
+        "{:?}|{checkpoint}|{:?}|{}",
+        o,
+        c.wear_key.as_ref().map(|s| format!("{s:?}")),
+        c.tsa.file.as_ref().map_or(0, |f| f.bytes.len())
+    );
+    if c.tsa.key.as_deref() == Some(key.as_str()) {
+        return;
+    }
+    c.tsa.key = Some(key);
+    c.tsa.trend.clear();
+    c.tsa.floor.clear();
+    let max_revs = (o.max_revs > 0).then_some(o.max_revs);
+    match o.source {
+        TsaSource::File => {
+            let Some(f) = &c.tsa.file else {
+                c.tsa.report = None;
+                return;
+            };
+            let set = TsaSettings {
+                pulses_per_rev: o.file_ppr,
+                teeth: o.file_teeth,
+                interpolation: o.interpolation,
+                max_revolutions: max_revs,
+                ..TsaSettings::default()
+            };
+            let out = load_file(f, o).and_then(|rec| {
+                let r = analyse(&rec, None, &set, None).map_err(|e| e.to_string())?;
+                c.tsa.floor = noise_floor_vs_m(&rec, &r.pulse_times, &set).unwrap_or_default();
+                Ok(r)
+            });
+            c.tsa.report = Some(out);
+        }
+        TsaSource::Rig => {
+            let Some(d) = &c.dynamics else {
+                c.tsa.report = None;
+                return;
+            };
+            if d.states.is_empty() {
+                c.tsa.report = None;
+                return;
+            }
+            let sel = checkpoint.min(d.states.len() - 1);
+            let teeth = c
+                .wear_key
+                .as_ref()
+                .map_or([19, 38], |s| [s.gear.teeth_pinion, s.gear.teeth_gear]);
+            let set = TsaSettings {
+                pulses_per_rev: o.ppr,
+                teeth: teeth[0],
+                interpolation: o.interpolation,
+                max_revolutions: max_revs,
+                ..TsaSettings::default()
+            };
+            let mut baseline = Na4Baseline::new();
+            let mut selected = None;
+            for (i, st) in d.states.iter().enumerate() {
+                let rig = rig_settings(o, st.signals.sample_rate_hz);
+                let out = record(&st.signals, teeth, &rig)
+                    .map_err(|e| e.to_string())
+                    .and_then(|rec| {
+                        let r = analyse(&rec.recording, None, &set, Some(&mut baseline))
+                            .map_err(|e| e.to_string())?;
+                        if i == sel {
+                            c.tsa.floor = noise_floor_vs_m(&rec.recording, &r.pulse_times, &set)
+                                .unwrap_or_default();
+                        }
+                        Ok(r)
+                    });
+                if let Ok(r) = &out {
+                    let h = |v: &[f64]| [v[0], v[1], v[2]];
+                    c.tsa.trend.push((
+                        st.revolutions,
+                        h(&r.mesh_harmonics),
+                        h(&st.harmonics_gear_y),
+                        r.indicators.na4,
+                    ));
+                }
+                if i == sel {
+                    selected = Some(out);
+                }
+            }
+            c.tsa.report = selected;
+        }
+    }
+}
+
+fn settings_ui(ui: &mut Ui, c: &Computed, o: &mut TsaOptions) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Source:");
+        ui.selectable_value(
+            &mut o.source,
+            TsaSource::Rig,
+            "virtual rig (selected checkpoint)",
+        );
+        let file_label = c
+            .tsa
+            .file
+            .as_ref()
+            .map_or("recording (drop a file on the window)".to_string(), |f| {
+                format!("recording {}", f.name)
+            });
+        ui.selectable_value(&mut o.source, TsaSource::File, file_label);
+    });
+    ui.horizontal_wrapped(|ui| match o.source {
+        TsaSource::Rig => {
+            ui.add(
+                egui::DragValue::new(&mut o.fluctuation_pct)
+                    .range(0.0..=20.0)
+                    .speed(0.1)
+                    .suffix(" %"),
+            )
+            .on_hover_text("Peak shaft-speed fluctuation, applied by resampling (0–20 %)");
+            ui.label("speed ± at");
+            ui.add(
+                egui::DragValue::new(&mut o.fluctuation_hz)
+                    .range(0.05..=50.0)
+                    .speed(0.05)
+                    .suffix(" Hz"),
+            );
+            ui.checkbox(&mut o.noise, "noise");
+            ui.add_enabled(
+                o.noise,
+                egui::DragValue::new(&mut o.snr_db)
+                    .range(-20.0..=60.0)
+                    .speed(0.5)
+                    .suffix(" dB SNR"),
+            )
+            .on_hover_text("Noise σ = RMS(signal)/10^(SNR/20)");
+            ui.add(
+                egui::DragValue::new(&mut o.revolutions)
+                    .range(2.0..=2000.0)
+                    .speed(1.0)
+                    .suffix(" rev"),
+            )
+            .on_hover_text("Length of the rig recording in pinion revolutions");
+            ui.add(
+                egui::DragValue::new(&mut o.ppr)
+                    .range(1..=360)
+                    .suffix(" pulses/rev"),
+            );
+            ui.add(egui::DragValue::new(&mut o.seed).prefix("seed "));
+        }
+        TsaSource::File => {
+            ui.add(
+                egui::DragValue::new(&mut o.file_ppr)
+                    .range(1..=3600)
+                    .suffix(" pulses/rev"),
+            )
+            .on_hover_text("Tach pulses per revolution of the averaged shaft (PHM 2009: 10)");
+            ui.add(
+                egui::DragValue::new(&mut o.file_teeth)
+                    .range(1..=500)
+                    .suffix(" teeth"),
+            )
+            .on_hover_text("Teeth of the gear on the averaged shaft: its mesh order");
+            ui.label("CSV columns t/vib/tach");
+            for v in &mut o.csv_cols {
+                ui.add(egui::DragValue::new(v).range(0..=64));
+            }
+            ui.label("WAV channels vib/tach");
+            for v in &mut o.wav_channels {
+                ui.add(egui::DragValue::new(v).range(0..=64));
+            }
+        }
+    });
+    ui.horizontal_wrapped(|ui| {
+        egui::ComboBox::from_label("interpolation")
+            .selected_text(format!("{:?}", o.interpolation))
+            .show_ui(ui, |ui| {
+                for i in [
+                    Interpolation::Linear,
+                    Interpolation::Cubic,
+                    Interpolation::Sinc,
+                ] {
+                    ui.selectable_value(&mut o.interpolation, i, format!("{i:?}"));
+                }
+            });
+        ui.add(
+            egui::DragValue::new(&mut o.max_revs)
+                .range(0..=100_000)
+                .prefix("average at most ")
+                .suffix(" rev (0 = all)"),
+        );
+    });
+}
+
+pub(super) fn ui(ui: &mut Ui, c: &mut Computed, o: &mut TsaOptions, checkpoint: usize) {
+    settings_ui(ui, c, o);
+    if let Some(e) = &c.tsa.file_error {
+        ui.label(RichText::new(e).color(Color32::from_rgb(0xe0, 0x40, 0x40)));
+    }
+    refresh(c, o, checkpoint);
+    ui.separator();
+    let Some(rep) = &c.tsa.report else {
+        ui.label(match o.source {
+            TsaSource::Rig if c.job.is_some() => "The dynamics are being computed…",
+            TsaSource::Rig => "No dynamics result yet.",
+            TsaSource::File => {
+                "Drop a recording on the window: .csv (time, vibration, tach columns), .wav (vibration and tach channels) or a PHM 2009 text file (3 columns, 66.67 kHz, 10 pulses/rev)."
+            }
+        });
+        return;
+    };
+    let r = match rep {
+        Ok(r) => r,
+        Err(e) => {
+            ui.label(RichText::new(e).color(Color32::from_rgb(0xe0, 0x40, 0x40)));
+            return;
+        }
+    };
+    let teeth = match o.source {
+        TsaSource::Rig => c
+            .wear_key
+            .as_ref()
+            .map_or(19, |s| s.gear.teeth_pinion as usize),
+        TsaSource::File => o.file_teeth as usize,
+    };
+    ui.label(
+        RichText::new(format!(
+            "M = {} revolutions × {} samples · {:.1} rpm (min {:.1}, max {:.1}) · TSA mesh harmonics 1× {:.4} · 2× {:.4} · 3× {:.4}",
+            r.revolutions_averaged,
+            r.samples_per_rev,
+            r.speed_rpm.mean,
+            r.speed_rpm.min,
+            r.speed_rpm.max,
+            r.mesh_harmonics[0],
+            r.mesh_harmonics[1],
+            r.mesh_harmonics[2],
+        ))
+        .strong(),
+    );
+    for w in &r.warnings {
+        ui.label(RichText::new(&w.message).small());
+    }
+    let width = ui.available_width();
+    let unit = if o.source == TsaSource::Rig {
+        "m/s²"
+    } else {
+        "file unit"
+    };
+    egui::Panel::left("tsa_left")
+        .resizable(true)
+        .default_size(width * 0.58)
+        .size_range(240.0..=width * 0.8)
+        .show(ui, |ui| {
+            let hgt = ((ui.available_height() - 50.0) / 2.0).max(120.0);
+            overlay_plot(ui, r, unit, hgt);
+            order_plot(ui, r, teeth, unit, hgt);
+        });
+    egui::CentralPanel::default().show(ui, |ui| {
+        let hgt = ((ui.available_height() - 190.0) / 2.0).max(110.0);
+        indicator_table(ui, r);
+        if o.source == TsaSource::Rig && !c.tsa.trend.is_empty() {
+            trend_plot(ui, &c.tsa.trend, hgt);
+        }
+        floor_plot(ui, &c.tsa.floor, unit, hgt);
+    });
+}
+
+fn overlay_plot(ui: &mut Ui, r: &TsaReport, unit: &str, hgt: f32) {
+    ui.label(format!(
+        "First {} resampled revolutions (grey) and their average over M = {} (blue)",
+        r.overlay.len(),
+        r.revolutions_averaged
+    ));
+    let n = r.samples_per_rev as f64;
+    let pts = |v: &[f64]| {
+        PlotPoints::from(
+            v.iter()
+                .enumerate()
+                .map(|(j, y)| [360.0 * j as f64 / n, *y])
+                .collect::<Vec<_>>(),
+        )
+    };
+    let ylabel = format!("vibration [{unit}]");
+    Plot::new("tsa_overlay")
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
+        .height(hgt)
+        .width(ui.available_width())
+        .include_x(0.0)
+        .include_x(360.0)
+        .x_axis_label("shaft angle [°]")
+        .y_axis_label(ylabel)
+        .label_formatter(|hp| super::hover(hp, "θ", "°", "a", 1.0, ""))
+        .show(ui, |p| {
+            for rev in &r.overlay {
+                p.line(
+                    Line::new("revolutions", pts(rev))
+                        .color(Color32::from_gray(150).gamma_multiply(0.5))
+                        .width(0.8),
+                );
+            }
+            p.line(
+                Line::new("average", pts(&r.average))
+                    .color(COLOURS[0])
+                    .width(2.0),
+            );
+        });
+}
+
+fn order_plot(ui: &mut Ui, r: &TsaReport, z: usize, unit: &str, hgt: f32) {
+    let max_order = (4 * z + 5).min(r.orders.len().saturating_sub(1));
+    ui.label("Order spectrum of the average: mesh orders h·z (grey)");
+    let pts: Vec<[f64; 2]> = r
+        .orders
+        .iter()
+        .enumerate()
+        .skip(1)
+        .take(max_order)
+        .map(|(k, a)| [k as f64, *a])
+        .collect();
+    let ylabel = format!("amplitude [{unit}]");
+    Plot::new("tsa_orders")
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
+        .height(hgt)
+        .width(ui.available_width())
+        .include_y(0.0)
+        .x_axis_label("shaft order")
+        .y_axis_label(ylabel)
+        .label_formatter(|hp| super::hover(hp, "order", "", "A", 1.0, ""))
+        .show(ui, |p| {
+            let mut h = z;
+            while h <= max_order {
+                p.vline(
+                    VLine::new("mesh orders", h as f64)
+                        .color(Color32::from_gray(120))
+                        .width(0.8),
+                );
+                h += z;
+            }
+            p.line(
+                Line::new("orders", PlotPoints::from(pts.clone()))
+                    .color(COLOURS[1])
+                    .width(1.2),
+            );
+            p.points(
+                Points::new("orders", PlotPoints::from(pts))
+                    .color(COLOURS[1])
+                    .radius(1.8),
+            );
+        });
+}
+
+fn indicator_table(ui: &mut Ui, r: &TsaReport) {
+    ui.label(RichText::new("Condition indicators of the average").strong());
+    egui::Grid::new("tsa_indicators")
+        .num_columns(4)
+        .striped(true)
+        .show(ui, |ui| {
+            for (i, (name, v)) in r.indicators.table().iter().enumerate() {
+                ui.label(*name);
+                ui.label(v.map_or("—".to_string(), super::number));
+                if i % 2 == 1 {
+                    ui.end_row();
+                }
+            }
+        });
+    ui.label(
+        RichText::new("FM4, M6A, M8A: moments of the difference signal; NA4: residual against the running baseline of the earlier checkpoints; definitions in core::indicators")
+            .small(),
+    );
+}
+
+fn trend_plot(ui: &mut Ui, trend: &[TrendPoint], hgt: f32) {
+    ui.label("TSA mesh harmonics (points) against the model's noise-free ones (dashed)");
+    Plot::new("tsa_trend")
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
+        .height(hgt)
+        .width(ui.available_width())
+        .include_y(0.0)
+        .legend(Legend::default().position(Corner::LeftTop))
+        .x_axis_label("pinion revolutions")
+        .y_axis_label("ÿ_g amplitude [m/s²]")
+        .label_formatter(|hp| super::hover(hp, "N", "rev", "a", 1.0, "m/s²"))
+        .show(ui, |p| {
+            for (i, colour) in COLOURS.iter().enumerate() {
+                let tsa: Vec<[f64; 2]> = trend.iter().map(|t| [t.0, t.1[i]]).collect();
+                let model: Vec<[f64; 2]> = trend.iter().map(|t| [t.0, t.2[i]]).collect();
+                p.line(
+                    Line::new(format!("model {}×", i + 1), PlotPoints::from(model))
+                        .color(*colour)
+                        .style(LineStyle::dashed_loose())
+                        .width(1.2),
+                );
+                p.points(
+                    Points::new(format!("TSA {}×", i + 1), PlotPoints::from(tsa))
+                        .color(*colour)
+                        .radius(3.5),
+                );
+            }
+        });
+}
+
+fn floor_plot(ui: &mut Ui, floor: &[(usize, f64)], unit: &str, hgt: f32) {
+    ui.label("Noise left in the average against M, with σ₁/√M (dashed)");
+    if floor.is_empty() {
+        ui.label("(needs at least two revolutions)");
+        return;
+    }
+    let s1 = floor[0].1;
+    let pts: Vec<[f64; 2]> = floor.iter().map(|(m, v)| [*m as f64, *v]).collect();
+    let m_max = floor.last().map_or(1, |f| f.0) as f64;
+    let refl: Vec<[f64; 2]> = (0..=60)
+        .map(|i| {
+            let m = 1.0 + (m_max - 1.0) * i as f64 / 60.0;
+            [m, s1 / m.sqrt()]
+        })
+        .collect();
+    let ylabel = format!("RMS [{unit}]");
+    Plot::new("tsa_floor")
+        .x_grid_spacer(super::nice_grid())
+        .x_axis_formatter(super::tick_label)
+        .height(hgt)
+        .width(ui.available_width())
+        .include_y(0.0)
+        .x_axis_label("revolutions averaged M")
+        .y_axis_label(ylabel)
+        .label_formatter(|hp| super::hover(hp, "M", "", "RMS", 1.0, ""))
+        .show(ui, |p| {
+            p.line(
+                Line::new("σ₁/√M", PlotPoints::from(refl))
+                    .color(Color32::GRAY)
+                    .style(LineStyle::dashed_loose()),
+            );
+            p.line(
+                Line::new("estimate", PlotPoints::from(pts.clone()))
+                    .color(COLOURS[2])
+                    .width(1.5),
+            );
+            p.points(
+                Points::new("estimate", PlotPoints::from(pts))
+                    .color(COLOURS[2])
+                    .radius(3.0),
+            );
+        });
+}
