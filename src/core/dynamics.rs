@@ -667,15 +667,24 @@ pub fn simulate_from(
     let taps = antialias_taps(every);
     let half = (taps.len() - 1) / 2;
     let ring_len = taps.len();
-    let mut ring = vec![[0.0f64; 4]; ring_len];
+    // four channels, each a mirrored ring of 2L (every value written at i and i + L) so the
+    // L most recent values are always one contiguous slice
+    let mut ring = vec![vec![0.0f64; 2 * ring_len]; 4];
     let total_ext = total + half;
     for step in 0..=total_ext {
         p.rhs(&pk, &s, &mut k1, &mut mv, false);
         let acc = [k1[12], k1[13], k1[14], k1[15]];
         if step == 0 {
-            ring.iter_mut().for_each(|r| *r = acc); // history before the start: the first value
+            // history before the start: the first value
+            for (r, a) in ring.iter_mut().zip(acc) {
+                r.iter_mut().for_each(|v| *v = a);
+            }
         }
-        ring[step % ring_len] = acc;
+        let slot = step % ring_len;
+        for (r, a) in ring.iter_mut().zip(acc) {
+            r[slot] = a;
+            r[slot + ring_len] = a;
+        }
         if step <= total && step >= n_transient && (step - n_transient).is_multiple_of(every) {
             let mut ds = [0.0; 16];
             p.rhs(&pk, &s, &mut ds, &mut mv, true);
@@ -708,13 +717,12 @@ pub fn simulate_from(
         if step >= half {
             let c = step - half;
             if c <= total && c >= n_transient && (c - n_transient).is_multiple_of(every) {
+                // ring slot of step c − H + m is (c − H + m) mod L = (step + 1 + m) mod L: the
+                // window starts at (step + 1) mod L and runs on contiguously in the mirror
+                let start = (step + 1) % ring_len;
                 let mut f = [0.0f64; 4];
-                // ring slot of step c − H + m is (c − H + m) mod L = (step + 1 + m) mod L
-                for (m, t) in taps.iter().enumerate() {
-                    let v = &ring[(step + 1 + m) % ring_len];
-                    for q in 0..4 {
-                        f[q] += t * v[q];
-                    }
+                for (q, r) in ring.iter().enumerate() {
+                    f[q] = dot(&taps, &r[start..start + ring_len]);
                 }
                 r.accel_pinion_x.push(f[0]);
                 r.accel_pinion_y.push(f[1]);
@@ -765,6 +773,22 @@ pub fn simulate_from(
     r.steps = total;
     r.warnings = warnings;
     Ok(r)
+}
+
+/// Σ a_i b_i with eight independent partial sums (lets the compiler keep several
+/// multiply-adds in flight instead of one dependent chain).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..8 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    acc.iter().sum::<f64>() + tail
 }
 
 fn count_in_contact(t: &MeshTables, theta_p: f64) -> usize {

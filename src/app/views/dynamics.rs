@@ -234,6 +234,8 @@ fn spectrum_plot(ui: &mut Ui, r: &DynamicsResult, d: &super::super::jobs::JobRes
     Plot::new("dyn_spectrum")
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
+        .y_grid_spacer(super::nice_grid())
+        .y_axis_formatter(super::tick_label)
         .height(hgt.max(120.0))
         .width(ui.available_width())
         .include_x(0.0)
