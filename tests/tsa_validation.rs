@@ -175,3 +175,73 @@ fn bad_settings_are_errors() {
         .is_err()
     );
 }
+
+/// Blocks of two revolutions: a component at shaft order ½ (a gear with twice the teeth on
+/// the other shaft) cancels in a revolution-by-revolution average over an even number of
+/// revolutions but is kept, at block order 1, when blocks of two revolutions are averaged;
+/// the mesh order becomes 2z in block orders and keeps its amplitude.
+#[test]
+fn block_averaging_keeps_the_other_shafts_orders() {
+    use gearwear::core::recording::Recording;
+    use gearwear::core::tsa_report::{TsaSettings, analyse};
+    let fs = 10_240.0;
+    let rev_hz = 10.0;
+    let n = (40.0 / rev_hz * fs) as usize + 10;
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let ph = rev_hz * i as f64 / fs;
+            (TAU * 19.0 * ph).sin() + 0.5 * (TAU * 0.5 * ph + 0.3).sin()
+        })
+        .collect();
+    let pulses: Vec<f64> = (0..=40).map(|k| k as f64 / rev_hz).collect();
+    let rec = Recording {
+        sample_rate: fs,
+        vibration: x,
+        tach: None,
+    };
+    let one = analyse(
+        &rec,
+        Some(&pulses),
+        &TsaSettings {
+            teeth: 19,
+            max_revolutions: Some(40),
+            ..TsaSettings::default()
+        },
+        None,
+    )
+    .unwrap();
+    let two = analyse(
+        &rec,
+        Some(&pulses),
+        &TsaSettings {
+            teeth: 19,
+            block_revolutions: 2,
+            ..TsaSettings::default()
+        },
+        None,
+    )
+    .unwrap();
+    assert_eq!(two.block_revolutions, 2);
+    assert_eq!(two.revolutions_averaged, 40);
+    assert!(one.average.iter().all(|v| v.is_finite()));
+    assert!(
+        (one.mesh_harmonics[0] - 1.0).abs() < 1e-3,
+        "{:?}",
+        one.mesh_harmonics
+    );
+    assert!(
+        one.orders[1].abs() < 1e-3,
+        "order ½ must cancel per revolution: {}",
+        one.orders[1]
+    );
+    assert!(
+        (two.orders[1] - 0.5).abs() < 5e-3,
+        "block order 1: {}",
+        two.orders[1]
+    );
+    assert!(
+        (two.mesh_harmonics[0] - 1.0).abs() < 1e-3,
+        "{:?}",
+        two.mesh_harmonics
+    );
+}

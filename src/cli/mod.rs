@@ -155,6 +155,10 @@ pub enum Command {
         /// Average at most this many revolutions.
         #[arg(long)]
         max_revs: Option<usize>,
+        /// Average blocks of this many revolutions (e.g. the hunting period); orders are then
+        /// counted per block.
+        #[arg(long, default_value_t = 1)]
+        block_revs: usize,
         /// Interpolation at the resampling instants.
         #[arg(long, default_value = "cubic", value_parser = ["linear", "cubic", "sinc"])]
         interpolation: String,
@@ -440,6 +444,7 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             teeth,
             samples_per_rev,
             max_revs,
+            block_revs,
             interpolation,
             json,
         } => run_tsa(&TsaArgs {
@@ -455,6 +460,7 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             teeth,
             samples_per_rev,
             max_revs,
+            block_revs,
             interpolation,
             json,
         }),
@@ -580,6 +586,7 @@ struct TsaArgs {
     teeth: u32,
     samples_per_rev: Option<usize>,
     max_revs: Option<usize>,
+    block_revs: usize,
     interpolation: String,
     json: bool,
 }
@@ -651,6 +658,7 @@ fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
         teeth: a.teeth,
         samples_per_rev: a.samples_per_rev,
         max_revolutions: a.max_revs,
+        block_revolutions: a.block_revs,
         interpolation: match a.interpolation.as_str() {
             "linear" => Interpolation::Linear,
             "sinc" => Interpolation::Sinc,
@@ -665,6 +673,7 @@ fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
         let v = json!({
             "revolutions_averaged": r.revolutions_averaged,
             "samples_per_rev": r.samples_per_rev,
+            "block_revolutions": r.block_revolutions,
             "pulses": r.pulses,
             "mesh_harmonics": r.mesh_harmonics,
             "indicators": r.indicators,

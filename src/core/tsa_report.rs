@@ -33,6 +33,12 @@ pub struct TsaSettings {
     pub thresholds: Option<(f64, f64)>,
     /// Resampled revolutions kept for an overlay [-].
     pub overlay: usize,
+    /// Revolutions per averaged block B [-] (1: revolution by revolution). With B > 1 each
+    /// block of B revolutions is one period of the average (e.g. the hunting period of a pair,
+    /// so every tooth of the other gear meets the same teeth in every block); orders are then
+    /// counted per block (the mesh order is B·z, and the shaft orders and sidebands taken
+    /// out by the decomposition are block orders).
+    pub block_revolutions: usize,
 }
 
 impl Default for TsaSettings {
@@ -47,6 +53,7 @@ impl Default for TsaSettings {
             sideband_orders: 1,
             thresholds: None,
             overlay: 8,
+            block_revolutions: 1,
         }
     }
 }
@@ -73,10 +80,12 @@ pub struct SpeedStats {
 /// What [`analyse`] found.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TsaReport {
-    /// Revolutions averaged M (the effective number) [-].
+    /// Revolutions averaged M (the effective number; blocks × revolutions per block) [-].
     pub revolutions_averaged: usize,
-    /// Samples per revolution N_s [-].
+    /// Samples per averaged period (one revolution, or one block) N_s [-].
     pub samples_per_rev: usize,
+    /// Revolutions per averaged block [-].
+    pub block_revolutions: usize,
     /// Tach pulses used [-].
     pub pulses: usize,
     /// The pulse times used [s].
@@ -112,10 +121,20 @@ pub fn analyse(
     baseline: Option<&mut Na4Baseline>,
 ) -> Result<TsaReport, TsaError> {
     let mut warnings = Vec::new();
-    let ppr = settings.pulses_per_rev;
-    let z = settings.teeth as usize;
-    let ns_given = settings.samples_per_rev;
-    let mut ns = ns_given.unwrap_or_else(|| default_samples_per_rev(settings.teeth));
+    let block = settings.block_revolutions;
+    if !(1..=1000).contains(&block) {
+        return Err(TsaError::BadSetting {
+            field: "revolutions per block",
+            value: block as f64,
+            allowed: "in [1, 1000]",
+        });
+    }
+    // a block of B revolutions is one averaged period: B·ppr pulses, B·z mesh order
+    let ppr = settings.pulses_per_rev * block;
+    let z = settings.teeth as usize * block;
+    let ns_given = settings.samples_per_rev.map(|n| n * block);
+    let mut ns =
+        ns_given.unwrap_or_else(|| default_samples_per_rev(settings.teeth).max(256) * block);
     if z == 0 || 3 * z >= ns / 2 {
         return Err(TsaError::BadSetting {
             field: "samples per revolution",
@@ -216,9 +235,9 @@ pub fn analyse(
         },
     )?;
     let indicators = Indicators::of(&r.average, &parts, &orders, &harmonics, z, baseline);
-    let trace: Vec<(f64, f64)> = speed_from_pulses(p, ppr)
+    let trace: Vec<(f64, f64)> = speed_from_pulses(p, settings.pulses_per_rev)
         .into_iter()
-        .take(r.revolutions)
+        .take(r.revolutions * block)
         .collect();
     let (min, max) = trace
         .iter()
@@ -236,8 +255,9 @@ pub fn analyse(
         });
     }
     Ok(TsaReport {
-        revolutions_averaged: r.revolutions,
+        revolutions_averaged: r.revolutions * block,
         samples_per_rev: ns,
+        block_revolutions: block,
         pulses: p.len(),
         pulse_times: p.to_vec(),
         average: r.average,
@@ -247,7 +267,7 @@ pub fn analyse(
         parts,
         indicators,
         speed_rpm: SpeedStats {
-            mean: r.mean_speed_rev_s * 60.0,
+            mean: r.mean_speed_rev_s * 60.0 * block as f64,
             min,
             max,
         },
@@ -265,10 +285,12 @@ pub fn noise_floor_vs_m(
     pulses: &[f64],
     settings: &TsaSettings,
 ) -> Result<Vec<(usize, f64)>, TsaError> {
+    let block = settings.block_revolutions.max(1);
     let ns = settings
         .samples_per_rev
-        .unwrap_or_else(|| default_samples_per_rev(settings.teeth));
-    let ppr = settings.pulses_per_rev.max(1);
+        .unwrap_or_else(|| default_samples_per_rev(settings.teeth))
+        * block;
+    let ppr = settings.pulses_per_rev.max(1) * block;
     let whole = pulses.len().saturating_sub(1) / ppr;
     let mut out = Vec::new();
     let mut m = 1;

@@ -13,7 +13,7 @@ use crate::core::indicators::Na4Baseline;
 use crate::core::recording::{
     CsvLayout, PHM09_PULSES_PER_REV, Phm09Channel, Recording, read_csv, read_phm09, read_wav,
 };
-use crate::core::rig::{Fluctuation, RigSettings, record};
+use crate::core::rig::{Fluctuation, RigSettings, Shaft, record};
 use crate::core::tsa::Interpolation;
 use crate::core::tsa_report::{TsaReport, TsaSettings, analyse, noise_floor_vs_m};
 
@@ -57,6 +57,12 @@ pub struct TsaOptions {
     pub interpolation: Interpolation,
     /// Revolutions averaged at most (0 = all) [-].
     pub max_revs: usize,
+    /// Rig: shaft with the tach, whose revolutions are averaged.
+    pub shaft: Shaft,
+    /// Revolutions per averaged block [-].
+    pub block: usize,
+    /// Samples per revolution (0 = automatic) [-].
+    pub samples_per_rev: usize,
     /// File: pulses per revolution of the averaged shaft [-].
     pub file_ppr: usize,
     /// File: teeth on the averaged shaft [-].
@@ -80,6 +86,9 @@ impl Default for TsaOptions {
             seed: 2009,
             interpolation: Interpolation::Cubic,
             max_revs: 0,
+            shaft: Shaft::Pinion,
+            block: 1,
+            samples_per_rev: 0,
             file_ppr: PHM09_PULSES_PER_REV,
             file_teeth: 32,
             csv_cols: [0, 1, 2],
@@ -173,7 +182,17 @@ fn rig_settings(o: &TsaOptions, fs: f64) -> RigSettings {
         },
         snr_db: o.noise.then_some(o.snr_db),
         seed: o.seed,
+        shaft: o.shaft,
         ..RigSettings::default()
+    }
+}
+
+/// The settings with the samples per revolution the report used (the automatic choice
+/// depends on the record).
+fn same_ns(set: &TsaSettings, r: &TsaReport) -> TsaSettings {
+    TsaSettings {
+        samples_per_rev: Some((r.samples_per_rev / r.block_revolutions.max(1)).max(4)),
+        ..set.clone()
     }
 }
 
@@ -203,11 +222,14 @@ fn refresh(c: &mut Computed, o: &TsaOptions, checkpoint: usize) {
                 teeth: o.file_teeth,
                 interpolation: o.interpolation,
                 max_revolutions: max_revs,
+                block_revolutions: o.block.max(1),
+                samples_per_rev: (o.samples_per_rev > 0).then_some(o.samples_per_rev),
                 ..TsaSettings::default()
             };
             let out = load_file(f, o).and_then(|rec| {
                 let r = analyse(&rec, None, &set, None).map_err(|e| e.to_string())?;
-                c.tsa.floor = noise_floor_vs_m(&rec, &r.pulse_times, &set).unwrap_or_default();
+                c.tsa.floor =
+                    noise_floor_vs_m(&rec, &r.pulse_times, &same_ns(&set, &r)).unwrap_or_default();
                 Ok(r)
             });
             c.tsa.report = Some(out);
@@ -226,11 +248,17 @@ fn refresh(c: &mut Computed, o: &TsaOptions, checkpoint: usize) {
                 .wear_key
                 .as_ref()
                 .map_or([19, 38], |s| [s.gear.teeth_pinion, s.gear.teeth_gear]);
+            let shaft_teeth = match o.shaft {
+                Shaft::Pinion => teeth[0],
+                Shaft::Gear => teeth[1],
+            };
             let set = TsaSettings {
                 pulses_per_rev: o.ppr,
-                teeth: teeth[0],
+                teeth: shaft_teeth,
                 interpolation: o.interpolation,
                 max_revolutions: max_revs,
+                block_revolutions: o.block.max(1),
+                samples_per_rev: (o.samples_per_rev > 0).then_some(o.samples_per_rev),
                 ..TsaSettings::default()
             };
             let mut baseline = Na4Baseline::new();
@@ -243,8 +271,12 @@ fn refresh(c: &mut Computed, o: &TsaOptions, checkpoint: usize) {
                         let r = analyse(&rec.recording, None, &set, Some(&mut baseline))
                             .map_err(|e| e.to_string())?;
                         if i == sel {
-                            c.tsa.floor = noise_floor_vs_m(&rec.recording, &r.pulse_times, &set)
-                                .unwrap_or_default();
+                            c.tsa.floor = noise_floor_vs_m(
+                                &rec.recording,
+                                &r.pulse_times,
+                                &same_ns(&set, &r),
+                            )
+                            .unwrap_or_default();
                         }
                         Ok(r)
                     });
@@ -321,6 +353,15 @@ fn settings_ui(ui: &mut Ui, c: &Computed, o: &mut TsaOptions) {
                     .suffix(" pulses/rev"),
             );
             ui.add(egui::DragValue::new(&mut o.seed).prefix("seed "));
+            egui::ComboBox::from_label("tach shaft")
+                .selected_text(match o.shaft {
+                    Shaft::Pinion => "pinion",
+                    Shaft::Gear => "gear",
+                })
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut o.shaft, Shaft::Pinion, "pinion");
+                    ui.selectable_value(&mut o.shaft, Shaft::Gear, "gear");
+                });
         }
         TsaSource::File => {
             ui.add(
@@ -363,6 +404,20 @@ fn settings_ui(ui: &mut Ui, c: &Computed, o: &mut TsaOptions) {
                 .prefix("average at most ")
                 .suffix(" rev (0 = all)"),
         );
+        ui.add(
+            egui::DragValue::new(&mut o.block)
+                .range(1..=100)
+                .prefix("blocks of ")
+                .suffix(" rev"),
+        )
+        .on_hover_text("Average blocks of several revolutions (e.g. the hunting period); orders are then counted per block");
+        ui.add(
+            egui::DragValue::new(&mut o.samples_per_rev)
+                .range(0..=65_536)
+                .prefix("N_s ")
+                .suffix(" /rev (0 = auto)"),
+        )
+        .on_hover_text("Samples per revolution; automatic: a power of two at or above the record's samples per revolution");
     });
 }
 
@@ -390,13 +445,14 @@ pub(super) fn ui(ui: &mut Ui, c: &mut Computed, o: &mut TsaOptions, checkpoint: 
             return;
         }
     };
-    let teeth = match o.source {
-        TsaSource::Rig => c
-            .wear_key
-            .as_ref()
-            .map_or(19, |s| s.gear.teeth_pinion as usize),
-        TsaSource::File => o.file_teeth as usize,
-    };
+    let teeth = r.block_revolutions
+        * match o.source {
+            TsaSource::Rig => c.wear_key.as_ref().map_or(19, |s| match o.shaft {
+                Shaft::Pinion => s.gear.teeth_pinion as usize,
+                Shaft::Gear => s.gear.teeth_gear as usize,
+            }),
+            TsaSource::File => o.file_teeth as usize,
+        };
     ui.label(
         RichText::new(format!(
             "M = {} revolutions × {} samples · {:.1} rpm (min {:.1}, max {:.1}) · TSA mesh harmonics 1× {:.4} · 2× {:.4} · 3× {:.4}",
