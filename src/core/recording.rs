@@ -298,7 +298,8 @@ pub fn read_wav<R: Read>(
             )));
         }
     }
-    let frames = rd.duration() as usize;
+    // the header's frame count is only a hint (a damaged header may claim billions)
+    let frames = (rd.duration() as usize).min(1 << 22);
     let mut rec = Recording {
         sample_rate: spec.sample_rate as f64,
         vibration: Vec::with_capacity(frames),

@@ -285,12 +285,12 @@ pub fn noise_floor_vs_m(
     pulses: &[f64],
     settings: &TsaSettings,
 ) -> Result<Vec<(usize, f64)>, TsaError> {
-    let block = settings.block_revolutions.max(1);
+    let block = settings.block_revolutions.clamp(1, 1000);
     let ns = settings
         .samples_per_rev
-        .unwrap_or_else(|| default_samples_per_rev(settings.teeth))
-        * block;
-    let ppr = settings.pulses_per_rev.max(1) * block;
+        .unwrap_or_else(|| default_samples_per_rev(settings.teeth.min(1 << 16)))
+        .saturating_mul(block);
+    let ppr = settings.pulses_per_rev.max(1).saturating_mul(block);
     let whole = pulses.len().saturating_sub(1) / ppr;
     let mut out = Vec::new();
     let mut m = 1;
