@@ -189,3 +189,61 @@ fn simulate_modes_and_friction_commands() {
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("time step too large"), "{err}");
 }
+
+/// A 2 × 2 grid: the two shards together give every point exactly once, each line carries its
+/// edits and a finite harmonic trend (or an error line for an invalid point); a broken grid
+/// file is an input error (exit 2).
+#[test]
+fn sweep_grid_and_shards_cover_the_grid_once() {
+    let dir = std::env::temp_dir().join(format!("gearwear-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let grid = dir.join("grid.toml");
+    std::fs::write(
+        &grid,
+        "revs = [0, 2e5]\n[axes]\n\"wear.coefficient\" = [1e-17, 5e-17]\n\"gear.teeth_pinion\" = [19, 5]\n",
+    )
+    .unwrap();
+    let mut seen = Vec::new();
+    for shard in ["1/2", "2/2"] {
+        let out = dir.join(format!("out-{}.jsonl", &shard[..1]));
+        let (code, _, err) = gearwear(&[
+            "sweep",
+            "--grid",
+            grid.to_str().unwrap(),
+            "--shard",
+            shard,
+            "--duration",
+            "0.02",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        assert!(err.contains(&format!("shard {shard}")), "{err}");
+        for l in std::fs::read_to_string(&out).unwrap().lines() {
+            let v: serde_json::Value = serde_json::from_str(l).unwrap();
+            let i = v["index"].as_u64().unwrap();
+            seen.push(i);
+            let z = v["set"]["gear.teeth_pinion"].as_i64().unwrap();
+            if z == 5 {
+                assert!(v["error"].as_str().unwrap().contains("teeth"), "{v}");
+            } else {
+                let h = v["harmonics_gear_y"].as_array().unwrap();
+                assert_eq!(h.len(), 2);
+                assert!(
+                    h.iter()
+                        .flat_map(|r| r.as_array().unwrap())
+                        .all(|a| a.as_f64().unwrap().is_finite())
+                );
+            }
+        }
+    }
+    seen.sort();
+    assert_eq!(seen, vec![0, 1, 2, 3]);
+    std::fs::write(&grid, "[axes]\n\"wear.coefficient\" = []\n").unwrap();
+    let (code, _, err) = gearwear(&["sweep", "--grid", grid.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("empty"), "{err}");
+    let (code, _, err) = gearwear(&["sweep", "--grid", grid.to_str().unwrap(), "--shard", "3/2"]);
+    assert_eq!(code, 2, "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -2,6 +2,8 @@
 //!
 //! Exit codes: 0 success, 2 invalid input (message on stderr), 1 failed run.
 
+mod sweep;
+
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -84,6 +86,32 @@ pub enum Command {
         /// Write the time signals and spectra of each checkpoint as CSV files into this folder.
         #[arg(long)]
         csv: Option<PathBuf>,
+    },
+    /// A grid of scenarios (Cartesian product of the value lists in a TOML grid file) through
+    /// the wear + dynamics sweep on all cores; one JSON line per scenario with its harmonic
+    /// trend. `--shard i/n` runs every n-th point for a scheduler array job.
+    Sweep {
+        /// Base scenario and overrides.
+        #[command(flatten)]
+        input: ScenarioArgs,
+        /// Grid file: `[axes]` with `"dotted.key" = [values…]`, optional `revs = […]`.
+        #[arg(long)]
+        grid: PathBuf,
+        /// Run shard i of n (1-based), e.g. `--shard 3/8`.
+        #[arg(long)]
+        shard: Option<String>,
+        /// Wear checkpoints when the grid file gives none, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "0,1e6,2e6,3e6")]
+        revs: Vec<String>,
+        /// Simulated time kept per checkpoint [s].
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Output sampling rate [Hz].
+        #[arg(long)]
+        fs: Option<f64>,
+        /// Write the JSON Lines here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Natural frequencies of the linearised healthy system, with the mesh harmonics.
     Modes {
@@ -345,6 +373,27 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             } else {
                 simulate_table(&s, &r)
             })
+        }),
+        Command::Sweep {
+            input,
+            grid,
+            shard,
+            revs,
+            duration,
+            fs,
+            out: out_path,
+        } => input.load().map_err(GearwearError::from).and_then(|s| {
+            let revs = parse_revs(&revs)?;
+            let mut file: Box<dyn Write + Send> = match &out_path {
+                Some(p) => Box::new(std::io::BufWriter::new(std::fs::File::create(p).map_err(
+                    |e| GearwearError::Input(format!("cannot write {}: {e}", p.display())),
+                )?)),
+                None => Box::new(std::io::stdout()),
+            };
+            let summary = sweep::run(&s, &grid, shard.as_deref(), &revs, duration, fs, &mut *file)?;
+            drop(file);
+            let _ = writeln!(err, "{summary}");
+            Ok(String::new())
         }),
         Command::Modes { input, json } => input.load().map_err(GearwearError::from).and_then(|s| {
             let (_, p) = crate::core::pipeline::healthy_problem(&s)?;
