@@ -62,7 +62,14 @@ fn main() {
             .start(
                 canvas,
                 web_options,
-                Box::new(|cc| Ok(Box::new(gearwear::GearwearApp::new(cc)))),
+                Box::new(|cc| {
+                    let mut app = gearwear::GearwearApp::new(cc);
+                    // a link's scenario wins over the stored one; a bad link is a message
+                    if let Some(hash) = web_sys::window().and_then(|w| w.location().hash().ok()) {
+                        app.apply_hash(&hash);
+                    }
+                    Ok(Box::new(app))
+                }),
             )
             .await;
         if let Some(loading) = document.get_element_by_id("loading_text") {

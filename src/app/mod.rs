@@ -3,6 +3,7 @@
 
 mod controls;
 pub mod jobs;
+pub mod share;
 mod views;
 
 /// The signal choices of the dynamics view.
@@ -121,6 +122,10 @@ pub struct Computed {
     pending_since: Option<f64>,
     /// TSA view results and the opened recording.
     pub tsa: views::tsa::TsaCache,
+    /// A message for the status line (e.g. a link that could not be read).
+    pub notice: Option<String>,
+    /// The URL hash last written (web).
+    pub written_hash: Option<String>,
 }
 
 /// The gearwear app.
@@ -190,6 +195,58 @@ impl GearwearApp {
             }
         }
         app
+    }
+
+    /// Applies a link's hash (see [`share`]): the scenario and view it holds, or, if it does
+    /// not decode, a message and the current scenario kept.
+    pub fn apply_hash(&mut self, hash: &str) {
+        match share::decode(hash) {
+            Ok(Some((s, tab))) => {
+                if let Some(s) = s {
+                    self.scenario = s;
+                    self.preset = "link".into();
+                }
+                if let Some(t) = tab {
+                    self.view.tab = t;
+                }
+                self.computed.notice = None;
+                self.refresh();
+            }
+            Ok(None) => {}
+            Err(e) => {
+                self.computed.notice = Some(format!("{e} — the link was not applied"));
+            }
+        }
+    }
+
+    /// Page title naming the scenario (the browser test reads it).
+    pub fn title(&self) -> String {
+        format!(
+            "gearwear — {} · z {}/{}",
+            self.scenario.name, self.scenario.gear.teeth_pinion, self.scenario.gear.teeth_gear
+        )
+    }
+
+    /// Keeps the page's URL hash and title in step with the scenario and view (web).
+    #[cfg(target_arch = "wasm32")]
+    fn sync_page(&mut self) {
+        let hash = share::encode(&self.scenario, self.view.tab);
+        if self.computed.written_hash.as_deref() == Some(hash.as_str()) {
+            return;
+        }
+        if let Some(w) = web_sys::window() {
+            if let Ok(h) = w.history() {
+                let _ = h.replace_state_with_url(
+                    &wasm_bindgen::JsValue::NULL,
+                    "",
+                    Some(&format!("#{hash}")),
+                );
+            }
+            if let Some(d) = w.document() {
+                d.set_title(&self.title());
+            }
+        }
+        self.computed.written_hash = Some(hash);
     }
 
     /// Loads a preset by name, replacing the scenario.
@@ -400,6 +457,8 @@ impl GearwearApp {
         egui::CentralPanel::default().show(ui, |ui| {
             views::central(ui, &mut self.computed, &mut self.view);
         });
+        #[cfg(target_arch = "wasm32")]
+        self.sync_page();
     }
 }
 

@@ -103,6 +103,42 @@ try {
   const panic = await page.locator('#panic_message').isVisible();
   check('no panic message on the page', !panic);
   check('no page or console errors', errors.length === 0, errors.join(' | '));
+  // the app writes the scenario and view into the URL hash
+  const hash = await page.evaluate(() => window.location.hash);
+  check('scenario kept in the URL hash', hash.startsWith('#v=1&tab=stiffness&s='), hash.slice(0, 40));
+
+  // a link with a scenario edit and a view is applied (fresh browser context: no storage)
+  const linked = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const linkErrors = [];
+  linked.on('pageerror', (e) => linkErrors.push(e.message));
+  await linked.goto(url + '#set.gear.teeth_pinion=23&tab=wear');
+  await linked.waitForSelector('#loading_text', { state: 'detached', timeout: 30000 }).catch(() => {});
+  await linked.waitForTimeout(1500);
+  check('URL-hash scenario applied (title)', (await linked.title()).includes('z 23/19'), await linked.title());
+  const linkedHash = await linked.evaluate(() => window.location.hash);
+  check('URL-hash view applied', linkedHash.startsWith('#v=1&tab=wear&s='), linkedHash.slice(0, 40));
+  await linked.close();
+
+  // a tampered link: a message in the app, the default scenario, no panic
+  const tampered = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const tamperErrors = [];
+  tampered.on('pageerror', (e) => tamperErrors.push(e.message));
+  await tampered.goto(url + '#s=@@@not-base64');
+  await tampered.waitForSelector('#loading_text', { state: 'detached', timeout: 30000 }).catch(() => {});
+  await tampered.waitForTimeout(1500);
+  check('tampered link falls back to the default', (await tampered.title()).includes('z 19/19'), await tampered.title());
+  check('tampered link: no panic', !(await tampered.locator('#panic_message').isVisible()) && tamperErrors.length === 0, tamperErrors.join(' | '));
+  await tampered.close();
+
+  // screenshots of the other views, for the README
+  for (const tab of ['wear', 'dynamics', 'tsa']) {
+    const v = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    await v.goto(url + '#tab=' + tab);
+    await v.waitForSelector('#loading_text', { state: 'detached', timeout: 30000 }).catch(() => {});
+    await v.waitForTimeout(tab === 'stiffness' ? 1500 : 12000);
+    await writeFile(join(shots, `web-${tab}.png`), await v.screenshot());
+    await v.close();
+  }
 } finally {
   await browser.close();
   server.close();

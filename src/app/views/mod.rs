@@ -109,6 +109,9 @@ pub(super) fn number(v: f64) -> String {
 
 pub(super) fn status_line(ui: &mut Ui, s: &Scenario, c: &Computed) {
     ui.horizontal_wrapped(|ui| {
+        if let Some(n) = &c.notice {
+            ui.label(RichText::new(n).color(egui::Color32::from_rgb(0xe0, 0x40, 0x40)));
+        }
         if let Some(e) = &c.error {
             ui.label(RichText::new(format!("error: {e}")).color(egui::Color32::RED));
         } else if !c.problems.is_empty() {
