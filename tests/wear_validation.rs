@@ -102,7 +102,7 @@ fn depth_never_decreases_and_the_step_bound_converges() {
     let max_depth = |bound: f64| {
         let mut s = Scenario::default();
         s.wear.max_depth_step = bound;
-        s.wear.max_revolution_step = 1e12; // let the depth bound alone set the steps
+        s.wear.max_revolution_step = 1e10; // the ceiling, ≫ the 3e6 horizon: the depth bound alone sets the steps
         wear_run(&s, &[3e6]).unwrap().checkpoints[0]
             .pinion
             .max_depth_m

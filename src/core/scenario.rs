@@ -503,8 +503,8 @@ impl Scenario {
     pub fn problems(&self) -> Vec<Problem> {
         let mut p = Vec::new();
         let g = &self.gear;
-        positive(&mut p, "gear.module", g.module, "m");
-        positive(&mut p, "gear.face_width", g.face_width, "m");
+        positive(&mut p, "gear.module", g.module, 0.1, "m");
+        positive(&mut p, "gear.face_width", g.face_width, 2.0, "m");
         range_open(
             &mut p,
             "gear.pressure_angle_deg",
@@ -537,8 +537,20 @@ impl Scenario {
             0.5,
             "",
         );
-        positive(&mut p, "gear.bore_radius_pinion", g.bore_radius_pinion, "m");
-        positive(&mut p, "gear.bore_radius_gear", g.bore_radius_gear, "m");
+        positive(
+            &mut p,
+            "gear.bore_radius_pinion",
+            g.bore_radius_pinion,
+            5.0,
+            "m",
+        );
+        positive(
+            &mut p,
+            "gear.bore_radius_gear",
+            g.bore_radius_gear,
+            5.0,
+            "m",
+        );
         for (key, z) in [
             ("gear.teeth_pinion", g.teeth_pinion),
             ("gear.teeth_gear", g.teeth_gear),
@@ -548,7 +560,13 @@ impl Scenario {
             }
         }
         let m = &self.material;
-        positive(&mut p, "material.youngs_modulus", m.youngs_modulus, "Pa");
+        positive(
+            &mut p,
+            "material.youngs_modulus",
+            m.youngs_modulus,
+            1e13,
+            "Pa",
+        );
         range_open(
             &mut p,
             "material.poisson_ratio",
@@ -557,10 +575,16 @@ impl Scenario {
             0.5,
             "",
         );
-        positive(&mut p, "material.density", m.density, "kg/m³");
+        positive(&mut p, "material.density", m.density, 1e5, "kg/m³");
         let l = &self.lubricant;
-        positive(&mut p, "lubricant.viscosity", l.viscosity, "Pa·s");
-        positive(&mut p, "lubricant.roughness_rms", l.roughness_rms, "m");
+        positive(&mut p, "lubricant.viscosity", l.viscosity, 100.0, "Pa·s");
+        positive(
+            &mut p,
+            "lubricant.roughness_rms",
+            l.roughness_rms,
+            1e-3,
+            "m",
+        );
         range_closed(
             &mut p,
             "lubricant.constant_friction",
@@ -570,27 +594,36 @@ impl Scenario {
             "",
         );
         let w = &self.wear;
-        non_negative(&mut p, "wear.coefficient", w.coefficient, "m²/N");
+        non_negative(&mut p, "wear.coefficient", w.coefficient, 1e-10, "m²/N");
         non_negative(
             &mut p,
             "wear.horizon_revolutions",
             w.horizon_revolutions,
+            1e10,
             "",
         );
-        positive(&mut p, "wear.max_depth_step", w.max_depth_step, "m");
+        positive(&mut p, "wear.max_depth_step", w.max_depth_step, 1e-3, "m");
         positive(
             &mut p,
             "wear.max_revolution_step",
             w.max_revolution_step,
+            1e10,
             "",
         );
         let o = &self.operating;
-        positive(&mut p, "operating.speed_rpm", o.speed_rpm, "rpm");
-        positive(&mut p, "operating.pinion_torque", o.pinion_torque, "N·m");
+        positive(&mut p, "operating.speed_rpm", o.speed_rpm, 1e6, "rpm");
+        positive(
+            &mut p,
+            "operating.pinion_torque",
+            o.pinion_torque,
+            1e7,
+            "N·m",
+        );
         non_negative(
             &mut p,
             "operating.regulator_gain",
             o.regulator_gain,
+            1e9,
             "N·m·s/rad",
         );
         let s = &self.system;
@@ -622,7 +655,8 @@ impl Scenario {
                 "N/m",
             ),
         ] {
-            positive(&mut p, key, v, unit);
+            // generous physical ceilings: inertias and masses ≤ 1e6, stiffnesses ≤ 1e14
+            positive(&mut p, key, v, 1e14, unit);
         }
         for (key, v, unit) in [
             (
@@ -646,7 +680,7 @@ impl Scenario {
                 "N·s/m",
             ),
         ] {
-            non_negative(&mut p, key, v, unit);
+            non_negative(&mut p, key, v, 1e12, unit);
         }
         range_closed(
             &mut p,
@@ -671,18 +705,20 @@ impl Scenario {
                 "between 20 and 100000",
             ));
         }
-        positive(&mut p, "numerics.time_step", n.time_step, "s");
-        positive(&mut p, "numerics.output_rate", n.output_rate, "Hz");
+        positive(&mut p, "numerics.time_step", n.time_step, 1e-3, "s");
+        positive(&mut p, "numerics.output_rate", n.output_rate, 1e7, "Hz");
         non_negative(
             &mut p,
             "numerics.transient_revolutions",
             n.transient_revolutions,
+            1e5,
             "",
         );
         positive(
             &mut p,
             "numerics.analysis_revolutions",
             n.analysis_revolutions,
+            1e5,
             "",
         );
         if !(16..=65_536).contains(&n.samples_per_rev) {
@@ -696,22 +732,24 @@ impl Scenario {
     }
 }
 
-fn positive(p: &mut Vec<Problem>, key: &str, v: f64, unit: &str) {
-    if !(v.is_finite() && v > 0.0) {
+/// v in (0, max]: every quantity has a ceiling so no input overflows a later stage.
+fn positive(p: &mut Vec<Problem>, key: &str, v: f64, max: f64, unit: &str) {
+    if !(v.is_finite() && v > 0.0 && v <= max) {
         p.push(Problem::new(
             key,
             v,
-            &format!("a finite value > 0{}", with_unit(unit)),
+            &format!("in (0, {max:e}]{}", with_unit(unit)),
         ));
     }
 }
 
-fn non_negative(p: &mut Vec<Problem>, key: &str, v: f64, unit: &str) {
-    if !(v.is_finite() && v >= 0.0) {
+/// v in [0, max].
+fn non_negative(p: &mut Vec<Problem>, key: &str, v: f64, max: f64, unit: &str) {
+    if !(v.is_finite() && v >= 0.0 && v <= max) {
         p.push(Problem::new(
             key,
             v,
-            &format!("a finite value ≥ 0{}", with_unit(unit)),
+            &format!("in [0, {max:e}]{}", with_unit(unit)),
         ));
     }
 }
