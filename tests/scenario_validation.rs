@@ -140,3 +140,23 @@ fn sainsot_out_of_range_warns_and_travels_with_the_result() {
     assert!(!w.is_empty());
     assert!(w[0].message.contains("pinion"));
 }
+
+/// Regression (found by the scenario property test): a huge value that passed "> 0" made the
+/// mesh stiffness infinite; every quantity now has a ceiling and the message names it.
+#[test]
+fn huge_values_are_rejected_with_their_ceiling() {
+    for (key, v) in [
+        ("gear.face_width", "1e300"),
+        ("operating.pinion_torque", "1e300"),
+        ("system.bearing_stiffness_gear", "1e300"),
+    ] {
+        let mut s = gearwear::core::Scenario::default();
+        s.set(key, v).unwrap();
+        let p = s.problems();
+        assert!(
+            p.iter()
+                .any(|q| q.field == key && q.to_string().contains("in (0,")),
+            "{key}: {p:?}"
+        );
+    }
+}
