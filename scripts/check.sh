@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh machine: installs the tools (scripts/setup.sh), then runs
 # format check, clippy (native and wasm, warnings denied), all cargo tests (core, CLI, egui_kittest
-# UI tests), the release web build and the headless-Chromium test of that build.
+# UI tests), the soak runs with bounded peak memory, the release web build and the
+# headless-Chromium test of that build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -12,6 +13,7 @@ step "cargo fmt --check";  cargo fmt --all -- --check
 step "clippy (native)";    cargo clippy --locked --all-targets -- -D warnings
 step "clippy (wasm32)";    cargo clippy --locked --target wasm32-unknown-unknown --bin gearwear -- -D warnings
 step "cargo test";         cargo test --locked
+step "soak (release CLI)";  cargo build --locked --release && scripts/soak.sh target/release/gearwear
 step "trunk build --release"; trunk build --release --locked
 ls -l dist/gearwear_bg.wasm
 step "browser test (headless Chromium)"; node tests/e2e/smoke.mjs dist target/screenshots

@@ -270,3 +270,26 @@ fn tsa_view_on_the_rig_and_on_a_recording() {
     settle(&mut h);
     h.get_by_label_contains("broken.wav: WAV:");
 }
+
+/// A dropped scenario file replaces the scenario; a broken one gives a message in the status
+/// line and keeps the scenario.
+#[test]
+fn dropped_scenario_file_opens_or_gives_its_message() {
+    let mut h = harness();
+    settle(&mut h);
+    let mut s = gearwear::core::Scenario::default();
+    s.gear.teeth_pinion = 27;
+    s.name = "dropped".into();
+    h.state_mut()
+        .file_arrived("mine.toml".into(), Ok(s.to_toml_string().into_bytes()));
+    settle(&mut h);
+    assert_eq!(h.state().scenario.gear.teeth_pinion, 27);
+    h.get_by_label_contains("dropped: 27/19 teeth");
+    h.state_mut().file_arrived(
+        "bad.toml".into(),
+        Ok(b"[gear]\nteeth_pinion = \"many\"\n".to_vec()),
+    );
+    settle(&mut h);
+    assert_eq!(h.state().scenario.gear.teeth_pinion, 27);
+    h.get_by_label_contains("bad.toml:");
+}

@@ -6,7 +6,7 @@
 use crate::core::Scenario;
 use crate::core::geometry::GearPair;
 use crate::core::modal::Mode;
-use crate::core::pipeline::{SimulatedState, dynamics_options, healthy_problem, simulate_state};
+use crate::core::pipeline::{SimulatedState, dynamics_options, healthy_problem};
 use crate::core::wear::{WearProgress, WearResult, WearSimulation};
 
 /// Everything the background job produces.
@@ -47,6 +47,8 @@ struct Pipeline {
     modes: Vec<Mode>,
     /// The wear result, handed out once as soon as the wear stage ends.
     wear_event: Option<WearResult>,
+    /// Set to stop the dynamics of a checkpoint mid-run (native).
+    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
 }
 
 impl Pipeline {
@@ -63,6 +65,7 @@ impl Pipeline {
             states: Vec::new(),
             modes: crate::core::modal::modes(&healthy),
             wear_event: None,
+            stop: std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)),
         })
     }
 
@@ -88,8 +91,14 @@ impl Pipeline {
         let i = self.states.len();
         if i < r.checkpoints.len() {
             let o = dynamics_options(&self.scenario, None, None);
-            let st = simulate_state(&self.scenario, &self.pair, &r.checkpoints[i], &o)
-                .map_err(|e| e.to_string())?;
+            let st = crate::core::pipeline::simulate_state_until(
+                &self.scenario,
+                &self.pair,
+                &r.checkpoints[i],
+                &o,
+                Some(&self.stop),
+            )
+            .map_err(|e| e.to_string())?;
             self.states.push(st);
             return Ok(None);
         }
@@ -138,6 +147,8 @@ pub struct WearJob {
     rx: std::sync::mpsc::Receiver<Msg>,
     #[cfg(not(target_arch = "wasm32"))]
     cancel: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    #[cfg(not(target_arch = "wasm32"))]
+    handle: Option<std::thread::JoinHandle<()>>,
     #[cfg(target_arch = "wasm32")]
     sim: Option<Pipeline>,
 }
@@ -163,13 +174,13 @@ impl WearJob {
         let sim = Pipeline::new(scenario)?;
         #[cfg(not(target_arch = "wasm32"))]
         {
-            use std::sync::atomic::{AtomicBool, Ordering};
+            use std::sync::atomic::Ordering;
             let (tx, rx) = std::sync::mpsc::channel();
-            let cancel = std::sync::Arc::new(AtomicBool::new(false));
+            let cancel = sim.stop.clone();
             let stop = cancel.clone();
             let ctx = ctx.clone();
             let mut sim = sim;
-            std::thread::Builder::new()
+            let handle = std::thread::Builder::new()
                 .name("gearwear-wear".into())
                 .spawn(move || {
                     let outcome = loop {
@@ -202,6 +213,7 @@ impl WearJob {
                 partial: None,
                 rx,
                 cancel,
+                handle: Some(handle),
             })
         }
         #[cfg(target_arch = "wasm32")]
@@ -272,7 +284,31 @@ impl WearJob {
         }
     }
 
-    /// Asks the job to stop; its thread ends at its next step (a step takes about a millisecond).
+    /// Cancels the job and waits for its thread to end (native; the latency a user sees after
+    /// pressing cancel, measured by `benches/cancel.rs`).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn cancel_and_join(&mut self) {
+        self.cancel();
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+
+    /// True once the job has handed over its first dynamics progress (native).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn poll_progress(&mut self) -> Option<Progress> {
+        while let Ok(m) = self.rx.try_recv() {
+            match m {
+                Msg::Progress(p) => self.progress = Some(p),
+                Msg::Wear(w) => self.partial = Some(w),
+                Msg::Done(_) => {}
+            }
+        }
+        self.progress
+    }
+
+    /// Asks the job to stop; its thread ends within a wear step or 2048 integration steps
+    /// (each well under a millisecond).
     pub fn cancel(&mut self) {
         #[cfg(not(target_arch = "wasm32"))]
         self.cancel

@@ -380,6 +380,29 @@ impl GearwearApp {
         self.view.tab = Tab::Tsa;
     }
 
+    /// A dropped file: a `.toml` scenario replaces the scenario (or gives its message and
+    /// keeps the current one); anything else is a recording for the TSA view.
+    pub fn file_arrived(&mut self, name: String, read: Result<Vec<u8>, String>) {
+        if !name.to_lowercase().ends_with(".toml") {
+            self.computed.tsa.arrived(name, read);
+            return;
+        }
+        let parsed = read
+            .and_then(|b| String::from_utf8(b).map_err(|_| "not a text file".to_string()))
+            .and_then(|t| Scenario::from_toml_str(&t).map_err(|e| e.to_string()));
+        match parsed {
+            Ok(s) => {
+                self.scenario = s;
+                self.preset = name;
+                self.computed.notice = None;
+                self.refresh();
+            }
+            Err(e) => {
+                self.computed.notice = Some(format!("{name}: {e} — the scenario was not changed"));
+            }
+        }
+    }
+
     /// A file dropped on the window: a recording for the TSA view (native: read at once;
     /// web: read asynchronously by the browser and taken on a later frame).
     fn take_dropped_files(&mut self, ctx: &egui::Context) {
@@ -392,7 +415,7 @@ impl GearwearApp {
             #[cfg(not(target_arch = "wasm32"))]
             {
                 let read = f.bytes();
-                self.computed.tsa.arrived(name, read);
+                self.file_arrived(name, read);
             }
             #[cfg(target_arch = "wasm32")]
             {
@@ -415,7 +438,7 @@ impl GearwearApp {
             .map(|mut v| std::mem::take(&mut *v))
             .unwrap_or_default();
         for (name, read) in arrived {
-            self.computed.tsa.arrived(name, read);
+            self.file_arrived(name, read);
         }
         if self.computed.tsa.file_changed {
             self.computed.tsa.file_changed = false;

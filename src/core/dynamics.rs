@@ -65,6 +65,9 @@ pub enum DynamicsError {
         /// Step used [s].
         time_step: f64,
     },
+    /// The caller asked the run to stop.
+    #[error("cancelled")]
+    Cancelled,
     /// Bad run settings.
     #[error("{field} = {value}: must be {allowed}")]
     BadSetting {
@@ -577,6 +580,17 @@ pub fn simulate_from(
     o: &DynamicsOptions,
     s0: State,
 ) -> Result<DynamicsResult, DynamicsError> {
+    simulate_from_until(p, o, s0, None)
+}
+
+/// [`simulate_from`] that returns [`DynamicsError::Cancelled`] soon after `stop` is set (it
+/// is read every 2048 steps, about half a millisecond of work).
+pub fn simulate_from_until(
+    p: &DynamicsProblem,
+    o: &DynamicsOptions,
+    s0: State,
+    stop: Option<&std::sync::atomic::AtomicBool>,
+) -> Result<DynamicsResult, DynamicsError> {
     let dt = o.time_step;
     if !(dt.is_finite() && dt > 0.0 && dt <= 1e-3) {
         return Err(DynamicsError::BadSetting {
@@ -747,6 +761,9 @@ pub fn simulate_from(
         p.rhs(&pk, &tmp, &mut k4, &mut mv, false);
         for i in 0..16 {
             s[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        if step % 2048 == 0 && stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+            return Err(DynamicsError::Cancelled);
         }
         if step % 64 == 0 {
             let bad = s.iter().any(|x| !x.is_finite())

@@ -1,7 +1,7 @@
 //! Scenario → results: validation and the stiffness chain, as the CLI and the app call it.
 
 use crate::core::dynamics::{
-    DynamicsError, DynamicsOptions, DynamicsProblem, DynamicsResult, MeshTables, simulate,
+    DynamicsError, DynamicsOptions, DynamicsProblem, DynamicsResult, MeshTables,
 };
 use crate::core::error::{ScenarioError, Warning};
 use crate::core::geometry::{FlankWear, GearPair};
@@ -162,6 +162,17 @@ pub fn simulate_state(
     cp: &WearCheckpoint,
     opts: &DynamicsOptions,
 ) -> Result<SimulatedState, GearwearError> {
+    simulate_state_until(s, pair, cp, opts, None)
+}
+
+/// [`simulate_state`] that stops with [`DynamicsError::Cancelled`] soon after `stop` is set.
+pub fn simulate_state_until(
+    s: &Scenario,
+    pair: &GearPair,
+    cp: &WearCheckpoint,
+    opts: &DynamicsOptions,
+    stop: Option<&std::sync::atomic::AtomicBool>,
+) -> Result<SimulatedState, GearwearError> {
     let tables = MeshTables::new(
         s,
         &cp.geometric,
@@ -169,7 +180,8 @@ pub fn simulate_state(
         DynamicsProblem::friction_mode(s),
     );
     let problem = DynamicsProblem::new(s, pair, tables, cp.contact.transmission_error_m[0]);
-    let mut sig = simulate(&problem, opts)?;
+    let mut sig =
+        crate::core::dynamics::simulate_from_until(&problem, opts, problem.equilibrium(), stop)?;
     if let Some(w) = MeshTables::friction_warning(s, &cp.contact) {
         sig.warnings.push(w);
     }
