@@ -293,3 +293,38 @@ fn dropped_scenario_file_opens_or_gives_its_message() {
     assert_eq!(h.state().scenario.gear.teeth_pinion, 27);
     h.get_by_label_contains("bad.toml:");
 }
+
+/// Save scenario and Export CSV write files (into the export folder) that read back: the
+/// scenario file loads to the same scenario, the CSV has its header and one row per point.
+#[test]
+fn save_scenario_and_export_csv() {
+    let dir = std::env::temp_dir().join(format!("gearwear-ui-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut app = GearwearApp::default();
+    app.computed.export_dir = Some(dir.clone());
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    settle(&mut h);
+    h.get_by_label("Save scenario").click();
+    settle(&mut h);
+    h.get_by_label_contains("saved ");
+    let text = std::fs::read_to_string(dir.join("default.toml")).unwrap();
+    assert_eq!(
+        gearwear::core::Scenario::from_toml_str(&text).unwrap(),
+        h.state().scenario
+    );
+    h.get_by_label("Export CSV").click();
+    settle(&mut h);
+    let csv = std::fs::read_to_string(dir.join("default-tvms.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("pinion_angle_rad,k_mesh_n_per_m,pairs_in_contact")
+    );
+    assert_eq!(
+        lines.count(),
+        h.state().scenario.numerics.tvms_points as usize
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

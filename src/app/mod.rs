@@ -2,6 +2,7 @@
 //! re-implements it.
 
 mod controls;
+pub mod export;
 pub mod jobs;
 pub mod share;
 mod views;
@@ -126,6 +127,10 @@ pub struct Computed {
     pub notice: Option<String>,
     /// The URL hash last written (web).
     pub written_hash: Option<String>,
+    /// Folder exports are saved into (native; default the working directory).
+    pub export_dir: Option<std::path::PathBuf>,
+    /// A screenshot the window delivered, waiting to be saved.
+    pub screenshot: std::sync::Arc<std::sync::Mutex<Option<std::sync::Arc<egui::ColorImage>>>>,
 }
 
 /// The gearwear app.
@@ -216,6 +221,59 @@ impl GearwearApp {
             Err(e) => {
                 self.computed.notice = Some(format!("{e} — the link was not applied"));
             }
+        }
+    }
+
+    /// The CSV (file name, text) of the current view's series, if it has any yet.
+    pub fn view_csv(&self) -> Option<(String, String)> {
+        let stem = export::file_stem(&self.scenario.name);
+        let c = &self.computed;
+        let sel = self.view.checkpoint;
+        match self.view.tab {
+            Tab::Stiffness => c.report.as_ref().map(|r| {
+                (
+                    format!("{stem}-tvms.csv"),
+                    crate::core::export::tvms_csv(&r.mesh),
+                )
+            }),
+            Tab::Wear => c.wear.as_ref().and_then(|w| {
+                let cp = w
+                    .checkpoints
+                    .get(sel.min(w.checkpoints.len().saturating_sub(1)))?;
+                Some((
+                    format!("{stem}-wear.csv"),
+                    crate::core::export::wear_csv(cp),
+                ))
+            }),
+            Tab::Dynamics => c.dynamics.as_ref().and_then(|d| {
+                let st = d.states.get(sel.min(d.states.len().saturating_sub(1)))?;
+                Some((
+                    format!("{stem}-signals.csv"),
+                    crate::core::export::signals_csv(&st.signals, st.revolutions),
+                ))
+            }),
+            Tab::Tsa => match &c.tsa.report {
+                Some(Ok(r)) => Some((format!("{stem}-tsa.csv"), crate::core::export::tsa_csv(r))),
+                _ => None,
+            },
+        }
+    }
+
+    /// A screenshot the window delivered: saved as PNG.
+    fn take_screenshot(&mut self, _ctx: &egui::Context) {
+        let shot = self
+            .computed
+            .screenshot
+            .lock()
+            .ok()
+            .and_then(|mut s| s.take());
+        if let Some(image) = shot {
+            let name = format!("{}.png", export::file_stem(&self.scenario.name));
+            self.computed.notice = Some(
+                export::png(&image)
+                    .and_then(|b| export::save(self.computed.export_dir.as_deref(), &name, &b))
+                    .unwrap_or_else(|e| e),
+            );
         }
     }
 
@@ -453,6 +511,58 @@ impl GearwearApp {
             ui.horizontal(|ui| {
                 ui.heading("gearwear");
                 ui.label("spur-gear mesh stiffness and wear");
+                ui.separator();
+                if ui
+                    .button("Save scenario")
+                    .on_hover_text(
+                        "The scenario as a TOML file (open it again by dropping it on the window)",
+                    )
+                    .clicked()
+                {
+                    let name = format!("{}.toml", export::file_stem(&self.scenario.name));
+                    self.computed.notice = Some(
+                        export::save(
+                            self.computed.export_dir.as_deref(),
+                            &name,
+                            self.scenario.to_toml_string().as_bytes(),
+                        )
+                        .unwrap_or_else(|e| e),
+                    );
+                }
+                if ui
+                    .button("Export CSV")
+                    .on_hover_text(
+                        "The series of the current view (at the selected checkpoint) as CSV",
+                    )
+                    .clicked()
+                {
+                    self.computed.notice = Some(match self.view_csv() {
+                        Some((name, text)) => export::save(
+                            self.computed.export_dir.as_deref(),
+                            &name,
+                            text.as_bytes(),
+                        )
+                        .unwrap_or_else(|e| e),
+                        None => "nothing to export in this view yet".into(),
+                    });
+                }
+                if ui
+                    .button("Screenshot PNG")
+                    .on_hover_text("The window as a PNG image")
+                    .clicked()
+                {
+                    let slot = self.computed.screenshot.clone();
+                    let ctx = ui.ctx().clone();
+                    ui.ctx()
+                        .send_viewport_cmd(egui::ViewportCommand::Screenshot(
+                            egui::ScreenshotCallback::new(move |image| {
+                                if let Ok(mut s) = slot.lock() {
+                                    *s = Some(image);
+                                }
+                                ctx.request_repaint();
+                            }),
+                        ));
+                }
                 ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                     theme_picker(ui);
                 });
@@ -477,6 +587,7 @@ impl GearwearApp {
         let now = ui.input(|i| i.time);
         self.update_jobs(&ui.ctx().clone(), now);
         self.take_dropped_files(ui.ctx());
+        self.take_screenshot(ui.ctx());
         egui::CentralPanel::default().show(ui, |ui| {
             views::central(ui, &mut self.computed, &mut self.view);
         });

@@ -823,32 +823,10 @@ fn write_csv(dir: &std::path::Path, r: &crate::core::SimulationReport) -> std::i
     std::fs::create_dir_all(dir)?;
     for (i, st) in r.states.iter().enumerate() {
         let g = &st.signals;
-        let mut f = std::io::BufWriter::new(std::fs::File::create(
+        std::fs::write(
             dir.join(format!("signals_{i:02}.csv")),
-        )?);
-        writeln!(f, "# revolutions = {}", st.revolutions)?;
-        writeln!(
-            f,
-            "time_s,accel_pinion_y_m_s2,accel_gear_y_m_s2,accel_pinion_x_m_s2,accel_gear_x_m_s2,dte_m,mesh_force_n,friction_force_n,mu,k_mesh_n_per_m,speed_pinion_rad_s,speed_gear_rad_s"
+            crate::core::export::signals_csv(g, st.revolutions),
         )?;
-        for k in 0..g.time_s.len() {
-            writeln!(
-                f,
-                "{},{},{},{},{},{},{},{},{},{},{},{}",
-                g.time_s[k],
-                g.accel_pinion_y[k],
-                g.accel_gear_y[k],
-                g.accel_pinion_x[k],
-                g.accel_gear_x[k],
-                g.dte_m[k],
-                g.mesh_force_n[k],
-                g.friction_force_n[k],
-                g.mu[k],
-                g.k_mesh_n_per_m[k],
-                g.speed_pinion[k],
-                g.speed_gear[k]
-            )?;
-        }
         let (fr, a) = crate::core::spectrum::amplitude_spectrum(
             &g.accel_gear_y,
             g.sample_rate_hz,

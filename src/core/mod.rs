@@ -6,6 +6,7 @@ pub mod contact;
 pub mod decimation;
 pub mod dynamics;
 pub mod error;
+pub mod export;
 pub mod friction;
 pub mod geometry;
 pub mod indicators;

@@ -110,7 +110,11 @@ pub(super) fn number(v: f64) -> String {
 pub(super) fn status_line(ui: &mut Ui, s: &Scenario, c: &Computed) {
     ui.horizontal_wrapped(|ui| {
         if let Some(n) = &c.notice {
-            ui.label(RichText::new(n).color(egui::Color32::from_rgb(0xe0, 0x40, 0x40)));
+            if n.starts_with("saved") || n.starts_with("downloaded") {
+                ui.label(RichText::new(n).strong());
+            } else {
+                ui.label(RichText::new(n).color(egui::Color32::from_rgb(0xe0, 0x40, 0x40)));
+            }
         }
         if let Some(e) = &c.error {
             ui.label(RichText::new(format!("error: {e}")).color(egui::Color32::RED));
