@@ -130,6 +130,23 @@ try {
   check('tampered link: no panic', !(await tampered.locator('#panic_message').isVisible()) && tamperErrors.length === 0, tamperErrors.join(' | '));
   await tampered.close();
 
+  // frame pacing while dragging the wear coefficient slider (reported, not asserted: the
+  // headless machine is shared): requestAnimationFrame intervals during a 2 s drag
+  const fp = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await fp.goto(url + '#tab=wear');
+  await fp.waitForSelector('#loading_text', { state: 'detached', timeout: 30000 }).catch(() => {});
+  await fp.waitForTimeout(8000);
+  await fp.evaluate(() => { window.__frames = []; let last = performance.now(); const tick = (t) => { window.__frames.push(t - last); last = t; if (window.__frames.length < 100000) requestAnimationFrame(tick); }; requestAnimationFrame(tick); });
+  // the wear coefficient slider sits in the "Wear and operating point" group (y ≈ 465)
+  await fp.mouse.move(80, 465); await fp.mouse.down();
+  for (let i = 0; i < 40; i++) { await fp.mouse.move(60 + (i % 10) * 6, 465); await fp.waitForTimeout(50); }
+  await fp.mouse.up();
+  const frames = await fp.evaluate(() => window.__frames.slice(1));
+  frames.sort((a, b) => a - b);
+  const q = (p) => frames[Math.min(frames.length - 1, Math.floor(p * frames.length))] ?? NaN;
+  console.log(`frame interval while dragging the wear coefficient (headless Chromium): median ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms, max ${q(1).toFixed(1)} ms over ${frames.length} frames`);
+  await fp.close();
+
   // screenshots of the other views, for the README
   for (const tab of ['wear', 'dynamics', 'tsa']) {
     const v = await browser.newPage({ viewport: { width: 1280, height: 800 } });
