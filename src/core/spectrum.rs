@@ -117,25 +117,8 @@ pub fn angle_resample(x: &[f64], angle: &[f64], per_rev: usize) -> (Vec<f64>, us
     if n < 4 || per_rev < 2 {
         return (vec![], 0);
     }
-    let tau = std::f64::consts::TAU;
-    let a0 = angle[0];
-    let revs = ((angle[n - 1] - a0) / tau).floor() as usize;
-    // fractional sample index of each whole-revolution crossing
-    let mut marks = Vec::with_capacity(revs + 1);
-    let mut j = 0usize;
-    for k in 0..=revs {
-        let target = a0 + tau * k as f64;
-        while j + 2 < n && angle[j + 1] < target {
-            j += 1;
-        }
-        let (aj, aj1) = (angle[j], angle[j + 1]);
-        let frac = if aj1 > aj {
-            ((target - aj) / (aj1 - aj)).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        marks.push(j as f64 + frac);
-    }
+    let marks = revolution_marks(&angle[..n]);
+    let revs = marks.len() - 1;
     let mut out = Vec::with_capacity(revs * per_rev);
     for k in 0..revs {
         let (u0, u1) = (marks[k], marks[k + 1]);

@@ -211,6 +211,23 @@ fn usable_pulses(
     Ok((p, whole))
 }
 
+/// The settings every resampling needs: fs > 0, ppr ≥ 1, N_s ≥ 4, at least 4 samples.
+fn check_resampling(
+    len: usize,
+    fs: f64,
+    ppr: usize,
+    samples_per_rev: usize,
+) -> Result<(), TsaError> {
+    if !(fs.is_finite() && fs > 0.0) || ppr == 0 || samples_per_rev < 4 || len < 4 {
+        return Err(TsaError::BadSetting {
+            field: "resampling settings",
+            value: f64::NAN,
+            allowed: "fs > 0, ppr ≥ 1, N_s ≥ 4, ≥ 4 samples",
+        });
+    }
+    Ok(())
+}
+
 /// The first `count` whole revolutions resampled one by one (same resampling as
 /// [`synchronous_average`]), for an overlay of revolutions on their average.
 #[allow(clippy::too_many_arguments)]
@@ -223,13 +240,7 @@ pub fn resampled_revolutions(
     count: usize,
     how: Interpolation,
 ) -> Result<Vec<Vec<f64>>, TsaError> {
-    if !(fs.is_finite() && fs > 0.0) || ppr == 0 || samples_per_rev < 4 || x.len() < 4 {
-        return Err(TsaError::BadSetting {
-            field: "resampling settings",
-            value: f64::NAN,
-            allowed: "fs > 0, ppr ≥ 1, N_s ≥ 4, ≥ 4 samples",
-        });
-    }
+    check_resampling(x.len(), fs, ppr, samples_per_rev)?;
     let (p, whole) = usable_pulses(x.len(), fs, pulses, ppr)?;
     Ok((0..count.min(whole))
         .map(|k| {
@@ -251,13 +262,7 @@ pub fn average_of_revolutions(
     revs: std::ops::Range<usize>,
     how: Interpolation,
 ) -> Result<Vec<f64>, TsaError> {
-    if !(fs.is_finite() && fs > 0.0) || ppr == 0 || samples_per_rev < 4 || x.len() < 4 {
-        return Err(TsaError::BadSetting {
-            field: "resampling settings",
-            value: f64::NAN,
-            allowed: "fs > 0, ppr ≥ 1, N_s ≥ 4, ≥ 4 samples",
-        });
-    }
+    check_resampling(x.len(), fs, ppr, samples_per_rev)?;
     let (p, whole) = usable_pulses(x.len(), fs, pulses, ppr)?;
     let revs = revs.start.min(whole)..revs.end.min(whole);
     let m = revs.len().max(1) as f64;
