@@ -5,35 +5,11 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use gearwear::core::recording::{CsvLayout, Recording, read_csv};
 use gearwear::core::tsa::Interpolation;
 use gearwear::core::tsa_report::{TsaSettings, analyse};
-use std::f64::consts::TAU;
 use std::hint::black_box;
 
-/// 60 s at 50 kHz: mesh order 19 and its harmonics on a shaft at 25 rev/s ± 2 %, noise, and a
-/// once-per-rev square-wave tach.
+/// 60 s at 50 kHz (the shared workload of `gearwear::timing`).
 fn recording() -> Recording {
-    let fs = 50_000.0;
-    let n = 3_000_000;
-    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-    let mut noise = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
-    let phase = |t: f64| 25.0 * t + 0.02 * 25.0 / (TAU * 0.7) * (1.0 - (TAU * 0.7 * t).cos());
-    let mut vib = Vec::with_capacity(n);
-    let mut tach = Vec::with_capacity(n);
-    for i in 0..n {
-        let t = i as f64 / fs;
-        let ph = phase(t);
-        vib.push((TAU * 19.0 * ph).sin() + 0.4 * (TAU * 38.0 * ph + 1.0).sin() + 0.5 * noise());
-        tach.push(if ph.fract() < 0.5 { 5.0 } else { 0.0 });
-    }
-    Recording {
-        sample_rate: fs,
-        vibration: vib,
-        tach: Some(tach),
-    }
+    gearwear::timing::synthetic_recording(60.0)
 }
 
 fn tsa(c: &mut Criterion) {

@@ -16,4 +16,4 @@ step "cargo test";         cargo test --locked
 step "soak (release CLI)";  cargo build --locked --release && scripts/soak.sh target/release/gearwear
 step "trunk build --release"; trunk build --release --locked
 ls -l dist/gearwear_bg.wasm
-step "browser test (headless Chromium)"; node tests/e2e/smoke.mjs dist target/screenshots
+step "browser test (headless Chromium)"; node tests/e2e/smoke.mjs dist target/screenshots target/release/gearwear

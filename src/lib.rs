@@ -11,5 +11,6 @@ pub mod app;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod core;
+pub mod timing;
 
 pub use app::GearwearApp;

@@ -48,6 +48,13 @@ fn main() {
     use wasm_bindgen::JsCast as _;
     eframe::WebLogger::init(log::LevelFilter::Warn).ok();
     install_panic_hook();
+    if web_sys::window()
+        .and_then(|w| w.location().hash().ok())
+        .is_some_and(|h| h == "#timing")
+    {
+        run_timing_page();
+        return;
+    }
     let web_options = eframe::WebOptions::default();
     wasm_bindgen_futures::spawn_local(async {
         let document = web_sys::window()
@@ -81,6 +88,44 @@ fn main() {
                     ));
                 }
             }
+        }
+    });
+}
+
+/// The page `index.html#timing`: times the core stages in this browser (the same code as
+/// `gearwear timing`) and writes the JSON into `<pre id="timing_result">` and the console.
+#[cfg(target_arch = "wasm32")]
+fn run_timing_page() {
+    let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+        return;
+    };
+    if let Some(el) = document.get_element_by_id("loading_text") {
+        el.set_text_content(Some("Timing the core stages…"));
+    }
+    // let the page paint the message before the (blocking) timings start
+    wasm_bindgen_futures::spawn_local(async move {
+        let tick = js_sys::Promise::new(&mut |resolve, _| {
+            if let Some(w) = web_sys::window() {
+                let _ = w.set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, 50);
+            }
+        });
+        let _ = wasm_bindgen_futures::JsFuture::from(tick).await;
+        let text = match gearwear::timing::core_timings(5) {
+            Ok(t) => serde_json::to_string(&t).unwrap_or_default(),
+            Err(e) => format!("{{\"error\": {:?}}}", e.to_string()),
+        };
+        log::warn!("gearwear timing: {text}");
+        if let Some(el) = document.get_element_by_id("loading_text") {
+            el.remove();
+        }
+        if let (Ok(pre), Some(body)) = (document.create_element("pre"), document.body()) {
+            pre.set_id("timing_result");
+            pre.set_text_content(Some(&text));
+            let _ = pre.set_attribute(
+                "style",
+                "color: #e0e0e0; position: absolute; top: 1em; left: 1em; z-index: 20;",
+            );
+            let _ = body.append_child(&pre);
         }
     });
 }

@@ -342,3 +342,52 @@ fn friction_extrapolation_warns_and_the_clamp_limits_sr() {
     assert!(a.mu[i] < 0.1 * a.mu[0]);
     assert!(a.lambda[i - 2] != a.lambda[i + 2]);
 }
+
+/// The resumable run (the web app's frame slices, the native job's cancellation points):
+/// advancing in slices of any size — 1 step, an odd count that straddles the transient end and
+/// the output instants, many steps — gives the one-call result bit for bit, and a finished run
+/// stays finished.
+#[test]
+fn resumable_run_matches_one_call() {
+    use gearwear::core::dynamics::DynamicsRun;
+    let s = Scenario::default();
+    let p = problem(&s);
+    let o = DynamicsOptions {
+        time_step: s.numerics.time_step,
+        output_rate: 20_000.0,
+        duration: 0.004,
+        transient: 0.001,
+    };
+    let whole = simulate(&p, &o).unwrap();
+    assert!(whole.time_s.len() > 50);
+    for slice in [1usize, 7, 333, 2048, 1 << 30] {
+        let mut run = DynamicsRun::new(p.clone(), &o, p.equilibrium()).unwrap();
+        let mut calls = 0usize;
+        let mut last = -1.0;
+        while !run.advance(slice).unwrap() {
+            calls += 1;
+            let f = run.fraction_done();
+            assert!(f > last && f < 1.0, "fraction {f} after {last}");
+            last = f;
+            assert!(calls < 10_000_000, "no end");
+        }
+        assert_eq!(run.fraction_done(), 1.0);
+        assert!(run.advance(slice).unwrap(), "a finished run stays finished");
+        assert_eq!(run.finish(), whole, "slice {slice}");
+    }
+}
+
+/// Settings are checked before any step is taken.
+#[test]
+fn resumable_run_rejects_bad_settings() {
+    use gearwear::core::dynamics::DynamicsRun;
+    let p = problem(&Scenario::default());
+    let o = DynamicsOptions {
+        time_step: -1.0,
+        output_rate: 20_000.0,
+        duration: 0.004,
+        transient: 0.0,
+    };
+    let e = DynamicsRun::new(p.clone(), &o, p.equilibrium()).unwrap_err();
+    assert!(e.to_string().contains("numerics.time_step"), "{e}");
+}

@@ -1,12 +1,14 @@
 //! Background work of the app: the wear simulation, then the dynamic model at every wear
 //! checkpoint. Native: a worker thread that sends progress messages; web: the same steps
-//! advanced in time slices of each frame (one checkpoint's dynamics per frame). Either way the
-//! last result stays on screen until the new one is ready, and a job can be cancelled.
+//! advanced in time slices of each frame (a few milliseconds: wear steps, or slices of
+//! [`SLICE_STEPS`] integration steps of a checkpoint's dynamics). Either way the last result
+//! stays on screen until the new one is ready, and a job can be cancelled between any two
+//! slices.
 
 use crate::core::Scenario;
 use crate::core::geometry::GearPair;
 use crate::core::modal::Mode;
-use crate::core::pipeline::{SimulatedState, dynamics_options, healthy_problem};
+use crate::core::pipeline::{SimulatedState, StateRun, dynamics_options, healthy_problem};
 use crate::core::wear::{WearProgress, WearResult, WearSimulation};
 
 /// Everything the background job produces.
@@ -33,8 +35,14 @@ pub enum Progress {
         done: usize,
         /// Checkpoints in all.
         total: usize,
+        /// Fraction of the current checkpoint's integration done [-].
+        fraction: f64,
     },
 }
+
+/// Integration steps of one unit of work (about 0.5 ms natively, 1 ms in the browser): the
+/// granularity of cancellation and of the web frame slices.
+pub const SLICE_STEPS: usize = 2048;
 
 /// The steps of a job, shared by the thread (native) and the frame slices (web).
 #[derive(Debug)]
@@ -44,11 +52,11 @@ struct Pipeline {
     wear: Option<WearSimulation>,
     result: Option<WearResult>,
     states: Vec<SimulatedState>,
+    /// The checkpoint whose dynamics are being integrated.
+    current: Option<StateRun>,
     modes: Vec<Mode>,
     /// The wear result, handed out once as soon as the wear stage ends.
     wear_event: Option<WearResult>,
-    /// Set to stop the dynamics of a checkpoint mid-run (native).
-    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
 }
 
 impl Pipeline {
@@ -63,9 +71,9 @@ impl Pipeline {
             wear: Some(sim),
             result: None,
             states: Vec::new(),
+            current: None,
             modes: crate::core::modal::modes(&healthy),
             wear_event: None,
-            stop: std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)),
         })
     }
 
@@ -90,16 +98,19 @@ impl Pipeline {
         };
         let i = self.states.len();
         if i < r.checkpoints.len() {
-            let o = dynamics_options(&self.scenario, None, None);
-            let st = crate::core::pipeline::simulate_state_until(
-                &self.scenario,
-                &self.pair,
-                &r.checkpoints[i],
-                &o,
-                Some(&self.stop),
-            )
-            .map_err(|e| e.to_string())?;
-            self.states.push(st);
+            let run = match &mut self.current {
+                Some(run) => run,
+                None => {
+                    let o = dynamics_options(&self.scenario, None, None);
+                    let run = StateRun::new(&self.scenario, &self.pair, &r.checkpoints[i], &o)
+                        .map_err(|e| e.to_string())?;
+                    self.current.insert(run)
+                }
+            };
+            if run.advance(SLICE_STEPS).map_err(|e| e.to_string())? {
+                let run = self.current.take().expect("present");
+                self.states.push(run.finish());
+            }
             return Ok(None);
         }
         Ok(Some(JobResult {
@@ -118,8 +129,13 @@ impl Pipeline {
             (None, Some(r)) => Progress::Dynamics {
                 done: self.states.len(),
                 total: r.checkpoints.len(),
+                fraction: self.current.as_ref().map_or(0.0, StateRun::fraction_done),
             },
-            (None, None) => Progress::Dynamics { done: 0, total: 0 },
+            (None, None) => Progress::Dynamics {
+                done: 0,
+                total: 0,
+                fraction: 0.0,
+            },
         }
     }
 }
@@ -176,7 +192,8 @@ impl WearJob {
         {
             use std::sync::atomic::Ordering;
             let (tx, rx) = std::sync::mpsc::channel();
-            let cancel = sim.stop.clone();
+            // read by the thread between two units of work
+            let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
             let stop = cancel.clone();
             let ctx = ctx.clone();
             let mut sim = sim;
@@ -307,8 +324,9 @@ impl WearJob {
         self.progress
     }
 
-    /// Asks the job to stop; its thread ends within a wear step or 2048 integration steps
-    /// (each well under a millisecond).
+    /// Asks the job to stop; its thread ends within a wear step or [`SLICE_STEPS`]
+    /// integration steps (each well under a millisecond); on the web the job simply is not
+    /// advanced again.
     pub fn cancel(&mut self) {
         #[cfg(not(target_arch = "wasm32"))]
         self.cancel

@@ -469,8 +469,10 @@ impl DynamicsProblem {
     }
 }
 
-/// Per-pair tables packed for the time loop (rows [k, e, μλ, μλR1, μλR2, μ] per grid node).
-#[derive(Debug, Clone, PartialEq)]
+/// Per-pair tables packed for the time loop (rows [k, e, μλ, μλR1, μλR2, μ] per grid node,
+/// in N/m, m, -, m, m, -; node j at engagement angle j/inv_dtheta [rad]). Serialisable so
+/// another integrator can be given exactly the same system (`gearwear integrate --problem`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PackedTables {
     nodes: Vec<[f64; 6]>,
     inv_dtheta: f64,
@@ -591,205 +593,308 @@ pub fn simulate_from_until(
     s0: State,
     stop: Option<&std::sync::atomic::AtomicBool>,
 ) -> Result<DynamicsResult, DynamicsError> {
-    let dt = o.time_step;
-    if !(dt.is_finite() && dt > 0.0 && dt <= 1e-3) {
-        return Err(DynamicsError::BadSetting {
-            field: "numerics.time_step",
-            value: dt,
-            allowed: "in (0, 1e-3] s",
-        });
-    }
-    if !(o.duration.is_finite() && o.duration > 0.0 && o.duration <= 100.0) {
-        return Err(DynamicsError::BadSetting {
-            field: "duration",
-            value: o.duration,
-            allowed: "in (0, 100] s",
-        });
-    }
-    if !(o.transient.is_finite() && o.transient >= 0.0 && o.transient <= 100.0) {
-        return Err(DynamicsError::BadSetting {
-            field: "transient",
-            value: o.transient,
-            allowed: "in [0, 100] s",
-        });
-    }
-    if !(o.output_rate.is_finite() && o.output_rate > 0.0) {
-        return Err(DynamicsError::BadSetting {
-            field: "numerics.output_rate",
-            value: o.output_rate,
-            allowed: "> 0 Hz",
-        });
-    }
-    let mut warnings = Vec::new();
-    let every = ((1.0 / (o.output_rate * dt)).round() as usize).max(1);
-    if 1.0 / (o.output_rate * dt) < 0.5 {
-        warnings.push(Warning {
-            kind: "output_rate",
-            message: format!(
-                "output rate {} Hz exceeds the integration rate; sampling every step ({:.0} Hz)",
-                o.output_rate,
-                1.0 / dt
-            ),
-        });
-    }
-    let n_transient = (o.transient / dt).round() as usize;
-    let n_keep = ((o.duration / dt).round() as usize).max(1);
-    let n_out = n_keep / every + 1;
-    let mut r = DynamicsResult {
-        sample_rate_hz: 1.0 / (every as f64 * dt),
-        ..DynamicsResult::default()
-    };
-    for v in [
-        &mut r.time_s,
-        &mut r.pinion_angle_rad,
-        &mut r.accel_pinion_y,
-        &mut r.accel_gear_y,
-        &mut r.accel_pinion_x,
-        &mut r.accel_gear_x,
-        &mut r.dte_m,
-        &mut r.mesh_force_n,
-        &mut r.friction_force_n,
-        &mut r.mu,
-        &mut r.k_mesh_n_per_m,
-        &mut r.speed_pinion,
-        &mut r.speed_gear,
-    ] {
-        v.reserve_exact(n_out);
-    }
-    r.pair_force_n.reserve_exact(n_out);
-    let pk = p.packed();
-    if pk.nodes.len() < 2 {
-        return Err(DynamicsError::BadSetting {
-            field: "numerics.tvms_points",
-            value: pk.nodes.len() as f64,
-            allowed: "enough for 2 table nodes",
-        });
-    }
-    let mut s = s0;
-    let (mut k1, mut k2, mut k3, mut k4) = ([0.0; 16], [0.0; 16], [0.0; 16], [0.0; 16]);
-    let mut tmp = [0.0; 16];
-    let mut mv = MeshValues::default();
-    let limit_speed = 10.0 * p.speed.abs() + 100.0;
-    let tl = p.load_torque();
-    let mut power = PowerBalance::default();
-    let mut n_power = 0usize;
-    let mut lost = 0usize;
-    let total = n_transient + n_keep;
-    // anti-alias FIR on the accelerations (core::decimation), centred on each output step:
-    // the ring holds the last 2H+1 step accelerations; the filtered value of output step c is
-    // formed H steps later, so the run goes H steps past the last output.
-    let taps = antialias_taps(every);
-    let half = (taps.len() - 1) / 2;
-    let ring_len = taps.len();
-    // four channels, each a mirrored ring of 2L (every value written at i and i + L) so the
-    // L most recent values are always one contiguous slice
-    let mut ring = vec![vec![0.0f64; 2 * ring_len]; 4];
-    let total_ext = total + half;
-    for step in 0..=total_ext {
-        p.rhs(&pk, &s, &mut k1, &mut mv, false);
-        let acc = [k1[12], k1[13], k1[14], k1[15]];
-        if step == 0 {
-            // history before the start: the first value
-            for (r, a) in ring.iter_mut().zip(acc) {
-                r.iter_mut().for_each(|v| *v = a);
-            }
-        }
-        let slot = step % ring_len;
-        for (r, a) in ring.iter_mut().zip(acc) {
-            r[slot] = a;
-            r[slot + ring_len] = a;
-        }
-        if step <= total && step >= n_transient && (step - n_transient).is_multiple_of(every) {
-            let mut ds = [0.0; 16];
-            p.rhs(&pk, &s, &mut ds, &mut mv, true);
-            r.time_s.push((step - n_transient) as f64 * dt);
-            r.pinion_angle_rad.push(s[1]);
-            r.dte_m.push(mv.delta);
-            r.mesh_force_n.push(mv.mesh_force);
-            r.pair_force_n.push(mv.pair_force);
-            r.friction_force_n.push(mv.friction_force);
-            r.mu.push(mv.mu_eff);
-            r.k_mesh_n_per_m.push(mv.k_mesh);
-            r.speed_pinion.push(s[9]);
-            r.speed_gear.push(s[10]);
-            let in_contact = if p.tables.constant_mesh_stiffness.is_some() {
-                1
-            } else {
-                count_in_contact(&p.tables, s[1])
-            };
-            let loaded = mv.pair_force.iter().filter(|&&f| f > 0.0).count();
-            if loaded < in_contact {
-                lost += 1;
-            }
-            power.input_w += mv.motor_torque * s[8];
-            power.output_w += tl * s[11];
-            power.damping_w += mv.damping_power;
-            power.friction_w -= mv.friction_power;
-            power.mesh_w += mv.mesh_power;
-            n_power += 1;
-        }
-        if step >= half {
-            let c = step - half;
-            if c <= total && c >= n_transient && (c - n_transient).is_multiple_of(every) {
-                // ring slot of step c − H + m is (c − H + m) mod L = (step + 1 + m) mod L: the
-                // window starts at (step + 1) mod L and runs on contiguously in the mirror
-                let start = (step + 1) % ring_len;
-                let mut f = [0.0f64; 4];
-                for (q, r) in ring.iter().enumerate() {
-                    f[q] = dot(&taps, &r[start..start + ring_len]);
-                }
-                r.accel_pinion_x.push(f[0]);
-                r.accel_pinion_y.push(f[1]);
-                r.accel_gear_x.push(f[2]);
-                r.accel_gear_y.push(f[3]);
-            }
-        }
-        if step == total_ext {
-            break;
-        }
-        for i in 0..16 {
-            tmp[i] = s[i] + 0.5 * dt * k1[i];
-        }
-        p.rhs(&pk, &tmp, &mut k2, &mut mv, false);
-        for i in 0..16 {
-            tmp[i] = s[i] + 0.5 * dt * k2[i];
-        }
-        p.rhs(&pk, &tmp, &mut k3, &mut mv, false);
-        for i in 0..16 {
-            tmp[i] = s[i] + dt * k3[i];
-        }
-        p.rhs(&pk, &tmp, &mut k4, &mut mv, false);
-        for i in 0..16 {
-            s[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-        if step % 2048 == 0 && stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+    let mut run = DynamicsRun::new(p.clone(), o, s0)?;
+    while !run.advance(2048)? {
+        if stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
             return Err(DynamicsError::Cancelled);
         }
-        if step % 64 == 0 {
-            let bad = s.iter().any(|x| !x.is_finite())
-                || s[9].abs() > limit_speed
-                || (p.base_radius[0] * s[1] - p.base_radius[1] * s[2] + s[5] - s[7]).abs() > 1e-2;
-            if bad {
-                return Err(DynamicsError::Diverged {
-                    time_s: step as f64 * dt,
-                    time_step: dt,
-                });
-            }
+    }
+    Ok(run.finish())
+}
+
+/// A simulation that can be advanced a few steps at a time and resumed (the web app runs one
+/// slice per frame so the page never waits for a whole run): [`DynamicsRun::new`] checks the
+/// settings and sets the run up, [`DynamicsRun::advance`] integrates up to a given number of
+/// steps, [`DynamicsRun::finish`] hands over the result. Advancing in slices of any size gives
+/// the same result, bit for bit, as one call.
+#[derive(Debug, Clone)]
+pub struct DynamicsRun {
+    problem: DynamicsProblem,
+    pk: PackedTables,
+    /// State before step `step` [SI, see [`State`]].
+    s: State,
+    /// Next step to take [-].
+    step: usize,
+    dt: f64,
+    n_transient: usize,
+    every: usize,
+    total: usize,
+    total_ext: usize,
+    taps: Vec<f64>,
+    half: usize,
+    /// Four mirrored rings of 2L step accelerations.
+    ring: Vec<Vec<f64>>,
+    limit_speed: f64,
+    tl: f64,
+    power: PowerBalance,
+    n_power: usize,
+    lost: usize,
+    done: bool,
+    r: DynamicsResult,
+}
+
+impl DynamicsRun {
+    /// Checks the settings and prepares a run of `p` from state `s0`.
+    pub fn new(p: DynamicsProblem, o: &DynamicsOptions, s0: State) -> Result<Self, DynamicsError> {
+        let dt = o.time_step;
+        if !(dt.is_finite() && dt > 0.0 && dt <= 1e-3) {
+            return Err(DynamicsError::BadSetting {
+                field: "numerics.time_step",
+                value: dt,
+                allowed: "in (0, 1e-3] s",
+            });
+        }
+        if !(o.duration.is_finite() && o.duration > 0.0 && o.duration <= 100.0) {
+            return Err(DynamicsError::BadSetting {
+                field: "duration",
+                value: o.duration,
+                allowed: "in (0, 100] s",
+            });
+        }
+        if !(o.transient.is_finite() && o.transient >= 0.0 && o.transient <= 100.0) {
+            return Err(DynamicsError::BadSetting {
+                field: "transient",
+                value: o.transient,
+                allowed: "in [0, 100] s",
+            });
+        }
+        if !(o.output_rate.is_finite() && o.output_rate > 0.0) {
+            return Err(DynamicsError::BadSetting {
+                field: "numerics.output_rate",
+                value: o.output_rate,
+                allowed: "> 0 Hz",
+            });
+        }
+        let mut warnings = Vec::new();
+        let every = ((1.0 / (o.output_rate * dt)).round() as usize).max(1);
+        if 1.0 / (o.output_rate * dt) < 0.5 {
+            warnings.push(Warning {
+                kind: "output_rate",
+                message: format!(
+                    "output rate {} Hz exceeds the integration rate; sampling every step ({:.0} Hz)",
+                    o.output_rate,
+                    1.0 / dt
+                ),
+            });
+        }
+        let n_transient = (o.transient / dt).round() as usize;
+        let n_keep = ((o.duration / dt).round() as usize).max(1);
+        let n_out = n_keep / every + 1;
+        let mut r = DynamicsResult {
+            sample_rate_hz: 1.0 / (every as f64 * dt),
+            warnings,
+            ..DynamicsResult::default()
+        };
+        for v in [
+            &mut r.time_s,
+            &mut r.pinion_angle_rad,
+            &mut r.accel_pinion_y,
+            &mut r.accel_gear_y,
+            &mut r.accel_pinion_x,
+            &mut r.accel_gear_x,
+            &mut r.dte_m,
+            &mut r.mesh_force_n,
+            &mut r.friction_force_n,
+            &mut r.mu,
+            &mut r.k_mesh_n_per_m,
+            &mut r.speed_pinion,
+            &mut r.speed_gear,
+        ] {
+            v.reserve_exact(n_out);
+        }
+        r.pair_force_n.reserve_exact(n_out);
+        let pk = p.packed();
+        if pk.nodes.len() < 2 {
+            return Err(DynamicsError::BadSetting {
+                field: "numerics.tvms_points",
+                value: pk.nodes.len() as f64,
+                allowed: "enough for 2 table nodes",
+            });
+        }
+        let total = n_transient + n_keep;
+        // anti-alias FIR on the accelerations (core::decimation), centred on each output step:
+        // the ring holds the last 2H+1 step accelerations; the filtered value of output step c
+        // is formed H steps later, so the run goes H steps past the last output.
+        let taps = antialias_taps(every);
+        let half = (taps.len() - 1) / 2;
+        // four channels, each a mirrored ring of 2L (every value written at i and i + L) so
+        // the L most recent values are always one contiguous slice
+        let ring = vec![vec![0.0f64; 2 * taps.len()]; 4];
+        Ok(Self {
+            limit_speed: 10.0 * p.speed.abs() + 100.0,
+            tl: p.load_torque(),
+            problem: p,
+            pk,
+            s: s0,
+            step: 0,
+            dt,
+            n_transient,
+            every,
+            total,
+            total_ext: total + half,
+            taps,
+            half,
+            ring,
+            power: PowerBalance::default(),
+            n_power: 0,
+            lost: 0,
+            done: false,
+            r,
+        })
+    }
+
+    /// Fraction of the run's steps taken [-] (0 to 1).
+    pub fn fraction_done(&self) -> f64 {
+        if self.done {
+            1.0
+        } else {
+            self.step as f64 / (self.total_ext + 1) as f64
         }
     }
-    if n_power > 0 {
-        let n = n_power as f64;
-        power.input_w /= n;
-        power.output_w /= n;
-        power.damping_w /= n;
-        power.friction_w /= n;
-        power.mesh_w /= n;
+
+    /// Integrates up to `max_steps` RK4 steps (physics.md §7 equations of motion); `Ok(true)`
+    /// once the run is complete.
+    pub fn advance(&mut self, max_steps: usize) -> Result<bool, DynamicsError> {
+        if self.done {
+            return Ok(true);
+        }
+        let p = &self.problem;
+        let pk = &self.pk;
+        let r = &mut self.r;
+        let ring = &mut self.ring;
+        let taps = &self.taps;
+        let (dt, every, half, n_transient, total, total_ext) = (
+            self.dt,
+            self.every,
+            self.half,
+            self.n_transient,
+            self.total,
+            self.total_ext,
+        );
+        let ring_len = taps.len();
+        let mut s = self.s;
+        let (mut k1, mut k2, mut k3, mut k4) = ([0.0; 16], [0.0; 16], [0.0; 16], [0.0; 16]);
+        let mut tmp = [0.0; 16];
+        let mut mv = MeshValues::default();
+        let end = self.step.saturating_add(max_steps.max(1));
+        let mut step = self.step;
+        while step < end {
+            p.rhs(pk, &s, &mut k1, &mut mv, false);
+            let acc = [k1[12], k1[13], k1[14], k1[15]];
+            if step == 0 {
+                // history before the start: the first value
+                for (r, a) in ring.iter_mut().zip(acc) {
+                    r.iter_mut().for_each(|v| *v = a);
+                }
+            }
+            let slot = step % ring_len;
+            for (r, a) in ring.iter_mut().zip(acc) {
+                r[slot] = a;
+                r[slot + ring_len] = a;
+            }
+            if step <= total && step >= n_transient && (step - n_transient).is_multiple_of(every) {
+                let mut ds = [0.0; 16];
+                p.rhs(pk, &s, &mut ds, &mut mv, true);
+                r.time_s.push((step - n_transient) as f64 * dt);
+                r.pinion_angle_rad.push(s[1]);
+                r.dte_m.push(mv.delta);
+                r.mesh_force_n.push(mv.mesh_force);
+                r.pair_force_n.push(mv.pair_force);
+                r.friction_force_n.push(mv.friction_force);
+                r.mu.push(mv.mu_eff);
+                r.k_mesh_n_per_m.push(mv.k_mesh);
+                r.speed_pinion.push(s[9]);
+                r.speed_gear.push(s[10]);
+                let in_contact = if p.tables.constant_mesh_stiffness.is_some() {
+                    1
+                } else {
+                    count_in_contact(&p.tables, s[1])
+                };
+                let loaded = mv.pair_force.iter().filter(|&&f| f > 0.0).count();
+                if loaded < in_contact {
+                    self.lost += 1;
+                }
+                let power = &mut self.power;
+                power.input_w += mv.motor_torque * s[8];
+                power.output_w += self.tl * s[11];
+                power.damping_w += mv.damping_power;
+                power.friction_w -= mv.friction_power;
+                power.mesh_w += mv.mesh_power;
+                self.n_power += 1;
+            }
+            if step >= half {
+                let c = step - half;
+                if c <= total && c >= n_transient && (c - n_transient).is_multiple_of(every) {
+                    // ring slot of step c − H + m is (c − H + m) mod L = (step + 1 + m) mod L:
+                    // the window starts at (step + 1) mod L and runs on contiguously in the
+                    // mirror
+                    let start = (step + 1) % ring_len;
+                    let mut f = [0.0f64; 4];
+                    for (q, r) in ring.iter().enumerate() {
+                        f[q] = dot(taps, &r[start..start + ring_len]);
+                    }
+                    r.accel_pinion_x.push(f[0]);
+                    r.accel_pinion_y.push(f[1]);
+                    r.accel_gear_x.push(f[2]);
+                    r.accel_gear_y.push(f[3]);
+                }
+            }
+            if step == total_ext {
+                self.done = true;
+                break;
+            }
+            for i in 0..16 {
+                tmp[i] = s[i] + 0.5 * dt * k1[i];
+            }
+            p.rhs(pk, &tmp, &mut k2, &mut mv, false);
+            for i in 0..16 {
+                tmp[i] = s[i] + 0.5 * dt * k2[i];
+            }
+            p.rhs(pk, &tmp, &mut k3, &mut mv, false);
+            for i in 0..16 {
+                tmp[i] = s[i] + dt * k3[i];
+            }
+            p.rhs(pk, &tmp, &mut k4, &mut mv, false);
+            for i in 0..16 {
+                s[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            if step.is_multiple_of(64) {
+                let bad = s.iter().any(|x| !x.is_finite())
+                    || s[9].abs() > self.limit_speed
+                    || (p.base_radius[0] * s[1] - p.base_radius[1] * s[2] + s[5] - s[7]).abs()
+                        > 1e-2;
+                if bad {
+                    return Err(DynamicsError::Diverged {
+                        time_s: step as f64 * dt,
+                        time_step: dt,
+                    });
+                }
+            }
+            step += 1;
+        }
+        self.step = step;
+        self.s = s;
+        Ok(self.done)
     }
-    r.power = power;
-    r.contact_loss_fraction = lost as f64 / r.time_s.len().max(1) as f64;
-    r.steps = total;
-    r.warnings = warnings;
-    Ok(r)
+
+    /// The sampled result (call after [`DynamicsRun::advance`] returned `Ok(true)`; earlier,
+    /// the record holds the samples so far).
+    pub fn finish(self) -> DynamicsResult {
+        let mut r = self.r;
+        let mut power = self.power;
+        if self.n_power > 0 {
+            let n = self.n_power as f64;
+            power.input_w /= n;
+            power.output_w /= n;
+            power.damping_w /= n;
+            power.friction_w /= n;
+            power.mesh_w /= n;
+        }
+        r.power = power;
+        r.contact_loss_fraction = self.lost as f64 / r.time_s.len().max(1) as f64;
+        r.steps = self.total;
+        r
+    }
 }
 
 /// Σ a_i b_i with eight independent partial sums (lets the compiler keep several

@@ -165,7 +165,8 @@ pub fn simulate_state(
     simulate_state_until(s, pair, cp, opts, None)
 }
 
-/// [`simulate_state`] that stops with [`DynamicsError::Cancelled`] soon after `stop` is set.
+/// [`simulate_state`] that stops with [`DynamicsError::Cancelled`] soon after `stop` is set
+/// (read every 2048 integration steps).
 pub fn simulate_state_until(
     s: &Scenario,
     pair: &GearPair,
@@ -173,35 +174,92 @@ pub fn simulate_state_until(
     opts: &DynamicsOptions,
     stop: Option<&std::sync::atomic::AtomicBool>,
 ) -> Result<SimulatedState, GearwearError> {
-    let tables = MeshTables::new(
-        s,
-        &cp.geometric,
-        &cp.contact,
-        DynamicsProblem::friction_mode(s),
-    );
-    let problem = DynamicsProblem::new(s, pair, tables, cp.contact.transmission_error_m[0]);
-    let mut sig =
-        crate::core::dynamics::simulate_from_until(&problem, opts, problem.equilibrium(), stop)?;
-    if let Some(w) = MeshTables::friction_warning(s, &cp.contact) {
-        sig.warnings.push(w);
+    let mut run = StateRun::new(s, pair, cp, opts)?;
+    while !run.advance(2048)? {
+        if stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
+            return Err(DynamicsError::Cancelled.into());
+        }
     }
-    let per_rev = s.numerics.samples_per_rev as usize;
-    let z = pair.pinion.teeth;
-    let rms = crate::core::tsa::rms;
-    Ok(SimulatedState {
-        revolutions: cp.revolutions,
-        harmonics_gear_y: mesh_harmonics(&sig.accel_gear_y, &sig.pinion_angle_rad, z, per_rev, 5),
-        harmonics_pinion_y: mesh_harmonics(
-            &sig.accel_pinion_y,
-            &sig.pinion_angle_rad,
-            z,
-            per_rev,
-            5,
-        ),
-        rms_gear_y: rms(&sig.accel_gear_y),
-        rms_pinion_y: rms(&sig.accel_pinion_y),
-        signals: sig,
-    })
+    Ok(run.finish())
+}
+
+/// The dynamics of one worn state as a resumable run ([`DynamicsRun`] plus the harmonics and
+/// RMS of its signals): advance it in slices of integration steps, then finish it.
+///
+/// [`DynamicsRun`]: crate::core::dynamics::DynamicsRun
+#[derive(Debug, Clone)]
+pub struct StateRun {
+    run: crate::core::dynamics::DynamicsRun,
+    revolutions: f64,
+    friction_warning: Option<Warning>,
+    samples_per_rev: usize,
+    teeth: u32,
+}
+
+impl StateRun {
+    /// Builds the mesh tables of checkpoint `cp` and sets the run up from static equilibrium.
+    pub fn new(
+        s: &Scenario,
+        pair: &GearPair,
+        cp: &WearCheckpoint,
+        opts: &DynamicsOptions,
+    ) -> Result<Self, GearwearError> {
+        let tables = MeshTables::new(
+            s,
+            &cp.geometric,
+            &cp.contact,
+            DynamicsProblem::friction_mode(s),
+        );
+        let problem = DynamicsProblem::new(s, pair, tables, cp.contact.transmission_error_m[0]);
+        let s0 = problem.equilibrium();
+        Ok(Self {
+            run: crate::core::dynamics::DynamicsRun::new(problem, opts, s0)?,
+            revolutions: cp.revolutions,
+            friction_warning: MeshTables::friction_warning(s, &cp.contact),
+            samples_per_rev: s.numerics.samples_per_rev as usize,
+            teeth: pair.pinion.teeth,
+        })
+    }
+
+    /// Integrates up to `max_steps` steps; `Ok(true)` once the run is complete.
+    pub fn advance(&mut self, max_steps: usize) -> Result<bool, GearwearError> {
+        Ok(self.run.advance(max_steps)?)
+    }
+
+    /// Fraction of the integration done [-].
+    pub fn fraction_done(&self) -> f64 {
+        self.run.fraction_done()
+    }
+
+    /// The state's signals, mesh harmonics 1..=5 (order tracking, [`mesh_harmonics`]) and RMS.
+    pub fn finish(self) -> SimulatedState {
+        let mut sig = self.run.finish();
+        if let Some(w) = self.friction_warning {
+            sig.warnings.push(w);
+        }
+        let (z, per_rev) = (self.teeth, self.samples_per_rev);
+        let rms = crate::core::tsa::rms;
+        SimulatedState {
+            revolutions: self.revolutions,
+            harmonics_gear_y: mesh_harmonics(
+                &sig.accel_gear_y,
+                &sig.pinion_angle_rad,
+                z,
+                per_rev,
+                5,
+            ),
+            harmonics_pinion_y: mesh_harmonics(
+                &sig.accel_pinion_y,
+                &sig.pinion_angle_rad,
+                z,
+                per_rev,
+                5,
+            ),
+            rms_gear_y: rms(&sig.accel_gear_y),
+            rms_pinion_y: rms(&sig.accel_pinion_y),
+            signals: sig,
+        }
+    }
 }
 
 /// The linearised problem of the healthy scenario (for modes and checks).

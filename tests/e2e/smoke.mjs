@@ -1,9 +1,10 @@
 // Browser smoke test of the release web build, in headless Debian Chromium via playwright-core.
-// Usage: node tests/e2e/smoke.mjs DIST_DIR [SCREENSHOT_DIR]
+// Usage: node tests/e2e/smoke.mjs DIST_DIR [SCREENSHOT_DIR] [NATIVE_GEARWEAR_BINARY]
 // Serves DIST_DIR on 127.0.0.1 (random port), opens the page and checks: no page or console
 // errors, the app starts (the loading element is removed), the canvas is not blank, and a drag
 // on the first slider changes the picture. Prints "N passed, M failed" and exits non-zero on failure.
 import { createServer } from 'node:http';
+import { execFileSync } from 'node:child_process';
 import { readFile, mkdir, writeFile } from 'node:fs/promises';
 import { createRequire } from 'node:module';
 import { extname, join, resolve } from 'node:path';
@@ -14,6 +15,7 @@ const { chromium } = require('playwright-core');
 
 const dist = resolve(process.argv[2] ?? 'dist');
 const shots = resolve(process.argv[3] ?? 'target/screenshots');
+const nativeBin = process.argv[4];
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.svg': 'image/svg+xml', '.png': 'image/png' };
 
 const server = createServer(async (req, res) => {
@@ -141,11 +143,37 @@ try {
   await fp.mouse.move(80, 465); await fp.mouse.down();
   for (let i = 0; i < 40; i++) { await fp.mouse.move(60 + (i % 10) * 6, 465); await fp.waitForTimeout(50); }
   await fp.mouse.up();
-  const frames = await fp.evaluate(() => window.__frames.slice(1));
-  frames.sort((a, b) => a - b);
-  const q = (p) => frames[Math.min(frames.length - 1, Math.floor(p * frames.length))] ?? NaN;
-  console.log(`frame interval while dragging the wear coefficient (headless Chromium): median ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms, max ${q(1).toFixed(1)} ms over ${frames.length} frames`);
+  const frames = await fp.evaluate(() => { const f = window.__frames.slice(1); window.__frames = []; return f; });
+  const report = (what, f) => {
+    f.sort((a, b) => a - b);
+    const q = (p) => f[Math.min(f.length - 1, Math.floor(p * f.length))] ?? NaN;
+    console.log(`frame interval ${what} (headless Chromium): median ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms, max ${q(1).toFixed(1)} ms over ${f.length} frames`);
+  };
+  report('while dragging the wear coefficient', frames);
+  // the drag restarted the wear and dynamics job: frames while it runs in the page's slices
+  // (the longest interval bounds how long a click on Cancel waits)
+  await fp.waitForTimeout(4000);
+  report('while the background job runs', await fp.evaluate(() => window.__frames.slice(1)));
   await fp.close();
+
+  // the core stages timed in this browser (index.html#timing) beside the native binary
+  const tp = await browser.newPage();
+  await tp.goto(url + '#timing');
+  const webTiming = await tp.waitForSelector('#timing_result', { timeout: 300000 })
+    .then((el) => el.textContent()).then(JSON.parse).catch((e) => ({ error: String(e) }));
+  await tp.close();
+  check('core timing page ran', Array.isArray(webTiming) && webTiming.length > 0, JSON.stringify(webTiming));
+  if (Array.isArray(webTiming)) {
+    let native = null;
+    if (nativeBin) {
+      try { native = JSON.parse(execFileSync(nativeBin, ['timing', '--json'], { encoding: 'utf8' })); } catch (e) { console.log(`native timing failed: ${e}`); }
+    }
+    console.log('core stage                      wasm [ms]  native [ms]  wasm/native');
+    for (const w of webTiming) {
+      const n = native?.find((x) => x.stage === w.stage);
+      console.log(`${w.stage.padEnd(30)} ${w.median_ms.toFixed(2).padStart(10)} ${n ? n.median_ms.toFixed(2).padStart(12) : '           -'} ${n ? (w.median_ms / n.median_ms).toFixed(2).padStart(12) : ''}`);
+    }
+  }
 
   // screenshots of the other views, for the README
   for (const tab of ['wear', 'dynamics', 'tsa']) {

@@ -176,9 +176,17 @@ pub(super) fn scrubber(ui: &mut Ui, s: &Scenario, c: &mut Computed, view: &mut V
                         p.steps, p.revolutions, p.horizon, p.checkpoints.0, p.checkpoints.1
                     ),
                 ),
-                Some(super::jobs::Progress::Dynamics { done, total }) => (
-                    0.3 + 0.7 * done as f32 / total.max(1) as f32,
-                    format!("dynamics {done}/{total} checkpoints"),
+                Some(super::jobs::Progress::Dynamics {
+                    done,
+                    total,
+                    fraction,
+                }) => (
+                    0.3 + 0.7 * (done as f32 + fraction as f32) / total.max(1) as f32,
+                    format!(
+                        "dynamics {done}/{total} checkpoints ({:.0} % of checkpoint {})",
+                        100.0 * fraction,
+                        (done + 1).min(total)
+                    ),
                 ),
                 None => (0.0, "wear: starting".to_string()),
             };
