@@ -613,11 +613,39 @@ fn theme_picker(ui: &mut egui::Ui) {
 }
 
 impl eframe::App for GearwearApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        #[cfg(target_arch = "wasm32")]
+        let start = web_time::Instant::now();
         self.ui_contents(ui);
+        #[cfg(target_arch = "wasm32")]
+        record_frame_time(start.elapsed().as_secs_f64() * 1e3, frame.info().cpu_usage);
+        let _ = frame;
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, APP_KEY, self);
+    }
+}
+
+/// Appends `[ui_ms, previous_frame_cpu_ms]` to the page's `window.__gearwear_frames` (created
+/// on first use; at most 10 000 entries): the time of this frame's app logic and layout, and
+/// eframe's CPU time of the previous whole frame (logic, tessellation, painting). Read by the
+/// browser test to report where frame time goes.
+#[cfg(target_arch = "wasm32")]
+fn record_frame_time(ui_ms: f64, cpu_s: Option<f32>) {
+    use wasm_bindgen::{JsCast as _, JsValue};
+    let Some(w) = web_sys::window() else { return };
+    let key = JsValue::from_str("__gearwear_frames");
+    let arr = match js_sys::Reflect::get(&w, &key) {
+        Ok(v) if js_sys::Array::is_array(&v) => v.unchecked_into::<js_sys::Array>(),
+        _ => {
+            let a = js_sys::Array::new();
+            let _ = js_sys::Reflect::set(&w, &key, &a);
+            a
+        }
+    };
+    if arr.length() < 10_000 {
+        let cpu = cpu_s.map_or(f64::NAN, |c| f64::from(c) * 1e3);
+        arr.push(&js_sys::Array::of2(&ui_ms.into(), &cpu.into()));
     }
 }

@@ -138,7 +138,7 @@ try {
   await fp.goto(url + '#tab=wear');
   await fp.waitForSelector('#loading_text', { state: 'detached', timeout: 30000 }).catch(() => {});
   await fp.waitForTimeout(8000);
-  await fp.evaluate(() => { window.__frames = []; let last = performance.now(); const tick = (t) => { window.__frames.push(t - last); last = t; if (window.__frames.length < 100000) requestAnimationFrame(tick); }; requestAnimationFrame(tick); });
+  await fp.evaluate(() => { window.__gearwear_frames = []; window.__frames = []; let last = performance.now(); const tick = (t) => { window.__frames.push(t - last); last = t; if (window.__frames.length < 100000) requestAnimationFrame(tick); }; requestAnimationFrame(tick); });
   // the wear coefficient slider sits in the "Wear and operating point" group (y ≈ 465)
   await fp.mouse.move(80, 465); await fp.mouse.down();
   for (let i = 0; i < 40; i++) { await fp.mouse.move(60 + (i % 10) * 6, 465); await fp.waitForTimeout(50); }
@@ -150,10 +150,17 @@ try {
     console.log(`frame interval ${what} (headless Chromium): median ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms, max ${q(1).toFixed(1)} ms over ${f.length} frames`);
   };
   report('while dragging the wear coefficient', frames);
+  const inApp = (rows) => {
+    const ui = rows.map((r) => r[0]).sort((a, b) => a - b), cpu = rows.map((r) => r[1]).filter((x) => x === x).sort((a, b) => a - b);
+    const med = (f) => f[Math.floor(f.length / 2)] ?? NaN;
+    console.log(`  in the app: logic + layout median ${med(ui).toFixed(1)} ms (max ${(ui[ui.length - 1] ?? NaN).toFixed(1)}), whole frame CPU median ${med(cpu).toFixed(1)} ms over ${rows.length} frames`);
+  };
+  inApp(await fp.evaluate(() => { const f = window.__gearwear_frames ?? []; window.__gearwear_frames = []; return f; }));
   // the drag restarted the wear and dynamics job: frames while it runs in the page's slices
   // (the longest interval bounds how long a click on Cancel waits)
   await fp.waitForTimeout(4000);
   report('while the background job runs', await fp.evaluate(() => window.__frames.slice(1)));
+  inApp(await fp.evaluate(() => window.__gearwear_frames ?? []));
   await fp.close();
 
   // the core stages timed in this browser (index.html#timing) beside the native binary
