@@ -16,6 +16,7 @@ fn dynamics(c: &mut Criterion) {
         output_rate: s.numerics.output_rate,
         duration: 1.0,
         transient: 0.0,
+        split_at_events: true,
     };
     c.bench_function("dynamics_1s_default", |b| {
         b.iter(|| simulate(black_box(&p), &o).unwrap())

@@ -97,6 +97,7 @@ pub fn core_timings(repeats: usize) -> Result<Vec<StageTiming>, GearwearError> {
         output_rate: s.numerics.output_rate,
         duration: 1.0,
         transient: 0.0,
+        split_at_events: true,
     };
     push(
         "dynamics_1s_default",

@@ -38,6 +38,7 @@ fn quasi_static_limit() {
         output_rate: 2000.0,
         duration: 2.0,
         transient: 0.2,
+        split_at_events: true,
     };
     // constant stiffness
     let k = p.tables.mean_stiffness;
@@ -92,6 +93,7 @@ fn free_vibration_matches_the_modes() {
         output_rate: 50_000.0,
         duration: 1.0,
         transient: 0.0,
+        split_at_events: true,
     };
     let r = simulate_from(&p, &o, s0).unwrap();
     assert_eq!(r.contact_loss_fraction, 0.0);
@@ -139,6 +141,7 @@ fn mesh_harmonics_need_the_tvms() {
         output_rate: 20_000.0,
         duration: 0.4,
         transient: 0.2,
+        split_at_events: true,
     };
     let z = s.gear.teeth_pinion;
     let tv = simulate(&p, &o).unwrap();
@@ -182,6 +185,7 @@ fn integrator_order_is_four() {
             output_rate: 1.0 / dt,
             duration: 4e-3,
             transient: 0.0,
+            split_at_events: true,
         };
         let r = simulate_from(&p, &o, s0).unwrap();
         *r.dte_m.last().unwrap()
@@ -204,6 +208,7 @@ fn power_balance() {
         output_rate: 20_000.0,
         duration: 4.0 * rev,
         transient: 4.0 * rev,
+        split_at_events: true,
     };
     let r = simulate(&p, &o).unwrap();
     let b = r.power;
@@ -259,6 +264,7 @@ fn divergence_is_an_error_not_a_nan_plot() {
         output_rate: 5000.0,
         duration: 0.05,
         transient: 0.0,
+        split_at_events: true,
     };
     match simulate(&p, &o) {
         Err(DynamicsError::Diverged { .. }) => {}
@@ -290,6 +296,7 @@ fn prescribed_motor_speed_drive_runs_and_modes_drop_the_motor() {
         output_rate: 20_000.0,
         duration: 0.05,
         transient: 0.0,
+        split_at_events: true,
     };
     let r = simulate(&p, &o).unwrap();
     assert!(r.dte_m.iter().all(|v| v.is_finite()));
@@ -357,6 +364,7 @@ fn resumable_run_matches_one_call() {
         output_rate: 20_000.0,
         duration: 0.004,
         transient: 0.001,
+        split_at_events: true,
     };
     let whole = simulate(&p, &o).unwrap();
     assert!(whole.time_s.len() > 50);
@@ -387,7 +395,57 @@ fn resumable_run_rejects_bad_settings() {
         output_rate: 20_000.0,
         duration: 0.004,
         transient: 0.0,
+        split_at_events: true,
     };
     let e = DynamicsRun::new(p.clone(), &o, p.equilibrium()).unwrap_err();
     assert!(e.to_string().contains("numerics.time_step"), "{e}");
+}
+
+/// Convergence study in the time step through the stiffness jumps (default scenario, 10 ms
+/// from equilibrium): the RMS error of the DTE against a Δt/16 reference, relative to the
+/// reference's own fluctuation. With the step split where a pair enters or leaves contact,
+/// halving Δt at least halves the error (measured ratio 2.3: the remaining error comes from
+/// the kinks of the linearly interpolated tables, not from the jumps), and at the default
+/// step the split leaves at most 60 % of the error of taking the jumps inside a step
+/// (measured 40 %).
+#[test]
+fn time_step_convergence_through_the_stiffness_jumps() {
+    let s = Scenario::default();
+    let p = problem(&s);
+    let run = |dt: f64, split: bool| {
+        simulate(
+            &p,
+            &DynamicsOptions {
+                time_step: dt,
+                output_rate: 20_000.0,
+                duration: 0.01,
+                transient: 0.0,
+                split_at_events: split,
+            },
+        )
+        .unwrap()
+        .dte_m
+    };
+    let dt = s.numerics.time_step;
+    let reference = run(dt / 16.0, true);
+    let m = mean(&reference);
+    let scale =
+        (reference.iter().map(|x| (x - m).powi(2)).sum::<f64>() / reference.len() as f64).sqrt();
+    let err = |x: Vec<f64>| {
+        (x.iter()
+            .zip(&reference)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            / x.len() as f64)
+            .sqrt()
+            / scale
+    };
+    let (e1, e2, e_nosplit) = (
+        err(run(dt, true)),
+        err(run(dt / 2.0, true)),
+        err(run(dt, false)),
+    );
+    assert!(e1 < 0.05, "error at the default step {e1}");
+    assert!(e2 < 0.5 * e1, "halving the step: {e1} -> {e2}");
+    assert!(e1 < 0.6 * e_nosplit, "split {e1} vs not split {e_nosplit}");
 }

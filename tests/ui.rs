@@ -328,3 +328,78 @@ fn save_scenario_and_export_csv() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The window's screenshot (as the eframe backend delivers it after "Screenshot PNG") is
+/// written as a PNG that decodes to the same pixels; clicking the button asks the backend for
+/// a screenshot.
+#[test]
+fn screenshot_is_saved_as_a_png_with_the_same_pixels() {
+    let dir = std::env::temp_dir().join(format!("gearwear-ui-png-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut app = GearwearApp::default();
+    app.computed.export_dir = Some(dir.clone());
+    let slot = app.computed.screenshot.clone();
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    settle(&mut h);
+    h.get_by_label("Screenshot PNG").click();
+    h.step();
+    let asked = h.output().viewport_output.values().any(|v| {
+        v.commands
+            .iter()
+            .any(|c| matches!(c, egui::ViewportCommand::Screenshot(_)))
+    });
+    assert!(asked, "no screenshot command sent to the backend");
+    // what the backend hands back: a 7×5 image with distinct pixels
+    let (w, hgt) = (7usize, 5usize);
+    let pixels: Vec<egui::Color32> = (0..w * hgt)
+        .map(|i| egui::Color32::from_rgb((i * 7) as u8, (255 - i * 5) as u8, (i * 31 % 256) as u8))
+        .collect();
+    let image = egui::ColorImage::new([w, hgt], pixels.clone());
+    *slot.lock().unwrap() = Some(std::sync::Arc::new(image));
+    settle(&mut h);
+    h.get_by_label_contains("saved ");
+    let file = std::fs::File::open(dir.join("default.png")).unwrap();
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!((info.width as usize, info.height as usize), (w, hgt));
+    let channels = info.color_type.samples();
+    for (i, p) in pixels.iter().enumerate() {
+        let got = &buf[i * channels..i * channels + 3];
+        assert_eq!(got, &[p.r(), p.g(), p.b()], "pixel {i}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// "Side by side" shows a second view next to the first: both views' contents are on screen
+/// at once, and the second view cannot be the same as the first.
+#[test]
+fn side_by_side_shows_two_views() {
+    let mut app = quick_app();
+    let ctx = egui::Context::default();
+    app.wait_for_wear(&ctx);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1920.0, 1080.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    settle(&mut h);
+    assert!(h.query_by_label_contains("mesh frequency").is_none());
+    h.get_by_label("Side by side").click();
+    settle(&mut h);
+    assert!(h.state().view.side_by_side);
+    assert_ne!(h.state().view.second_tab, h.state().view.tab);
+    // the second view's tab bar offers the three other views
+    assert_eq!(h.get_all_by_label("Wear").count(), 2);
+    assert_eq!(h.get_all_by_label("Geometry & stiffness").count(), 1);
+    h.state_mut().view.second_tab = gearwear::app::Tab::Dynamics;
+    settle(&mut h);
+    // stiffness view (main) and dynamics view (second) together
+    h.get_by_label_contains("mesh frequency");
+    h.get_by_label("Mesh stiffness k_m(θ)");
+    h.get_by_label("Side by side").click();
+    settle(&mut h);
+    assert!(h.query_by_label_contains("mesh frequency").is_none());
+}

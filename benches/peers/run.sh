@@ -16,6 +16,7 @@ if [ ! -x "$out/venv/bin/python" ]; then
   python3 -m venv "$out/venv"
 fi
 "$out/venv/bin/python" -m pip install --quiet --upgrade pip
-"$out/venv/bin/python" -m pip install --quiet numpy scipy ross-rotordynamics
+# ROSS 2.3 still names plotly traces that plotly 6 removed (scattermapbox)
+"$out/venv/bin/python" -m pip install --quiet numpy scipy ross-rotordynamics "plotly<6"
 cargo build --locked --release --bin gearwear
 "$out/venv/bin/python" benches/peers/peers.py --gearwear target/release/gearwear --out "$out" "$@"

@@ -5,7 +5,9 @@ use egui::{RichText, Slider, Ui};
 
 use super::GearwearApp;
 use crate::core::Problem;
-use crate::core::scenario::{BeamModulus, PRESETS, Scenario, WearPressure};
+use crate::core::scenario::{
+    BeamModulus, DriveModel, FrictionModel, PRESETS, Scenario, WearPressure,
+};
 
 /// Colour of validation messages.
 const ERROR_COLOUR: egui::Color32 = egui::Color32::from_rgb(0xe0, 0x40, 0x40);
@@ -104,6 +106,57 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
             }
         });
 
+    egui::CollapsingHeader::new("Lubricant and friction")
+        .default_open(false)
+        .show(ui, |ui| {
+            let l = &mut s.lubricant;
+            ui.horizontal(|ui| {
+                ui.label("Friction μ").on_hover_text("Xu et al. 2007 EHL regression (from load, speeds, viscosity, roughness), or a constant coefficient.");
+                ui.radio_value(&mut l.friction_model, FrictionModel::Xu2007, "Xu 2007");
+                ui.radio_value(&mut l.friction_model, FrictionModel::Constant, "constant");
+            });
+            log_value(ui, &mut l.viscosity, 1e-3..=1.0, "Viscosity η0 [Pa·s]", "Dynamic viscosity at the inlet temperature; ISO VG 100 at 40 °C ≈ 0.09 Pa·s (Xu 2007 fitted range about 0.003–0.13).", "lubricant.viscosity", &problems);
+            scaled(ui, &mut l.roughness_rms, 1e6, 0.01..=3.0, "Roughness S [µm]", "Composite RMS surface roughness of the two flanks (Xu 2007 fitted range 0.1–0.8 µm).", "lubricant.roughness_rms", &problems);
+            scaled(ui, &mut l.constant_friction, 1.0, 0.0..=0.3, "Constant μ [-]", "Used when the friction model is 'constant'; boundary-lubricated steel ≈ 0.05–0.1.", "lubricant.constant_friction", &problems);
+            scaled(ui, &mut l.slide_to_roll_clamp, 1.0, 0.0..=2.0, "|SR| clamp [-]", "Limits the slide-to-roll ratio fed to the Xu regression (0 = no clamp): near the pitch point SR → 0 and the regression's log(SR) term diverges.", "lubricant.slide_to_roll_clamp", &problems);
+            if ui.button("Reset lubricant").clicked() {
+                *l = base.lubricant.clone();
+            }
+        });
+
+    egui::CollapsingHeader::new("System: drive, inertias, couplings, bearings")
+        .default_open(false)
+        .show(ui, |ui| {
+            let o = &mut s.operating;
+            ui.horizontal(|ui| {
+                ui.label("Drive").on_hover_text("Speed regulator: T_m = T_L z_p/z_g + K_ω(ω_ref − ω_m). Prescribed: the motor turns at exactly the set speed.");
+                ui.radio_value(&mut o.drive, DriveModel::SpeedRegulator, "regulator");
+                ui.radio_value(&mut o.drive, DriveModel::PrescribedMotorSpeed, "prescribed speed");
+            });
+            log_value(ui, &mut o.regulator_gain, 1e-2..=1e3, "Regulator gain K_ω [N·m·s/rad]", "Proportional gain of the speed regulator.", "operating.regulator_gain", &problems);
+            let y = &mut s.system;
+            log_value(ui, &mut y.inertia_motor, 1e-5..=10.0, "Motor inertia J_m [kg·m²]", "Rotor inertia of the drive motor.", "system.inertia_motor", &problems);
+            log_value(ui, &mut y.inertia_pinion, 1e-6..=1.0, "Pinion inertia J_p [kg·m²]", "Polar inertia of the pinion body (default: steel annulus r_int..r_p).", "system.inertia_pinion", &problems);
+            log_value(ui, &mut y.inertia_gear, 1e-6..=1.0, "Gear inertia J_g [kg·m²]", "Polar inertia of the gear body.", "system.inertia_gear", &problems);
+            log_value(ui, &mut y.inertia_load, 1e-5..=10.0, "Load inertia J_L [kg·m²]", "Inertia of the brake or load.", "system.inertia_load", &problems);
+            log_value(ui, &mut y.mass_pinion, 1e-2..=100.0, "Pinion mass m_p [kg]", "Translating mass of the pinion and its share of the shaft.", "system.mass_pinion", &problems);
+            log_value(ui, &mut y.mass_gear, 1e-2..=100.0, "Gear mass m_g [kg]", "Translating mass of the gear and its share of the shaft.", "system.mass_gear", &problems);
+            log_value(ui, &mut y.coupling_stiffness_input, 1e2..=1e7, "Coupling k_c1 [N·m/rad]", "Torsional stiffness motor–pinion.", "system.coupling_stiffness_input", &problems);
+            log_value(ui, &mut y.coupling_stiffness_output, 1e2..=1e7, "Coupling k_c2 [N·m/rad]", "Torsional stiffness gear–load.", "system.coupling_stiffness_output", &problems);
+            log_value(ui, &mut y.coupling_damping_input, 1e-3..=1e2, "Coupling c_c1 [N·m·s/rad]", "Torsional damping motor–pinion.", "system.coupling_damping_input", &problems);
+            log_value(ui, &mut y.coupling_damping_output, 1e-3..=1e2, "Coupling c_c2 [N·m·s/rad]", "Torsional damping gear–load.", "system.coupling_damping_output", &problems);
+            log_value(ui, &mut y.bearing_stiffness_pinion, 1e6..=1e10, "Bearing k_p [N/m]", "Pinion bearing stiffness, x and y. Rolling-element bearings: about 1e8–1e9 N/m.", "system.bearing_stiffness_pinion", &problems);
+            log_value(ui, &mut y.bearing_stiffness_gear, 1e6..=1e10, "Bearing k_g [N/m]", "Gear bearing stiffness, x and y.", "system.bearing_stiffness_gear", &problems);
+            log_value(ui, &mut y.bearing_damping_pinion, 1e0..=1e5, "Bearing c_p [N·s/m]", "Pinion bearing damping, x and y.", "system.bearing_damping_pinion", &problems);
+            log_value(ui, &mut y.bearing_damping_gear, 1e0..=1e5, "Bearing c_g [N·s/m]", "Gear bearing damping, x and y.", "system.bearing_damping_gear", &problems);
+            scaled(ui, &mut y.mesh_damping_ratio, 1.0, 0.0..=0.3, "Mesh damping ratio ζ_m [-]", "c_m = 2 ζ_m √(k̄_m m_e); 0.03–0.17 is usual.", "system.mesh_damping_ratio", &problems);
+            if ui.button("Reset system").clicked() {
+                s.system = base.system.clone();
+                s.operating.drive = base.operating.drive;
+                s.operating.regulator_gain = base.operating.regulator_gain;
+            }
+        });
+
     egui::CollapsingHeader::new("Numerics")
         .default_open(false)
         .show(ui, |ui| {
@@ -116,6 +169,15 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
                     "Slices of the involute flank in the potential-energy integrals (default 600).",
                 );
             show_problems(ui, &problems, "numerics.profile_slices");
+            scaled(ui, &mut n.time_step, 1e6, 0.1..=20.0, "Time step Δt [µs]", "Fixed RK4 step of the dynamics; keep ≥ 20 steps per period of the highest natural frequency (a warning says when not). Default 2.5 µs.", "numerics.time_step", &problems);
+            ui.checkbox(&mut n.split_steps_at_contact, "Split steps at contact entry/exit")
+                .on_hover_text("Split an integration step where a tooth pair enters or leaves contact, so the stiffness jump falls between RK4 sub-steps (2.4× smaller error at the default step, about 3 % more time).");
+            scaled(ui, &mut n.output_rate, 1e-3, 1.0..=200.0, "Output rate [kHz]", "Sampling rate of the dynamic signals (after the anti-alias filter). Spectra reach half of it.", "numerics.output_rate", &problems);
+            scaled(ui, &mut n.transient_revolutions, 1.0, 0.0..=100.0, "Transient [pinion rev]", "Revolutions simulated and discarded before the record starts.", "numerics.transient_revolutions", &problems);
+            scaled(ui, &mut n.analysis_revolutions, 1.0, 1.0..=200.0, "Record [pinion rev]", "Revolutions kept for signals, spectra and harmonics of each checkpoint.", "numerics.analysis_revolutions", &problems);
+            if ui.button("Reset numerics").clicked() {
+                *n = base.numerics.clone();
+            }
         });
 
     if !problems.is_empty() {
@@ -159,6 +221,27 @@ fn scaled(
     if shown != *value * factor {
         *value = shown / factor;
     }
+    show_problems(ui, problems, key);
+}
+
+/// A logarithmic slider over a quantity that spans decades, shown in engineering notation.
+fn log_value(
+    ui: &mut Ui,
+    value: &mut f64,
+    range: std::ops::RangeInclusive<f64>,
+    label: &str,
+    tip: &str,
+    key: &str,
+    problems: &[Problem],
+) {
+    ui.add(
+        Slider::new(value, range)
+            .logarithmic(true)
+            .clamping(egui::SliderClamping::Never)
+            .text(label)
+            .custom_formatter(|v, _| format!("{v:.3e}")),
+    )
+    .on_hover_text(tip);
     show_problems(ui, problems, key);
 }
 

@@ -59,6 +59,10 @@ pub struct ViewOptions {
     pub show_iso: bool,
     /// Central view.
     pub tab: Tab,
+    /// Show a second view beside the central one.
+    pub side_by_side: bool,
+    /// The second view (never the same as `tab`).
+    pub second_tab: Tab,
     /// Wear checkpoint selected by the scrubber (index into the checkpoints).
     pub checkpoint: usize,
     /// Depth exaggeration of the worn tooth outline [-].
@@ -84,6 +88,8 @@ impl Default for ViewOptions {
             periods: 3,
             show_iso: true,
             tab: Tab::Stiffness,
+            side_by_side: false,
+            second_tab: Tab::Dynamics,
             checkpoint: jobs::APP_INTERVALS,
             exaggeration: 50.0,
             show_te: false,
@@ -166,6 +172,8 @@ impl Default for GearwearApp {
 pub struct StartOptions {
     /// Open on this view.
     pub tab: Option<Tab>,
+    /// Show this view side by side with the first.
+    pub beside: Option<Tab>,
     /// Open on this preset instead of the stored scenario.
     pub preset: Option<String>,
 }
@@ -179,6 +187,10 @@ impl GearwearApp {
         }
         if let Some(t) = start.tab {
             app.view.tab = t;
+        }
+        if let Some(t) = start.beside {
+            app.view.side_by_side = true;
+            app.view.second_tab = t;
         }
         app
     }

@@ -24,6 +24,9 @@ pub struct Cli {
     /// With no command: the view the app opens on.
     #[arg(long, value_parser = ["stiffness", "wear", "dynamics", "tsa"])]
     pub view: Option<String>,
+    /// With no command: show this view side by side with the first.
+    #[arg(long, value_parser = ["stiffness", "wear", "dynamics", "tsa"])]
+    pub beside: Option<String>,
     /// With no command: open on this preset instead of the last session's scenario.
     #[arg(long)]
     pub preset: Option<String>,
@@ -340,19 +343,24 @@ pub fn main_entry() -> Entry {
             return Entry::Exit(2);
         }
         return Entry::App(crate::app::StartOptions {
-            tab: match cli.view.as_deref() {
-                Some("wear") => Some(crate::app::Tab::Wear),
-                Some("dynamics") => Some(crate::app::Tab::Dynamics),
-                Some("tsa") => Some(crate::app::Tab::Tsa),
-                Some(_) => Some(crate::app::Tab::Stiffness),
-                None => None,
-            },
+            tab: cli.view.as_deref().map(view_tab),
+            beside: cli.beside.as_deref().map(view_tab),
             preset: cli.preset,
         });
     };
     let mut out = std::io::stdout().lock();
     let mut err = std::io::stderr().lock();
     Entry::Exit(run(command, &mut out, &mut err))
+}
+
+/// The view named on the command line (the names are checked by clap).
+fn view_tab(name: &str) -> crate::app::Tab {
+    match name {
+        "wear" => crate::app::Tab::Wear,
+        "dynamics" => crate::app::Tab::Dynamics,
+        "tsa" => crate::app::Tab::Tsa,
+        _ => crate::app::Tab::Stiffness,
+    }
 }
 
 /// Runs one command, writing results to `out` and messages to `err`; returns the exit code.
@@ -694,6 +702,7 @@ fn integrate(
         output_rate: fs,
         duration,
         transient: 0.0,
+        split_at_events: s.numerics.split_steps_at_contact,
     };
     let mut times = Vec::new();
     let mut r = None;

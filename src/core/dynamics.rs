@@ -27,7 +27,10 @@
 //! Fixed steps keep the cost per simulated second predictable (no step rejections at the
 //! stiffness jumps and contact-loss kinks, where an adaptive method would shrink its step), the
 //! output comes out at exact multiples of the step, and the design order (4) is verified on a
-//! smooth case by the test suite. The step must resolve the highest natural frequency
+//! smooth case by the test suite. The mesh stiffness jumps where a pair enters or leaves
+//! contact; a step that contains such a jump is split there (the crossing time predicted from
+//! the pinion speed, `numerics.split_steps_at_contact`), so no RK4 stage straddles it —
+//! without the split the time-step error through the jumps is first order. The step must resolve the highest natural frequency
 //! (a warning is given below 20 steps per period); a diverging state is reported as an error.
 //!
 //! **Outputs**: every D-th step is an output sample (D = step rate / output rate). The
@@ -217,6 +220,8 @@ pub struct DynamicsOptions {
     pub duration: f64,
     /// Simulated time discarded first [s].
     pub transient: f64,
+    /// Split a step where a pair enters or leaves contact (see [`DynamicsRun::advance`]).
+    pub split_at_events: bool,
 }
 
 /// The physical system of one simulation (SI units).
@@ -348,6 +353,16 @@ impl DynamicsProblem {
             inv_mass: self.mass.map(|m| 1.0 / m),
             load_torque: self.load_torque(),
             damping_per_stiffness: self.mesh_damping / t.mean_stiffness,
+            events: if t.constant_mesh_stiffness.is_some() {
+                Vec::new()
+            } else {
+                let exit = t.engagement - t.period * (t.engagement / t.period).floor();
+                let mut e = vec![t.period];
+                if exit > 1e-9 * t.period && exit < t.period * (1.0 - 1e-9) {
+                    e.push(exit);
+                }
+                e
+            },
         }
     }
 
@@ -483,6 +498,9 @@ pub struct PackedTables {
     inv_mass: [f64; 2],
     load_torque: f64,
     damping_per_stiffness: f64,
+    /// Mesh phases θ_p mod T [rad] in (0, T] where a pair enters (T) or leaves (ε T mod T)
+    /// contact: the jumps of the mesh stiffness, where the integrator splits its step.
+    events: Vec<f64>,
 }
 
 /// State [θ_m, θ_p, θ_g, θ_L, x_p, y_p, x_g, y_g, then their rates] (rad, m, rad/s, m/s).
@@ -630,6 +648,7 @@ pub struct DynamicsRun {
     n_power: usize,
     lost: usize,
     done: bool,
+    split_at_events: bool,
     r: DynamicsResult,
 }
 
@@ -739,6 +758,7 @@ impl DynamicsRun {
             n_power: 0,
             lost: 0,
             done: false,
+            split_at_events: o.split_at_events,
             r,
         })
     }
@@ -843,20 +863,40 @@ impl DynamicsRun {
                 self.done = true;
                 break;
             }
-            for i in 0..16 {
-                tmp[i] = s[i] + 0.5 * dt * k1[i];
-            }
-            p.rhs(pk, &tmp, &mut k2, &mut mv, false);
-            for i in 0..16 {
-                tmp[i] = s[i] + 0.5 * dt * k2[i];
-            }
-            p.rhs(pk, &tmp, &mut k3, &mut mv, false);
-            for i in 0..16 {
-                tmp[i] = s[i] + dt * k3[i];
-            }
-            p.rhs(pk, &tmp, &mut k4, &mut mv, false);
-            for i in 0..16 {
-                s[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            // one RK4 step of dt, split where a pair enters or leaves contact inside it (at
+            // most twice), so each stiffness jump falls on a sub-step boundary instead of
+            // inside an RK4 stage: that keeps the method's order through the jumps
+            let mut rest = dt;
+            let mut sub = 0;
+            loop {
+                let h = if self.split_at_events && sub < 2 {
+                    next_event(pk, &s, rest).unwrap_or(rest)
+                } else {
+                    rest
+                };
+                if sub > 0 {
+                    p.rhs(pk, &s, &mut k1, &mut mv, false);
+                }
+                for i in 0..16 {
+                    tmp[i] = s[i] + 0.5 * h * k1[i];
+                }
+                p.rhs(pk, &tmp, &mut k2, &mut mv, false);
+                for i in 0..16 {
+                    tmp[i] = s[i] + 0.5 * h * k2[i];
+                }
+                p.rhs(pk, &tmp, &mut k3, &mut mv, false);
+                for i in 0..16 {
+                    tmp[i] = s[i] + h * k3[i];
+                }
+                p.rhs(pk, &tmp, &mut k4, &mut mv, false);
+                for i in 0..16 {
+                    s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+                }
+                sub += 1;
+                if h >= rest {
+                    break;
+                }
+                rest -= h;
             }
             if step.is_multiple_of(64) {
                 let bad = s.iter().any(|x| !x.is_finite())
@@ -895,6 +935,34 @@ impl DynamicsRun {
         r.steps = self.total;
         r
     }
+}
+
+/// Time [s] from state `s` to the next stiffness jump (a pair entering or leaving contact)
+/// if it comes within `horizon`, predicted from the pinion speed: t = (φ_e − θ_p mod T)/θ̇_p.
+/// Events closer than 1e-6 of the horizon are skipped (the previous sub-step landed on them).
+#[inline]
+fn next_event(pk: &PackedTables, s: &State, horizon: f64) -> Option<f64> {
+    let w = s[9];
+    if pk.events.is_empty() || w.is_nan() || w <= 0.0 {
+        return None;
+    }
+    let mut phi = s[1] - pk.period * ((s[1] * pk.inv_period) as i64 as f64);
+    if phi < 0.0 {
+        phi += pk.period;
+    }
+    let reach = w * horizon;
+    let mut best: Option<f64> = None;
+    for &e in &pk.events {
+        let mut d = e - phi;
+        if d <= 0.0 {
+            d += pk.period;
+        }
+        if d > 1e-6 * reach && d < reach {
+            let t = d / w;
+            best = Some(best.map_or(t, |b: f64| b.min(t)));
+        }
+    }
+    best
 }
 
 /// Σ a_i b_i with eight independent partial sums (lets the compiler keep several

@@ -152,6 +152,7 @@ pub fn dynamics_options(
         output_rate: output_rate.unwrap_or(s.numerics.output_rate),
         duration: duration.unwrap_or(s.numerics.analysis_revolutions * rev_s),
         transient: s.numerics.transient_revolutions * rev_s,
+        split_at_events: s.numerics.split_steps_at_contact,
     }
 }
 

@@ -222,6 +222,10 @@ pub struct NumericsParams {
     pub analysis_revolutions: f64,
     /// Angle samples per revolution for TSA [-].
     pub samples_per_rev: u32,
+    /// Split an integration step where a tooth pair enters or leaves contact, so the
+    /// stiffness jump falls on a sub-step boundary (RK4 keeps its order; off: the jump is
+    /// taken inside the step and the time-step error becomes first order).
+    pub split_steps_at_contact: bool,
 }
 
 /// Mass [kg] and polar inertia [kg·m²] of a solid steel ring r_int..r_p of width W (annulus).
@@ -329,6 +333,7 @@ impl Default for NumericsParams {
             transient_revolutions: 10.0,
             analysis_revolutions: 20.0,
             samples_per_rev: 1024,
+            split_steps_at_contact: true,
         }
     }
 }

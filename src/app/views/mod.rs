@@ -208,18 +208,60 @@ pub(super) fn scrubber(ui: &mut Ui, s: &Scenario, c: &mut Computed, view: &mut V
     });
 }
 
+/// The views in the order of the tab bar, with their names.
+const TABS: [(Tab, &str); 4] = [
+    (Tab::Stiffness, "Geometry & stiffness"),
+    (Tab::Wear, "Wear"),
+    (Tab::Dynamics, "Dynamics & spectra"),
+    (Tab::Tsa, "TSA & indicators"),
+];
+
 pub(super) fn central(ui: &mut Ui, c: &mut Computed, view: &mut ViewOptions) {
     if c.report.is_none() {
         ui.label("No valid scenario yet.");
         return;
     }
     ui.horizontal(|ui| {
-        ui.selectable_value(&mut view.tab, Tab::Stiffness, "Geometry & stiffness");
-        ui.selectable_value(&mut view.tab, Tab::Wear, "Wear");
-        ui.selectable_value(&mut view.tab, Tab::Dynamics, "Dynamics & spectra");
-        ui.selectable_value(&mut view.tab, Tab::Tsa, "TSA & indicators");
+        for (t, name) in TABS {
+            ui.selectable_value(&mut view.tab, t, name);
+        }
+        ui.separator();
+        ui.checkbox(&mut view.side_by_side, "Side by side")
+            .on_hover_text("Show a second view to the right (drag the divider to share the width)");
     });
-    match view.tab {
+    if view.side_by_side {
+        if view.second_tab == view.tab {
+            view.second_tab = TABS
+                .iter()
+                .map(|(t, _)| *t)
+                .find(|t| *t != view.tab)
+                .unwrap_or(Tab::Wear);
+        }
+        let width = ui.available_width();
+        egui::Panel::right("second_view")
+            .resizable(true)
+            .default_size(width * 0.5)
+            .size_range((width * 0.25).max(200.0)..=width * 0.75)
+            .show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    for (t, name) in TABS {
+                        if t != view.tab {
+                            ui.selectable_value(&mut view.second_tab, t, name);
+                        }
+                    }
+                });
+                ui.separator();
+                let tab = view.second_tab;
+                show_view(ui, tab, c, view);
+            });
+    }
+    let tab = view.tab;
+    show_view(ui, tab, c, view);
+}
+
+/// One view (the main one or the side-by-side one); each view is shown at most once a frame.
+fn show_view(ui: &mut Ui, tab: Tab, c: &mut Computed, view: &mut ViewOptions) {
+    match tab {
         Tab::Wear => {
             if let Some(report) = &c.report {
                 wear::ui(ui, report, c, view);
