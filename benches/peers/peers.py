@@ -174,8 +174,7 @@ def dynamics_vs_scipy(gw, lines, quick):
     rhs, rbp, rbg = make_rhs(p)
     y0 = np.asarray(p["initial_state"])
     typical = np.array([1.0] * 4 + [1e-6] * 4 + [100.0] * 4 + [1e-2] * 4)
-    tols = [1e-5, 1e-6, 1e-7, 1e-8] if quick else [1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
-    best = {}
+    tols = [1e-3, 1e-4, 1e-5, 1e-6] if quick else [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
     for method in ["RK45", "LSODA"]:
         for rtol in tols:
             t0 = time.perf_counter()
@@ -188,7 +187,6 @@ def dynamics_vs_scipy(gw, lines, quick):
             dte = rbp * sol.y[1] - rbg * sol.y[2] + sol.y[5] - sol.y[7]
             e = err(dte)
             rows.append((f"SciPy {method}", f"rtol = {rtol:g}", ms, e, f"{sol.nfev} evaluations"))
-            best.setdefault(method, []).append((e, ms))
             if ms > 600_000:
                 break
 
@@ -203,19 +201,27 @@ def dynamics_vs_scipy(gw, lines, quick):
     for name, setting, ms, e, note in rows:
         lines.append(f"| {name} | {setting} | {ms:.1f} | {e:.2e} | {note} |")
     lines.append("")
-    gw_default = next(r for r in rows if r[0] == "gearwear RK4" and r[1] == f"Δt = {dt0:.3g} s")
-    e_gw, ms_gw = gw_default[3], gw_default[2]
-    lines.append(f"At gearwear's default step (error {e_gw:.2e}, {ms_gw:.1f} ms):\n")
-    lines.append("| peer | peer's time at equal error [ms] | speed ratio (peer / gearwear) |")
-    lines.append("|---|---:|---:|")
-    for method, pts in best.items():
-        ok = [ms for e, ms in pts if e <= e_gw]
-        if ok:
-            t = min(ok)
-            lines.append(f"| SciPy {method} | {t:.0f} | {t / ms_gw:.0f}× |")
-        else:
-            t = max(ms for _, ms in pts)
-            lines.append(f"| SciPy {method} | not reached (best error {min(e for e, _ in pts):.2e}) | > {t / ms_gw:.0f}× |")
+    gw = sorted((e, ms) for name, _, ms, e, _ in rows if name == "gearwear RK4" and e == e)
+
+    def gw_time_at(err_target):
+        """gearwear's time at a given error: log-log interpolation of its step sweep (or the
+        extrapolation of its last two points, marked)."""
+        for (e0, t0), (e1, t1) in zip(gw, gw[1:]):
+            if e0 <= err_target <= e1:
+                f = math.log(err_target / e0) / math.log(e1 / e0)
+                return math.exp(math.log(t0) + f * math.log(t1 / t0)), ""
+        (e0, t0), (e1, t1) = (gw[0], gw[1]) if err_target < gw[0][0] else (gw[-2], gw[-1])
+        f = math.log(err_target / e0) / math.log(e1 / e0)
+        return math.exp(math.log(t0) + f * math.log(t1 / t0)), " (extrapolated)"
+
+    lines.append("Speed at equal error: each SciPy run against gearwear's time for the same error "
+                 "(log-log interpolation of its step sweep):\n")
+    lines.append("| peer run | error [-] | peer [ms] | gearwear at that error [ms] | peer / gearwear |")
+    lines.append("|---|---:|---:|---:|---:|")
+    for name, setting, ms, e, _ in rows:
+        if name.startswith("SciPy") and e == e:
+            t, note = gw_time_at(e)
+            lines.append(f"| {name} {setting} | {e:.2e} | {ms:.0f} | {t:.2f}{note} | {ms / t:.0f}× |")
     lines.append("")
 
 

@@ -135,6 +135,8 @@ pub struct Computed {
     pub written_hash: Option<String>,
     /// Folder exports are saved into (native; default the working directory).
     pub export_dir: Option<std::path::PathBuf>,
+    /// Messages of background save dialogs, for the status line.
+    pub notices: export::Notices,
     /// A screenshot the window delivered, waiting to be saved.
     pub screenshot: std::sync::Arc<std::sync::Mutex<Option<std::sync::Arc<egui::ColorImage>>>>,
 }
@@ -176,6 +178,8 @@ pub struct StartOptions {
     pub beside: Option<Tab>,
     /// Open on this preset instead of the stored scenario.
     pub preset: Option<String>,
+    /// Save exports straight into this folder (no file dialog).
+    pub export_dir: Option<std::path::PathBuf>,
 }
 
 impl GearwearApp {
@@ -192,6 +196,7 @@ impl GearwearApp {
             app.view.side_by_side = true;
             app.view.second_tab = t;
         }
+        app.computed.export_dir.clone_from(&start.export_dir);
         app
     }
 
@@ -272,7 +277,7 @@ impl GearwearApp {
     }
 
     /// A screenshot the window delivered: saved as PNG.
-    fn take_screenshot(&mut self, _ctx: &egui::Context) {
+    fn take_screenshot(&mut self, ctx: &egui::Context) {
         let shot = self
             .computed
             .screenshot
@@ -281,11 +286,26 @@ impl GearwearApp {
             .and_then(|mut s| s.take());
         if let Some(image) = shot {
             let name = format!("{}.png", export::file_stem(&self.scenario.name));
-            self.computed.notice = Some(
-                export::png(&image)
-                    .and_then(|b| export::save(self.computed.export_dir.as_deref(), &name, &b))
-                    .unwrap_or_else(|e| e),
-            );
+            let c = &mut self.computed;
+            match export::png(&image) {
+                Ok(bytes) => {
+                    if let Some(m) =
+                        export::save_as(c.export_dir.as_deref(), &name, bytes, ctx, &c.notices)
+                    {
+                        c.notice = Some(m);
+                    }
+                }
+                Err(e) => c.notice = Some(format!("cannot encode the screenshot: {e}")),
+            }
+        }
+        let notes: Vec<String> = self
+            .computed
+            .notices
+            .lock()
+            .map(|mut v| std::mem::take(&mut *v))
+            .unwrap_or_default();
+        if let Some(last) = notes.into_iter().last() {
+            self.computed.notice = Some(last);
         }
     }
 
@@ -525,21 +545,27 @@ impl GearwearApp {
                 ui.label("spur-gear mesh stiffness and wear");
                 ui.separator();
                 if ui
-                    .button("Save scenario")
+                    .button("Open…")
                     .on_hover_text(
-                        "The scenario as a TOML file (open it again by dropping it on the window)",
+                        "Open a scenario (.toml) or a recording for the TSA view (.csv, .txt, .wav); dropping the file on the window does the same",
                     )
                     .clicked()
                 {
+                    export::open_dialog(ui.ctx(), &self.computed.tsa.pending);
+                }
+                if ui
+                    .button("Save scenario")
+                    .on_hover_text("The scenario as a TOML file (open it again with Open… or by dropping it on the window)")
+                    .clicked()
+                {
                     let name = format!("{}.toml", export::file_stem(&self.scenario.name));
-                    self.computed.notice = Some(
-                        export::save(
-                            self.computed.export_dir.as_deref(),
-                            &name,
-                            self.scenario.to_toml_string().as_bytes(),
-                        )
-                        .unwrap_or_else(|e| e),
-                    );
+                    let bytes = self.scenario.to_toml_string().into_bytes();
+                    let c = &mut self.computed;
+                    if let Some(m) =
+                        export::save_as(c.export_dir.as_deref(), &name, bytes, ui.ctx(), &c.notices)
+                    {
+                        c.notice = Some(m);
+                    }
                 }
                 if ui
                     .button("Export CSV")
@@ -548,15 +574,23 @@ impl GearwearApp {
                     )
                     .clicked()
                 {
-                    self.computed.notice = Some(match self.view_csv() {
-                        Some((name, text)) => export::save(
-                            self.computed.export_dir.as_deref(),
-                            &name,
-                            text.as_bytes(),
-                        )
-                        .unwrap_or_else(|e| e),
-                        None => "nothing to export in this view yet".into(),
-                    });
+                    match self.view_csv() {
+                        Some((name, text)) => {
+                            let c = &mut self.computed;
+                            if let Some(m) = export::save_as(
+                                c.export_dir.as_deref(),
+                                &name,
+                                text.into_bytes(),
+                                ui.ctx(),
+                                &c.notices,
+                            ) {
+                                c.notice = Some(m);
+                            }
+                        }
+                        None => {
+                            self.computed.notice = Some("nothing to export in this view yet".into())
+                        }
+                    }
                 }
                 if ui
                     .button("Screenshot PNG")

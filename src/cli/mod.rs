@@ -30,6 +30,10 @@ pub struct Cli {
     /// With no command: open on this preset instead of the last session's scenario.
     #[arg(long)]
     pub preset: Option<String>,
+    /// With no command: save exports (scenario, CSV, PNG) straight into this folder instead
+    /// of asking with a file dialog.
+    #[arg(long)]
+    pub export_dir: Option<PathBuf>,
 }
 
 /// What `main` should do after parsing the arguments.
@@ -346,6 +350,7 @@ pub fn main_entry() -> Entry {
             tab: cli.view.as_deref().map(view_tab),
             beside: cli.beside.as_deref().map(view_tab),
             preset: cli.preset,
+            export_dir: cli.export_dir,
         });
     };
     let mut out = std::io::stdout().lock();
