@@ -21,6 +21,13 @@ fn dynamics(c: &mut Criterion) {
     c.bench_function("dynamics_1s_default", |b| {
         b.iter(|| simulate(black_box(&p), &o).unwrap())
     });
+    let no_split = DynamicsOptions {
+        split_at_events: false,
+        ..o
+    };
+    c.bench_function("dynamics_1s_without_step_split", |b| {
+        b.iter(|| simulate(black_box(&p), &no_split).unwrap())
+    });
     let r = simulate(&p, &o).unwrap();
     c.bench_function("spectrum_hann_20k_samples", |b| {
         b.iter(|| amplitude_spectrum(black_box(&r.accel_gear_y), r.sample_rate_hz, Window::Hann))

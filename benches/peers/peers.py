@@ -151,9 +151,10 @@ def dynamics_vs_scipy(gw, lines, quick):
     base = run_json([gw, "integrate", "--problem", "--repeats", "1"] + common)
     dt0 = base["time_step_s"]
     t_eval = np.asarray(base["time_s"])
-    # reference: gearwear with the step divided by 32, checked against the step divided by 16
-    ref = np.asarray(run_json([gw, "integrate", "--repeats", "1", "--time-step", str(dt0 / 32)] + common)["dte_m"])
-    ref16 = np.asarray(run_json([gw, "integrate", "--repeats", "1", "--time-step", str(dt0 / 16)] + common)["dte_m"])
+    # reference: gearwear with the step divided by 256, checked against the step divided by
+    # 128 and against SciPy's tightest run (an independent integrator) below
+    ref = np.asarray(run_json([gw, "integrate", "--repeats", "1", "--time-step", str(dt0 / 256)] + common)["dte_m"])
+    ref16 = np.asarray(run_json([gw, "integrate", "--repeats", "1", "--time-step", str(dt0 / 128)] + common)["dte_m"])
     scale = np.sqrt(np.mean((ref - ref.mean()) ** 2))
 
     def err(x):
@@ -161,7 +162,8 @@ def dynamics_vs_scipy(gw, lines, quick):
         return float(np.sqrt(np.mean((x - ref) ** 2)) / scale)
 
     rows = []
-    for div in [0.5, 1, 2, 4, 8]:
+    tightest = math.nan
+    for div in [0.5, 1, 2, 4, 8, 16]:
         dt = dt0 / div
         try:
             r = run_json([gw, "integrate", "--repeats", "5", "--time-step", str(dt)] + common)
@@ -187,6 +189,8 @@ def dynamics_vs_scipy(gw, lines, quick):
             dte = rbp * sol.y[1] - rbg * sol.y[2] + sol.y[5] - sol.y[7]
             e = err(dte)
             rows.append((f"SciPy {method}", f"rtol = {rtol:g}", ms, e, f"{sol.nfev} evaluations"))
+            if method == "RK45":
+                tightest = e
             if ms > 600_000:
                 break
 
@@ -195,7 +199,8 @@ def dynamics_vs_scipy(gw, lines, quick):
                  "SciPy integrates the right-hand side transcribed from `DynamicsProblem::rhs` with the packed "
                  "tables exported by `gearwear integrate --problem` (atol = rtol × typical magnitude per state). "
                  f"Error: RMS of (DTE − reference) / RMS of the reference's fluctuation; reference gearwear at "
-                 f"Δt = {dt0 / 32:.3g} s (its distance to Δt/16: {err(ref16):.2e}).\n")
+                 f"Δt = {dt0 / 256:.3g} s (its distance to Δt/128: {err(ref16):.2e}; to SciPy RK45 at the "
+                 f"tightest tolerance: {tightest:.2e}).\n")
     lines.append("| integrator | setting | wall time [ms] | error [-] | note |")
     lines.append("|---|---|---:|---:|---|")
     for name, setting, ms, e, note in rows:

@@ -794,8 +794,11 @@ impl DynamicsRun {
         let ring_len = taps.len();
         let mut s = self.s;
         let (mut k1, mut k2, mut k3, mut k4) = ([0.0; 16], [0.0; 16], [0.0; 16], [0.0; 16]);
-        let mut tmp = [0.0; 16];
         let mut mv = MeshValues::default();
+        let split = self.split_at_events;
+        let (mut lost, mut n_power, mut power) = (self.lost, self.n_power, self.power);
+        let tl = self.tl;
+        let limit_speed = self.limit_speed;
         let end = self.step.saturating_add(max_steps.max(1));
         let mut step = self.step;
         while step < end {
@@ -832,15 +835,14 @@ impl DynamicsRun {
                 };
                 let loaded = mv.pair_force.iter().filter(|&&f| f > 0.0).count();
                 if loaded < in_contact {
-                    self.lost += 1;
+                    lost += 1;
                 }
-                let power = &mut self.power;
                 power.input_w += mv.motor_torque * s[8];
-                power.output_w += self.tl * s[11];
+                power.output_w += tl * s[11];
                 power.damping_w += mv.damping_power;
                 power.friction_w -= mv.friction_power;
                 power.mesh_w += mv.mesh_power;
-                self.n_power += 1;
+                n_power += 1;
             }
             if step >= half {
                 let c = step - half;
@@ -864,43 +866,36 @@ impl DynamicsRun {
                 break;
             }
             // one RK4 step of dt, split where a pair enters or leaves contact inside it (at
-            // most twice), so each stiffness jump falls on a sub-step boundary instead of
-            // inside an RK4 stage: that keeps the method's order through the jumps
-            let mut rest = dt;
-            let mut sub = 0;
-            loop {
-                let h = if self.split_at_events && sub < 2 {
-                    next_event(pk, &s, rest).unwrap_or(rest)
-                } else {
-                    rest
-                };
-                if sub > 0 {
+            // most three sub-steps), so each stiffness jump falls on a sub-step boundary
+            // instead of inside an RK4 stage: that keeps the method's order through the jumps
+            let event = if split { next_event(pk, &s, dt) } else { None };
+            match event {
+                None => rk4(p, pk, &mut s, dt, &k1, &mut k2, &mut k3, &mut k4, &mut mv),
+                Some(h1) => {
+                    rk4(p, pk, &mut s, h1, &k1, &mut k2, &mut k3, &mut k4, &mut mv);
+                    let rest = dt - h1;
+                    let h2 = next_event(pk, &s, rest).unwrap_or(rest);
                     p.rhs(pk, &s, &mut k1, &mut mv, false);
+                    rk4(p, pk, &mut s, h2, &k1, &mut k2, &mut k3, &mut k4, &mut mv);
+                    if h2 < rest {
+                        p.rhs(pk, &s, &mut k1, &mut mv, false);
+                        rk4(
+                            p,
+                            pk,
+                            &mut s,
+                            rest - h2,
+                            &k1,
+                            &mut k2,
+                            &mut k3,
+                            &mut k4,
+                            &mut mv,
+                        );
+                    }
                 }
-                for i in 0..16 {
-                    tmp[i] = s[i] + 0.5 * h * k1[i];
-                }
-                p.rhs(pk, &tmp, &mut k2, &mut mv, false);
-                for i in 0..16 {
-                    tmp[i] = s[i] + 0.5 * h * k2[i];
-                }
-                p.rhs(pk, &tmp, &mut k3, &mut mv, false);
-                for i in 0..16 {
-                    tmp[i] = s[i] + h * k3[i];
-                }
-                p.rhs(pk, &tmp, &mut k4, &mut mv, false);
-                for i in 0..16 {
-                    s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-                }
-                sub += 1;
-                if h >= rest {
-                    break;
-                }
-                rest -= h;
             }
             if step.is_multiple_of(64) {
                 let bad = s.iter().any(|x| !x.is_finite())
-                    || s[9].abs() > self.limit_speed
+                    || s[9].abs() > limit_speed
                     || (p.base_radius[0] * s[1] - p.base_radius[1] * s[2] + s[5] - s[7]).abs()
                         > 1e-2;
                 if bad {
@@ -914,6 +909,7 @@ impl DynamicsRun {
         }
         self.step = step;
         self.s = s;
+        (self.lost, self.n_power, self.power) = (lost, n_power, power);
         Ok(self.done)
     }
 
@@ -934,6 +930,38 @@ impl DynamicsRun {
         r.contact_loss_fraction = self.lost as f64 / r.time_s.len().max(1) as f64;
         r.steps = self.total;
         r
+    }
+}
+
+/// One classical RK4 step of size `h` from `s` (in place), given k1 = f(s).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn rk4(
+    p: &DynamicsProblem,
+    pk: &PackedTables,
+    s: &mut State,
+    h: f64,
+    k1: &State,
+    k2: &mut State,
+    k3: &mut State,
+    k4: &mut State,
+    mv: &mut MeshValues,
+) {
+    let mut tmp = [0.0; 16];
+    for i in 0..16 {
+        tmp[i] = s[i] + 0.5 * h * k1[i];
+    }
+    p.rhs(pk, &tmp, k2, mv, false);
+    for i in 0..16 {
+        tmp[i] = s[i] + 0.5 * h * k2[i];
+    }
+    p.rhs(pk, &tmp, k3, mv, false);
+    for i in 0..16 {
+        tmp[i] = s[i] + h * k3[i];
+    }
+    p.rhs(pk, &tmp, k4, mv, false);
+    for i in 0..16 {
+        s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
 }
 
