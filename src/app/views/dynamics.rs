@@ -292,21 +292,23 @@ fn bars_plot(ui: &mut Ui, h: &[f64], hgt: f32) {
 
 fn trend_plot(ui: &mut Ui, d: &super::super::jobs::JobResult, current: f64, hgt: f32) {
     ui.label("Trend against accumulated wear");
+    let max = d.states.iter().map(|s| s.revolutions).fold(0.0, f64::max);
+    let (div, axis, unit) = super::revolutions_axis(max);
     Plot::new("dyn_trend")
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
         .height(hgt.max(100.0))
         .include_y(0.0)
         .legend(Legend::default().position(Corner::LeftTop))
-        .x_axis_label("pinion revolutions")
+        .x_axis_label(axis)
         .y_axis_label("ÿ_g amplitude [m/s²]")
-        .label_formatter(|hp| super::hover(hp, "N", "rev", "a", 1.0, "m/s²"))
+        .label_formatter(move |hp| super::hover(hp, "N", unit, "a", 1.0, "m/s²"))
         .show(ui, |p| {
             for (i, colour) in HARMONIC_COLOURS.iter().enumerate() {
                 let pts: Vec<[f64; 2]> = d
                     .states
                     .iter()
-                    .map(|s| [s.revolutions, s.harmonics_gear_y[i]])
+                    .map(|s| [s.revolutions / div, s.harmonics_gear_y[i]])
                     .collect();
                 p.line(
                     Line::new(format!("{}×", i + 1), PlotPoints::from(pts))
@@ -315,7 +317,7 @@ fn trend_plot(ui: &mut Ui, d: &super::super::jobs::JobResult, current: f64, hgt:
                 );
             }
             p.vline(
-                VLine::new("selected", current)
+                VLine::new("selected", current / div)
                     .color(Color32::GRAY)
                     .style(LineStyle::dashed_loose()),
             );

@@ -82,6 +82,18 @@ pub(super) fn nice_grid() -> Box<dyn Fn(egui_plot::GridInput) -> Vec<egui_plot::
     })
 }
 
+/// Scale and axis title for revolution counts up to `max` (so the ticks read 0, 1, 2, 3
+/// instead of crowded 1.0e6 labels): (divisor, axis title, hover unit).
+pub(super) fn revolutions_axis(max: f64) -> (f64, &'static str, &'static str) {
+    if max >= 1e6 {
+        (1e6, "pinion revolutions [×10⁶]", "×10⁶ rev")
+    } else if max >= 1e3 {
+        (1e3, "pinion revolutions [×10³]", "×10³ rev")
+    } else {
+        (1.0, "pinion revolutions", "rev")
+    }
+}
+
 /// Tick labels with as many decimals as the tick step needs.
 pub(super) fn tick_label(
     mark: egui_plot::GridMark,

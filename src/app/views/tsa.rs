@@ -603,6 +603,8 @@ fn indicator_table(ui: &mut Ui, r: &TsaReport) {
 
 fn trend_plot(ui: &mut Ui, trend: &[TrendPoint], hgt: f32) {
     ui.label("TSA mesh harmonics (points) against the model's noise-free ones (dashed)");
+    let max = trend.iter().map(|t| t.0).fold(0.0, f64::max);
+    let (div, axis, unit) = super::revolutions_axis(max);
     Plot::new("tsa_trend")
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
@@ -610,13 +612,13 @@ fn trend_plot(ui: &mut Ui, trend: &[TrendPoint], hgt: f32) {
         .width(ui.available_width())
         .include_y(0.0)
         .legend(Legend::default().position(Corner::LeftTop))
-        .x_axis_label("pinion revolutions")
+        .x_axis_label(axis)
         .y_axis_label("ÿ_g amplitude [m/s²]")
-        .label_formatter(|hp| super::hover(hp, "N", "rev", "a", 1.0, "m/s²"))
+        .label_formatter(move |hp| super::hover(hp, "N", unit, "a", 1.0, "m/s²"))
         .show(ui, |p| {
             for (i, colour) in COLOURS.iter().enumerate() {
-                let tsa: Vec<[f64; 2]> = trend.iter().map(|t| [t.0, t.1[i]]).collect();
-                let model: Vec<[f64; 2]> = trend.iter().map(|t| [t.0, t.2[i]]).collect();
+                let tsa: Vec<[f64; 2]> = trend.iter().map(|t| [t.0 / div, t.1[i]]).collect();
+                let model: Vec<[f64; 2]> = trend.iter().map(|t| [t.0 / div, t.2[i]]).collect();
                 p.line(
                     Line::new(format!("model {}×", i + 1), PlotPoints::from(model))
                         .color(*colour)
