@@ -112,10 +112,20 @@ pub type TrendPoint = (f64, [f64; 3], [f64; 3], Option<f64>);
 /// Files read asynchronously (web), waiting to be taken: name and bytes or error.
 pub type PendingFiles = std::sync::Arc<std::sync::Mutex<Vec<(String, Result<Vec<u8>, String>)>>>;
 
+/// What the cached results were computed from (compared every frame, so no formatting).
+#[derive(Debug, Clone)]
+struct CacheKey {
+    options: TsaOptions,
+    checkpoint: usize,
+    scenario: Option<crate::core::Scenario>,
+    /// The recording's bytes, compared by identity (a new file is a new allocation).
+    file: Option<std::sync::Arc<Vec<u8>>>,
+}
+
 /// Results of the TSA view for one set of inputs (not persisted).
 #[derive(Debug, Default)]
 pub struct TsaCache {
-    key: Option<String>,
+    key: Option<CacheKey>,
     /// Report of the selected record, or the message why there is none.
     pub report: Option<Result<TsaReport, String>>,
     /// Noise floor of the average against M.
@@ -198,16 +208,26 @@ fn same_ns(set: &TsaSettings, r: &TsaReport) -> TsaSettings {
 
 /// Recomputes the cache when its inputs changed (rig: a few ms per checkpoint).
 fn refresh(c: &mut Computed, o: &TsaOptions, checkpoint: usize) {
-    let key = format!(
-        "{:?}|{checkpoint}|{:?}|{}",
-        o,
-        c.wear_key.as_ref().map(|s| format!("{s:?}")),
-        c.tsa.file.as_ref().map_or(0, |f| f.bytes.len())
-    );
-    if c.tsa.key.as_deref() == Some(key.as_str()) {
+    let file = c.tsa.file.as_ref().map(|f| f.bytes.clone());
+    let same = c.tsa.key.as_ref().is_some_and(|k| {
+        k.options == *o
+            && k.checkpoint == checkpoint
+            && k.scenario == c.wear_key
+            && match (&k.file, &file) {
+                (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b),
+                (None, None) => true,
+                _ => false,
+            }
+    });
+    if same {
         return;
     }
-    c.tsa.key = Some(key);
+    c.tsa.key = Some(CacheKey {
+        options: o.clone(),
+        checkpoint,
+        scenario: c.wear_key.clone(),
+        file,
+    });
     c.tsa.trend.clear();
     c.tsa.floor.clear();
     let max_revs = (o.max_revs > 0).then_some(o.max_revs);
