@@ -1,7 +1,8 @@
 //! Timings of the core pipeline's stages, run by the same code natively (`gearwear timing`)
 //! and in the browser (the page `index.html#timing`), so the two can be compared side by side
 //! on one machine. Each stage is the workload of the matching criterion bench; the figure is
-//! the median wall time of a few repeats [ms].
+//! the median over a few repeats of the wall time per call [ms] (short stages are called
+//! repeatedly within a repeat).
 
 use crate::core::Scenario;
 use crate::core::dynamics::{DynamicsOptions, simulate};
@@ -54,15 +55,24 @@ pub fn synthetic_recording(seconds: f64) -> Recording {
     }
 }
 
+/// Median over `repeats` of the time per call [ms]; each repeat calls `f` often enough to
+/// last at least 20 ms (browsers coarsen `performance.now`, so one short call is not timed
+/// alone).
 fn median_ms(
     repeats: usize,
     mut f: impl FnMut() -> Result<(), GearwearError>,
 ) -> Result<f64, GearwearError> {
+    let start = Instant::now();
+    f()?;
+    let first = start.elapsed().as_secs_f64();
+    let calls = ((0.02 / first.max(1e-9)).ceil() as usize).clamp(1, 100_000);
     let mut t = Vec::with_capacity(repeats);
     for _ in 0..repeats.max(1) {
         let start = Instant::now();
-        f()?;
-        t.push(start.elapsed().as_secs_f64() * 1e3);
+        for _ in 0..calls {
+            f()?;
+        }
+        t.push(start.elapsed().as_secs_f64() * 1e3 / calls as f64);
     }
     t.sort_by(f64::total_cmp);
     Ok(t[t.len() / 2])
