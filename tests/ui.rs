@@ -403,3 +403,50 @@ fn side_by_side_shows_two_views() {
     settle(&mut h);
     assert!(h.query_by_label_contains("mesh frequency").is_none());
 }
+
+/// The About window lists the model's sources and closes again.
+#[test]
+fn about_window_lists_the_sources() {
+    let mut h = harness();
+    settle(&mut h);
+    assert!(h.query_by_label("Time synchronous averaging").is_none());
+    h.get_by_label("About").click();
+    settle(&mut h);
+    h.get_by_label("Time synchronous averaging");
+    h.get_by_label_contains("Sainsot P., Velex P., Duverger O. (2004)");
+    h.get_by_label("About").click();
+    settle(&mut h);
+    assert!(h.query_by_label("Time synchronous averaging").is_none());
+}
+
+/// Every group of the side panel opens and draws (all its labels have glyphs in the app's
+/// fonts: a missing glyph panics in egui).
+#[test]
+fn every_control_group_opens() {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 2400.0))
+        .build_ui_state(
+            |ui, app: &mut GearwearApp| app.ui_contents(ui),
+            GearwearApp::default(),
+        );
+    settle(&mut h);
+    for group in [
+        "Lubricant and friction",
+        "System: drive, inertias, couplings, bearings",
+        "Numerics",
+    ] {
+        h.get_by_label(group).click();
+        settle(&mut h);
+    }
+    for label in [
+        "Viscosity η0",
+        "Bearing k_p",
+        "Time step Δt",
+        "Split steps at contact",
+    ] {
+        assert!(
+            h.get_all_by_label_contains(label).count() >= 1,
+            "{label} not shown"
+        );
+    }
+}

@@ -118,7 +118,7 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
             log_value(ui, &mut l.viscosity, 1e-3..=1.0, "Viscosity η0 [Pa·s]", "Dynamic viscosity at the inlet temperature; ISO VG 100 at 40 °C ≈ 0.09 Pa·s (Xu 2007 fitted range about 0.003–0.13).", "lubricant.viscosity", &problems);
             scaled(ui, &mut l.roughness_rms, 1e6, 0.01..=3.0, "Roughness S [µm]", "Composite RMS surface roughness of the two flanks (Xu 2007 fitted range 0.1–0.8 µm).", "lubricant.roughness_rms", &problems);
             scaled(ui, &mut l.constant_friction, 1.0, 0.0..=0.3, "Constant μ [-]", "Used when the friction model is 'constant'; boundary-lubricated steel ≈ 0.05–0.1.", "lubricant.constant_friction", &problems);
-            scaled(ui, &mut l.slide_to_roll_clamp, 1.0, 0.0..=2.0, "|SR| clamp [-]", "Limits the slide-to-roll ratio fed to the Xu regression (0 = no clamp): near the pitch point SR → 0 and the regression's log(SR) term diverges.", "lubricant.slide_to_roll_clamp", &problems);
+            scaled(ui, &mut l.slide_to_roll_clamp, 1.0, 0.0..=2.0, "|SR| clamp [-]", "Limits the slide-to-roll ratio fed to the Xu regression (0 = no clamp): near the pitch point SR tends to 0 and the regression's log(SR) term diverges.", "lubricant.slide_to_roll_clamp", &problems);
             if ui.button("Reset lubricant").clicked() {
                 *l = base.lubricant.clone();
             }
@@ -149,7 +149,7 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
             log_value(ui, &mut y.bearing_stiffness_gear, 1e6..=1e10, "Bearing k_g [N/m]", "Gear bearing stiffness, x and y.", "system.bearing_stiffness_gear", &problems);
             log_value(ui, &mut y.bearing_damping_pinion, 1e0..=1e5, "Bearing c_p [N·s/m]", "Pinion bearing damping, x and y.", "system.bearing_damping_pinion", &problems);
             log_value(ui, &mut y.bearing_damping_gear, 1e0..=1e5, "Bearing c_g [N·s/m]", "Gear bearing damping, x and y.", "system.bearing_damping_gear", &problems);
-            scaled(ui, &mut y.mesh_damping_ratio, 1.0, 0.0..=0.3, "Mesh damping ratio ζ_m [-]", "c_m = 2 ζ_m √(k̄_m m_e); 0.03–0.17 is usual.", "system.mesh_damping_ratio", &problems);
+            scaled(ui, &mut y.mesh_damping_ratio, 1.0, 0.0..=0.3, "Mesh damping ratio ζ_m [-]", "c_m = 2 ζ_m √(k_mean m_e) with the mean mesh stiffness k_mean and the equivalent mass m_e; 0.03–0.17 is usual.", "system.mesh_damping_ratio", &problems);
             if ui.button("Reset system").clicked() {
                 s.system = base.system.clone();
                 s.operating.drive = base.operating.drive;

@@ -68,8 +68,8 @@ pub fn save_as(
 /// Opens the file picker for a scenario (`.toml`) or a recording (`.csv`, `.txt`, `.wav`); the
 /// chosen file's name and bytes arrive in `files` (natively from a background thread, on the
 /// web from the browser's picker), where the app takes them as it takes a dropped file.
-pub fn open_dialog(ctx: &egui::Context, files: &PendingFiles) {
-    let (ctx, files) = (ctx.clone(), files.clone());
+pub fn open_dialog(ctx: &egui::Context, files: &PendingFiles, notices: &Notices) {
+    let (ctx, files, notices) = (ctx.clone(), files.clone(), notices.clone());
     const TITLE: &str = "Open a scenario or a recording";
     const KINDS: &[&str] = &["toml", "csv", "txt", "wav"];
     #[cfg(not(target_arch = "wasm32"))]
@@ -90,10 +90,18 @@ pub fn open_dialog(ctx: &egui::Context, files: &PendingFiles) {
                     if let Ok(mut f) = files.lock() {
                         f.push((name, read));
                     }
-                    ctx.request_repaint();
+                } else if let Ok(mut n) = notices.lock() {
+                    n.push(
+                        "no file opened (dialog cancelled, or no file dialog on this desktop: \
+                         drop the file on the window instead)"
+                            .into(),
+                    );
                 }
+                ctx.request_repaint();
             });
     }
+    #[cfg(target_arch = "wasm32")]
+    let _ = notices;
     #[cfg(target_arch = "wasm32")]
     wasm_bindgen_futures::spawn_local(async move {
         let picked = rfd::AsyncFileDialog::new()

@@ -105,6 +105,8 @@ impl Default for ViewOptions {
 /// Results derived from the scenario; never persisted.
 #[derive(Debug, Default)]
 pub struct Computed {
+    /// The About window is open.
+    pub about_open: bool,
     /// Scenario the results below belong to.
     key: Option<Scenario>,
     /// Last result of a valid scenario (kept while the current one is invalid).
@@ -551,7 +553,7 @@ impl GearwearApp {
                     )
                     .clicked()
                 {
-                    export::open_dialog(ui.ctx(), &self.computed.tsa.pending);
+                    export::open_dialog(ui.ctx(), &self.computed.tsa.pending, &self.computed.notices);
                 }
                 if ui
                     .button("Save scenario")
@@ -610,6 +612,13 @@ impl GearwearApp {
                         ));
                 }
                 ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                    if ui
+                        .button("About")
+                        .on_hover_text("What gearwear computes, and the sources of its models")
+                        .clicked()
+                    {
+                        self.computed.about_open = !self.computed.about_open;
+                    }
                     theme_picker(ui);
                 });
             });
@@ -637,9 +646,74 @@ impl GearwearApp {
         egui::CentralPanel::default().show(ui, |ui| {
             views::central(ui, &mut self.computed, &mut self.view);
         });
+        let mut open = self.computed.about_open;
+        egui::Window::new("About gearwear")
+            .open(&mut open)
+            .collapsible(false)
+            .default_width(560.0)
+            .show(ui.ctx(), about);
+        self.computed.about_open = open;
         #[cfg(target_arch = "wasm32")]
         self.sync_page();
     }
+}
+
+/// The models gearwear implements and their sources (physics.md §13).
+const REFERENCES: &[(&str, &str)] = &[
+    (
+        "Mesh stiffness, potential energy",
+        "Tian X. (2004) MSc thesis, University of Alberta; Wu S., Zuo M. J., Parey A. (2008) J. Sound Vib.; Chen Z., Shao Y. (2011) Eng. Fail. Anal. 18:2149–2164",
+    ),
+    (
+        "Fillet-foundation stiffness",
+        "Sainsot P., Velex P., Duverger O. (2004) ASME J. Mech. Des. 126(4):748–752",
+    ),
+    (
+        "ISO reference stiffness",
+        "ISO 6336-1:2006; ISO/TR 6336-30:2017",
+    ),
+    (
+        "Archard wear of gear flanks",
+        "Flodin A., Andersson S. (1997) Wear; Bajpai P., Kahraman A., Anderson N. E. (2004) J. Tribology",
+    ),
+    (
+        "EHL friction coefficient",
+        "Xu H., Kahraman A., Anderson N. E., Maddock D. G. (2007) ASME J. Mech. Des. 129(1):58–68",
+    ),
+    (
+        "Wear and vibration",
+        "Sun X., Wang T., Zhang R., Gu F., Ball A. D. (2020) SIST 166, ch. 117; Chen W., Lei Y., Fu Y., Hou L. (2021) Mech. Mach. Theory 155:104055",
+    ),
+    (
+        "Time synchronous averaging",
+        "McFadden P. D. (1987) MSSP 1(1):83–95; Braun S. (2011) MSSP 25:1087–1102",
+    ),
+    (
+        "Condition indicators",
+        "FM0, FM4, M6A, M8A, NA4, energy ratio, sideband level: definitions and sources in core::indicators",
+    ),
+];
+
+/// The About window's contents.
+fn about(ui: &mut egui::Ui) {
+    ui.label(format!(
+        "gearwear {} — spur-gear dynamics under progressive tooth-surface wear.",
+        env!("CARGO_PKG_VERSION")
+    ));
+    ui.label("The chain: involute geometry; Archard wear of both flanks; the worn profile; time-varying mesh stiffness by the potential-energy method; 8-DOF dynamics with EHL friction; signals, spectra and mesh harmonics; time synchronous averaging and condition indicators. SI units throughout.");
+    ui.separator();
+    egui::Grid::new("references")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            for (model, source) in REFERENCES {
+                ui.label(egui::RichText::new(*model).strong());
+                ui.add(egui::Label::new(*source).wrap());
+                ui.end_row();
+            }
+        });
+    ui.separator();
+    ui.label("Model choices, validity warnings and the equations each function implements are documented in the source (src/core) and the README.");
 }
 
 /// Theme choice with plain-text labels.
