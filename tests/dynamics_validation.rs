@@ -403,11 +403,10 @@ fn resumable_run_rejects_bad_settings() {
 
 /// Convergence study in the time step through the stiffness jumps (default scenario, 10 ms
 /// from equilibrium): the RMS error of the DTE against a Δt/16 reference, relative to the
-/// reference's own fluctuation. With the step split where a pair enters or leaves contact,
-/// halving Δt at least halves the error (measured ratio 2.3: the remaining error comes from
-/// the kinks of the linearly interpolated tables, not from the jumps), and at the default
-/// step the split leaves at most 60 % of the error of taking the jumps inside a step
-/// (measured 40 %).
+/// reference's own fluctuation. With the step split where a pair enters or leaves contact and
+/// each sub-step on one contact branch, RK4 keeps its fourth order through the jumps
+/// (measured: 2.3e-5 at the default step, 16× less at half the step); taking the jumps inside
+/// a step instead is first order (8e-3 at the default step).
 #[test]
 fn time_step_convergence_through_the_stiffness_jumps() {
     let s = Scenario::default();
@@ -445,7 +444,13 @@ fn time_step_convergence_through_the_stiffness_jumps() {
         err(run(dt / 2.0, true)),
         err(run(dt, false)),
     );
-    assert!(e1 < 0.05, "error at the default step {e1}");
-    assert!(e2 < 0.5 * e1, "halving the step: {e1} -> {e2}");
-    assert!(e1 < 0.6 * e_nosplit, "split {e1} vs not split {e_nosplit}");
+    eprintln!("DTE error: dt {e1:.3e}, dt/2 {e2:.3e}, dt without split {e_nosplit:.3e}");
+    // RK4 is fourth order when no stage straddles a jump: halving the step divides the error
+    // by 2⁴ = 16 in the asymptotic range; 10 leaves room for the pre-asymptotic regime, and
+    // anything first or second order (2×, 4×) fails
+    assert!(e1 < 1e-3, "error at the default step {e1}");
+    assert!(e2 < e1 / 10.0, "halving the step: {e1} -> {e2}");
+    // without the split the jump inside the step makes the error first order: at the default
+    // step that is more than an order of magnitude more
+    assert!(e1 < 0.05 * e_nosplit, "split {e1} vs not split {e_nosplit}");
 }

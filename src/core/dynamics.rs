@@ -377,17 +377,28 @@ impl DynamicsProblem {
         m: &mut MeshValues,
         full: bool,
     ) {
+        self.rhs_on(pk, s, ds, m, full, &Branch::at(pk, s[1]));
+    }
+
+    /// [`DynamicsProblem::rhs`] on a given contact branch: the pairs of `branch` are taken
+    /// as in contact at engagement angles θ_p − φ₀ + jT even where the state lies slightly
+    /// outside their engagement (the tables are then extrapolated linearly), so every RK4
+    /// stage of a sub-step sees the same smooth right-hand side.
+    #[inline(always)]
+    fn rhs_on(
+        &self,
+        pk: &PackedTables,
+        s: &State,
+        ds: &mut State,
+        m: &mut MeshValues,
+        full: bool,
+        branch: &Branch,
+    ) {
         let [rbp, rbg] = self.base_radius;
         let q = &s[..8];
         let v = &s[8..];
         let delta = rbp * q[1] - rbg * q[2] + q[5] - q[7];
         let ddelta = rbp * v[1] - rbg * v[2] + v[5] - v[7];
-        // θ_p mod T; truncation instead of floor() (a libm call on baseline x86-64), fixed up
-        // for negative angles
-        let mut phi = q[1] - pk.period * ((q[1] * pk.inv_period) as i64 as f64);
-        if phi < 0.0 {
-            phi += pk.period;
-        }
         let last = pk.nodes.len() - 1;
         let cscale = pk.damping_per_stiffness;
         let (mut sum_f, mut sum_ff, mut mom_p, mut mom_g, mut km, mut mu_f) =
@@ -401,8 +412,10 @@ impl DynamicsProblem {
             m.pair_force[0] = sum_f;
             k_pair = 1;
         } else {
-            let mut theta = phi;
-            while theta < pk.engagement && k_pair < MAX_PAIRS {
+            let mut theta = q[1] - branch.origin;
+            while k_pair < branch.pairs {
+                // node below θ, clamped to the table (w < 0 or > 1 extrapolates the end
+                // interval; `as usize` saturates negative values at 0)
                 let x = theta * pk.inv_dtheta;
                 let i = (x as usize).min(last.saturating_sub(1));
                 let w = x - i as f64;
@@ -802,7 +815,8 @@ impl DynamicsRun {
         let end = self.step.saturating_add(max_steps.max(1));
         let mut step = self.step;
         while step < end {
-            p.rhs(pk, &s, &mut k1, &mut mv, false);
+            let own = Branch::at(pk, s[1]);
+            p.rhs_on(pk, &s, &mut k1, &mut mv, false, &own);
             let acc = [k1[12], k1[13], k1[14], k1[15]];
             if step == 0 {
                 // history before the start: the first value
@@ -831,7 +845,7 @@ impl DynamicsRun {
                 let in_contact = if p.tables.constant_mesh_stiffness.is_some() {
                     1
                 } else {
-                    count_in_contact(&p.tables, s[1])
+                    own.pairs
                 };
                 let loaded = mv.pair_force.iter().filter(|&&f| f > 0.0).count();
                 if loaded < in_contact {
@@ -866,32 +880,59 @@ impl DynamicsRun {
                 break;
             }
             // one RK4 step of dt, split where a pair enters or leaves contact inside it (at
-            // most three sub-steps), so each stiffness jump falls on a sub-step boundary
-            // instead of inside an RK4 stage: that keeps the method's order through the jumps
-            let event = if split { next_event(pk, &s, dt) } else { None };
-            match event {
-                None => rk4(p, pk, &mut s, dt, &k1, &mut k2, &mut k3, &mut k4, &mut mv),
-                Some(h1) => {
-                    rk4(p, pk, &mut s, h1, &k1, &mut k2, &mut k3, &mut k4, &mut mv);
-                    let rest = dt - h1;
-                    let h2 = next_event(pk, &s, rest).unwrap_or(rest);
-                    p.rhs(pk, &s, &mut k1, &mut mv, false);
-                    rk4(p, pk, &mut s, h2, &k1, &mut k2, &mut k3, &mut k4, &mut mv);
-                    if h2 < rest {
-                        p.rhs(pk, &s, &mut k1, &mut mv, false);
-                        rk4(
-                            p,
-                            pk,
-                            &mut s,
-                            rest - h2,
-                            &k1,
-                            &mut k2,
-                            &mut k3,
-                            &mut k4,
-                            &mut mv,
-                        );
+            // most four sub-steps), so each stiffness jump falls on a sub-step boundary; each
+            // sub-step is integrated on the contact branch of its midpoint, so all four RK4
+            // stages see one smooth right-hand side even when the predicted boundary misses the
+            // jump by a rounding error: that keeps the method's order through the jumps
+            if split {
+                let mut rest = dt;
+                let mut current = own;
+                for sub in 0..4 {
+                    let event = if sub == 3 {
+                        None
+                    } else {
+                        next_event(pk, &s, s[1] - current.origin, k1[9], rest)
+                    };
+                    let h = event.unwrap_or(rest);
+                    // no jump up to the end of the sub-step: its midpoint is on the branch of
+                    // its start (unless the start itself lies a rounding error before a jump)
+                    let branch = if event.is_none() && sub == 0 {
+                        current
+                    } else {
+                        Branch::at(pk, s[1] + 0.5 * h * s[9] + 0.125 * h * h * k1[9])
+                    };
+                    if branch != current {
+                        p.rhs_on(pk, &s, &mut k1, &mut mv, false, &branch);
                     }
+                    rk4(
+                        p,
+                        pk,
+                        &mut s,
+                        h,
+                        &k1,
+                        [&mut k2, &mut k3, &mut k4],
+                        &mut mv,
+                        Some(&branch),
+                    );
+                    let last = h >= rest;
+                    rest -= h;
+                    if last {
+                        break;
+                    }
+                    current = Branch::at(pk, s[1]);
+                    p.rhs_on(pk, &s, &mut k1, &mut mv, false, &current);
                 }
+            } else {
+                rk4(
+                    p,
+                    pk,
+                    &mut s,
+                    dt,
+                    &k1,
+                    [&mut k2, &mut k3, &mut k4],
+                    &mut mv,
+                    None,
+                );
             }
             if step.is_multiple_of(64) {
                 let bad = s.iter().any(|x| !x.is_finite())
@@ -933,7 +974,8 @@ impl DynamicsRun {
     }
 }
 
-/// One classical RK4 step of size `h` from `s` (in place), given k1 = f(s).
+/// One classical RK4 step of size `h` from `s` (in place), given k1 = f(s), with every stage
+/// on `branch` (or, for `None`, on the contact branch of the stage's own state).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn rk4(
@@ -942,52 +984,103 @@ fn rk4(
     s: &mut State,
     h: f64,
     k1: &State,
-    k2: &mut State,
-    k3: &mut State,
-    k4: &mut State,
+    [k2, k3, k4]: [&mut State; 3],
     mv: &mut MeshValues,
+    branch: Option<&Branch>,
 ) {
+    #[inline(always)]
+    fn stage(
+        p: &DynamicsProblem,
+        pk: &PackedTables,
+        x: &State,
+        k: &mut State,
+        mv: &mut MeshValues,
+        branch: Option<&Branch>,
+    ) {
+        match branch {
+            Some(b) => p.rhs_on(pk, x, k, mv, false, b),
+            None => p.rhs(pk, x, k, mv, false),
+        }
+    }
     let mut tmp = [0.0; 16];
     for i in 0..16 {
         tmp[i] = s[i] + 0.5 * h * k1[i];
     }
-    p.rhs(pk, &tmp, k2, mv, false);
+    stage(p, pk, &tmp, k2, mv, branch);
     for i in 0..16 {
         tmp[i] = s[i] + 0.5 * h * k2[i];
     }
-    p.rhs(pk, &tmp, k3, mv, false);
+    stage(p, pk, &tmp, k3, mv, branch);
     for i in 0..16 {
         tmp[i] = s[i] + h * k3[i];
     }
-    p.rhs(pk, &tmp, k4, mv, false);
+    stage(p, pk, &tmp, k4, mv, branch);
     for i in 0..16 {
         s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
 }
 
-/// Time [s] from state `s` to the next stiffness jump (a pair entering or leaving contact)
-/// if it comes within `horizon`, predicted from the pinion speed: t = (φ_e − θ_p mod T)/θ̇_p.
+/// The tooth pairs an RK4 (sub-)step treats as in contact: the newest pair is at engagement
+/// angle θ_p − `origin` [rad], and pairs j = 0..`pairs` at θ_p − `origin` + jT.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Branch {
+    origin: f64,
+    pairs: usize,
+}
+
+impl Branch {
+    /// The branch at pinion angle `theta` [rad]: pairs with θ_p mod T + jT < εT (§3.6).
+    #[inline(always)]
+    fn at(pk: &PackedTables, theta: f64) -> Self {
+        let phi = mesh_phase(pk, theta);
+        let mut pairs = 0;
+        let mut t = phi;
+        while t < pk.engagement && pairs < MAX_PAIRS {
+            pairs += 1;
+            t += pk.period;
+        }
+        Self {
+            origin: theta - phi,
+            pairs,
+        }
+    }
+}
+
+/// Mesh phase θ_p mod T [rad] in [0, T]; truncation instead of floor() (a libm call on
+/// baseline x86-64), fixed up for negative angles.
+#[inline(always)]
+fn mesh_phase(pk: &PackedTables, theta: f64) -> f64 {
+    let mut phi = theta - pk.period * ((theta * pk.inv_period) as i64 as f64);
+    if phi < 0.0 {
+        phi += pk.period;
+    }
+    phi
+}
+
+/// Time [s] from state `s` at mesh phase `phi` = θ_p mod T [rad] to the next stiffness jump
+/// (a pair entering or leaving contact) if it comes within `horizon`, predicted from the
+/// pinion speed ω and acceleration α
+/// [rad/s²]: the root of ω t + α t²/2 = φ_e − θ_p mod T, t = 2d/(ω + √(ω² + 2αd)).
 /// Events closer than 1e-6 of the horizon are skipped (the previous sub-step landed on them).
 #[inline]
-fn next_event(pk: &PackedTables, s: &State, horizon: f64) -> Option<f64> {
+fn next_event(pk: &PackedTables, s: &State, phi: f64, accel: f64, horizon: f64) -> Option<f64> {
     let w = s[9];
     if pk.events.is_empty() || w.is_nan() || w <= 0.0 {
         return None;
     }
-    let mut phi = s[1] - pk.period * ((s[1] * pk.inv_period) as i64 as f64);
-    if phi < 0.0 {
-        phi += pk.period;
-    }
-    let reach = w * horizon;
+    let near = 1e-6 * w * horizon;
     let mut best: Option<f64> = None;
     for &e in &pk.events {
         let mut d = e - phi;
         if d <= 0.0 {
             d += pk.period;
         }
-        if d > 1e-6 * reach && d < reach {
-            let t = d / w;
-            best = Some(best.map_or(t, |b: f64| b.min(t)));
+        let disc = w * w + 2.0 * accel * d;
+        if d > near && disc > 0.0 {
+            let t = 2.0 * d / (w + disc.sqrt());
+            if t < horizon {
+                best = Some(best.map_or(t, |b: f64| b.min(t)));
+            }
         }
     }
     best
@@ -1007,14 +1100,4 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     }
     let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
     acc.iter().sum::<f64>() + tail
-}
-
-fn count_in_contact(t: &MeshTables, theta_p: f64) -> usize {
-    let mut theta = theta_p.rem_euclid(t.period);
-    let mut n = 0;
-    while theta < t.engagement && n < MAX_PAIRS {
-        n += 1;
-        theta += t.period;
-    }
-    n
 }
