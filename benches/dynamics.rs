@@ -11,13 +11,7 @@ use std::hint::black_box;
 fn dynamics(c: &mut Criterion) {
     let s = Scenario::default();
     let (_, p) = healthy_problem(&s).unwrap();
-    let o = DynamicsOptions {
-        time_step: s.numerics.time_step,
-        output_rate: s.numerics.output_rate,
-        duration: 1.0,
-        transient: 0.0,
-        split_at_events: true,
-    };
+    let o = gearwear::timing::one_second(&s);
     c.bench_function("dynamics_1s_default", |b| {
         b.iter(|| simulate(black_box(&p), &o).unwrap())
     });

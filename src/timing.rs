@@ -102,13 +102,7 @@ pub fn core_timings(repeats: usize) -> Result<Vec<StageTiming>, GearwearError> {
         })?,
     );
     let (_, p) = healthy_problem(&s)?;
-    let o = DynamicsOptions {
-        time_step: s.numerics.time_step,
-        output_rate: s.numerics.output_rate,
-        duration: 1.0,
-        transient: 0.0,
-        split_at_events: true,
-    };
+    let o = one_second(&s);
     push(
         "dynamics_1s_default",
         median_ms(repeats, || simulate(&p, &o).map(|_| ()).map_err(Into::into))?,
@@ -142,6 +136,18 @@ pub fn core_timings(repeats: usize) -> Result<Vec<StageTiming>, GearwearError> {
         })?,
     );
     Ok(out)
+}
+
+/// The settings of the "1 s of dynamics" figure (benchmarks, `gearwear timing`, the web timing
+/// page): the scenario's numerics, 1 s of simulated time [s] from equilibrium, no transient.
+pub fn one_second(s: &Scenario) -> DynamicsOptions {
+    DynamicsOptions {
+        time_step: s.numerics.time_step,
+        output_rate: s.numerics.output_rate,
+        duration: 1.0,
+        transient: 0.0,
+        split_at_events: s.numerics.split_steps_at_contact,
+    }
 }
 
 #[cfg(test)]

@@ -145,6 +145,10 @@ pub fn app_checkpoints(horizon: f64, n: usize) -> Vec<f64> {
     (0..=n).map(|i| horizon * i as f64 / n as f64).collect()
 }
 
+/// Shortest time between two progress reports of the native job thread (about two frames).
+#[cfg(not(target_arch = "wasm32"))]
+const PROGRESS_INTERVAL: std::time::Duration = std::time::Duration::from_millis(30);
+
 /// Number of intervals between the app's checkpoints.
 pub const APP_INTERVALS: usize = 10;
 
@@ -200,6 +204,9 @@ impl WearJob {
             let handle = std::thread::Builder::new()
                 .name("gearwear-wear".into())
                 .spawn(move || {
+                    // a unit of work takes about a millisecond: report progress (and wake
+                    // the UI) at most every PROGRESS_INTERVAL, the wear result at once
+                    let mut reported: Option<std::time::Instant> = None;
                     let outcome = loop {
                         if stop.load(Ordering::Relaxed) {
                             return;
@@ -207,7 +214,12 @@ impl WearJob {
                         match sim.step() {
                             Ok(Some(r)) => break Ok(r),
                             Ok(None) => {
-                                if let Some(w) = sim.wear_event.take()
+                                let wear = sim.wear_event.take();
+                                let due = reported.is_none_or(|t| t.elapsed() >= PROGRESS_INTERVAL);
+                                if !due && wear.is_none() {
+                                    continue;
+                                }
+                                if let Some(w) = wear
                                     && tx.send(Msg::Wear(w)).is_err()
                                 {
                                     return;
@@ -215,6 +227,7 @@ impl WearJob {
                                 if tx.send(Msg::Progress(sim.progress())).is_err() {
                                     return;
                                 }
+                                reported = Some(std::time::Instant::now());
                                 ctx.request_repaint();
                             }
                             Err(e) => break Err(e),

@@ -68,9 +68,6 @@ pub enum DynamicsError {
         /// Step used [s].
         time_step: f64,
     },
-    /// The caller asked the run to stop.
-    #[error("cancelled")]
-    Cancelled,
     /// Bad run settings.
     #[error("{field} = {value}: must be {allowed}")]
     BadSetting {
@@ -613,23 +610,8 @@ pub fn simulate_from(
     o: &DynamicsOptions,
     s0: State,
 ) -> Result<DynamicsResult, DynamicsError> {
-    simulate_from_until(p, o, s0, None)
-}
-
-/// [`simulate_from`] that returns [`DynamicsError::Cancelled`] soon after `stop` is set (it
-/// is read every 2048 steps, about half a millisecond of work).
-pub fn simulate_from_until(
-    p: &DynamicsProblem,
-    o: &DynamicsOptions,
-    s0: State,
-    stop: Option<&std::sync::atomic::AtomicBool>,
-) -> Result<DynamicsResult, DynamicsError> {
     let mut run = DynamicsRun::new(p.clone(), o, s0)?;
-    while !run.advance(2048)? {
-        if stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
-            return Err(DynamicsError::Cancelled);
-        }
-    }
+    while !run.advance(usize::MAX)? {}
     Ok(run.finish())
 }
 

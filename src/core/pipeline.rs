@@ -156,31 +156,15 @@ pub fn dynamics_options(
     }
 }
 
-/// Simulates one worn state.
+/// Simulates one worn state (a [`StateRun`] advanced to its end).
 pub fn simulate_state(
     s: &Scenario,
     pair: &GearPair,
     cp: &WearCheckpoint,
     opts: &DynamicsOptions,
 ) -> Result<SimulatedState, GearwearError> {
-    simulate_state_until(s, pair, cp, opts, None)
-}
-
-/// [`simulate_state`] that stops with [`DynamicsError::Cancelled`] soon after `stop` is set
-/// (read every 2048 integration steps).
-pub fn simulate_state_until(
-    s: &Scenario,
-    pair: &GearPair,
-    cp: &WearCheckpoint,
-    opts: &DynamicsOptions,
-    stop: Option<&std::sync::atomic::AtomicBool>,
-) -> Result<SimulatedState, GearwearError> {
     let mut run = StateRun::new(s, pair, cp, opts)?;
-    while !run.advance(2048)? {
-        if stop.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
-            return Err(DynamicsError::Cancelled.into());
-        }
-    }
+    while !run.advance(usize::MAX)? {}
     Ok(run.finish())
 }
 
