@@ -24,6 +24,14 @@ fn zero_wear_returns_the_healthy_profile() {
     {
         let (xe, ye) = pair.pinion.flank_point(t);
         assert_eq!((x, y), (xe, ye));
+        // the polar form of the involute (physics.md §2), evaluated independently of the
+        // expanded Cartesian form the code uses: equal to rounding (1e-14 of the radius, a few
+        // hundred ulps of the angles' sines)
+        let g = &pair.pinion;
+        let r = g.base_radius * (1.0 + t * t).sqrt();
+        let beta = g.half_base_angle - (t - t.atan());
+        assert!((x - r * beta.sin()).abs() < 1e-14 * r, "X at t = {t}");
+        assert!((y - r * beta.cos()).abs() < 1e-14 * r, "Y at t = {t}");
     }
 }
 

@@ -95,9 +95,19 @@ impl GearGeometry {
     /// Flank point `(X, Y)` [m] at roll parameter t (physics.md §2):
     /// β = α2 − (t − arctan t), X = r sin β, Y = r cos β.
     pub fn flank_point(&self, t: f64) -> (f64, f64) {
-        let r = self.radius_at_roll(t);
-        let beta = self.half_base_angle - (t - t.atan());
-        (r * beta.sin(), r * beta.cos())
+        self.flank_point_and_normal(t).0
+    }
+
+    /// Flank point `(X, Y)` [m] and `(sin ψ, cos ψ)` of the normal angle ψ = t − α2 at roll
+    /// parameter t: the polar form of [`GearGeometry::flank_point`] with r = r_b √(1 + t²) and
+    /// cos(arctan t) = 1/√(1 + t²) expanded, X = r_b (t cos ψ − sin ψ), Y = r_b (cos ψ + t sin ψ)
+    /// — one `sin_cos` instead of `atan`, `sin`, `cos` and a square root (the same point to
+    /// rounding).
+    #[inline]
+    pub fn flank_point_and_normal(&self, t: f64) -> ((f64, f64), (f64, f64)) {
+        let rb = self.base_radius;
+        let (s, c) = self.normal_angle(t).sin_cos();
+        ((rb * (t * c - s), rb * (c + t * s)), (s, c))
     }
 
     /// Angle ψ between the flank normal at roll t and the direction perpendicular to the tooth
@@ -142,11 +152,10 @@ impl GearGeometry {
         let t_tip = self.tip_roll();
         for i in 0..=slices {
             let t = t_low + (t_tip - t_low) * i as f64 / slices as f64;
-            let (x, y) = self.flank_point(t);
+            let ((x, y), (_, cos_psi)) = self.flank_point_and_normal(t);
             let h = wear.depth_at(t);
-            let psi = self.normal_angle(t);
             height.push(y);
-            half.push(x - h / psi.cos());
+            half.push(x - h / cos_psi);
             roll.push(t);
         }
         ToothProfile {
@@ -172,12 +181,11 @@ impl GearGeometry {
         }
         for i in 0..=n_flank {
             let t = t_low + (t_tip - t_low) * i as f64 / n_flank as f64;
-            let (mut x, mut y) = self.flank_point(t);
+            let ((mut x, mut y), (sin_psi, cos_psi)) = self.flank_point_and_normal(t);
             if let Some((w, f)) = wear {
                 let h = f * w.depth_at(t);
-                let psi = self.normal_angle(t);
-                x -= h * psi.cos();
-                y -= h * psi.sin();
+                x -= h * cos_psi;
+                y -= h * sin_psi;
             }
             right.push([x, y]);
         }
@@ -260,7 +268,7 @@ impl FlankWear {
         if r.len() < 2 || !(t >= r[0] && t <= r[r.len() - 1]) {
             return 0.0;
         }
-        let i = r.partition_point(|&x| x <= t).clamp(1, r.len() - 1);
+        let i = interval_index(r, t);
         let (t0, t1) = (r[i - 1], r[i]);
         let w = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
         self.depth_m[i - 1] + w * (self.depth_m[i] - self.depth_m[i - 1])
@@ -270,6 +278,32 @@ impl FlankWear {
     pub fn max_depth(&self) -> f64 {
         self.depth_m.iter().copied().fold(0.0, f64::max)
     }
+}
+
+/// Index i in [1, n − 1] with r[i − 1] ≤ t < r[i] (the last interval for t = r[n − 1]) in the
+/// increasing table `r` (n ≥ 2, r[0] ≤ t ≤ r[n − 1]): the same index as a binary search,
+/// found from the position t would have on a uniform grid — the wear tables are uniform in
+/// the roll parameter, so that guess is right or one off — with a binary search when a few
+/// steps from the guess do not reach it.
+#[inline]
+fn interval_index(r: &[f64], t: f64) -> usize {
+    let n = r.len();
+    let span = r[n - 1] - r[0];
+    let mut i = if span > 0.0 {
+        (((t - r[0]) / span * (n - 1) as f64) as usize + 1).clamp(1, n - 1)
+    } else {
+        n - 1
+    };
+    for _ in 0..4 {
+        if i > 1 && r[i - 1] > t {
+            i -= 1;
+        } else if i < n - 1 && r[i] <= t {
+            i += 1;
+        } else {
+            return i;
+        }
+    }
+    r.partition_point(|&x| x <= t).clamp(1, n - 1)
 }
 
 /// A tooth sliced along its height: the input of the potential-energy integrals.
@@ -465,5 +499,42 @@ impl GearPair {
             });
         }
         (p, w)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::interval_index;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The guessed-and-walked index is the binary search's on any increasing table:
+        /// uniform, jittered, strongly non-uniform (squares) or with repeated values.
+        #[test]
+        fn interval_index_is_the_binary_search(
+            n in 2usize..300,
+            kind in 0u8..4,
+            jitter in 0.0f64..0.49,
+            q in 0.0f64..=1.0,
+        ) {
+            let r: Vec<f64> = (0..n)
+                .map(|i| {
+                    let x = i as f64;
+                    match kind {
+                        0 => 0.3 + 0.01 * x,
+                        1 => 0.3 + 0.01 * (x + jitter * ((x * 7.1).sin())),
+                        2 => x * x,
+                        _ => (x / 3.0).floor(),
+                    }
+                })
+                .collect();
+            let t = r[0] + q * (r[n - 1] - r[0]);
+            let expect = r.partition_point(|&x| x <= t).clamp(1, n - 1);
+            prop_assert_eq!(interval_index(&r, t), expect);
+            for &node in &r {
+                let expect = r.partition_point(|&x| x <= node).clamp(1, n - 1);
+                prop_assert_eq!(interval_index(&r, node), expect);
+            }
+        }
     }
 }

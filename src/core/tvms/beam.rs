@@ -81,8 +81,8 @@ impl BeamTable {
     }
 
     /// Compliances for a unit normal force at the flank point (X_c, Y_c) [m] with load angle
-    /// α1 [rad] (Tian angle, physics.md §2).
-    pub fn compliance(&self, xc: f64, yc: f64, alpha1: f64) -> BeamCompliance {
+    /// α1 (Tian angle, physics.md §2) given as `(sin α1, cos α1)` [-].
+    pub fn compliance(&self, xc: f64, yc: f64, (s, c): (f64, f64)) -> BeamCompliance {
         let n = self.y.len();
         if n < 2 {
             return BeamCompliance::default();
@@ -98,7 +98,6 @@ impl BeamTable {
         let i1 = self.c1[i] + 0.5 * dy * (fi[1] + fc[1]);
         let i2 = self.c2[i] + 0.5 * dy * (fi[2] + fc[2]);
         let ia = self.ca[i] + 0.5 * dy * (fi[3] + fc[3]);
-        let (s, c) = alpha1.sin_cos();
         // lever arm (Y_c − y) cos α1 − X_c sin α1 = B − y′ cos α1
         let b = yp * c - xc * s;
         let bending = (b * b * i0 - 2.0 * b * c * i1 + c * c * i2) / self.e_beam;

@@ -84,21 +84,22 @@ impl SainsotCoefficients {
     }
 
     /// Foundation compliance 1/k_f [m/N] for a unit normal force at flank point (X_c, Y_c) [m]
-    /// with load angle α_m [rad]; `youngs` E [Pa], `width` W [m], `root_radius` r_f [m].
+    /// with load angle α_m given as `(sin α_m, cos α_m)` [-]; `youngs` E [Pa], `width` W [m],
+    /// `root_radius` r_f [m].
     pub fn compliance(
         &self,
         xc: f64,
         yc: f64,
-        alpha_m: f64,
+        (sin_a, cos_a): (f64, f64),
         root_radius: f64,
         youngs: f64,
         width: f64,
     ) -> f64 {
-        let tan_a = alpha_m.tan();
+        let tan_a = sin_a / cos_a;
         let u_f = yc - xc * tan_a - root_radius;
         let s_f = 2.0 * root_radius * self.theta_f;
         let r = u_f / s_f;
-        alpha_m.cos().powi(2) / (youngs * width)
+        cos_a * cos_a / (youngs * width)
             * (self.l * r * r + self.m * r + self.p * (1.0 + self.q * tan_a * tan_a))
     }
 }

@@ -165,15 +165,14 @@ impl ToothModel {
     /// Compliances for a unit normal force at the flank point with roll parameter t [-]:
     /// contact point (X_c, Y_c) of the (worn) flank, load angle α1 = t − α2.
     pub fn compliance(&self, t: f64) -> ToothCompliance {
-        let (x, yc) = self.geometry.flank_point(t);
-        let alpha1 = self.geometry.normal_angle(t);
-        let xc = x - self.wear.depth_at(t) / alpha1.cos();
-        let beam = self.beam.compliance(xc, yc, alpha1);
+        let ((x, yc), sin_cos) = self.geometry.flank_point_and_normal(t);
+        let xc = x - self.wear.depth_at(t) / sin_cos.1;
+        let beam = self.beam.compliance(xc, yc, sin_cos);
         let foundation = if self.foundation {
             self.sainsot.compliance(
                 xc,
                 yc,
-                alpha1,
+                sin_cos,
                 self.geometry.root_radius,
                 self.youngs,
                 self.width,
