@@ -201,15 +201,21 @@ pub fn mesh_harmonics(x: &[f64], angle: &[f64], z: u32, per_rev: usize, count: u
             // cubic Hermite φ(s) on s ∈ [0, 1) with φ(0) = 0, φ(1) = 1, φ'(0) = d0, φ'(1) = d1
             let t = (i as f64 - u0) / hk;
             let (t2, t3) = (t * t, t * t * t);
-            let phi = k as f64 + (-2.0 * t3 + 3.0 * t2) + d0 * (t3 - 2.0 * t2 + t) + d1 * (t3 - t2);
+            // φ − k: the whole revolutions k drop out of e^{−i 2π h z φ} (h z is an integer)
+            let phi = (-2.0 * t3 + 3.0 * t2) + d0 * (t3 - 2.0 * t2 + t) + d1 * (t3 - t2);
             let dphi = ((-6.0 * t2 + 6.0 * t)
                 + d0 * (3.0 * t2 - 4.0 * t + 1.0)
                 + d1 * (3.0 * t2 - 2.0 * t))
                 / hk; // [rev per sample]
-            for (h, a) in acc.iter_mut().enumerate() {
-                let arg = tau * ((h + 1) as f64 * z as f64) * phi;
-                a.0 += dphi * x[i] * arg.cos();
-                a.1 -= dphi * x[i] * arg.sin();
+            // e^{i 2π h z φ} for h = 1, 2, … by the angle-addition recurrence from the first
+            // (one sin_cos per sample instead of two per order)
+            let (s1, c1) = (tau * z as f64 * phi).sin_cos();
+            let (mut sh, mut ch) = (s1, c1);
+            let wx = dphi * x[i];
+            for a in acc.iter_mut() {
+                a.0 += wx * ch;
+                a.1 -= wx * sh;
+                (sh, ch) = (sh * c1 + ch * s1, ch * c1 - sh * s1);
             }
             wsum += dphi;
             i += 1;
