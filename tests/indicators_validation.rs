@@ -4,23 +4,17 @@ use gearwear::core::indicators::{
     Na4Baseline, energy_ratio, fm0, kurtosis, normalised_moment, sideband_level_factor,
 };
 use gearwear::core::tsa::{DecomposeSettings, decompose, mesh_harmonics, order_spectrum};
+use rand_chacha::ChaCha8Rng;
+use rand_core::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
 use std::f64::consts::TAU;
 
 const Z: usize = 19;
 
-/// Deterministic Gaussian generator (xorshift64* + Box–Muller).
-struct Gauss(u64);
-impl Gauss {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn next(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (TAU * v).cos()
-    }
+/// Reproducible standard-normal samples (ChaCha8 stream, rand_distr's standard normal).
+fn normal(seed: u64) -> impl FnMut() -> f64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    move || StandardNormal.sample(&mut rng)
 }
 
 /// Σ a_k sin(k θ_j + φ_k) over one revolution of n samples.
@@ -132,8 +126,8 @@ fn energy_ratio_and_sideband_level_closed_form() {
 /// tolerances are 3 %, 8 %, 20 %. A sine gives 1.5, 2.5, 35/8 exactly (moments of a sine).
 #[test]
 fn fm4_m6a_m8a_of_noise_and_sine() {
-    let mut g = Gauss(99);
-    let x: Vec<f64> = (0..1 << 18).map(|_| g.next()).collect();
+    let mut g = normal(99);
+    let x: Vec<f64> = (0..1 << 18).map(|_| g()).collect();
     let (m4, m6, m8) = (
         normalised_moment(&x, 4),
         normalised_moment(&x, 6),
@@ -154,7 +148,7 @@ fn fm4_m6a_m8a_of_noise_and_sine() {
 #[test]
 fn na4_rises_with_a_growing_fault() {
     let n = 4096;
-    let mut g = Gauss(5);
+    let mut g = normal(5);
     let mut base = Na4Baseline::new();
     let mut values = vec![];
     let faults = [0.0, 0.0, 0.0, 0.0, 4.0, 8.0, 12.0, 16.0];
@@ -163,7 +157,7 @@ fn na4_rises_with_a_growing_fault() {
             .map(|j| {
                 let d = j as f64 - 1000.0;
                 (Z as f64 * TAU * j as f64 / n as f64).sin()
-                    + 0.1 * g.next()
+                    + 0.1 * g()
                     + 0.1 * f * (-(d * d) / 18.0).exp()
             })
             .collect();

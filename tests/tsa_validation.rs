@@ -4,21 +4,15 @@
 use gearwear::core::tsa::{
     Interpolation, crest_factor, kurtosis, pulse_times, rms, synchronous_average,
 };
+use rand_chacha::ChaCha8Rng;
+use rand_core::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
 use std::f64::consts::{PI, TAU};
 
-/// Small deterministic Gaussian generator (xorshift64* + Box–Muller) for reproducible tests.
-struct Gauss(u64);
-impl Gauss {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn next(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (TAU * v).cos()
-    }
+/// Reproducible standard-normal samples (ChaCha8 stream, rand_distr's standard normal).
+fn normal(seed: u64) -> impl FnMut() -> f64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    move || StandardNormal.sample(&mut rng)
 }
 
 /// Asynchronous noise in the average falls as 1/√M: with the resampling instants on the
@@ -30,8 +24,8 @@ fn noise_falls_as_one_over_sqrt_m() {
     let rev_hz = 10.0;
     let fs = ns as f64 * rev_hz;
     let revs = 70;
-    let mut g = Gauss(0x1234_5678_9abc_def1);
-    let x: Vec<f64> = (0..revs * ns + 10).map(|_| g.next()).collect();
+    let mut g = normal(0x1234_5678_9abc_def1);
+    let x: Vec<f64> = (0..revs * ns + 10).map(|_| g()).collect();
     let pulses: Vec<f64> = (0..=revs).map(|k| k as f64 / rev_hz).collect();
     for m in [4usize, 16, 64] {
         let r =
@@ -100,7 +94,7 @@ fn pulse_detection_counts_and_times_edges() {
     let fs = 10_000.0;
     let period = 0.0137; // s between pulses (not a whole number of samples)
     let n = 20_000;
-    let mut g = Gauss(42);
+    let mut g = normal(42);
     let level = |t: f64| {
         let ph = (t / period).fract();
         // rising ramp over 2 samples at ph = 0, falling at ph = 0.5
@@ -115,9 +109,7 @@ fn pulse_detection_counts_and_times_edges() {
             0.0
         }
     };
-    let tach: Vec<f64> = (0..n)
-        .map(|i| level(i as f64 / fs) + 0.05 * g.next())
-        .collect();
+    let tach: Vec<f64> = (0..n).map(|i| level(i as f64 / fs) + 0.05 * g()).collect();
     let p = pulse_times(&tach, fs, 1.0, 2.5).unwrap();
     // edges at t = k·period, k = 0, 1, … inside the record (the record starts low, armed)
     let expected = ((n - 1) as f64 / fs / period).floor() as usize + 1;
@@ -141,8 +133,8 @@ fn indicators_of_signals_with_known_answers() {
     assert!((kurtosis(&sine) - 1.5).abs() < 1e-9);
     assert!((crest_factor(&sine) - 2f64.sqrt()).abs() < 1e-6);
     assert!((rms(&sine) - 0.5f64.sqrt()).abs() < 1e-12);
-    let mut g = Gauss(7);
-    let noise: Vec<f64> = (0..200_000).map(|_| g.next()).collect();
+    let mut g = normal(7);
+    let noise: Vec<f64> = (0..200_000).map(|_| g()).collect();
     // sampling spread of the kurtosis of 2e5 Gaussian samples ≈ √(24/n) ≈ 0.011
     assert!(
         (kurtosis(&noise) - 3.0).abs() < 0.05,

@@ -152,55 +152,7 @@ pub enum Command {
     },
     /// Time Synchronous Averaging of a recorded vibration signal with its tachometer:
     /// mesh harmonics, condition indicators and speed.
-    Tsa {
-        /// Recording file.
-        #[arg(long)]
-        input: PathBuf,
-        /// File format: csv (delimited text), phm09 (PHM 2009 gearbox, 3 columns, 66.67 kHz,
-        /// 10 pulses/rev), wav.
-        #[arg(long, default_value = "csv", value_parser = ["csv", "phm09", "wav"])]
-        format: String,
-        /// Sample rate [Hz] for CSV without a time column.
-        #[arg(long)]
-        fs: Option<f64>,
-        /// CSV: 0-based column of the time [s].
-        #[arg(long)]
-        time_col: Option<usize>,
-        /// 0-based column (CSV) or channel (WAV) of the vibration signal.
-        #[arg(long, default_value_t = 1)]
-        vib_col: usize,
-        /// 0-based column (CSV) or channel (WAV) of the raw tach waveform.
-        #[arg(long)]
-        tach_col: Option<usize>,
-        /// PHM 2009: accelerometer to use.
-        #[arg(long, default_value = "input", value_parser = ["input", "output"])]
-        phm_channel: String,
-        /// File of tach pulse times [s], one per line (instead of a tach channel).
-        #[arg(long)]
-        pulses: Option<PathBuf>,
-        /// Tach pulses per revolution of the averaged shaft (PHM 2009: 10).
-        #[arg(long)]
-        ppr: Option<usize>,
-        /// Teeth of the gear on the averaged shaft (mesh order = teeth).
-        #[arg(long)]
-        teeth: u32,
-        /// Angle samples per revolution (default: a power of two ≥ 12 × teeth and ≥ 256).
-        #[arg(long)]
-        samples_per_rev: Option<usize>,
-        /// Average at most this many revolutions.
-        #[arg(long)]
-        max_revs: Option<usize>,
-        /// Average blocks of this many revolutions (e.g. the hunting period); orders are then
-        /// counted per block.
-        #[arg(long, default_value_t = 1)]
-        block_revs: usize,
-        /// Interpolation at the resampling instants.
-        #[arg(long, default_value = "cubic", value_parser = ["linear", "cubic", "sinc"])]
-        interpolation: String,
-        /// Print JSON.
-        #[arg(long)]
-        json: bool,
-    },
+    Tsa(TsaArgs),
     /// Virtual test rig: simulate wear checkpoints and write what an accelerometer and a
     /// tachometer would record (speed fluctuation, noise, tones), as CSV or WAV.
     Rig {
@@ -527,39 +479,7 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 }
             }
         }
-        Command::Tsa {
-            input,
-            format,
-            fs,
-            time_col,
-            vib_col,
-            tach_col,
-            phm_channel,
-            pulses,
-            ppr,
-            teeth,
-            samples_per_rev,
-            max_revs,
-            block_revs,
-            interpolation,
-            json,
-        } => run_tsa(&TsaArgs {
-            input,
-            format,
-            fs,
-            time_col,
-            vib_col,
-            tach_col,
-            phm_channel,
-            pulses,
-            ppr,
-            teeth,
-            samples_per_rev,
-            max_revs,
-            block_revs,
-            interpolation,
-            json,
-        }),
+        Command::Tsa(a) => run_tsa(&a),
         Command::Rig {
             input,
             revs,
@@ -749,21 +669,55 @@ fn integrate(
     Ok(serde_json::to_string(&v).unwrap_or_default() + "\n")
 }
 
-struct TsaArgs {
+/// Arguments of `gearwear tsa`.
+#[derive(Debug, Args)]
+pub struct TsaArgs {
+    /// Recording file.
+    #[arg(long)]
     input: PathBuf,
+    /// File format: csv (delimited text), phm09 (PHM 2009 gearbox, 3 columns, 66.67 kHz,
+    /// 10 pulses/rev), wav.
+    #[arg(long, default_value = "csv", value_parser = ["csv", "phm09", "wav"])]
     format: String,
+    /// Sample rate [Hz] for CSV without a time column.
+    #[arg(long)]
     fs: Option<f64>,
+    /// CSV: 0-based column of the time [s].
+    #[arg(long)]
     time_col: Option<usize>,
+    /// 0-based column (CSV) or channel (WAV) of the vibration signal.
+    #[arg(long, default_value_t = 1)]
     vib_col: usize,
+    /// 0-based column (CSV) or channel (WAV) of the raw tach waveform.
+    #[arg(long)]
     tach_col: Option<usize>,
+    /// PHM 2009: accelerometer to use.
+    #[arg(long, default_value = "input", value_parser = ["input", "output"])]
     phm_channel: String,
+    /// File of tach pulse times [s], one per line (instead of a tach channel).
+    #[arg(long)]
     pulses: Option<PathBuf>,
+    /// Tach pulses per revolution of the averaged shaft (PHM 2009: 10).
+    #[arg(long)]
     ppr: Option<usize>,
+    /// Teeth of the gear on the averaged shaft (mesh order = teeth).
+    #[arg(long)]
     teeth: u32,
+    /// Angle samples per revolution (default: a power of two ≥ 12 × teeth and ≥ 256).
+    #[arg(long)]
     samples_per_rev: Option<usize>,
+    /// Average at most this many revolutions.
+    #[arg(long)]
     max_revs: Option<usize>,
+    /// Average blocks of this many revolutions (e.g. the hunting period); orders are then
+    /// counted per block.
+    #[arg(long, default_value_t = 1)]
     block_revs: usize,
+    /// Interpolation at the resampling instants.
+    #[arg(long, default_value = "cubic", value_parser = ["linear", "cubic", "sinc"])]
     interpolation: String,
+    /// Print JSON.
+    #[arg(long)]
     json: bool,
 }
 
