@@ -506,12 +506,19 @@ pub(super) fn ui(ui: &mut Ui, c: &mut Computed, o: &mut TsaOptions, checkpoint: 
             order_plot(ui, r, teeth, unit, hgt);
         });
     egui::CentralPanel::default().show(ui, |ui| {
-        let hgt = ((ui.available_height() - 190.0) / 2.0).max(110.0);
-        indicator_table(ui, r);
-        if o.source == TsaSource::Rig && !c.tsa.trend.is_empty() {
-            trend_plot(ui, &c.tsa.trend, hgt);
-        }
-        floor_plot(ui, &c.tsa.floor, unit, hgt);
+        // scrolls when the window is too low for the table and two readable plots
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            indicator_table(ui, r);
+            let trend = o.source == TsaSource::Rig && !c.tsa.trend.is_empty();
+            // what is left below the table, less the plots' captions (the trend's wraps to two
+            // lines in a narrow column) and spacing
+            let plots = if trend { 2.0 } else { 1.0 };
+            let hgt = ((ui.available_height() - 40.0 * plots) / plots).max(140.0);
+            if trend {
+                trend_plot(ui, &c.tsa.trend, hgt);
+            }
+            floor_plot(ui, &c.tsa.floor, unit, hgt);
+        });
     });
 }
 
@@ -631,7 +638,8 @@ fn trend_plot(ui: &mut Ui, trend: &[TrendPoint], hgt: f32) {
         .height(hgt)
         .width(ui.available_width())
         .include_y(0.0)
-        .legend(Legend::default().position(Corner::LeftTop))
+        // the amplitudes grow with wear: the lower right corner stays clear of the data
+        .legend(Legend::default().position(Corner::RightBottom))
         .x_axis_label(axis)
         .y_axis_label("ÿ_g amplitude [m/s²]")
         .label_formatter(move |hp| super::hover(hp, "N", unit, "a", 1.0, "m/s²"))
@@ -639,14 +647,16 @@ fn trend_plot(ui: &mut Ui, trend: &[TrendPoint], hgt: f32) {
             for (i, colour) in COLOURS.iter().enumerate() {
                 let tsa: Vec<[f64; 2]> = trend.iter().map(|t| [t.0 / div, t.1[i]]).collect();
                 let model: Vec<[f64; 2]> = trend.iter().map(|t| [t.0 / div, t.2[i]]).collect();
+                // one legend entry per harmonic for both (the caption tells points from
+                // dashes), so the legend stays small enough for a short plot
                 p.line(
-                    Line::new(format!("model {}×", i + 1), PlotPoints::from(model))
+                    Line::new(format!("{}×", i + 1), PlotPoints::from(model))
                         .color(*colour)
                         .style(LineStyle::dashed_loose())
                         .width(1.2),
                 );
                 p.points(
-                    Points::new(format!("TSA {}×", i + 1), PlotPoints::from(tsa))
+                    Points::new(format!("{}×", i + 1), PlotPoints::from(tsa))
                         .color(*colour)
                         .radius(3.5),
                 );
