@@ -404,6 +404,24 @@ fn side_by_side_shows_two_views() {
     assert!(h.query_by_label_contains("mesh frequency").is_none());
 }
 
+/// In a 1280 px window turning side by side on hides the controls to make room for the two
+/// views; the Controls button in the top bar brings them back.
+#[test]
+fn side_by_side_in_a_narrow_window_hides_the_controls() {
+    let mut h = harness();
+    settle(&mut h);
+    assert!(h.query_by_label("Reset gear pair").is_some());
+    h.get_by_label("Side by side").click();
+    settle(&mut h);
+    assert!(h.state().view.side_by_side);
+    assert!(h.state().view.hide_controls);
+    assert!(h.query_by_label("Reset gear pair").is_none());
+    h.get_by_label("Controls").click();
+    settle(&mut h);
+    assert!(!h.state().view.hide_controls);
+    assert!(h.query_by_label("Reset gear pair").is_some());
+}
+
 /// The About window lists the model's sources and closes again.
 #[test]
 fn about_window_lists_the_sources() {

@@ -63,6 +63,8 @@ pub struct ViewOptions {
     pub side_by_side: bool,
     /// The second view (never the same as `tab`).
     pub second_tab: Tab,
+    /// Hide the side panel of controls (more room for the views).
+    pub hide_controls: bool,
     /// Wear checkpoint selected by the scrubber (index into the checkpoints).
     pub checkpoint: usize,
     /// Depth exaggeration of the worn tooth outline [-].
@@ -90,6 +92,7 @@ impl Default for ViewOptions {
             tab: Tab::Stiffness,
             side_by_side: false,
             second_tab: Tab::Dynamics,
+            hide_controls: false,
             checkpoint: jobs::APP_INTERVALS,
             exaggeration: 50.0,
             show_te: false,
@@ -107,6 +110,9 @@ impl Default for ViewOptions {
 pub struct Computed {
     /// The About window is open.
     pub about_open: bool,
+    /// Side by side was asked for at start (`--beside`): on the first frame, hide the controls
+    /// if the window is too narrow for them and two views.
+    pub beside_at_start: bool,
     /// Scenario the results below belong to.
     key: Option<Scenario>,
     /// Last result of a valid scenario (kept while the current one is invalid).
@@ -197,6 +203,7 @@ impl GearwearApp {
         if let Some(t) = start.beside {
             app.view.side_by_side = true;
             app.view.second_tab = t;
+            app.computed.beside_at_start = true;
         }
         app.computed.export_dir.clone_from(&start.export_dir);
         app
@@ -541,11 +548,22 @@ impl GearwearApp {
 
     /// The whole UI inside `ui` (used by the eframe app and by the UI tests).
     pub fn ui_contents(&mut self, ui: &mut egui::Ui) {
+        if std::mem::take(&mut self.computed.beside_at_start) {
+            views::make_room_for_two_views(ui.ctx(), &mut self.view);
+        }
         egui::Panel::top("top_bar").show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.heading("gearwear");
                 ui.label("spur-gear mesh stiffness and wear");
                 ui.separator();
+                let mut shown = !self.view.hide_controls;
+                if ui
+                    .toggle_value(&mut shown, "Controls")
+                    .on_hover_text("Show or hide the side panel of controls (more room for the views, e.g. side by side)")
+                    .changed()
+                {
+                    self.view.hide_controls = !shown;
+                }
                 if ui
                     .button("Open…")
                     .on_hover_text(
@@ -629,14 +647,16 @@ impl GearwearApp {
         egui::Panel::bottom("scrubber").show(ui, |ui| {
             views::scrubber(ui, &self.scenario, &mut self.computed, &mut self.view);
         });
-        egui::Panel::left("controls")
-            .resizable(true)
-            .default_size(290.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    controls::side_panel(ui, self);
+        if !self.view.hide_controls {
+            egui::Panel::left("controls")
+                .resizable(true)
+                .default_size(290.0)
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| {
+                        controls::side_panel(ui, self);
+                    });
                 });
-            });
+        }
         // Controls changed above: recompute before drawing the views (same frame).
         self.refresh();
         let now = ui.input(|i| i.time);

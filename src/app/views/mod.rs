@@ -220,6 +220,16 @@ pub(super) fn scrubber(ui: &mut Ui, s: &Scenario, c: &mut Computed, view: &mut V
     });
 }
 
+/// Narrowest window [logical px] in which turning on side by side keeps the controls shown.
+const SIDE_BY_SIDE_WITH_CONTROLS: f32 = 1700.0;
+
+/// Hides the controls when the window is too narrow for them beside two views.
+pub(super) fn make_room_for_two_views(ctx: &egui::Context, view: &mut ViewOptions) {
+    if ctx.content_rect().width() < SIDE_BY_SIDE_WITH_CONTROLS {
+        view.hide_controls = true;
+    }
+}
+
 /// The views in the order of the tab bar, with their names.
 const TABS: [(Tab, &str); 4] = [
     (Tab::Stiffness, "Geometry & stiffness"),
@@ -238,8 +248,16 @@ pub(super) fn central(ui: &mut Ui, c: &mut Computed, view: &mut ViewOptions) {
             ui.selectable_value(&mut view.tab, t, name);
         }
         ui.separator();
-        ui.checkbox(&mut view.side_by_side, "Side by side")
-            .on_hover_text("Show a second view to the right (drag the divider to share the width)");
+        let turned_on = ui
+            .checkbox(&mut view.side_by_side, "Side by side")
+            .on_hover_text("Show a second view to the right (drag the divider to share the width)")
+            .changed()
+            && view.side_by_side;
+        // two views beside the controls need a wide window: below that, make room by hiding
+        // the controls (the Controls button in the top bar brings them back)
+        if turned_on {
+            make_room_for_two_views(ui.ctx(), view);
+        }
     });
     if view.side_by_side {
         if view.second_tab == view.tab {
