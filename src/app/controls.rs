@@ -171,7 +171,7 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
             show_problems(ui, &problems, "numerics.profile_slices");
             scaled(ui, &mut n.time_step, 1e6, 0.1..=20.0, "Time step Δt [µs]", "Fixed RK4 step of the dynamics; keep ≥ 20 steps per period of the highest natural frequency (a warning says when not). Default 2.5 µs.", "numerics.time_step", &problems);
             ui.checkbox(&mut n.split_steps_at_contact, "Split steps at contact entry/exit")
-                .on_hover_text("Split an integration step where a tooth pair enters or leaves contact, so the stiffness jump falls between RK4 sub-steps: the integration stays fourth order (at the default step about 350× smaller DTE error for about 1 % more time).");
+                .on_hover_text("Split an integration step where a tooth pair enters or leaves contact, so the stiffness jump falls between RK4 sub-steps: the integration stays fourth order (at the default step about 350× smaller DTE error for under 10 % more time).");
             scaled(ui, &mut n.output_rate, 1e-3, 1.0..=200.0, "Output rate [kHz]", "Sampling rate of the dynamic signals (after the anti-alias filter). Spectra reach half of it.", "numerics.output_rate", &problems);
             scaled(ui, &mut n.transient_revolutions, 1.0, 0.0..=100.0, "Transient [pinion rev]", "Revolutions simulated and discarded before the record starts.", "numerics.transient_revolutions", &problems);
             scaled(ui, &mut n.analysis_revolutions, 1.0, 1.0..=200.0, "Record [pinion rev]", "Revolutions kept for signals, spectra and harmonics of each checkpoint.", "numerics.analysis_revolutions", &problems);

@@ -29,8 +29,10 @@
 //! output comes out at exact multiples of the step, and the design order (4) is verified on a
 //! smooth case by the test suite. The mesh stiffness jumps where a pair enters or leaves
 //! contact; a step that contains such a jump is split there (the crossing time predicted from
-//! the pinion speed, `numerics.split_steps_at_contact`), so no RK4 stage straddles it —
-//! without the split the time-step error through the jumps is first order. The step must resolve the highest natural frequency
+//! the pinion speed and acceleration, `numerics.split_steps_at_contact`) and each sub-step is
+//! integrated on the contact branch of its midpoint, so no RK4 stage straddles a jump (the
+//! error falls 16× per halved step in the convergence test) — without the split the
+//! time-step error through the jumps is first order. The step must resolve the highest natural frequency
 //! (a warning is given below 20 steps per period); a diverging state is reported as an error.
 //!
 //! **Outputs**: every D-th step is an output sample (D = step rate / output rate). The
@@ -378,9 +380,10 @@ impl DynamicsProblem {
     }
 
     /// [`DynamicsProblem::rhs`] on a given contact branch: the pairs of `branch` are taken
-    /// as in contact at engagement angles θ_p − φ₀ + jT even where the state lies slightly
-    /// outside their engagement (the tables are then extrapolated linearly), so every RK4
-    /// stage of a sub-step sees the same smooth right-hand side.
+    /// as in contact at engagement angles θ_p − φ₀ + jT even where a stage lies slightly
+    /// outside their engagement (by the error of the predicted crossing; the tables are then
+    /// extrapolated linearly), so every RK4 stage of a sub-step sees the same smooth
+    /// right-hand side.
     #[inline(always)]
     fn rhs_on(
         &self,
@@ -865,37 +868,42 @@ impl DynamicsRun {
             // most four sub-steps), so each stiffness jump falls on a sub-step boundary; each
             // sub-step is integrated on the contact branch of its midpoint, so all four RK4
             // stages see one smooth right-hand side even when the predicted boundary misses the
-            // jump by a rounding error: that keeps the method's order through the jumps
-            if split {
+            // jump (by the truncation error of the prediction, ≈ jerk·h³/(6ω)): that keeps the
+            // method's order through the jumps. A pinion at rest or running backwards (no
+            // prediction) and a step holding more than three jumps take each stage on its own
+            // branch, as without the split.
+            if split && s[9] > 0.0 {
                 let mut rest = dt;
                 let mut current = own;
                 for sub in 0..4 {
-                    let event = if sub == 3 {
+                    let e = next_event(pk, &s, s[1] - current.origin, k1[9], rest);
+                    let (h, crossing) = match e.at {
+                        Some(t) if sub < 3 => (t, false),
+                        Some(_) => (rest, true),
+                        None => (rest, false),
+                    };
+                    let branch = if crossing {
                         None
+                    } else if e.at.is_none() && !e.near {
+                        // no jump up to the end of the sub-step: the branch of its start
+                        Some(current)
                     } else {
-                        next_event(pk, &s, s[1] - current.origin, k1[9], rest)
+                        Some(Branch::at(
+                            pk,
+                            s[1] + 0.5 * h * s[9] + 0.125 * h * h * k1[9],
+                        ))
                     };
-                    let h = event.unwrap_or(rest);
-                    // no jump up to the end of the sub-step: its midpoint is on the branch of
-                    // its start (unless the start itself lies a rounding error before a jump)
-                    let branch = if event.is_none() && sub == 0 {
-                        current
-                    } else {
-                        Branch::at(pk, s[1] + 0.5 * h * s[9] + 0.125 * h * h * k1[9])
-                    };
-                    if branch != current {
-                        p.rhs_on(pk, &s, &mut k1, &mut mv, false, &branch);
+                    if let Some(b) = &branch
+                        && !b.same_as(&current, pk)
+                    {
+                        p.rhs_on(pk, &s, &mut k1, &mut mv, false, b);
                     }
-                    rk4(
-                        p,
-                        pk,
-                        &mut s,
-                        h,
-                        &k1,
-                        [&mut k2, &mut k3, &mut k4],
-                        &mut mv,
-                        Some(&branch),
-                    );
+                    let ks = [&mut k2, &mut k3, &mut k4];
+                    // two calls, so each inlined copy knows whether it has a fixed branch
+                    match &branch {
+                        Some(b) => rk4(p, pk, &mut s, h, &k1, ks, &mut mv, Some(b)),
+                        None => rk4(p, pk, &mut s, h, &k1, ks, &mut mv, None),
+                    }
                     let last = h >= rest;
                     rest -= h;
                     if last {
@@ -1011,6 +1019,13 @@ struct Branch {
 }
 
 impl Branch {
+    /// The same pairs in contact (the origins of one branch computed at two angles differ by
+    /// rounding, those of neighbouring branches by a mesh period T).
+    #[inline(always)]
+    fn same_as(&self, other: &Branch, pk: &PackedTables) -> bool {
+        self.pairs == other.pairs && (self.origin - other.origin).abs() < 0.5 * pk.period
+    }
+
     /// The branch at pinion angle `theta` [rad]: pairs with θ_p mod T + jT < εT (§3.6).
     #[inline(always)]
     fn at(pk: &PackedTables, theta: f64) -> Self {
@@ -1039,33 +1054,50 @@ fn mesh_phase(pk: &PackedTables, theta: f64) -> f64 {
     phi
 }
 
-/// Time [s] from state `s` at mesh phase `phi` = θ_p mod T [rad] to the next stiffness jump
-/// (a pair entering or leaving contact) if it comes within `horizon`, predicted from the
-/// pinion speed ω and acceleration α
-/// [rad/s²]: the root of ω t + α t²/2 = φ_e − θ_p mod T, t = 2d/(ω + √(ω² + 2αd)).
-/// Events closer than 1e-6 of the horizon are skipped (the previous sub-step landed on them).
-#[inline]
-fn next_event(pk: &PackedTables, s: &State, phi: f64, accel: f64, horizon: f64) -> Option<f64> {
+/// The next stiffness jump ahead of a state, from [`next_event`].
+#[derive(Debug, Clone, Copy)]
+struct NextEvent {
+    /// Time to it [s], if it comes within the horizon (and not within `near`).
+    at: Option<f64>,
+    /// A jump lies within 1e-6 of the horizon's reach ahead: the state is on the point of
+    /// crossing it (a previous sub-step landed just short of it).
+    near: bool,
+}
+
+/// The next stiffness jump (a pair entering or leaving contact) ahead of state `s` at mesh
+/// phase `phi` = θ_p mod T [rad], if it comes within `horizon` [s], predicted from the pinion
+/// speed ω and acceleration α [rad/s²]: the root of ω t + α t²/2 = φ_e − θ_p mod T,
+/// t = 2d/(ω + √(ω² + 2αd)). Jumps closer than 1e-6 of the horizon's reach are not returned
+/// but flagged as `near`. For ω ≤ 0 nothing is predicted.
+#[inline(always)]
+fn next_event(pk: &PackedTables, s: &State, phi: f64, accel: f64, horizon: f64) -> NextEvent {
     let w = s[9];
+    let mut out = NextEvent {
+        at: None,
+        near: false,
+    };
     if pk.events.is_empty() || w.is_nan() || w <= 0.0 {
-        return None;
+        return out;
     }
     let near = 1e-6 * w * horizon;
-    let mut best: Option<f64> = None;
     for &e in &pk.events {
         let mut d = e - phi;
         if d <= 0.0 {
             d += pk.period;
         }
+        if d <= near {
+            out.near = true;
+            continue;
+        }
         let disc = w * w + 2.0 * accel * d;
-        if d > near && disc > 0.0 {
+        if disc > 0.0 {
             let t = 2.0 * d / (w + disc.sqrt());
             if t < horizon {
-                best = Some(best.map_or(t, |b: f64| b.min(t)));
+                out.at = Some(out.at.map_or(t, |b: f64| b.min(t)));
             }
         }
     }
-    best
+    out
 }
 
 /// Σ a_i b_i with eight independent partial sums (lets the compiler keep several

@@ -633,6 +633,8 @@ fn trend_plot(ui: &mut Ui, trend: &[TrendPoint], hgt: f32) {
     let max = trend.iter().map(|t| t.0).fold(0.0, f64::max);
     let (div, axis, unit) = super::revolutions_axis(max);
     Plot::new("tsa_trend")
+        // in a scrolling column: the wheel scrolls the column, not the plot
+        .allow_scroll(false)
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
         .height(hgt)
@@ -681,6 +683,8 @@ fn floor_plot(ui: &mut Ui, floor: &[(usize, f64)], unit: &str, hgt: f32) {
         .collect();
     let ylabel = format!("RMS [{unit}]");
     Plot::new("tsa_floor")
+        // in a scrolling column: the wheel scrolls the column, not the plot
+        .allow_scroll(false)
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
         .height(hgt)
