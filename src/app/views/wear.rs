@@ -70,15 +70,16 @@ pub(super) fn ui(ui: &mut Ui, report: &StiffnessReport, c: &Computed, view: &mut
             );
         });
     egui::CentralPanel::default().show(ui, |ui| {
-        let h = (ui.available_height() - 50.0) / 2.0;
-        ui.horizontal_wrapped(|ui| {
-            ui.label("Worn (red) vs healthy teeth");
-            ui.add(
-                egui::Slider::new(&mut view.exaggeration, 1.0..=500.0)
-                    .logarithmic(true)
-                    .text("depth exaggeration"),
-            );
-        });
+        let h = (ui.available_height() - 70.0) / 2.0;
+        // caption and slider on lines of their own, so both fit a narrow column (a row wider
+        // than the column widens it for the plots below, which then run under the next view)
+        ui.label("Worn (red) vs healthy teeth");
+        ui.add(
+            egui::Slider::new(&mut view.exaggeration, 1.0..=500.0)
+                .logarithmic(true)
+                .text("× depth"),
+        )
+        .on_hover_text("Exaggeration of the wear depth in the tooth outlines");
         outline_plot(ui, report, cp, view.exaggeration, h);
         ui.horizontal_wrapped(|ui| {
             ui.selectable_value(&mut view.show_te, false, "Mesh stiffness");
