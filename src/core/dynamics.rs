@@ -816,7 +816,7 @@ impl DynamicsRun {
             }
             if step <= total && step >= n_transient && (step - n_transient).is_multiple_of(every) {
                 let mut ds = [0.0; 16];
-                p.rhs(pk, &s, &mut ds, &mut mv, true);
+                p.rhs_on(pk, &s, &mut ds, &mut mv, true, &own);
                 r.time_s.push((step - n_transient) as f64 * dt);
                 r.pinion_angle_rad.push(s[1]);
                 r.dte_m.push(mv.delta);
@@ -898,12 +898,16 @@ impl DynamicsRun {
                     {
                         p.rhs_on(pk, &s, &mut k1, &mut mv, false, b);
                     }
-                    let ks = [&mut k2, &mut k3, &mut k4];
-                    // two calls, so each inlined copy knows whether it has a fixed branch
-                    match &branch {
-                        Some(b) => rk4(p, pk, &mut s, h, &k1, ks, &mut mv, Some(b)),
-                        None => rk4(p, pk, &mut s, h, &k1, ks, &mut mv, None),
-                    }
+                    rk4(
+                        p,
+                        pk,
+                        &mut s,
+                        h,
+                        &k1,
+                        [&mut k2, &mut k3, &mut k4],
+                        &mut mv,
+                        branch.as_ref(),
+                    );
                     let last = h >= rest;
                     rest -= h;
                     if last {
@@ -1012,7 +1016,7 @@ fn rk4(
 
 /// The tooth pairs an RK4 (sub-)step treats as in contact: the newest pair is at engagement
 /// angle θ_p − `origin` [rad], and pairs j = 0..`pairs` at θ_p − `origin` + jT.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 struct Branch {
     origin: f64,
     pairs: usize,
