@@ -4,7 +4,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gearwear::app::jobs::{Progress, WearJob};
-use gearwear::core::Scenario;
+use gearwear_core::Scenario;
 use std::time::{Duration, Instant};
 
 fn cancel(c: &mut Criterion) {

@@ -10,9 +10,9 @@ source scripts/env.sh
 
 step() { echo; echo "=== $* ==="; }
 step "cargo fmt --check";  cargo fmt --all -- --check
-step "clippy (native)";    cargo clippy --locked --all-targets -- -D warnings
+step "clippy (native)";    cargo clippy --locked --workspace --all-targets -- -D warnings
 step "clippy (wasm32)";    cargo clippy --locked --target wasm32-unknown-unknown --bin gearwear -- -D warnings
-step "cargo test";         cargo test --locked
+step "cargo test";         cargo test --locked --workspace
 step "soak (release CLI)";  cargo build --locked --release && scripts/soak.sh target/release/gearwear
 step "trunk build --release"; trunk build --release --locked
 ls -l dist/gearwear_bg.wasm

@@ -1,16 +1,14 @@
 //! # gearwear
 //!
-//! Spur-gear dynamics under progressive tooth-surface wear. The [`core`] module holds the
-//! numerics (geometry, potential-energy mesh stiffness, ISO 6336 reference); [`app`] is the
-//! egui user interface over it; the `gearwear` binary opens the app or, with a subcommand,
-//! runs the command-line interface in [`cli`].
+//! Spur-gear dynamics under progressive tooth-surface wear: the egui application ([`app`]) and
+//! the command-line interface ([`cli`]) over the numerical core, the crate [`gearwear_core`].
+//! The `gearwear` binary opens the app or, with a subcommand, runs the command-line interface.
 
 #![warn(missing_docs)]
 
 pub mod app;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
-pub mod core;
-pub mod timing;
 
 pub use app::GearwearApp;
+pub use gearwear_core;

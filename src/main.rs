@@ -121,8 +121,8 @@ fn run_timing_page() {
         let _ = wasm_bindgen_futures::JsFuture::from(tick).await;
         // a first pass lets the browser tier the wasm up to its optimising compiler (the
         // baseline code it starts with is several times slower)
-        let _ = gearwear::timing::core_timings(1);
-        let text = match gearwear::timing::core_timings(5) {
+        let _ = gearwear_core::timing::core_timings(1);
+        let text = match gearwear_core::timing::core_timings(5) {
             Ok(t) => serde_json::to_string(&t).unwrap_or_default(),
             Err(e) => format!("{{\"error\": {:?}}}", e.to_string()),
         };

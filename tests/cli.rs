@@ -1,5 +1,6 @@
 //! The command-line interface, run as a user would run it.
 
+use std::f64::consts::TAU;
 use std::process::Command;
 
 fn gearwear(args: &[&str]) -> (i32, String, String) {
@@ -79,8 +80,8 @@ fn set_overrides_change_the_result_and_bad_input_exits_2() {
 fn scenario_prints_toml_that_reads_back() {
     let (code, out, _) = gearwear(&["scenario", "--preset", "bgu-17-38"]);
     assert_eq!(code, 0);
-    let s = gearwear::core::Scenario::from_toml_str(&out).unwrap();
-    assert_eq!(s, gearwear::core::Scenario::preset("bgu-17-38").unwrap());
+    let s = gearwear_core::Scenario::from_toml_str(&out).unwrap();
+    assert_eq!(s, gearwear_core::Scenario::preset("bgu-17-38").unwrap());
     let dir = std::env::temp_dir().join(format!("gearwear-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("s.toml");
@@ -246,4 +247,70 @@ fn sweep_grid_and_shards_cover_the_grid_once() {
     let (code, _, err) = gearwear(&["sweep", "--grid", grid.to_str().unwrap(), "--shard", "3/2"]);
     assert_eq!(code, 2, "{err}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn tsa_command_recovers_the_mesh_order() {
+    let fs = 10_000.0;
+    let shaft = 25.0;
+    let n = (4.0 * fs) as usize;
+    let mut text = String::from("accel,tach\n");
+    for i in 0..n {
+        let t = i as f64 / fs;
+        let a = 2.0 * (TAU * 19.0 * shaft * t).sin() + 0.5 * (TAU * 38.0 * shaft * t + 0.4).sin();
+        let tach = if (t * shaft).fract() < 0.2 { 5.0 } else { 0.0 };
+        text.push_str(&format!("{a},{tach}\n"));
+    }
+    let dir = std::env::temp_dir().join(format!("gearwear-tsa-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("rec.csv");
+    std::fs::write(&path, text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_gearwear"))
+        .args([
+            "tsa",
+            "--input",
+            path.to_str().unwrap(),
+            "--fs",
+            "10000",
+            "--vib-col",
+            "0",
+            "--tach-col",
+            "1",
+            "--teeth",
+            "19",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let h = v["mesh_harmonics"].as_array().unwrap();
+    // the tach edge is located to a fraction of a sample, so the averaged orders are exact to ~1 %
+    assert!((h[0].as_f64().unwrap() - 2.0).abs() < 0.02 * 2.0, "{h:?}");
+    assert!((h[1].as_f64().unwrap() - 0.5).abs() < 0.02 * 0.5, "{h:?}");
+    assert!((v["speed_rpm"]["mean"].as_f64().unwrap() - 1500.0).abs() < 1.0);
+    assert!(v["revolutions_averaged"].as_u64().unwrap() >= 98);
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_gearwear"))
+        .args([
+            "tsa",
+            "--input",
+            path.to_str().unwrap(),
+            "--fs",
+            "10000",
+            "--vib-col",
+            "5",
+            "--tach-col",
+            "1",
+            "--teeth",
+            "19",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("line 1"));
+    std::fs::remove_dir_all(&dir).ok();
 }

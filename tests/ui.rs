@@ -52,9 +52,9 @@ fn changing_the_teeth_count_changes_the_mean_stiffness() {
         s[i..].split_whitespace().next().unwrap().parse().unwrap()
     };
     // the displayed mean is the core's mean of the edited scenario (4 printed digits)
-    let mut s = gearwear::core::Scenario::default();
+    let mut s = gearwear_core::Scenario::default();
     s.gear.teeth_pinion = 25;
-    let core_mean = gearwear::core::stiffness_report(&s)
+    let core_mean = gearwear_core::stiffness_report(&s)
         .unwrap()
         .mesh
         .summary
@@ -277,7 +277,7 @@ fn tsa_view_on_the_rig_and_on_a_recording() {
 fn dropped_scenario_file_opens_or_gives_its_message() {
     let mut h = harness();
     settle(&mut h);
-    let mut s = gearwear::core::Scenario::default();
+    let mut s = gearwear_core::Scenario::default();
     s.gear.teeth_pinion = 27;
     s.name = "dropped".into();
     h.state_mut()
@@ -311,7 +311,7 @@ fn save_scenario_and_export_csv() {
     h.get_by_label_contains("saved ");
     let text = std::fs::read_to_string(dir.join("default.toml")).unwrap();
     assert_eq!(
-        gearwear::core::Scenario::from_toml_str(&text).unwrap(),
+        gearwear_core::Scenario::from_toml_str(&text).unwrap(),
         h.state().scenario
     );
     h.get_by_label("Export CSV").click();

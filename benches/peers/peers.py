@@ -71,10 +71,10 @@ def tvms_vs_ross(gw, lines):
     lines.append(f"| contact ratio [-] | {eps_o:.4f} | {eps_r:.4f} | {eps_r / eps_o:.4f} |")
     lines.append("")
     lines.append("The stiffness values differ where the two codes make different modelling choices "
-                 "(physics.md §3.5): ROSS computes the fillet half-angle θ_f with the gear addendum instead of "
+                 "(docs/model.md §3.5): ROSS computes the fillet half-angle θ_f with the gear addendum instead of "
                  "the cutter addendum and drops the −X_c tan α_m term of the foundation lever arm u_f, and "
                  "uses the Hertz stiffness πEW/(4(1−ν²)) of a pair where gearwear uses the same form "
-                 "(physics.md §3.4) — so means within a few per cent are expected, not equality.\n")
+                 "(docs/model.md §3.4) — so means within a few per cent are expected, not equality.\n")
 
 
 # ---------------------------------------------------------------------------------------------

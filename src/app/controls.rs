@@ -4,8 +4,8 @@
 use egui::{RichText, Slider, Ui};
 
 use super::GearwearApp;
-use crate::core::Problem;
-use crate::core::scenario::{
+use gearwear_core::Problem;
+use gearwear_core::scenario::{
     BeamModulus, DriveModel, FrictionModel, PRESETS, Scenario, WearPressure,
 };
 

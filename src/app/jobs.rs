@@ -5,11 +5,11 @@
 //! stays on screen until the new one is ready, and a job can be cancelled between any two
 //! slices.
 
-use crate::core::Scenario;
-use crate::core::geometry::GearPair;
-use crate::core::modal::Mode;
-use crate::core::pipeline::{SimulatedState, StateRun, dynamics_options, healthy_problem};
-use crate::core::wear::{WearProgress, WearResult, WearSimulation};
+use gearwear_core::Scenario;
+use gearwear_core::dynamics::modal::Mode;
+use gearwear_core::geometry::GearPair;
+use gearwear_core::pipeline::{SimulatedState, StateRun, dynamics_options, healthy_problem};
+use gearwear_core::wear::{WearProgress, WearResult, WearSimulation};
 
 /// Everything the background job produces.
 #[derive(Debug, Clone)]
@@ -61,7 +61,7 @@ struct Pipeline {
 
 impl Pipeline {
     fn new(scenario: &Scenario) -> Result<Self, String> {
-        let (pair, _) = crate::core::validate(scenario).map_err(|e| e.to_string())?;
+        let (pair, _) = gearwear_core::validate(scenario).map_err(|e| e.to_string())?;
         let revs = app_checkpoints(scenario.wear.horizon_revolutions, APP_INTERVALS);
         let sim = WearSimulation::new(&pair, scenario, &revs).map_err(|e| e.to_string())?;
         let (_, healthy) = healthy_problem(scenario).map_err(|e| e.to_string())?;
@@ -72,7 +72,7 @@ impl Pipeline {
             result: None,
             states: Vec::new(),
             current: None,
-            modes: crate::core::modal::modes(&healthy),
+            modes: gearwear_core::dynamics::modal::modes(&healthy),
             wear_event: None,
         })
     }
@@ -83,7 +83,7 @@ impl Pipeline {
             if sim.step().map_err(|e| e.to_string())? {
                 let sim = self.wear.take().expect("present");
                 let mut r = sim.finish();
-                if let Ok((_, w)) = crate::core::validate(&self.scenario) {
+                if let Ok((_, w)) = gearwear_core::validate(&self.scenario) {
                     let mut all = w;
                     all.append(&mut r.warnings);
                     r.warnings = all;

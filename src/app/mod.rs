@@ -12,9 +12,9 @@ pub use views::Channel;
 
 use serde::{Deserialize, Serialize};
 
-use crate::core::scenario::{PRESETS, Scenario};
-use crate::core::wear::WearResult;
-use crate::core::{GearwearError, Problem, ScenarioError, StiffnessReport, stiffness_report};
+use gearwear_core::scenario::{PRESETS, Scenario};
+use gearwear_core::wear::WearResult;
+use gearwear_core::{GearwearError, Problem, ScenarioError, StiffnessReport, stiffness_report};
 use jobs::WearJob;
 
 /// Quiet time after the last control change before a wear run starts [s].
@@ -259,7 +259,7 @@ impl GearwearApp {
             Tab::Stiffness => c.report.as_ref().map(|r| {
                 (
                     format!("{stem}-tvms.csv"),
-                    crate::core::export::tvms_csv(&r.mesh),
+                    gearwear_core::io::export::tvms_csv(&r.mesh),
                 )
             }),
             Tab::Wear => c.wear.as_ref().and_then(|w| {
@@ -268,18 +268,21 @@ impl GearwearApp {
                     .get(sel.min(w.checkpoints.len().saturating_sub(1)))?;
                 Some((
                     format!("{stem}-wear.csv"),
-                    crate::core::export::wear_csv(cp),
+                    gearwear_core::io::export::wear_csv(cp),
                 ))
             }),
             Tab::Dynamics => c.dynamics.as_ref().and_then(|d| {
                 let st = d.states.get(sel.min(d.states.len().saturating_sub(1)))?;
                 Some((
                     format!("{stem}-signals.csv"),
-                    crate::core::export::signals_csv(&st.signals, st.revolutions),
+                    gearwear_core::io::export::signals_csv(&st.signals, st.revolutions),
                 ))
             }),
             Tab::Tsa => match &c.tsa.report {
-                Some(Ok(r)) => Some((format!("{stem}-tsa.csv"), crate::core::export::tsa_csv(r))),
+                Some(Ok(r)) => Some((
+                    format!("{stem}-tsa.csv"),
+                    gearwear_core::io::export::tsa_csv(r),
+                )),
                 _ => None,
             },
         }
@@ -678,7 +681,7 @@ impl GearwearApp {
     }
 }
 
-/// The models gearwear implements and their sources (physics.md §13).
+/// The models gearwear implements and their sources (docs/model.md §13).
 const REFERENCES: &[(&str, &str)] = &[
     (
         "Mesh stiffness, potential energy",

@@ -11,7 +11,7 @@ use base64::Engine as _;
 use base64::engine::general_purpose::URL_SAFE_NO_PAD;
 
 use super::Tab;
-use crate::core::Scenario;
+use gearwear_core::Scenario;
 
 /// Version of the hash format.
 pub const VERSION: u32 = 1;

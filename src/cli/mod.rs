@@ -10,8 +10,8 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 use serde_json::json;
 
-use crate::core::scenario::{PRESETS, Scenario};
-use crate::core::{GearwearError, ScenarioError, StiffnessReport, stiffness_report};
+use gearwear_core::scenario::{PRESETS, Scenario};
+use gearwear_core::{GearwearError, ScenarioError, StiffnessReport, stiffness_report};
 
 /// gearwear: spur-gear dynamics under progressive tooth wear. Without a command it opens
 /// the app.
@@ -341,7 +341,7 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         Command::Wear { input, revs, json } => {
             input.load().map_err(GearwearError::from).and_then(|s| {
                 let revs = parse_revs(&revs)?;
-                let r = crate::core::wear_run(&s, &revs)?;
+                let r = gearwear_core::wear_run(&s, &revs)?;
                 Ok(if json {
                     wear_json(&r)
                 } else {
@@ -358,7 +358,7 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             csv,
         } => input.load().map_err(GearwearError::from).and_then(|s| {
             let revs = parse_revs(&revs)?;
-            let r = crate::core::simulate_sweep(&s, &revs, duration, fs)?;
+            let r = gearwear_core::simulate_sweep(&s, &revs, duration, fs)?;
             if let Some(dir) = &csv {
                 write_csv(dir, &r).map_err(|e| {
                     GearwearError::Scenario(ScenarioError::Parse(format!(
@@ -395,15 +395,15 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             Ok(String::new())
         }),
         Command::Modes { input, json } => input.load().map_err(GearwearError::from).and_then(|s| {
-            let (_, p) = crate::core::pipeline::healthy_problem(&s)?;
-            let m = crate::core::modal::modes(&p);
+            let (_, p) = gearwear_core::pipeline::healthy_problem(&s)?;
+            let m = gearwear_core::dynamics::modal::modes(&p);
             let fm = p.mesh_frequency();
             Ok(if json {
                 let v = json!({
                     "mesh_frequency_hz": fm,
                     "natural_frequencies_hz": m.iter().map(|x| x.frequency_hz).collect::<Vec<_>>(),
                     "modes": m,
-                    "dof_names": crate::core::modal::DOF_NAMES,
+                    "dof_names": gearwear_core::dynamics::modal::DOF_NAMES,
                 });
                 format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default())
             } else {
@@ -431,7 +431,7 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                         i + 1,
                         md.frequency_hz,
                         md.frequency_hz / fm,
-                        crate::core::modal::DOF_NAMES[d]
+                        gearwear_core::dynamics::modal::DOF_NAMES[d]
                     );
                 }
                 t
@@ -464,8 +464,8 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             match bad {
                 Some(msg) => Err(GearwearError::Scenario(ScenarioError::Parse(msg))),
                 None => {
-                    let mu = crate::core::friction::xu2007(
-                        &crate::core::friction::FrictionInput {
+                    let mu = gearwear_core::contact::friction::xu2007(
+                        &gearwear_core::contact::friction::FrictionInput {
                             slide_to_roll: sr,
                             hertz_pressure_pa: ph_gpa * 1e9,
                             entraining_speed: ve,
@@ -504,12 +504,12 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                     .split_once(':')
                     .and_then(|(f, a)| Some((f.trim().parse().ok()?, a.trim().parse().ok()?)))
                     .ok_or_else(|| bad(format!("--tone `{t}`: expected FREQ_HZ:REL_AMPLITUDE")))?;
-                tone_list.push(crate::core::rig::Tone {
+                tone_list.push(gearwear_core::rig::Tone {
                     frequency_hz: f,
                     relative_amplitude: a,
                 });
             }
-            use crate::core::rig::{Channel, Fluctuation, RigSettings, Shaft};
+            use gearwear_core::rig::{Channel, Fluctuation, RigSettings, Shaft};
             let rig = RigSettings {
                 channel: if channel == "pinion" { Channel::PinionY } else { Channel::GearY },
                 shaft: if shaft == "gear" { Shaft::Gear } else { Shaft::Pinion },
@@ -528,7 +528,7 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 seed,
                 ..RigSettings::default()
             };
-            let recs = crate::core::pipeline::rig_sweep(&s, &revs, &rig)?;
+            let recs = gearwear_core::pipeline::rig_sweep(&s, &revs, &rig)?;
             let mut text = String::new();
             for (rv, r) in revs.iter().zip(&recs) {
                 let path = if revs.len() == 1 {
@@ -543,10 +543,10 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                     .map_err(|e| e.to_string())
                     .and_then(|f| {
                         if wav {
-                            crate::core::recording::write_wav(std::io::BufWriter::new(f), &r.recording)
+                            gearwear_core::io::recording::write_wav(std::io::BufWriter::new(f), &r.recording)
                                 .map_err(|e| e.to_string())
                         } else {
-                            crate::core::recording::write_csv(f, &r.recording).map_err(|e| e.to_string())
+                            gearwear_core::io::recording::write_csv(f, &r.recording).map_err(|e| e.to_string())
                         }
                     });
                 res.map_err(|e| bad(format!("cannot write {}: {e}", path.display())))?;
@@ -567,7 +567,7 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             Ok(text)
         }),
         Command::Scenario { input } => input.load().map_err(GearwearError::from).and_then(|s| {
-            crate::core::validate(&s)?;
+            gearwear_core::validate(&s)?;
             Ok(s.to_toml_string())
         }),
         Command::Presets => Ok(PRESETS
@@ -586,7 +586,7 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             .map_err(GearwearError::from)
             .and_then(|s| integrate(&s, time_step, duration, fs, repeats as usize, problem)),
         Command::Timing { repeats, json } => {
-            crate::timing::core_timings(repeats as usize).map(|t| {
+            gearwear_core::timing::core_timings(repeats as usize).map(|t| {
                 if json {
                     serde_json::to_string_pretty(&t).unwrap_or_default() + "\n"
                 } else {
@@ -620,8 +620,8 @@ fn integrate(
     repeats: usize,
     with_problem: bool,
 ) -> Result<String, GearwearError> {
-    use crate::core::dynamics::{DynamicsOptions, simulate};
-    let (_, p) = crate::core::pipeline::healthy_problem(s)?;
+    use gearwear_core::dynamics::{DynamicsOptions, simulate};
+    let (_, p) = gearwear_core::pipeline::healthy_problem(s)?;
     let o = DynamicsOptions {
         time_step: time_step.unwrap_or(s.numerics.time_step),
         output_rate: fs,
@@ -722,11 +722,11 @@ pub struct TsaArgs {
 }
 
 fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
-    use crate::core::recording::{
+    use gearwear_core::io::recording::{
         CsvLayout, PHM09_PULSES_PER_REV, Phm09Channel, read_csv, read_phm09, read_wav,
     };
-    use crate::core::tsa::Interpolation;
-    use crate::core::tsa_report::{TsaSettings, analyse};
+    use gearwear_core::signal::report::{TsaSettings, analyse};
+    use gearwear_core::signal::tsa::Interpolation;
     let bad = GearwearError::Input;
     let input = &a.input;
     let file = std::fs::File::open(input)
@@ -844,7 +844,7 @@ fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
     }
 }
 
-fn simulate_json(r: &crate::core::SimulationReport) -> String {
+fn simulate_json(r: &gearwear_core::SimulationReport) -> String {
     let cps: Vec<_> = r
         .states
         .iter()
@@ -868,7 +868,7 @@ fn simulate_json(r: &crate::core::SimulationReport) -> String {
     format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default())
 }
 
-fn simulate_table(s: &Scenario, r: &crate::core::SimulationReport) -> String {
+fn simulate_table(s: &Scenario, r: &gearwear_core::SimulationReport) -> String {
     use std::fmt::Write as _;
     let mut t = format!(
         "gearwear simulate — {}: mesh frequency {:.2} Hz; natural frequencies {} Hz\n",
@@ -899,24 +899,24 @@ fn simulate_table(s: &Scenario, r: &crate::core::SimulationReport) -> String {
     t
 }
 
-fn write_csv(dir: &std::path::Path, r: &crate::core::SimulationReport) -> std::io::Result<()> {
+fn write_csv(dir: &std::path::Path, r: &gearwear_core::SimulationReport) -> std::io::Result<()> {
     use std::io::Write as _;
     std::fs::create_dir_all(dir)?;
     for (i, st) in r.states.iter().enumerate() {
         let g = &st.signals;
         std::fs::write(
             dir.join(format!("signals_{i:02}.csv")),
-            crate::core::export::signals_csv(g, st.revolutions),
+            gearwear_core::io::export::signals_csv(g, st.revolutions),
         )?;
-        let (fr, a) = crate::core::spectrum::amplitude_spectrum(
+        let (fr, a) = gearwear_core::signal::spectrum::amplitude_spectrum(
             &g.accel_gear_y,
             g.sample_rate_hz,
-            crate::core::spectrum::Window::Hann,
+            gearwear_core::signal::spectrum::Window::Hann,
         );
-        let (_, ap) = crate::core::spectrum::amplitude_spectrum(
+        let (_, ap) = gearwear_core::signal::spectrum::amplitude_spectrum(
             &g.accel_pinion_y,
             g.sample_rate_hz,
-            crate::core::spectrum::Window::Hann,
+            gearwear_core::signal::spectrum::Window::Hann,
         );
         let mut f = std::io::BufWriter::new(std::fs::File::create(
             dir.join(format!("spectrum_{i:02}.csv")),
@@ -939,7 +939,7 @@ fn parse_revs(revs: &[String]) -> Result<Vec<f64>, GearwearError> {
         .enumerate()
         .map(|(i, r)| {
             r.trim().parse::<f64>().map_err(|_| {
-                GearwearError::Wear(crate::core::wear::WearError::BadCheckpoints(format!(
+                GearwearError::Wear(gearwear_core::wear::WearError::BadCheckpoints(format!(
                     "revs[{i}] = `{r}` is not a number"
                 )))
             })
@@ -947,7 +947,7 @@ fn parse_revs(revs: &[String]) -> Result<Vec<f64>, GearwearError> {
         .collect()
 }
 
-fn flank_json(f: &crate::core::wear::FlankDepth) -> serde_json::Value {
+fn flank_json(f: &gearwear_core::wear::FlankDepth) -> serde_json::Value {
     json!({
         "position": f.roll,
         "position_kind": "roll parameter t = tan(pressure angle at the point), root to tip",
@@ -959,7 +959,7 @@ fn flank_json(f: &crate::core::wear::FlankDepth) -> serde_json::Value {
     })
 }
 
-fn wear_json(r: &crate::core::wear::WearResult) -> String {
+fn wear_json(r: &gearwear_core::wear::WearResult) -> String {
     let cps: Vec<_> = r
         .checkpoints
         .iter()
@@ -985,7 +985,7 @@ fn wear_json(r: &crate::core::wear::WearResult) -> String {
     text
 }
 
-fn wear_table(s: &Scenario, r: &crate::core::wear::WearResult) -> String {
+fn wear_table(s: &Scenario, r: &gearwear_core::wear::WearResult) -> String {
     use std::fmt::Write as _;
     let mut t = String::new();
     let _ = writeln!(

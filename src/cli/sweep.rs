@@ -20,7 +20,7 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 use serde_json::json;
 
-use crate::core::{GearwearError, Scenario};
+use gearwear_core::{GearwearError, Scenario};
 
 /// One grid point: its index and the (key, value) edits.
 #[derive(Debug, Clone, PartialEq)]
@@ -155,7 +155,7 @@ fn line(
             return json!({ "index": p.index, "set": set, "error": e.to_string() });
         }
     }
-    match crate::core::simulate_sweep(&s, revs, duration, fs) {
+    match gearwear_core::simulate_sweep(&s, revs, duration, fs) {
         Ok(r) => json!({
             "index": p.index,
             "set": set,
@@ -186,7 +186,7 @@ pub fn run(
     let grid = parse_grid(&text)?;
     let shard = shard.map(parse_shard).transpose()?.unwrap_or((1, 1));
     let revs = grid.revs.clone().unwrap_or_else(|| revs.to_vec());
-    crate::core::validate(base)?;
+    gearwear_core::validate(base)?;
     let pts = points(&grid, shard);
     let bar = indicatif::ProgressBar::new(pts.len() as u64);
     bar.set_style(

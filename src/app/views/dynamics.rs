@@ -7,8 +7,8 @@ use egui_plot::{Bar, BarChart, Corner, Legend, Line, LineStyle, Plot, PlotPoints
 use serde::{Deserialize, Serialize};
 
 use super::super::{Computed, ViewOptions};
-use crate::core::dynamics::DynamicsResult;
-use crate::core::spectrum::{Window, amplitude_spectrum, to_db};
+use gearwear_core::dynamics::DynamicsResult;
+use gearwear_core::signal::spectrum::{Window, amplitude_spectrum, to_db};
 
 /// The second signal plot's quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

@@ -11,7 +11,7 @@ pub use dynamics::Channel;
 use egui::{RichText, Ui};
 
 use super::{Computed, Tab, ViewOptions};
-use crate::core::scenario::Scenario;
+use gearwear_core::scenario::Scenario;
 
 /// One-line summary of what is shown (also read by the UI tests).
 pub(super) fn summary_text(c: &Computed) -> Option<String> {

@@ -3,7 +3,7 @@
 use egui::{Color32, Ui};
 use egui_plot::{Line, LineStyle, Plot, PlotPoints, Points};
 
-use crate::core::StiffnessReport;
+use gearwear_core::StiffnessReport;
 
 pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, size: egui::Vec2) {
     ui.horizontal_wrapped(|ui| {

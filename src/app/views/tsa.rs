@@ -9,13 +9,13 @@ use egui_plot::{Corner, Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine
 use serde::{Deserialize, Serialize};
 
 use super::super::Computed;
-use crate::core::indicators::Na4Baseline;
-use crate::core::recording::{
+use gearwear_core::io::recording::{
     CsvLayout, PHM09_PULSES_PER_REV, Phm09Channel, Recording, read_csv, read_phm09, read_wav,
 };
-use crate::core::rig::{Fluctuation, RigSettings, Shaft, record};
-use crate::core::tsa::Interpolation;
-use crate::core::tsa_report::{TsaReport, TsaSettings, analyse, noise_floor_vs_m};
+use gearwear_core::rig::{Fluctuation, RigSettings, Shaft, record};
+use gearwear_core::signal::indicators::Na4Baseline;
+use gearwear_core::signal::report::{TsaReport, TsaSettings, analyse, noise_floor_vs_m};
+use gearwear_core::signal::tsa::Interpolation;
 
 const COLOURS: [Color32; 3] = [
     Color32::from_rgb(0x3a, 0x8e, 0xe6),
@@ -117,7 +117,7 @@ pub type PendingFiles = std::sync::Arc<std::sync::Mutex<Vec<(String, Result<Vec<
 struct CacheKey {
     options: TsaOptions,
     checkpoint: usize,
-    scenario: Option<crate::core::Scenario>,
+    scenario: Option<gearwear_core::Scenario>,
     /// The recording's bytes, compared by identity (a new file is a new allocation).
     file: Option<std::sync::Arc<Vec<u8>>>,
 }

@@ -5,13 +5,13 @@ use egui::{Color32, Ui};
 use egui_plot::{Corner, FilledArea, HLine, Legend, Line, LineStyle, Plot, PlotPoints, Span};
 
 use super::super::{TvmsMode, ViewOptions};
-use crate::core::StiffnessReport;
+use gearwear_core::StiffnessReport;
 
 /// One stacked layer: name, colour, and its compliance [m/N] of a pair.
 type Layer = (
     &'static str,
     Color32,
-    fn(&crate::core::tvms::PairCompliance) -> f64,
+    fn(&gearwear_core::stiffness::PairCompliance) -> f64,
 );
 
 const ZONE: Color32 = Color32::from_rgba_premultiplied(0x40, 0x40, 0x90, 0x48);

@@ -6,9 +6,9 @@ use egui::{Color32, RichText, Ui};
 use egui_plot::{Corner, Legend, Line, LineStyle, Plot, PlotPoints, VLine};
 
 use super::super::{Computed, ViewOptions};
-use crate::core::StiffnessReport;
-use crate::core::geometry::GearGeometry;
-use crate::core::wear::{FlankDepth, WearCheckpoint};
+use gearwear_core::StiffnessReport;
+use gearwear_core::geometry::GearGeometry;
+use gearwear_core::wear::{FlankDepth, WearCheckpoint};
 
 const PINION: Color32 = Color32::from_rgb(0x3a, 0x8e, 0xe6);
 const GEAR: Color32 = Color32::from_rgb(0xe6, 0x8a, 0x3a);
@@ -295,7 +295,7 @@ fn tvms_plot(ui: &mut Ui, healthy: &WearCheckpoint, cp: &WearCheckpoint, height:
 
 fn te_plot(ui: &mut Ui, healthy: &WearCheckpoint, cp: &WearCheckpoint, height: f32) {
     let t = healthy.contact.period_rad.to_degrees();
-    let series = |c: &crate::core::contact::ContactAnalysis| -> Vec<[f64; 2]> {
+    let series = |c: &gearwear_core::contact::ContactAnalysis| -> Vec<[f64; 2]> {
         (0..2)
             .flat_map(|p| {
                 c.angle_rad

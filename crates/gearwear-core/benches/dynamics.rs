@@ -1,0 +1,45 @@
+//! 1 s of simulated time at default settings (target < 100 ms, one thread) and a
+//! 5-checkpoint sweep with spectra (target < 1 s on 2 cores); FFT/harmonic extraction.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use gearwear_core::dynamics::{DynamicsOptions, simulate};
+use gearwear_core::pipeline::healthy_problem;
+use gearwear_core::scenario::Scenario;
+use gearwear_core::signal::spectrum::{Window, amplitude_spectrum, mesh_harmonics};
+use std::hint::black_box;
+
+fn dynamics(c: &mut Criterion) {
+    let s = Scenario::default();
+    let (_, p) = healthy_problem(&s).unwrap();
+    let o = gearwear_core::timing::one_second(&s);
+    c.bench_function("dynamics_1s_default", |b| {
+        b.iter(|| simulate(black_box(&p), &o).unwrap())
+    });
+    let no_split = DynamicsOptions {
+        split_at_events: false,
+        ..o
+    };
+    c.bench_function("dynamics_1s_without_step_split", |b| {
+        b.iter(|| simulate(black_box(&p), &no_split).unwrap())
+    });
+    let r = simulate(&p, &o).unwrap();
+    c.bench_function("spectrum_hann_20k_samples", |b| {
+        b.iter(|| amplitude_spectrum(black_box(&r.accel_gear_y), r.sample_rate_hz, Window::Hann))
+    });
+    c.bench_function("mesh_harmonics_1s", |b| {
+        b.iter(|| mesh_harmonics(black_box(&r.accel_gear_y), &r.pinion_angle_rad, 19, 1024, 5))
+    });
+    c.bench_function("sweep_5_checkpoints_default", |b| {
+        b.iter(|| {
+            gearwear_core::simulate_sweep(black_box(&s), &[0.0, 5e5, 1e6, 2e6, 3e6], None, None)
+                .unwrap()
+        })
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(10);
+    targets = dynamics
+}
+criterion_main!(benches);

@@ -1,0 +1,243 @@
+//! Quasi-static contact analysis along the line of action (docs/model.md §4, §5.1–5.2).
+//!
+//! For each mesh position the pairs in contact share the normal load through their stiffnesses
+//! and their profile deviations e_j (wear of both flanks at the contact points, measured along
+//! the line of action — the flank normal of an involute at its contact point):
+//!
+//! F_j = k_j · max(δ − e_j, 0),  Σ F_j = F
+//!
+//! solved exactly for the mesh deflection δ (static transmission error) by adding pairs in
+//! order of increasing deviation (at most one pass over the pairs: no iteration limit needed).
+//! Per pair: Hertz line contact with the effective modulus E* (1/E* = (1−ν²)/E + (1−ν²)/E),
+//! radii of curvature R1 = r_b1 t1 and R2 = r_b2 t2, rolling speeds U = ω R, slide-to-roll ratio
+//! SR = 2(U1 − U2)/(U1 + U2), entraining speed V_e = (U1 + U2)/2, and the sliding distance of
+//! each flank point while it crosses the contact band (single-point observation):
+//! S1 = 2 a_h |U1 − U2|/U1, S2 = 2 a_h |U2 − U1|/U2.
+//!
+//! Radii of curvature and speeds are those of the unworn involute (the wear depths, tens of µm,
+//! change them by well under 1 %).
+
+use crate::geometry::{FlankWear, GearPair};
+use crate::scenario::MaterialParams;
+use crate::stiffness::ToothModel;
+
+/// Effective modulus of two gears of the same material, E* = E / (2(1 − ν²)) [Pa].
+pub fn effective_modulus(youngs: f64, poisson: f64) -> f64 {
+    youngs / (2.0 * (1.0 - poisson * poisson))
+}
+
+/// Hertz line contact: half-width a_h = √(4 F R′/(π W E*)) [m] and peak pressure
+/// p_max = 2F/(π a_h W) [Pa] for load `force` F [N], equivalent radius `r_eq` R′ [m], width W
+/// [m] and effective modulus E* [Pa] (docs/model.md §5.1). Zero load gives (0, 0).
+pub fn hertz_line_contact(force: f64, r_eq: f64, width: f64, e_star: f64) -> (f64, f64) {
+    if force <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let a = (4.0 * force * r_eq / (std::f64::consts::PI * width * e_star)).sqrt();
+    (a, 2.0 * force / (std::f64::consts::PI * a * width))
+}
+
+/// Load and kinematics of one tooth pair at one position of its engagement.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct PairContact {
+    /// Pinion angle from the pair's start of contact θ [rad].
+    pub angle_rad: f64,
+    /// Pinion roll parameter t1 [-].
+    pub roll_pinion: f64,
+    /// Gear roll parameter t2 [-].
+    pub roll_gear: f64,
+    /// Pair stiffness k_j of the (worn) teeth [N/m].
+    pub stiffness_n_per_m: f64,
+    /// Profile deviation e_j = h_pinion(t1) + h_gear(t2) [m].
+    pub deviation_m: f64,
+    /// Normal load carried F_j [N].
+    pub force_n: f64,
+    /// Hertz half-width a_h [m].
+    pub half_width_m: f64,
+    /// Peak Hertz pressure p_max [Pa].
+    pub p_max_pa: f64,
+    /// Radius of curvature of the pinion flank R1 [m].
+    pub radius_pinion_m: f64,
+    /// Radius of curvature of the gear flank R2 [m].
+    pub radius_gear_m: f64,
+    /// Rolling speed of the pinion surface U1 [m/s].
+    pub rolling_speed_pinion: f64,
+    /// Rolling speed of the gear surface U2 [m/s].
+    pub rolling_speed_gear: f64,
+    /// Slide-to-roll ratio SR = 2(U1 − U2)/(U1 + U2) [-].
+    pub slide_to_roll: f64,
+    /// Entraining speed V_e = (U1 + U2)/2 [m/s].
+    pub entraining_speed: f64,
+    /// Sliding distance seen by the pinion flank point per pass S1 [m].
+    pub sliding_pinion_m: f64,
+    /// Sliding distance seen by the gear flank point per pass S2 [m].
+    pub sliding_gear_m: f64,
+}
+
+/// The operating point of a quasi-static analysis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OperatingPoint {
+    /// Total normal load along the line of action F = T_p / r_b1 [N].
+    pub normal_force: f64,
+    /// Pinion angular speed ω1 [rad/s].
+    pub pinion_speed: f64,
+}
+
+/// Quasi-static contact over one mesh period.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ContactAnalysis {
+    /// One pair over its whole engagement, on the grid θ_j = j·T/N; at mesh position i the
+    /// pairs in contact are the entries j = i, i + N, i + 2N, …
+    pub engagement: Vec<PairContact>,
+    /// Mesh positions θ_i = i·T/N [rad].
+    pub angle_rad: Vec<f64>,
+    /// Static transmission error (mesh deflection along the line of action) δ(θ_i) [m].
+    pub transmission_error_m: Vec<f64>,
+    /// Loaded mesh stiffness F/δ [N/m].
+    pub loaded_stiffness_n_per_m: Vec<f64>,
+    /// Pairs carrying load at θ_i [-].
+    pub loaded_pairs: Vec<u8>,
+    /// Pairs geometrically in contact at θ_i (with or without load) [-].
+    pub pairs_in_contact: Vec<u8>,
+    /// Mesh positions per period N [-].
+    pub points: usize,
+    /// Mesh period T [rad].
+    pub period_rad: f64,
+    /// Total normal load F [N].
+    pub normal_force: f64,
+}
+
+/// Solves F_j = k_j max(δ − e_j, 0), Σ F_j = F for δ, with `pairs` = (k_j, e_j) (reordered
+/// in place by increasing deviation). Returns δ [m]; `force` must be > 0 and every k_j > 0.
+pub fn solve_load_sharing(pairs: &mut [(f64, f64)], force: f64) -> f64 {
+    pairs.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let (mut sk, mut ske) = (0.0, 0.0);
+    let mut delta = f64::INFINITY;
+    for rank in 0..pairs.len() {
+        let (k, e) = pairs[rank];
+        sk += k;
+        ske += k * e;
+        delta = (force + ske) / sk;
+        // the next pair is reached only if the deflection exceeds its deviation
+        if pairs.get(rank + 1).is_none_or(|next| delta <= next.1) {
+            break;
+        }
+    }
+    delta
+}
+
+/// Runs the quasi-static analysis over one mesh period at `points` positions.
+///
+/// `pinion` and `gear` are the stiffness models of the (worn) teeth, `wear_*` the flank wear
+/// that gives the profile deviations.
+#[allow(clippy::too_many_arguments)]
+pub fn analyse_contact(
+    pair: &GearPair,
+    material: &MaterialParams,
+    pinion: &ToothModel,
+    gear: &ToothModel,
+    wear_pinion: &FlankWear,
+    wear_gear: &FlankWear,
+    op: &OperatingPoint,
+    points: usize,
+) -> ContactAnalysis {
+    let n = points.max(2);
+    let period = pair.mesh_period();
+    let dtheta = period / n as f64;
+    let j_len = ((pair.contact_ratio * n as f64).ceil() as usize).max(1);
+    let kh = crate::stiffness::hertz_stiffness(
+        material.youngs_modulus,
+        material.poisson_ratio,
+        pair.face_width,
+    );
+    let e_star = effective_modulus(material.youngs_modulus, material.poisson_ratio);
+    let w1 = op.pinion_speed;
+    let w2 = w1 * f64::from(pair.pinion.teeth) / f64::from(pair.gear.teeth);
+    let (rb1, rb2) = (pair.pinion.base_radius, pair.gear.base_radius);
+    let mut eng: Vec<PairContact> = (0..j_len)
+        .map(|j| {
+            let theta = j as f64 * dtheta;
+            let (t1, t2) = pair.rolls_at(theta);
+            let c = 1.0 / kh + pinion.compliance(t1).total() + gear.compliance(t2).total();
+            let (r1, r2) = (rb1 * t1, rb2 * t2);
+            let (u1, u2) = (w1 * r1, w2 * r2);
+            PairContact {
+                angle_rad: theta,
+                roll_pinion: t1,
+                roll_gear: t2,
+                stiffness_n_per_m: 1.0 / c,
+                deviation_m: wear_pinion.depth_at(t1) + wear_gear.depth_at(t2),
+                radius_pinion_m: r1,
+                radius_gear_m: r2,
+                rolling_speed_pinion: u1,
+                rolling_speed_gear: u2,
+                slide_to_roll: 2.0 * (u1 - u2) / (u1 + u2),
+                entraining_speed: 0.5 * (u1 + u2),
+                ..PairContact::default()
+            }
+        })
+        .collect();
+    let mut te = vec![0.0; n];
+    let mut kl = vec![0.0; n];
+    let mut loaded = vec![0u8; n];
+    let mut in_contact = vec![0u8; n];
+    let mut buf: Vec<(f64, f64)> = Vec::with_capacity(4);
+    for i in 0..n {
+        buf.clear();
+        let mut j = i;
+        while j < j_len {
+            buf.push((eng[j].stiffness_n_per_m, eng[j].deviation_m));
+            j += n;
+        }
+        let delta = solve_load_sharing(&mut buf, op.normal_force);
+        te[i] = delta;
+        kl[i] = op.normal_force / delta;
+        let mut j = i;
+        while j < j_len {
+            in_contact[i] += 1;
+            let c = &mut eng[j];
+            c.force_n = (c.stiffness_n_per_m * (delta - c.deviation_m)).max(0.0);
+            if c.force_n > 0.0 {
+                loaded[i] += 1;
+            }
+            let r_eq = c.radius_pinion_m * c.radius_gear_m / (c.radius_pinion_m + c.radius_gear_m);
+            let (a, p) = hertz_line_contact(c.force_n, r_eq, pair.face_width, e_star);
+            c.half_width_m = a;
+            c.p_max_pa = p;
+            let slip = (c.rolling_speed_pinion - c.rolling_speed_gear).abs();
+            c.sliding_pinion_m = 2.0 * a * slip / c.rolling_speed_pinion;
+            c.sliding_gear_m = 2.0 * a * slip / c.rolling_speed_gear;
+            j += n;
+        }
+    }
+    ContactAnalysis {
+        engagement: eng,
+        angle_rad: (0..n).map(|i| i as f64 * dtheta).collect(),
+        transmission_error_m: te,
+        loaded_stiffness_n_per_m: kl,
+        loaded_pairs: loaded,
+        pairs_in_contact: in_contact,
+        points: n,
+        period_rad: period,
+        normal_force: op.normal_force,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn load_sharing_without_and_with_deviation() {
+        // equal deviations: F_j ∝ k_j
+        let d = solve_load_sharing(&mut [(2e8, 0.0), (1e8, 0.0)], 3000.0);
+        assert!((d - 1e-5).abs() < 1e-18);
+        // a deviation larger than the deflection: that pair carries nothing
+        let d = solve_load_sharing(&mut [(2e8, 0.0), (1e8, 50e-6)], 3000.0);
+        assert!((d - 1.5e-5).abs() < 1e-18);
+        // a small deviation: both carry, F = Σ k_j(δ − e_j)
+        let d = solve_load_sharing(&mut [(2e8, 0.0), (1e8, 3e-6)], 3000.0);
+        let f = 2e8 * d + 1e8 * (d - 3e-6);
+        assert!((f - 3000.0).abs() < 1e-9 && d > 3e-6);
+    }
+}

@@ -1,0 +1,540 @@
+//! Involute spur-gear geometry (docs/model.md §2): radii, line of action, contact ratio, flank
+//! points by roll parameter, tooth outlines for drawing and the worn tooth profile (§3.7).
+//!
+//! Tooth coordinates: origin at the gear centre, `y` along the tooth centreline (outward),
+//! `x` perpendicular to it; a flank point is `(X, Y)` = (half-thickness, height) [m].
+
+use std::f64::consts::PI;
+
+use crate::error::{Problem, Warning};
+use crate::scenario::GearParams;
+
+/// Involute function inv φ = tan φ − φ [rad].
+pub fn involute(phi: f64) -> f64 {
+    phi.tan() - phi
+}
+
+/// One gear of the pair, rack-generated, without profile shift.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearGeometry {
+    /// Number of teeth z [-].
+    pub teeth: u32,
+    /// Module m [m].
+    pub module: f64,
+    /// Pressure angle α0 [rad].
+    pub pressure_angle: f64,
+    /// Pitch radius r_p = m z/2 [m].
+    pub pitch_radius: f64,
+    /// Base radius r_b = r_p cos α0 [m].
+    pub base_radius: f64,
+    /// Tip radius r_a = r_p + ha*·m [m].
+    pub tip_radius: f64,
+    /// Root radius r_f = r_p − (ha* + c*)·m [m].
+    pub root_radius: f64,
+    /// Bore (rim inner) radius r_int [m].
+    pub bore_radius: f64,
+    /// Half tooth angle on the base circle α2 = π/(2z) + inv α0 [rad].
+    pub half_base_angle: f64,
+    /// Half angle of the tooth at the root circle θ_f (Sainsot, rack-generated; docs/model.md §3.5) [rad].
+    pub root_half_angle: f64,
+    /// Depth of the straight flank of the generating rack below its reference line, in modules:
+    /// hc* − ρ*(1 − sin α0) [-].
+    pub rack_straight_depth: f64,
+}
+
+impl GearGeometry {
+    /// Builds one gear from its tooth count and the shared rack parameters.
+    pub fn new(teeth: u32, p: &GearParams) -> Self {
+        let z = f64::from(teeth);
+        let m = p.module;
+        let a0 = p.pressure_angle_deg.to_radians();
+        let r_p = 0.5 * m * z;
+        let hc = p.addendum_coeff + p.clearance_coeff;
+        let rho = p.rack_tip_radius_coeff;
+        Self {
+            teeth,
+            module: m,
+            pressure_angle: a0,
+            pitch_radius: r_p,
+            base_radius: r_p * a0.cos(),
+            tip_radius: r_p + p.addendum_coeff * m,
+            root_radius: r_p - hc * m,
+            bore_radius: 0.0,
+            half_base_angle: PI / (2.0 * z) + involute(a0),
+            // θ_f = [π/2 + 2 tan α0 (hc* − ρ*) + 2 ρ*/cos α0] / z   (docs/model.md §3.5)
+            root_half_angle: (PI / 2.0 + 2.0 * a0.tan() * (hc - rho) + 2.0 * rho / a0.cos()) / z,
+            rack_straight_depth: hc - rho * (1.0 - a0.sin()),
+        }
+    }
+
+    /// Radius of the flank point with roll parameter t: r = r_b √(1 + t²) [m].
+    pub fn radius_at_roll(&self, t: f64) -> f64 {
+        self.base_radius * (1.0 + t * t).sqrt()
+    }
+
+    /// Roll parameter of the flank point at radius r ≥ r_b: t = √((r/r_b)² − 1) [-].
+    pub fn roll_at_radius(&self, r: f64) -> f64 {
+        ((r / self.base_radius).powi(2) - 1.0).max(0.0).sqrt()
+    }
+
+    /// Roll parameter at the tip circle [-].
+    pub fn tip_roll(&self) -> f64 {
+        self.roll_at_radius(self.tip_radius)
+    }
+
+    /// Roll parameter of the lowest involute point of the beam model: 0 (base circle) when
+    /// r_f < r_b, else the point on the root circle (docs/model.md §3.3–3.4) [-].
+    pub fn lowest_involute_roll(&self) -> f64 {
+        if self.root_radius < self.base_radius {
+            0.0
+        } else {
+            self.roll_at_radius(self.root_radius)
+        }
+    }
+
+    /// Flank point `(X, Y)` [m] at roll parameter t (docs/model.md §2):
+    /// β = α2 − (t − arctan t), X = r sin β, Y = r cos β.
+    pub fn flank_point(&self, t: f64) -> (f64, f64) {
+        self.flank_point_and_normal(t).0
+    }
+
+    /// Flank point `(X, Y)` [m] and `(sin ψ, cos ψ)` of the normal angle ψ = t − α2 at roll
+    /// parameter t: the polar form of [`GearGeometry::flank_point`] with r = r_b √(1 + t²) and
+    /// cos(arctan t) = 1/√(1 + t²) expanded, X = r_b (t cos ψ − sin ψ), Y = r_b (cos ψ + t sin ψ)
+    /// — one `sin_cos` instead of `atan`, `sin`, `cos` and a square root (the same point to
+    /// rounding).
+    #[inline]
+    pub fn flank_point_and_normal(&self, t: f64) -> ((f64, f64), (f64, f64)) {
+        let rb = self.base_radius;
+        let (s, c) = self.normal_angle(t).sin_cos();
+        ((rb * (t * c - s), rb * (c + t * s)), (s, c))
+    }
+
+    /// Angle ψ between the flank normal at roll t and the direction perpendicular to the tooth
+    /// centreline; equal to the Tian load angle α1 = t − α2 when the point is in contact [rad].
+    pub fn normal_angle(&self, t: f64) -> f64 {
+        t - self.half_base_angle
+    }
+
+    /// Half angle of the tooth at the tip circle, α2 − inv φ_a [rad]; ≤ 0 means a pointed tooth.
+    pub fn tip_half_angle(&self) -> f64 {
+        self.half_base_angle - (self.tip_roll() - self.tip_roll().atan())
+    }
+
+    /// Sliced tooth profile from the root of the beam model to the tip, with the flank moved
+    /// inward by `wear` (docs/model.md §3.7: X_worn(y) = X(y) − h/cos ψ at the same height).
+    ///
+    /// `slices` is the number of involute slices; the straight block below the base circle
+    /// (r_f < r_b, §3.3) gets `slices/10` more (at least 8).
+    pub fn tooth_profile(&self, slices: usize, wear: &FlankWear) -> ToothProfile {
+        let slices = slices.max(4);
+        let mut height = Vec::with_capacity(slices + slices / 10 + 10);
+        let mut half = Vec::with_capacity(height.capacity());
+        let mut roll = Vec::with_capacity(height.capacity());
+        let t_low = self.lowest_involute_roll();
+        let root_height;
+        if self.root_radius < self.base_radius {
+            // Block of constant half-thickness X_b = r_b sin α2 from y = r_f cos α3 to r_b cos α2.
+            let xb = self.base_radius * self.half_base_angle.sin();
+            let a3 = (xb / self.root_radius).min(1.0).asin();
+            let y0 = self.root_radius * a3.cos();
+            let y1 = self.base_radius * self.half_base_angle.cos();
+            root_height = y0;
+            let nb = (slices / 10).max(8);
+            for i in 0..nb {
+                height.push(y0 + (y1 - y0) * i as f64 / nb as f64);
+                half.push(xb);
+                roll.push(0.0);
+            }
+        } else {
+            root_height = self.flank_point(t_low).1;
+        }
+        let t_tip = self.tip_roll();
+        for i in 0..=slices {
+            let t = t_low + (t_tip - t_low) * i as f64 / slices as f64;
+            let ((x, y), (_, cos_psi)) = self.flank_point_and_normal(t);
+            let h = wear.depth_at(t);
+            height.push(y);
+            half.push(x - h / cos_psi);
+            roll.push(t);
+        }
+        ToothProfile {
+            height_m: height,
+            half_thickness_m: half,
+            roll,
+            root_height_m: root_height,
+        }
+    }
+
+    /// Closed outline of one tooth with its root, centred on the +y axis, from the left root
+    /// circle to the right root circle, as points `[x, y]` [m]. With `wear`, each involute
+    /// point moves along the inward normal by `exaggeration`·h.
+    pub fn tooth_outline(&self, n_flank: usize, wear: Option<(&FlankWear, f64)>) -> Vec<[f64; 2]> {
+        let n_flank = n_flank.max(4);
+        let t_low = self.lowest_involute_roll();
+        let t_tip = self.tip_roll();
+        let mut right = Vec::with_capacity(n_flank + 2);
+        // radial line (stand-in for the fillet) from the root circle up to the base circle
+        if self.root_radius < self.base_radius {
+            let g = self.half_base_angle;
+            right.push([self.root_radius * g.sin(), self.root_radius * g.cos()]);
+        }
+        for i in 0..=n_flank {
+            let t = t_low + (t_tip - t_low) * i as f64 / n_flank as f64;
+            let ((mut x, mut y), (sin_psi, cos_psi)) = self.flank_point_and_normal(t);
+            if let Some((w, f)) = wear {
+                let h = f * w.depth_at(t);
+                x -= h * cos_psi;
+                y -= h * sin_psi;
+            }
+            right.push([x, y]);
+        }
+        let mut out: Vec<[f64; 2]> = right.iter().map(|p| [-p[0], p[1]]).collect();
+        // tip land
+        let last = right[right.len() - 1];
+        let left_tip = [-last[0], last[1]];
+        let g_tip = left_tip[0].atan2(left_tip[1]);
+        let r_tip = (last[0] * last[0] + last[1] * last[1]).sqrt();
+        for i in 1..8 {
+            let g = g_tip * (1.0 - 2.0 * i as f64 / 8.0);
+            out.push([r_tip * g.sin(), r_tip * g.cos()]);
+        }
+        out.extend(right.iter().rev());
+        out
+    }
+
+    /// Whole gear outline (all teeth and root arcs), centre `centre`, rotated by `rotation`
+    /// (counter-clockwise, rad) from the position with tooth 0 on the +y axis, as `[x, y]` [m].
+    pub fn gear_outline(&self, n_flank: usize, centre: [f64; 2], rotation: f64) -> Vec<[f64; 2]> {
+        let tooth = self.tooth_outline(n_flank, None);
+        let z = self.teeth as usize;
+        let pitch = 2.0 * PI / self.teeth as f64;
+        let mut pts = Vec::with_capacity(z * (tooth.len() + 6) + 1);
+        for k in 0..z {
+            let rot = rotation - pitch * k as f64;
+            pts.extend(tooth.iter().map(|p| rotate(*p, rot, centre)));
+            // root arc to the next tooth (clockwise in the tooth frame)
+            let end = tooth[tooth.len() - 1];
+            let g0 = end[0].atan2(end[1]);
+            let g1 = pitch - g0;
+            for i in 1..6 {
+                let g = g0 + (g1 - g0) * i as f64 / 6.0;
+                let p = [self.root_radius * g.sin(), self.root_radius * g.cos()];
+                pts.push(rotate(p, rot, centre));
+            }
+        }
+        if let Some(first) = pts.first().copied() {
+            pts.push(first);
+        }
+        pts
+    }
+}
+
+fn rotate(p: [f64; 2], angle: f64, centre: [f64; 2]) -> [f64; 2] {
+    let (s, c) = angle.sin_cos();
+    [
+        centre[0] + c * p[0] - s * p[1],
+        centre[1] + s * p[0] + c * p[1],
+    ]
+}
+
+/// Wear depth along a flank, measured along the flank normal, as a piecewise-linear function
+/// of the roll parameter; zero outside the given points.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct FlankWear {
+    /// Roll parameters t of the points, increasing [-].
+    pub roll: Vec<f64>,
+    /// Wear depth h at each point [m].
+    pub depth_m: Vec<f64>,
+}
+
+impl FlankWear {
+    /// No wear.
+    pub fn none() -> Self {
+        Self::default()
+    }
+
+    /// Uniform depth `h` [m] over the roll range `[t0, t1]`.
+    pub fn uniform(t0: f64, t1: f64, h: f64) -> Self {
+        Self {
+            roll: vec![t0, t1],
+            depth_m: vec![h, h],
+        }
+    }
+
+    /// Depth at roll t by linear interpolation; 0 outside the table [m].
+    pub fn depth_at(&self, t: f64) -> f64 {
+        let r = &self.roll;
+        if r.len() < 2 || !(t >= r[0] && t <= r[r.len() - 1]) {
+            return 0.0;
+        }
+        let i = interval_index(r, t);
+        let (t0, t1) = (r[i - 1], r[i]);
+        let w = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+        self.depth_m[i - 1] + w * (self.depth_m[i] - self.depth_m[i - 1])
+    }
+
+    /// Largest depth [m].
+    pub fn max_depth(&self) -> f64 {
+        self.depth_m.iter().copied().fold(0.0, f64::max)
+    }
+}
+
+/// Index i in [1, n − 1] with r[i − 1] ≤ t < r[i] (the last interval for t = r[n − 1]) in the
+/// increasing table `r` (n ≥ 2, r[0] ≤ t ≤ r[n − 1]): the same index as a binary search,
+/// found from the position t would have on a uniform grid — the wear tables are uniform in
+/// the roll parameter, so that guess is right or one off — with a binary search when a few
+/// steps from the guess do not reach it.
+#[inline]
+fn interval_index(r: &[f64], t: f64) -> usize {
+    let n = r.len();
+    let span = r[n - 1] - r[0];
+    let mut i = if span > 0.0 {
+        (((t - r[0]) / span * (n - 1) as f64) as usize + 1).clamp(1, n - 1)
+    } else {
+        n - 1
+    };
+    for _ in 0..4 {
+        if i > 1 && r[i - 1] > t {
+            i -= 1;
+        } else if i < n - 1 && r[i] <= t {
+            i += 1;
+        } else {
+            return i;
+        }
+    }
+    r.partition_point(|&x| x <= t).clamp(1, n - 1)
+}
+
+/// A tooth sliced along its height: the input of the potential-energy integrals.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ToothProfile {
+    /// Heights y of the slice boundaries along the centreline, increasing [m].
+    pub height_m: Vec<f64>,
+    /// Half-thickness X(y) at each height (worn if wear was given) [m].
+    pub half_thickness_m: Vec<f64>,
+    /// Roll parameter of the healthy flank point at each node (0 in the block below r_b) [-].
+    pub roll: Vec<f64>,
+    /// Height where the beam is clamped (start of the block or of the involute) [m].
+    pub root_height_m: f64,
+}
+
+/// Points along the line of action, as distances from N1 (tangency with the pinion base
+/// circle) toward N2 [m].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct LineOfAction {
+    /// N1N2 = a sin α0 [m].
+    pub n1n2: f64,
+    /// Start of contact A (pinion root, gear tip) [m].
+    pub start: f64,
+    /// Lowest point of single contact on the pinion, B = D − p_b [m].
+    pub single_start: f64,
+    /// Pitch point P [m].
+    pub pitch: f64,
+    /// Highest point of single contact on the pinion, C = A + p_b [m].
+    pub single_end: f64,
+    /// End of contact D (pinion tip) [m].
+    pub end: f64,
+    /// Base pitch p_b = π m cos α0 [m].
+    pub base_pitch: f64,
+}
+
+/// The meshing pair.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearPair {
+    /// Driving gear.
+    pub pinion: GearGeometry,
+    /// Driven gear.
+    pub gear: GearGeometry,
+    /// Centre distance a = r_p1 + r_p2 [m].
+    pub centre_distance: f64,
+    /// Face width W [m].
+    pub face_width: f64,
+    /// Line-of-action points.
+    pub loa: LineOfAction,
+    /// Transverse contact ratio ε [-] (docs/model.md §2).
+    pub contact_ratio: f64,
+}
+
+impl GearPair {
+    /// Builds the pair. Does not validate: see [`GearPair::problems`].
+    pub fn new(p: &GearParams) -> Self {
+        let mut pinion = GearGeometry::new(p.teeth_pinion, p);
+        let mut gear = GearGeometry::new(p.teeth_gear, p);
+        pinion.bore_radius = p.bore_radius_pinion;
+        gear.bore_radius = p.bore_radius_gear;
+        let a = pinion.pitch_radius + gear.pitch_radius;
+        let a0 = pinion.pressure_angle;
+        let n1n2 = a * a0.sin();
+        let start = n1n2 - (gear.tip_radius.powi(2) - gear.base_radius.powi(2)).sqrt();
+        let end = (pinion.tip_radius.powi(2) - pinion.base_radius.powi(2)).sqrt();
+        let pb = PI * p.module * a0.cos();
+        let loa = LineOfAction {
+            n1n2,
+            start,
+            single_start: end - pb,
+            pitch: pinion.pitch_radius * a0.sin(),
+            single_end: start + pb,
+            end,
+            base_pitch: pb,
+        };
+        Self {
+            pinion,
+            gear,
+            centre_distance: a,
+            face_width: p.face_width,
+            loa,
+            // ε = [√(r_a1²−r_b1²) + √(r_a2²−r_b2²) − a sin α0] / (π m cos α0)
+            contact_ratio: (end - start) / pb,
+        }
+    }
+
+    /// Contact ratio from the textbook formula of docs/model.md §2, written out independently of
+    /// the line-of-action points (used to cross-check them).
+    pub fn contact_ratio_formula(p: &GearParams) -> f64 {
+        let m = p.module;
+        let a0 = p.pressure_angle_deg.to_radians();
+        let (z1, z2) = (f64::from(p.teeth_pinion), f64::from(p.teeth_gear));
+        let (ra1, ra2) = (
+            m * z1 / 2.0 + p.addendum_coeff * m,
+            m * z2 / 2.0 + p.addendum_coeff * m,
+        );
+        let (rb1, rb2) = (m * z1 / 2.0 * a0.cos(), m * z2 / 2.0 * a0.cos());
+        let a = m * (z1 + z2) / 2.0;
+        ((ra1 * ra1 - rb1 * rb1).sqrt() + (ra2 * ra2 - rb2 * rb2).sqrt() - a * a0.sin())
+            / (PI * m * a0.cos())
+    }
+
+    /// Pinion mesh period 2π/z1 [rad].
+    pub fn mesh_period(&self) -> f64 {
+        2.0 * PI / f64::from(self.pinion.teeth)
+    }
+
+    /// Roll parameters (pinion t1, gear t2) of a pair after pinion rotation θ [rad] from its
+    /// start of contact: t1 = t1A + θ, t2 = t2A − θ z1/z2 (docs/model.md §2).
+    pub fn rolls_at(&self, theta: f64) -> (f64, f64) {
+        let s = self.loa.start + self.pinion.base_radius * theta;
+        (
+            s / self.pinion.base_radius,
+            (self.loa.n1n2 - s) / self.gear.base_radius,
+        )
+    }
+
+    /// Geometric rules: undercut, involute interference, contact ratio, bore, pointed teeth.
+    /// Returns hard problems and soft warnings. Assumes the plain range checks passed.
+    pub fn problems(&self) -> (Vec<Problem>, Vec<Warning>) {
+        let mut p = Vec::new();
+        let mut w = Vec::new();
+        for (g, key, bore_key) in [
+            (&self.pinion, "gear.teeth_pinion", "gear.bore_radius_pinion"),
+            (&self.gear, "gear.teeth_gear", "gear.bore_radius_gear"),
+        ] {
+            let z = f64::from(g.teeth);
+            let s2 = g.pressure_angle.sin().powi(2);
+            // Undercut: the rack's straight flank reaches below the interference point when
+            // z sin²α0 / 2 < h_lin (h_lin in modules). Allowed intrusion: 1 % of a module
+            // (the 17-tooth 20° gear, intrusion 0.5 %, is the usual accepted minimum).
+            let intrusion = g.rack_straight_depth - z * s2 / 2.0;
+            let z_limit = 2.0 * (g.rack_straight_depth - 0.01) / s2;
+            if intrusion > 0.01 {
+                p.push(Problem::new(
+                    key,
+                    z,
+                    &format!(
+                        "≥ {:.1} teeth to avoid undercut at this pressure angle and rack",
+                        z_limit
+                    ),
+                ));
+            } else if intrusion > 0.0 {
+                w.push(Warning {
+                    kind: "undercut",
+                    message: format!(
+                        "{key} = {z}: slight undercut ({:.2} % of a module) below the active profile; the beam model ignores it",
+                        intrusion * 100.0
+                    ),
+                });
+            }
+            if g.bore_radius >= g.root_radius {
+                p.push(Problem::new(
+                    bore_key,
+                    g.bore_radius,
+                    &format!("< the root radius r_f = {:.4e} m", g.root_radius),
+                ));
+            }
+            if g.tip_half_angle() <= 0.0 {
+                p.push(Problem::new(
+                    "gear.addendum_coeff",
+                    g.tip_radius,
+                    &format!("small enough that the {key} tooth is not pointed"),
+                ));
+            }
+        }
+        if self.loa.start <= 0.0 {
+            p.push(Problem::new(
+                "gear.teeth_pinion",
+                f64::from(self.pinion.teeth),
+                "large enough that the gear tip meets the pinion above its base circle (involute interference)",
+            ));
+        }
+        if self.loa.end >= self.loa.n1n2 {
+            p.push(Problem::new(
+                "gear.teeth_gear",
+                f64::from(self.gear.teeth),
+                "large enough that the pinion tip meets the gear above its base circle (involute interference)",
+            ));
+        }
+        if self.contact_ratio.is_nan() || self.contact_ratio < 1.0 {
+            p.push(Problem::new(
+                "contact_ratio",
+                self.contact_ratio,
+                "≥ 1 (from gear.teeth_*, gear.addendum_coeff, gear.pressure_angle_deg)",
+            ));
+        } else if self.contact_ratio < 1.1 {
+            w.push(Warning {
+                kind: "contact_ratio",
+                message: format!(
+                    "contact ratio {:.3} is close to 1: small errors or wear can open single-contact gaps",
+                    self.contact_ratio
+                ),
+            });
+        }
+        (p, w)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::interval_index;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The guessed-and-walked index is the binary search's on any increasing table:
+        /// uniform, jittered, strongly non-uniform (squares) or with repeated values.
+        #[test]
+        fn interval_index_is_the_binary_search(
+            n in 2usize..300,
+            kind in 0u8..4,
+            jitter in 0.0f64..0.49,
+            q in 0.0f64..=1.0,
+        ) {
+            let r: Vec<f64> = (0..n)
+                .map(|i| {
+                    let x = i as f64;
+                    match kind {
+                        0 => 0.3 + 0.01 * x,
+                        1 => 0.3 + 0.01 * (x + jitter * ((x * 7.1).sin())),
+                        2 => x * x,
+                        _ => (x / 3.0).floor(),
+                    }
+                })
+                .collect();
+            let t = r[0] + q * (r[n - 1] - r[0]);
+            let expect = r.partition_point(|&x| x <= t).clamp(1, n - 1);
+            prop_assert_eq!(interval_index(&r, t), expect);
+            for &node in &r {
+                let expect = r.partition_point(|&x| x <= node).clamp(1, n - 1);
+                prop_assert_eq!(interval_index(&r, node), expect);
+            }
+        }
+    }
+}

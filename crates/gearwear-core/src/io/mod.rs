@@ -1,0 +1,4 @@
+//! File formats: recorded vibration (CSV, WAV, PHM 2009 layout) and CSV exports of results.
+
+pub mod export;
+pub mod recording;

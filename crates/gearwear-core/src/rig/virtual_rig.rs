@@ -1,0 +1,388 @@
+//! Virtual test rig: turns a simulated steady-state response into a recording such as an
+//! accelerometer and a tachometer on a real rig would give (docs/model.md §8).
+//!
+//! 1. The simulated signal is taken as a function of the **pinion angle**: it is resampled at
+//!    N equal angle steps over the K whole pinion revolutions it spans
+//!    ([`crate::signal::spectrum::angle_resample`]) and extended periodically (the model's teeth
+//!    are identical, so the steady state repeats every pinion revolution).
+//! 2. The rig's pinion turns at Ω(t) = Ω₀ (1 + ε f(t)) with |f| ≤ 1: a sine at a set frequency
+//!    or slow random variation (a sum of eight sines of random frequency below a set bandwidth
+//!    and random phase, scaled to a peak of 1). The angle θ(t) = ∫Ω dt is integrated in closed
+//!    form, and the vibration at rig time t is the angle-domain signal at θ(t) (periodic
+//!    Catmull–Rom interpolation) — speed fluctuation is applied by **resampling**, never by
+//!    relabelling time. The response is quasi-steady: its amplitude is that at the mean speed.
+//! 3. Interfering tones (e.g. another shaft's mesh) A_i sin(2π f_i t + φ_i), A_i given as a
+//!    fraction of the clean signal's RMS, are added; then Gaussian noise of standard deviation
+//!    σ = RMS(clean)/10^(SNR/20).
+//! 4. The tach is a square wave of `pulses_per_rev` pulses per revolution of the chosen shaft,
+//!    0 V low and `tach_high_v` high, duty 50 %, with linear edges of `tach_rise_s` (a real
+//!    sensor's finite slope, which also carries the edge position between samples).
+//!
+//! A fixed seed (ChaCha8, portable across platforms) makes every recording reproducible.
+
+use crate::io::recording::Recording;
+use rand_chacha::ChaCha8Rng;
+use rand_core::{RngCore, SeedableRng};
+use rand_distr::{Distribution, Normal};
+use std::f64::consts::TAU;
+
+/// The shaft the tach sits on and TSA follows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Shaft {
+    /// Input (pinion) shaft.
+    Pinion,
+    /// Output (gear) shaft.
+    Gear,
+}
+
+/// Which simulated acceleration the accelerometer sees.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Channel {
+    /// ÿ of the gear bearing [m/s²].
+    GearY,
+    /// ÿ of the pinion bearing [m/s²].
+    PinionY,
+}
+
+/// Shape of the speed fluctuation.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Fluctuation {
+    /// f(t) = sin(2π f t), f in Hz.
+    Sine {
+        /// Frequency of the speed variation [Hz].
+        frequency_hz: f64,
+    },
+    /// Slow random variation, content below the bandwidth.
+    Random {
+        /// Highest frequency of the variation [Hz].
+        bandwidth_hz: f64,
+    },
+}
+
+/// An interfering tone.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Tone {
+    /// Frequency [Hz].
+    pub frequency_hz: f64,
+    /// Amplitude as a fraction of the clean signal's RMS [-].
+    pub relative_amplitude: f64,
+}
+
+/// Settings of the virtual rig.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RigSettings {
+    /// Accelerometer channel.
+    pub channel: Channel,
+    /// Shaft with the tach.
+    pub shaft: Shaft,
+    /// Tach pulses per revolution of that shaft [-].
+    pub pulses_per_rev: usize,
+    /// Length of the recording in revolutions of that shaft [-].
+    pub revolutions: f64,
+    /// Sensor sample rate [Hz].
+    pub sample_rate_hz: f64,
+    /// Peak speed fluctuation ε as a fraction of the mean speed [-] (0.05 = ±5 %).
+    pub speed_fluctuation: f64,
+    /// Shape of the fluctuation.
+    pub fluctuation: Fluctuation,
+    /// Signal-to-noise ratio [dB]; `None` for no noise.
+    pub snr_db: Option<f64>,
+    /// Interfering tones.
+    pub tones: Vec<Tone>,
+    /// Tach high level [V].
+    pub tach_high_v: f64,
+    /// Tach edge rise/fall time [s].
+    pub tach_rise_s: f64,
+    /// Seed of the random generator.
+    pub seed: u64,
+}
+
+impl Default for RigSettings {
+    fn default() -> Self {
+        Self {
+            channel: Channel::GearY,
+            shaft: Shaft::Pinion,
+            pulses_per_rev: 1,
+            revolutions: 60.0,
+            sample_rate_hz: 50_000.0,
+            speed_fluctuation: 0.02,
+            fluctuation: Fluctuation::Sine { frequency_hz: 1.0 },
+            snr_db: Some(10.0),
+            tones: vec![],
+            tach_high_v: 5.0,
+            tach_rise_s: 40e-6,
+            seed: 2009,
+        }
+    }
+}
+
+/// Errors of the virtual rig.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RigError {
+    /// A setting out of range.
+    #[error("rig {field} = {value}: must be {allowed}")]
+    BadSetting {
+        /// Setting name.
+        field: &'static str,
+        /// Value given.
+        value: f64,
+        /// Allowed range in words.
+        allowed: &'static str,
+    },
+    /// The simulated signal is too short or its angle does not increase.
+    #[error(
+        "the simulated signal spans {0:.3} pinion revolutions; the rig needs at least one whole"
+    )]
+    TooShort(f64),
+}
+
+/// A virtual recording and what it was made from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigRecording {
+    /// Vibration [m/s²] and tach [V] at the sensor rate.
+    pub recording: Recording,
+    /// Tach pulses per revolution [-].
+    pub pulses_per_rev: usize,
+    /// Teeth on the tach shaft (its mesh order) [-].
+    pub shaft_teeth: u32,
+    /// Mean speed of the tach shaft [rpm].
+    pub mean_speed_rpm: f64,
+    /// Noise standard deviation added [m/s²].
+    pub noise_sigma: f64,
+}
+
+fn bad(field: &'static str, value: f64, allowed: &'static str) -> RigError {
+    RigError::BadSetting {
+        field,
+        value,
+        allowed,
+    }
+}
+
+fn check(s: &RigSettings) -> Result<(), RigError> {
+    if !(1..=10_000).contains(&s.pulses_per_rev) {
+        return Err(bad(
+            "pulses per rev",
+            s.pulses_per_rev as f64,
+            "in [1, 10000]",
+        ));
+    }
+    if !(s.revolutions.is_finite() && (1.0..=100_000.0).contains(&s.revolutions)) {
+        return Err(bad("revolutions", s.revolutions, "in [1, 1e5]"));
+    }
+    if !(s.sample_rate_hz.is_finite() && (100.0..=1e7).contains(&s.sample_rate_hz)) {
+        return Err(bad("sample rate", s.sample_rate_hz, "in [100 Hz, 10 MHz]"));
+    }
+    if !(s.speed_fluctuation.is_finite() && (0.0..=0.5).contains(&s.speed_fluctuation)) {
+        return Err(bad("speed fluctuation", s.speed_fluctuation, "in [0, 0.5]"));
+    }
+    let f = match s.fluctuation {
+        Fluctuation::Sine { frequency_hz }
+        | Fluctuation::Random {
+            bandwidth_hz: frequency_hz,
+        } => frequency_hz,
+    };
+    if !(f.is_finite() && f > 0.0 && f <= 1e4) {
+        return Err(bad("fluctuation frequency", f, "in (0, 10 kHz]"));
+    }
+    if let Some(snr) = s.snr_db
+        && !(snr.is_finite() && (-40.0..=200.0).contains(&snr))
+    {
+        return Err(bad("SNR", snr, "in [−40, 200] dB"));
+    }
+    for t in &s.tones {
+        if !(t.frequency_hz.is_finite() && t.frequency_hz >= 0.0) {
+            return Err(bad("tone frequency", t.frequency_hz, "finite and ≥ 0 Hz"));
+        }
+        if !(t.relative_amplitude.is_finite() && (0.0..=1e3).contains(&t.relative_amplitude)) {
+            return Err(bad("tone amplitude", t.relative_amplitude, "in [0, 1000]"));
+        }
+    }
+    if !(s.tach_high_v.is_finite() && s.tach_high_v > 0.0) {
+        return Err(bad("tach high level", s.tach_high_v, "> 0 V"));
+    }
+    if !(s.tach_rise_s.is_finite() && s.tach_rise_s >= 0.0) {
+        return Err(bad("tach rise time", s.tach_rise_s, "≥ 0 s"));
+    }
+    Ok(())
+}
+
+/// Speed variation f(t), |f| ≤ 1, and its integral F(t) = ∫₀ᵗ f dt [s].
+struct SpeedProfile {
+    /// (angular frequency [rad/s], amplitude, phase [rad]) of each sine.
+    parts: Vec<(f64, f64, f64)>,
+}
+
+impl SpeedProfile {
+    fn new(fl: Fluctuation, duration: f64, rng: &mut ChaCha8Rng) -> Self {
+        let unif = |r: &mut ChaCha8Rng| (r.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        match fl {
+            Fluctuation::Sine { frequency_hz } => Self {
+                parts: vec![(TAU * frequency_hz, 1.0, 0.0)],
+            },
+            Fluctuation::Random { bandwidth_hz } => {
+                let parts: Vec<_> = (0..8)
+                    .map(|_| {
+                        let f = bandwidth_hz * (0.05 + 0.95 * unif(rng));
+                        (TAU * f, 1.0, TAU * unif(rng))
+                    })
+                    .collect();
+                let mut p = Self { parts };
+                // scale to a peak of 1 over the record (sampled finely enough for the band)
+                let n = ((duration * bandwidth_hz * 40.0).ceil() as usize).clamp(100, 1_000_000);
+                let peak = (0..=n)
+                    .map(|i| p.f(duration * i as f64 / n as f64).abs())
+                    .fold(0.0, f64::max);
+                if peak > 0.0 {
+                    for q in &mut p.parts {
+                        q.1 /= peak;
+                    }
+                }
+                p
+            }
+        }
+    }
+    fn f(&self, t: f64) -> f64 {
+        self.parts
+            .iter()
+            .map(|(w, a, ph)| a * (w * t + ph).sin())
+            .sum()
+    }
+    fn integral(&self, t: f64) -> f64 {
+        self.parts
+            .iter()
+            .map(|(w, a, ph)| a * (ph.cos() - (w * t + ph).cos()) / w)
+            .sum()
+    }
+}
+
+/// Periodic Catmull–Rom interpolation of `y` at fractional index u (wraps at the ends).
+fn periodic_cubic(y: &[f64], u: f64) -> f64 {
+    let n = y.len();
+    let fl = u.floor();
+    let t = u - fl;
+    let i = (fl as i64).rem_euclid(n as i64) as usize;
+    let at = |k: usize| y[k % n];
+    let (p0, p1, p2, p3) = (at(i + n - 1), at(i), at(i + 1), at(i + 2));
+    0.5 * (2.0 * p1
+        + (-p0 + p2) * t
+        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t * t
+        + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t * t * t)
+}
+
+/// Records the simulated response `signals` of a pair with `teeth` = [z_pinion, z_gear] on the
+/// virtual rig (see the module docs).
+pub fn record(
+    signals: &crate::dynamics::DynamicsResult,
+    teeth: [u32; 2],
+    settings: &RigSettings,
+) -> Result<RigRecording, RigError> {
+    check(settings)?;
+    let angle = &signals.pinion_angle_rad;
+    let x = match settings.channel {
+        Channel::GearY => &signals.accel_gear_y,
+        Channel::PinionY => &signals.accel_pinion_y,
+    };
+    let n = x.len().min(angle.len()).min(signals.time_s.len());
+    if n < 4 {
+        return Err(RigError::TooShort(0.0));
+    }
+    let span_revs = (angle[n - 1] - angle[0]) / TAU;
+    let span_t = signals.time_s[n - 1] - signals.time_s[0];
+    if !(span_revs.is_finite() && span_revs >= 1.0 && span_t > 0.0) {
+        return Err(RigError::TooShort(span_revs));
+    }
+    let omega0 = TAU * span_revs / span_t; // mean pinion speed [rad/s]
+    // angle-domain table: ≥ 2 points per simulated sample, a power of two per revolution
+    let sim_per_rev = signals.sample_rate_hz * TAU / omega0;
+    let per_rev = ((2.0 * sim_per_rev).max(64.0) as usize)
+        .next_power_of_two()
+        .min(1 << 16);
+    let (table, k_revs) = crate::signal::spectrum::angle_resample(&x[..n], &angle[..n], per_rev);
+    if k_revs == 0 {
+        return Err(RigError::TooShort(span_revs));
+    }
+    let mean = table.iter().sum::<f64>() / table.len() as f64;
+    let clean_rms = crate::signal::indicators::rms(&table);
+
+    // rig time base
+    let ratio = match settings.shaft {
+        Shaft::Pinion => 1.0,
+        Shaft::Gear => teeth[0] as f64 / teeth[1] as f64,
+    };
+    let shaft_omega0 = omega0 * ratio;
+    let duration = settings.revolutions * TAU / shaft_omega0;
+    let fs = settings.sample_rate_hz;
+    let samples = (duration * fs).ceil() as usize + 1;
+    if samples > 200_000_000 {
+        return Err(bad(
+            "length",
+            samples as f64,
+            "at most 2·10⁸ samples (fewer revolutions or a lower rate)",
+        ));
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    let profile = SpeedProfile::new(settings.fluctuation, duration, &mut rng);
+    let eps = settings.speed_fluctuation;
+    let tones: Vec<(f64, f64, f64)> = settings
+        .tones
+        .iter()
+        .map(|t| {
+            let ph = TAU * ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64);
+            (TAU * t.frequency_hz, t.relative_amplitude * clean_rms, ph)
+        })
+        .collect();
+    let sigma = settings
+        .snr_db
+        .map_or(0.0, |snr| clean_rms / 10f64.powf(snr / 20.0));
+    let normal =
+        Normal::new(0.0, sigma.max(f64::MIN_POSITIVE)).map_err(|_| bad("SNR", sigma, "finite"))?;
+    let ppr = settings.pulses_per_rev as f64;
+    let high = settings.tach_high_v;
+    let rise = settings.tach_rise_s;
+    let mut vib = Vec::with_capacity(samples);
+    let mut tach = Vec::with_capacity(samples);
+    let table_len = table.len() as f64;
+    for i in 0..samples {
+        let t = i as f64 / fs;
+        let theta = omega0 * (t + eps * profile.integral(t)); // pinion angle [rad]
+        let u = (theta / TAU * per_rev as f64).rem_euclid(table_len);
+        let mut v = periodic_cubic(&table, u) - mean;
+        for (w, a, ph) in &tones {
+            v += a * (w * t + ph).sin();
+        }
+        if sigma > 0.0 {
+            v += normal.sample(&mut rng);
+        }
+        vib.push(v);
+        // tach: pulse phase ψ (starting half a pulse in, on the low part)
+        let psi = theta * ratio / TAU * ppr + 0.5;
+        let frac = psi - psi.floor();
+        let rate = ppr * shaft_omega0 * (1.0 + eps * profile.f(t)) / TAU; // pulses per s
+        let level = if rise <= 0.0 {
+            if frac < 0.5 { 1.0 } else { 0.0 }
+        } else if frac < 0.5 {
+            (frac / rate / rise).min(1.0)
+        } else {
+            1.0 - ((frac - 0.5) / rate / rise).min(1.0)
+        };
+        tach.push(high * level);
+    }
+    Ok(RigRecording {
+        recording: Recording {
+            sample_rate: fs,
+            vibration: vib,
+            tach: Some(tach),
+        },
+        pulses_per_rev: settings.pulses_per_rev,
+        shaft_teeth: match settings.shaft {
+            Shaft::Pinion => teeth[0],
+            Shaft::Gear => teeth[1],
+        },
+        mean_speed_rpm: shaft_omega0 * 60.0 / TAU,
+        noise_sigma: sigma,
+    })
+}

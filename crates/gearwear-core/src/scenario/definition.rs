@@ -1,0 +1,816 @@
+//! The scenario: every parameter of a gearwear run, in SI units, with presets and validation.
+//!
+//! The groups follow `docs/model.md` §11. Files on disk are TOML; every field has a default so a
+//! file may give only what differs from the default preset, and unknown keys are rejected with
+//! their name. Angles in degrees and speeds in rpm carry the unit in the field name; every other
+//! quantity is SI (m, kg, s, N, Pa).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Problem, ScenarioError};
+
+/// Version of the scenario file format written by this build.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// A complete set of inputs for geometry, stiffness, wear and dynamics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    /// File format version (see [`FORMAT_VERSION`]).
+    pub format_version: u32,
+    /// Human-readable name of the scenario.
+    pub name: String,
+    /// Where the numbers come from (one line).
+    pub source: String,
+    /// Gear pair geometry.
+    pub gear: GearParams,
+    /// Material of both gears.
+    pub material: MaterialParams,
+    /// Lubricant and surface finish.
+    pub lubricant: LubricantParams,
+    /// Archard wear model parameters.
+    pub wear: WearParams,
+    /// Operating point.
+    pub operating: OperatingParams,
+    /// Inertias, couplings, bearings and mesh damping of the 8-DOF model.
+    pub system: SystemParams,
+    /// Discretisation settings.
+    pub numerics: NumericsParams,
+}
+
+/// Geometry of a standard rack-generated involute spur pair.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GearParams {
+    /// Number of teeth of the pinion (driving gear), z1 [-].
+    pub teeth_pinion: u32,
+    /// Number of teeth of the gear (driven gear), z2 [-].
+    pub teeth_gear: u32,
+    /// Module m [m].
+    pub module: f64,
+    /// Pressure angle α0 [deg].
+    pub pressure_angle_deg: f64,
+    /// Face width W [m].
+    pub face_width: f64,
+    /// Addendum coefficient ha* [-] (tooth addendum = ha*·m).
+    pub addendum_coeff: f64,
+    /// Clearance coefficient c* [-] (dedendum = (ha* + c*)·m; cutter addendum hc* = ha* + c*).
+    pub clearance_coeff: f64,
+    /// Cutter (rack) tip radius coefficient ρ* [-] (tip radius = ρ*·m).
+    pub rack_tip_radius_coeff: f64,
+    /// Bore (rim inner) radius of the pinion r_int [m].
+    pub bore_radius_pinion: f64,
+    /// Bore (rim inner) radius of the gear r_int [m].
+    pub bore_radius_gear: f64,
+}
+
+/// Which modulus the beam terms (bending, axial) use (docs/model.md §3.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum BeamModulus {
+    /// Narrow teeth: E′ = E (Tian / Chen–Shao convention).
+    #[default]
+    PlaneStress,
+    /// Wide teeth: E′ = E/(1 − ν²).
+    PlaneStrain,
+}
+
+/// Material properties (both gears of the same material).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MaterialParams {
+    /// Young's modulus E [Pa].
+    pub youngs_modulus: f64,
+    /// Poisson ratio ν [-], in (0, 0.5).
+    pub poisson_ratio: f64,
+    /// Density ρ [kg/m³].
+    pub density: f64,
+    /// Modulus used in the bending and axial beam terms.
+    pub beam_modulus: BeamModulus,
+}
+
+/// Friction model choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionModel {
+    /// EHL regression of Xu et al. 2007 (docs/model.md §6).
+    #[default]
+    Xu2007,
+    /// A constant coefficient `constant_friction`.
+    Constant,
+}
+
+/// Lubricant and surface properties.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LubricantParams {
+    /// Dynamic viscosity at inlet temperature ν0 [Pa·s].
+    pub viscosity: f64,
+    /// Composite RMS surface roughness S [m].
+    pub roughness_rms: f64,
+    /// Friction model.
+    pub friction_model: FrictionModel,
+    /// Coefficient used when `friction_model = "constant"` [-].
+    pub constant_friction: f64,
+    /// Clamp |SR| to this value in the Xu 2007 regression (0 = no clamp) [-].
+    pub slide_to_roll_clamp: f64,
+}
+
+/// Contact pressure used in the Archard update (docs/model.md §5.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum WearPressure {
+    /// Peak Hertz pressure p_max.
+    #[default]
+    Max,
+    /// Mean pressure (π/4)·p_max.
+    Mean,
+}
+
+/// Archard wear parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WearParams {
+    /// Dimensional wear coefficient k [m²/N].
+    pub coefficient: f64,
+    /// Pressure used in h ← h + k·p·s.
+    pub pressure: WearPressure,
+    /// Wear horizon in pinion revolutions [-].
+    pub horizon_revolutions: f64,
+    /// Largest wear-depth increment per adaptive step [m].
+    pub max_depth_step: f64,
+    /// Largest number of pinion revolutions per adaptive step [-].
+    pub max_revolution_step: f64,
+}
+
+/// How the drive end is modelled (docs/model.md §7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum DriveModel {
+    /// Motor torque T_m = T_L z_p/z_g + K_ω(ω_ref − ω_m).
+    #[default]
+    SpeedRegulator,
+    /// Motor speed prescribed; the motor drives the pinion through the coupling.
+    PrescribedMotorSpeed,
+}
+
+/// Operating point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct OperatingParams {
+    /// Motor / pinion speed [rpm].
+    pub speed_rpm: f64,
+    /// Pinion torque T_p [N·m].
+    pub pinion_torque: f64,
+    /// Drive model.
+    pub drive: DriveModel,
+    /// Speed-regulator gain K_ω [N·m·s/rad].
+    pub regulator_gain: f64,
+}
+
+/// Inertias, couplings, bearings, mesh damping.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SystemParams {
+    /// Motor inertia J_m [kg·m²].
+    pub inertia_motor: f64,
+    /// Pinion inertia J_p [kg·m²].
+    pub inertia_pinion: f64,
+    /// Gear inertia J_g [kg·m²].
+    pub inertia_gear: f64,
+    /// Load inertia J_L [kg·m²].
+    pub inertia_load: f64,
+    /// Pinion mass m_p [kg].
+    pub mass_pinion: f64,
+    /// Gear mass m_g [kg].
+    pub mass_gear: f64,
+    /// Motor–pinion coupling stiffness k_c1 [N·m/rad].
+    pub coupling_stiffness_input: f64,
+    /// Gear–load coupling stiffness k_c2 [N·m/rad].
+    pub coupling_stiffness_output: f64,
+    /// Motor–pinion coupling damping c_c1 [N·m·s/rad].
+    pub coupling_damping_input: f64,
+    /// Gear–load coupling damping c_c2 [N·m·s/rad].
+    pub coupling_damping_output: f64,
+    /// Pinion bearing stiffness, both directions [N/m].
+    pub bearing_stiffness_pinion: f64,
+    /// Gear bearing stiffness, both directions [N/m].
+    pub bearing_stiffness_gear: f64,
+    /// Pinion bearing damping, both directions [N·s/m].
+    pub bearing_damping_pinion: f64,
+    /// Gear bearing damping, both directions [N·s/m].
+    pub bearing_damping_gear: f64,
+    /// Mesh damping ratio ζ_m [-].
+    pub mesh_damping_ratio: f64,
+}
+
+/// Discretisation settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct NumericsParams {
+    /// Points of the mesh-stiffness table per mesh period [-].
+    pub tvms_points: u32,
+    /// Slices of each tooth's involute flank in the potential-energy integrals [-].
+    pub profile_slices: u32,
+    /// Integration time step [s].
+    pub time_step: f64,
+    /// Output sampling rate of the dynamic signals [Hz].
+    pub output_rate: f64,
+    /// Pinion revolutions discarded as transient [-].
+    pub transient_revolutions: f64,
+    /// Pinion revolutions kept for averaging and spectra [-].
+    pub analysis_revolutions: f64,
+    /// Angle samples per revolution for TSA [-].
+    pub samples_per_rev: u32,
+    /// Split an integration step where a tooth pair enters or leaves contact, so the
+    /// stiffness jump falls on a sub-step boundary (RK4 keeps its order; off: the jump is
+    /// taken inside the step and the time-step error becomes first order).
+    pub split_steps_at_contact: bool,
+}
+
+/// Mass [kg] and polar inertia [kg·m²] of a solid steel ring r_int..r_p of width W (annulus).
+fn disc_mass_inertia(density: f64, r_outer: f64, r_inner: f64, width: f64) -> (f64, f64) {
+    let m = density * std::f64::consts::PI * (r_outer * r_outer - r_inner * r_inner) * width;
+    (m, 0.5 * m * (r_outer * r_outer + r_inner * r_inner))
+}
+
+impl Default for GearParams {
+    fn default() -> Self {
+        Self {
+            teeth_pinion: 19,
+            teeth_gear: 19,
+            module: 3.2e-3,
+            pressure_angle_deg: 20.0,
+            face_width: 0.016,
+            addendum_coeff: 1.0,
+            clearance_coeff: 0.25,
+            rack_tip_radius_coeff: 0.38,
+            bore_radius_pinion: 0.0132,
+            bore_radius_gear: 0.0132,
+        }
+    }
+}
+
+impl Default for MaterialParams {
+    fn default() -> Self {
+        Self {
+            youngs_modulus: 2.068e11,
+            poisson_ratio: 0.3,
+            density: 7850.0,
+            beam_modulus: BeamModulus::PlaneStress,
+        }
+    }
+}
+
+impl Default for LubricantParams {
+    fn default() -> Self {
+        Self {
+            viscosity: 0.030,
+            roughness_rms: 0.5e-6,
+            friction_model: FrictionModel::Xu2007,
+            constant_friction: 0.06,
+            slide_to_roll_clamp: 0.0,
+        }
+    }
+}
+
+impl Default for WearParams {
+    fn default() -> Self {
+        Self {
+            coefficient: 5e-17,
+            pressure: WearPressure::Max,
+            horizon_revolutions: 3e6,
+            max_depth_step: 0.5e-6,
+            max_revolution_step: 5e4,
+        }
+    }
+}
+
+impl Default for OperatingParams {
+    fn default() -> Self {
+        Self {
+            speed_rpm: 1500.0,
+            pinion_torque: 60.0,
+            drive: DriveModel::SpeedRegulator,
+            regulator_gain: 10.0,
+        }
+    }
+}
+
+impl Default for SystemParams {
+    fn default() -> Self {
+        let g = GearParams::default();
+        let rho = MaterialParams::default().density;
+        let rp = 0.5 * g.module * f64::from(g.teeth_pinion);
+        let (m, j) = disc_mass_inertia(rho, rp, g.bore_radius_pinion, g.face_width);
+        Self {
+            inertia_motor: 0.010,
+            inertia_pinion: j,
+            inertia_gear: j,
+            inertia_load: 0.010,
+            mass_pinion: m,
+            mass_gear: m,
+            coupling_stiffness_input: 2.0e4,
+            coupling_stiffness_output: 2.0e4,
+            coupling_damping_input: 0.18,
+            coupling_damping_output: 0.18,
+            bearing_stiffness_pinion: 5.0e8,
+            bearing_stiffness_gear: 5.0e8,
+            bearing_damping_pinion: 1.2e3,
+            bearing_damping_gear: 1.2e3,
+            mesh_damping_ratio: 0.07,
+        }
+    }
+}
+
+impl Default for NumericsParams {
+    fn default() -> Self {
+        Self {
+            tvms_points: 400,
+            profile_slices: 600,
+            time_step: 2.5e-6,
+            output_rate: 20_000.0,
+            transient_revolutions: 10.0,
+            analysis_revolutions: 20.0,
+            samples_per_rev: 1024,
+            split_steps_at_contact: true,
+        }
+    }
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            format_version: FORMAT_VERSION,
+            name: "default".into(),
+            source: "Chen & Shao 2011 / Tian 2004 19/19 benchmark pair; operating point and system assumed (docs/model.md §11)".into(),
+            gear: GearParams::default(),
+            material: MaterialParams::default(),
+            lubricant: LubricantParams::default(),
+            wear: WearParams::default(),
+            operating: OperatingParams::default(),
+            system: SystemParams::default(),
+            numerics: NumericsParams::default(),
+        }
+    }
+}
+
+/// A named preset.
+#[derive(Debug, Clone, Copy)]
+pub struct Preset {
+    /// Name used by `--preset` and the app's preset picker.
+    pub name: &'static str,
+    /// Builds the scenario.
+    pub build: fn() -> Scenario,
+}
+
+/// All presets, default first.
+pub const PRESETS: &[Preset] = &[
+    Preset {
+        name: "default",
+        build: Scenario::default,
+    },
+    Preset {
+        name: "bgu-17-38",
+        build: preset_bgu_17_38,
+    },
+];
+
+/// Preset `bgu-17-38`: the pair of the PHM-BGU open gear-vibration model (docs/model.md §11).
+fn preset_bgu_17_38() -> Scenario {
+    let mut s = Scenario {
+        name: "bgu-17-38".into(),
+        source: "PHM-BGU public spur-gear dynamic model (getParam.m, manuscript Table 2): 17/38, m 3 mm, W 15 mm, 40 Hz, 10 N·m output; tip relief off".into(),
+        ..Scenario::default()
+    };
+    s.gear.teeth_pinion = 17;
+    s.gear.teeth_gear = 38;
+    s.gear.module = 3.0e-3;
+    s.gear.face_width = 0.015;
+    s.gear.bore_radius_pinion = 0.010;
+    s.gear.bore_radius_gear = 0.010;
+    s.material.youngs_modulus = 2.10e11;
+    s.material.poisson_ratio = 0.3;
+    s.material.density = 7840.0;
+    s.operating.speed_rpm = 2400.0;
+    // 10 N·m on the output shaft, referred to the pinion by z1/z2.
+    s.operating.pinion_torque = 10.0 * 17.0 / 38.0;
+    let w = s.gear.face_width;
+    let rho = s.material.density;
+    let (mp, jp) = disc_mass_inertia(rho, 0.5 * 3.0e-3 * 17.0, 0.010, w);
+    let (mg, jg) = disc_mass_inertia(rho, 0.5 * 3.0e-3 * 38.0, 0.010, w);
+    s.system.mass_pinion = mp;
+    s.system.inertia_pinion = jp;
+    s.system.mass_gear = mg;
+    s.system.inertia_gear = jg;
+    s.system.inertia_motor = 4.5e-3;
+    s.system.inertia_load = 4.5e-3;
+    // Solid steel shafts R 10 mm, L 200 mm (input) and 600 mm (output): k = G·(π R⁴/2)/L.
+    let g = s.material.youngs_modulus / (2.0 * (1.0 + s.material.poisson_ratio));
+    let jpolar = std::f64::consts::PI * 0.010_f64.powi(4) / 2.0;
+    s.system.coupling_stiffness_input = g * jpolar / 0.200;
+    s.system.coupling_stiffness_output = g * jpolar / 0.600;
+    s.system.bearing_stiffness_pinion = 1.9e8;
+    s.system.bearing_stiffness_gear = 1.9e8;
+    s.system.mesh_damping_ratio = 0.05;
+    s
+}
+
+impl Scenario {
+    /// Looks a preset up by name.
+    pub fn preset(name: &str) -> Result<Scenario, ScenarioError> {
+        PRESETS
+            .iter()
+            .find(|p| p.name == name)
+            .map(|p| (p.build)())
+            .ok_or_else(|| ScenarioError::UnknownPreset {
+                name: name.to_string(),
+                known: PRESETS
+                    .iter()
+                    .map(|p| p.name)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })
+    }
+
+    /// Parses a TOML scenario file. Unknown keys and wrong types are errors naming the key.
+    pub fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
+        let value: toml::Table =
+            toml::from_str(text).map_err(|e| ScenarioError::Parse(e.to_string()))?;
+        if let Some(v) = value.get("format_version") {
+            match v.as_integer() {
+                Some(n) if n == i64::from(FORMAT_VERSION) => {}
+                Some(n) => {
+                    return Err(ScenarioError::Version {
+                        found: n,
+                        supported: FORMAT_VERSION,
+                    });
+                }
+                None => {
+                    return Err(ScenarioError::Parse(
+                        "format_version must be an integer".into(),
+                    ));
+                }
+            }
+        }
+        serde_path_to_error::deserialize(toml::Value::Table(value)).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            if path.is_empty() || path == "." {
+                ScenarioError::Parse(inner.message().to_string())
+            } else {
+                ScenarioError::Parse(format!("`{path}`: {}", inner.message()))
+            }
+        })
+    }
+
+    /// Writes the scenario as TOML.
+    pub fn to_toml_string(&self) -> String {
+        // Serialising plain structs of numbers, strings and enums cannot fail.
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Sets one value by its dotted path (e.g. `gear.module = 0.004`), with the value parsed as
+    /// TOML (so `19`, `3.2e-3`, `"plane_strain"` and bare words `plane_strain` all work).
+    pub fn set(&mut self, path: &str, value: &str) -> Result<(), ScenarioError> {
+        let mut root =
+            toml::Value::try_from(&*self).map_err(|e| ScenarioError::Parse(e.to_string()))?;
+        let mut slot = &mut root;
+        for part in path.split('.') {
+            slot = slot
+                .as_table_mut()
+                .and_then(|t| t.get_mut(part))
+                .ok_or_else(|| ScenarioError::UnknownKey(path.to_string()))?;
+        }
+        if slot.is_table() {
+            return Err(ScenarioError::UnknownKey(path.to_string()));
+        }
+        let parsed = parse_value_like(slot, value).ok_or_else(|| ScenarioError::BadValue {
+            key: path.to_string(),
+            value: value.to_string(),
+            expected: type_name(slot),
+        })?;
+        *slot = parsed;
+        let next = Scenario::deserialize(root).map_err(|e| ScenarioError::BadValue {
+            key: path.to_string(),
+            value: value.to_string(),
+            expected: e.message().to_string(),
+        })?;
+        *self = next;
+        Ok(())
+    }
+
+    /// Checks every rule and returns every problem at once (empty when the scenario is valid).
+    ///
+    /// Geometric rules (undercut, interference, contact ratio, bore) are in
+    /// [`crate::geometry::GearPair::problems`]; this adds the range checks of every
+    /// other field.
+    pub fn problems(&self) -> Vec<Problem> {
+        let mut p = Vec::new();
+        let g = &self.gear;
+        positive(&mut p, "gear.module", g.module, 0.1, "m");
+        positive(&mut p, "gear.face_width", g.face_width, 2.0, "m");
+        range_open(
+            &mut p,
+            "gear.pressure_angle_deg",
+            g.pressure_angle_deg,
+            10.0,
+            35.0,
+            "deg",
+        );
+        range_closed(
+            &mut p,
+            "gear.addendum_coeff",
+            g.addendum_coeff,
+            0.5,
+            1.5,
+            "",
+        );
+        range_closed(
+            &mut p,
+            "gear.clearance_coeff",
+            g.clearance_coeff,
+            0.1,
+            0.5,
+            "",
+        );
+        range_closed(
+            &mut p,
+            "gear.rack_tip_radius_coeff",
+            g.rack_tip_radius_coeff,
+            0.0,
+            0.5,
+            "",
+        );
+        positive(
+            &mut p,
+            "gear.bore_radius_pinion",
+            g.bore_radius_pinion,
+            5.0,
+            "m",
+        );
+        positive(
+            &mut p,
+            "gear.bore_radius_gear",
+            g.bore_radius_gear,
+            5.0,
+            "m",
+        );
+        for (key, z) in [
+            ("gear.teeth_pinion", g.teeth_pinion),
+            ("gear.teeth_gear", g.teeth_gear),
+        ] {
+            if !(8..=400).contains(&z) {
+                p.push(Problem::new(key, f64::from(z), "between 8 and 400 teeth"));
+            }
+        }
+        let m = &self.material;
+        positive(
+            &mut p,
+            "material.youngs_modulus",
+            m.youngs_modulus,
+            1e13,
+            "Pa",
+        );
+        range_open(
+            &mut p,
+            "material.poisson_ratio",
+            m.poisson_ratio,
+            0.0,
+            0.5,
+            "",
+        );
+        positive(&mut p, "material.density", m.density, 1e5, "kg/m³");
+        let l = &self.lubricant;
+        positive(&mut p, "lubricant.viscosity", l.viscosity, 100.0, "Pa·s");
+        positive(
+            &mut p,
+            "lubricant.roughness_rms",
+            l.roughness_rms,
+            1e-3,
+            "m",
+        );
+        range_closed(
+            &mut p,
+            "lubricant.constant_friction",
+            l.constant_friction,
+            0.0,
+            0.5,
+            "",
+        );
+        let w = &self.wear;
+        non_negative(&mut p, "wear.coefficient", w.coefficient, 1e-10, "m²/N");
+        non_negative(
+            &mut p,
+            "wear.horizon_revolutions",
+            w.horizon_revolutions,
+            1e10,
+            "",
+        );
+        positive(&mut p, "wear.max_depth_step", w.max_depth_step, 1e-3, "m");
+        positive(
+            &mut p,
+            "wear.max_revolution_step",
+            w.max_revolution_step,
+            1e10,
+            "",
+        );
+        let o = &self.operating;
+        positive(&mut p, "operating.speed_rpm", o.speed_rpm, 1e6, "rpm");
+        positive(
+            &mut p,
+            "operating.pinion_torque",
+            o.pinion_torque,
+            1e7,
+            "N·m",
+        );
+        non_negative(
+            &mut p,
+            "operating.regulator_gain",
+            o.regulator_gain,
+            1e9,
+            "N·m·s/rad",
+        );
+        let s = &self.system;
+        for (key, v, unit) in [
+            ("system.inertia_motor", s.inertia_motor, "kg·m²"),
+            ("system.inertia_pinion", s.inertia_pinion, "kg·m²"),
+            ("system.inertia_gear", s.inertia_gear, "kg·m²"),
+            ("system.inertia_load", s.inertia_load, "kg·m²"),
+            ("system.mass_pinion", s.mass_pinion, "kg"),
+            ("system.mass_gear", s.mass_gear, "kg"),
+            (
+                "system.coupling_stiffness_input",
+                s.coupling_stiffness_input,
+                "N·m/rad",
+            ),
+            (
+                "system.coupling_stiffness_output",
+                s.coupling_stiffness_output,
+                "N·m/rad",
+            ),
+            (
+                "system.bearing_stiffness_pinion",
+                s.bearing_stiffness_pinion,
+                "N/m",
+            ),
+            (
+                "system.bearing_stiffness_gear",
+                s.bearing_stiffness_gear,
+                "N/m",
+            ),
+        ] {
+            // generous physical ceilings: inertias and masses ≤ 1e6, stiffnesses ≤ 1e14
+            positive(&mut p, key, v, 1e14, unit);
+        }
+        for (key, v, unit) in [
+            (
+                "system.coupling_damping_input",
+                s.coupling_damping_input,
+                "N·m·s/rad",
+            ),
+            (
+                "system.coupling_damping_output",
+                s.coupling_damping_output,
+                "N·m·s/rad",
+            ),
+            (
+                "system.bearing_damping_pinion",
+                s.bearing_damping_pinion,
+                "N·s/m",
+            ),
+            (
+                "system.bearing_damping_gear",
+                s.bearing_damping_gear,
+                "N·s/m",
+            ),
+        ] {
+            non_negative(&mut p, key, v, 1e12, unit);
+        }
+        range_closed(
+            &mut p,
+            "system.mesh_damping_ratio",
+            s.mesh_damping_ratio,
+            0.0,
+            1.0,
+            "",
+        );
+        let n = &self.numerics;
+        if !(16..=100_000).contains(&n.tvms_points) {
+            p.push(Problem::new(
+                "numerics.tvms_points",
+                f64::from(n.tvms_points),
+                "between 16 and 100000",
+            ));
+        }
+        if !(20..=100_000).contains(&n.profile_slices) {
+            p.push(Problem::new(
+                "numerics.profile_slices",
+                f64::from(n.profile_slices),
+                "between 20 and 100000",
+            ));
+        }
+        positive(&mut p, "numerics.time_step", n.time_step, 1e-3, "s");
+        positive(&mut p, "numerics.output_rate", n.output_rate, 1e7, "Hz");
+        non_negative(
+            &mut p,
+            "numerics.transient_revolutions",
+            n.transient_revolutions,
+            1e5,
+            "",
+        );
+        positive(
+            &mut p,
+            "numerics.analysis_revolutions",
+            n.analysis_revolutions,
+            1e5,
+            "",
+        );
+        if !(16..=65_536).contains(&n.samples_per_rev) {
+            p.push(Problem::new(
+                "numerics.samples_per_rev",
+                f64::from(n.samples_per_rev),
+                "between 16 and 65536",
+            ));
+        }
+        p
+    }
+}
+
+/// v in (0, max]: every quantity has a ceiling so no input overflows a later stage.
+fn positive(p: &mut Vec<Problem>, key: &str, v: f64, max: f64, unit: &str) {
+    if !(v.is_finite() && v > 0.0 && v <= max) {
+        p.push(Problem::new(
+            key,
+            v,
+            &format!("in (0, {max:e}]{}", with_unit(unit)),
+        ));
+    }
+}
+
+/// v in [0, max].
+fn non_negative(p: &mut Vec<Problem>, key: &str, v: f64, max: f64, unit: &str) {
+    if !(v.is_finite() && v >= 0.0 && v <= max) {
+        p.push(Problem::new(
+            key,
+            v,
+            &format!("in [0, {max:e}]{}", with_unit(unit)),
+        ));
+    }
+}
+
+fn range_open(p: &mut Vec<Problem>, key: &str, v: f64, lo: f64, hi: f64, unit: &str) {
+    if !(v.is_finite() && v > lo && v < hi) {
+        p.push(Problem::new(
+            key,
+            v,
+            &format!("in ({lo}, {hi}){}", with_unit(unit)),
+        ));
+    }
+}
+
+fn range_closed(p: &mut Vec<Problem>, key: &str, v: f64, lo: f64, hi: f64, unit: &str) {
+    if !(v.is_finite() && v >= lo && v <= hi) {
+        p.push(Problem::new(
+            key,
+            v,
+            &format!("in [{lo}, {hi}]{}", with_unit(unit)),
+        ));
+    }
+}
+
+fn with_unit(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
+fn type_name(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Integer(_) => "an integer".into(),
+        toml::Value::Float(_) => "a number".into(),
+        toml::Value::Boolean(_) => "true or false".into(),
+        toml::Value::String(_) => "a word or quoted string".into(),
+        _ => "a value".into(),
+    }
+}
+
+/// Parses `text` as a TOML value of the same kind as `like`.
+fn parse_value_like(like: &toml::Value, text: &str) -> Option<toml::Value> {
+    let text = text.trim();
+    match like {
+        toml::Value::Integer(_) => text.parse::<i64>().ok().map(toml::Value::Integer),
+        toml::Value::Float(_) => text.parse::<f64>().ok().map(toml::Value::Float),
+        toml::Value::Boolean(_) => text.parse::<bool>().ok().map(toml::Value::Boolean),
+        toml::Value::String(_) => {
+            let unquoted = text
+                .strip_prefix('"')
+                .and_then(|t| t.strip_suffix('"'))
+                .unwrap_or(text);
+            Some(toml::Value::String(unquoted.to_string()))
+        }
+        _ => None,
+    }
+}

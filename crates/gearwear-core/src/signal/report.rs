@@ -1,0 +1,318 @@
+//! One TSA + indicator chain for simulated (virtual rig) and recorded vibration alike:
+//! tach → pulses → synchronous average → order spectrum, decomposition, mesh harmonics,
+//! indicators, speed (docs/model.md §8). The CLI `tsa` command and the app's TSA view call
+//! [`analyse`].
+
+use crate::error::Warning;
+use crate::io::recording::Recording;
+use crate::signal::indicators::{Indicators, Na4Baseline};
+use crate::signal::tsa::{
+    DecomposeSettings, Decomposition, Interpolation, TsaError, average_of_revolutions, decompose,
+    mesh_harmonics, order_spectrum, pulse_times, resampled_revolutions, speed_from_pulses,
+    synchronous_average,
+};
+
+/// Settings of the TSA chain.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TsaSettings {
+    /// Tach pulses per revolution of the averaged shaft [-].
+    pub pulses_per_rev: usize,
+    /// Teeth on the averaged shaft, its mesh order z [-].
+    pub teeth: u32,
+    /// Samples per revolution N_s [-]; `None` for the default (see [`default_samples_per_rev`]).
+    pub samples_per_rev: Option<usize>,
+    /// Revolutions to average at most; `None` for all whole revolutions.
+    pub max_revolutions: Option<usize>,
+    /// Interpolation of the signal at the resampling instants.
+    pub interpolation: Interpolation,
+    /// Shaft orders 1..=S taken out of the residual signal [-].
+    pub shaft_orders: usize,
+    /// Sidebands ±1..=B of each mesh harmonic taken out of the difference signal [-].
+    pub sideband_orders: usize,
+    /// Tach thresholds (low, high) [unit of the tach]; `None` for 30 % / 70 % of its range.
+    pub thresholds: Option<(f64, f64)>,
+    /// Resampled revolutions kept for an overlay [-].
+    pub overlay: usize,
+    /// Revolutions per averaged block B [-] (1: revolution by revolution). With B > 1 each
+    /// block of B revolutions is one period of the average (e.g. the hunting period of a pair,
+    /// so every tooth of the other gear meets the same teeth in every block); orders are then
+    /// counted per block (the mesh order is B·z, and the shaft orders and sidebands taken
+    /// out by the decomposition are block orders).
+    pub block_revolutions: usize,
+}
+
+impl Default for TsaSettings {
+    fn default() -> Self {
+        Self {
+            pulses_per_rev: 1,
+            teeth: 19,
+            samples_per_rev: None,
+            max_revolutions: None,
+            interpolation: Interpolation::Cubic,
+            shaft_orders: 2,
+            sideband_orders: 1,
+            thresholds: None,
+            overlay: 8,
+            block_revolutions: 1,
+        }
+    }
+}
+
+/// Least default N_s: the power of two ≥ 4 × (3 z) and ≥ 256, so the third mesh harmonic and
+/// its sidebands lie well below the Nyquist order N_s/2. [`analyse`] raises it to the power of
+/// two at or above the samples the record holds per revolution, so resampling never
+/// decimates (which would fold high orders onto the mesh orders).
+pub fn default_samples_per_rev(teeth: u32) -> usize {
+    (12 * teeth as usize).max(256).next_power_of_two()
+}
+
+/// Speed of the averaged shaft over the record [rpm].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SpeedStats {
+    /// Mean over the averaged revolutions [rpm].
+    pub mean: f64,
+    /// Lowest revolution speed [rpm].
+    pub min: f64,
+    /// Highest revolution speed [rpm].
+    pub max: f64,
+}
+
+/// What [`analyse`] found.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TsaReport {
+    /// Revolutions averaged M (the effective number; blocks × revolutions per block) [-].
+    pub revolutions_averaged: usize,
+    /// Samples per averaged period (one revolution, or one block) N_s [-].
+    pub samples_per_rev: usize,
+    /// Revolutions per averaged block [-].
+    pub block_revolutions: usize,
+    /// Tach pulses used [-].
+    pub pulses: usize,
+    /// The pulse times used [s].
+    #[serde(skip)]
+    pub pulse_times: Vec<f64>,
+    /// The averaged revolution [unit of the signal].
+    pub average: Vec<f64>,
+    /// The first resampled revolutions [unit of the signal].
+    pub overlay: Vec<Vec<f64>>,
+    /// Order amplitudes, index = shaft order [unit of the signal].
+    pub orders: Vec<f64>,
+    /// Amplitudes at 1×, 2×, 3× mesh order [unit of the signal].
+    pub mesh_harmonics: Vec<f64>,
+    /// Regular, residual and difference signals.
+    pub parts: Decomposition,
+    /// Condition indicators.
+    pub indicators: Indicators,
+    /// Shaft speed [rpm].
+    pub speed_rpm: SpeedStats,
+    /// Speed of each revolution: (time [s], speed [rpm]).
+    pub speed_trace: Vec<(f64, f64)>,
+    /// Notes and validity warnings.
+    pub warnings: Vec<Warning>,
+}
+
+/// Runs the TSA chain on `rec`, with the tach pulses taken from `pulses` when given, else
+/// detected in the recording's tach waveform; `baseline` carries NA4's running baseline
+/// across a sequence of records.
+pub fn analyse(
+    rec: &Recording,
+    pulses: Option<&[f64]>,
+    settings: &TsaSettings,
+    baseline: Option<&mut Na4Baseline>,
+) -> Result<TsaReport, TsaError> {
+    let mut warnings = Vec::new();
+    let block = settings.block_revolutions;
+    if !(1..=1000).contains(&block) {
+        return Err(TsaError::BadSetting {
+            field: "revolutions per block",
+            value: block as f64,
+            allowed: "in [1, 1000]",
+        });
+    }
+    // a block of B revolutions is one averaged period: B·ppr pulses, B·z mesh order
+    let ppr = settings.pulses_per_rev * block;
+    let z = settings.teeth as usize * block;
+    let ns_given = settings.samples_per_rev.map(|n| n * block);
+    let mut ns =
+        ns_given.unwrap_or_else(|| default_samples_per_rev(settings.teeth).max(256) * block);
+    if z == 0 || 3 * z >= ns / 2 {
+        return Err(TsaError::BadSetting {
+            field: "samples per revolution",
+            value: ns as f64,
+            allowed: "above 6 × teeth (third mesh harmonic below the Nyquist order)",
+        });
+    }
+    let detected;
+    let p: &[f64] = match (pulses, &rec.tach) {
+        (Some(p), _) => p,
+        (None, Some(tach)) => {
+            let (low, high) = match settings.thresholds {
+                Some(t) => t,
+                None => {
+                    let (lo, hi) = tach
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                            (a.min(v), b.max(v))
+                        });
+                    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
+                        return Err(TsaError::NoTach(
+                            "the tach channel is constant: no pulses".into(),
+                        ));
+                    }
+                    let t = (lo + 0.3 * (hi - lo), lo + 0.7 * (hi - lo));
+                    warnings.push(Warning {
+                        kind: "tach_thresholds",
+                        message: format!(
+                            "tach thresholds {:.4} / {:.4} (30 % / 70 % of the tach range)",
+                            t.0, t.1
+                        ),
+                    });
+                    t
+                }
+            };
+            detected = pulse_times(tach, rec.sample_rate, low, high)?;
+            &detected
+        }
+        (None, None) => {
+            return Err(TsaError::NoTach(
+                "no tach: give a tach channel or a pulse-time file".into(),
+            ));
+        }
+    };
+    // samples the record holds per revolution: resampling to fewer folds the orders above
+    // N_s/2 onto lower ones (angle-domain aliasing), so the default covers the record
+    if p.len() > ppr {
+        let per_rev =
+            (p[p.len() - 1] - p[0]) / ((p.len() - 1) as f64 / ppr as f64) * rec.sample_rate;
+        if per_rev.is_finite() && per_rev > ns as f64 {
+            match ns_given {
+                None => ns = (per_rev.ceil() as usize).next_power_of_two().min(1 << 18),
+                Some(_) => warnings.push(Warning {
+                    kind: "angle_aliasing",
+                    message: format!(
+                        "{ns} samples per revolution is below the record's {per_rev:.0}: orders above {} fold onto lower orders (leave samples per revolution to its default, or low-pass the record)",
+                        ns / 2
+                    ),
+                }),
+            }
+        }
+    }
+    let r = synchronous_average(
+        &rec.vibration,
+        rec.sample_rate,
+        p,
+        ppr,
+        ns,
+        settings.max_revolutions,
+        settings.interpolation,
+    )?;
+    if r.revolutions < 10 {
+        warnings.push(Warning {
+            kind: "few_revolutions",
+            message: format!(
+                "only {} revolutions averaged: asynchronous noise is reduced by just 1/√{} (docs/model.md §8 suggests M ≥ 30)",
+                r.revolutions, r.revolutions
+            ),
+        });
+    }
+    let overlay = resampled_revolutions(
+        &rec.vibration,
+        rec.sample_rate,
+        p,
+        ppr,
+        ns,
+        settings.overlay,
+        settings.interpolation,
+    )?;
+    let orders = order_spectrum(&r.average);
+    let harmonics = mesh_harmonics(&orders, z, 3);
+    let parts = decompose(
+        &r.average,
+        &DecomposeSettings {
+            mesh_order: z,
+            shaft_orders: settings.shaft_orders,
+            sideband_orders: settings.sideband_orders,
+        },
+    )?;
+    let indicators = Indicators::of(&r.average, &parts, &orders, &harmonics, z, baseline);
+    let trace: Vec<(f64, f64)> = speed_from_pulses(p, settings.pulses_per_rev)
+        .into_iter()
+        .take(r.revolutions * block)
+        .collect();
+    let (min, max) = trace
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &(_, v)| {
+            (a.min(v), b.max(v))
+        });
+    let spread = if min > 0.0 { max / min - 1.0 } else { 0.0 };
+    if spread > 0.2 {
+        warnings.push(Warning {
+            kind: "speed_spread",
+            message: format!(
+                "shaft speed varies by {:.0} % over the averaged revolutions: orders are exact but the response itself changes with speed",
+                100.0 * spread
+            ),
+        });
+    }
+    Ok(TsaReport {
+        revolutions_averaged: r.revolutions * block,
+        samples_per_rev: ns,
+        block_revolutions: block,
+        pulses: p.len(),
+        pulse_times: p.to_vec(),
+        average: r.average,
+        overlay,
+        orders,
+        mesh_harmonics: harmonics,
+        parts,
+        indicators,
+        speed_rpm: SpeedStats {
+            mean: r.mean_speed_rev_s * 60.0 * block as f64,
+            min,
+            max,
+        },
+        speed_trace: trace,
+        warnings,
+    })
+}
+
+/// Noise left in the average against M, for the teaching plot: for M = 1, 2, 4, … the averages
+/// of two disjoint blocks of M revolutions differ only by their asynchronous parts, so
+/// RMS(difference)/√2 estimates the noise in one M-average (σ/√M for white noise)
+/// [unit of the signal].
+pub fn noise_floor_vs_m(
+    rec: &Recording,
+    pulses: &[f64],
+    settings: &TsaSettings,
+) -> Result<Vec<(usize, f64)>, TsaError> {
+    let block = settings.block_revolutions.clamp(1, 1000);
+    let ns = settings
+        .samples_per_rev
+        .unwrap_or_else(|| default_samples_per_rev(settings.teeth.min(1 << 16)))
+        .saturating_mul(block);
+    let ppr = settings.pulses_per_rev.max(1).saturating_mul(block);
+    let whole = pulses.len().saturating_sub(1) / ppr;
+    let mut out = Vec::new();
+    let mut m = 1;
+    while 2 * m <= whole {
+        let avg = |r| {
+            average_of_revolutions(
+                &rec.vibration,
+                rec.sample_rate,
+                pulses,
+                ppr,
+                ns,
+                r,
+                settings.interpolation,
+            )
+        };
+        let (a, b) = (avg(0..m)?, avg(m..2 * m)?);
+        let diff: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
+        out.push((
+            m,
+            crate::signal::indicators::rms(&diff) / std::f64::consts::SQRT_2,
+        ));
+        m *= 2;
+    }
+    Ok(out)
+}

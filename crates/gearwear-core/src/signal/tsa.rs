@@ -1,0 +1,502 @@
+//! Tachometer processing and Time Synchronous Averaging (docs/model.md §8).
+//!
+//! * [`pulse_times`]: rising edges of a raw tach waveform with a hysteresis (Schmitt) trigger;
+//!   each edge time is placed by linear interpolation between the two samples that straddle
+//!   the upper threshold (sub-sample accuracy).
+//! * [`synchronous_average`]: the shaft phase is interpolated linearly through the pulse times
+//!   (one pulse = 1/PPR revolution; more pulses per revolution follow faster speed changes); each whole revolution k is resampled at N_s equal angle
+//!   steps t_{k,j} (phase k + j/N_s) with linear or cubic (Catmull–Rom) interpolation of the
+//!   signal, and the M revolutions are averaged: x̄_j = (1/M) Σ_k x(t_{k,j}). Asynchronous noise
+//!   falls as 1/√M (its variance as 1/M).
+//! * [`resampled_revolutions`]: the individual resampled revolutions (for overlays).
+//! * [`order_spectrum`]: order amplitudes of the averaged revolution (rustfft), 2|X_k|/N_s.
+//! * [`decompose`]: regular, residual and difference signals by zeroing orders of the FFT of the
+//!   average (PHM-BGU `SA_filtering.m` does the same): the **regular** signal keeps shaft orders
+//!   1..S, the mesh harmonics h·z and their sidebands h·z ± 1..B; the **residual** is the
+//!   average minus its mean, shaft orders and mesh harmonics (sidebands kept); the
+//!   **difference** is the residual minus the sidebands too.
+//! * [`speed_from_pulses`]: instantaneous speed per revolution from the pulse times.
+
+use rustfft::FftPlanner;
+use rustfft::num_complex::Complex;
+
+/// Interpolation of the signal at the resampling instants.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Interpolation {
+    /// Linear between samples.
+    Linear,
+    /// Catmull–Rom cubic through four samples.
+    Cubic,
+    /// Windowed sinc (Lanczos kernel, 8 lobes, 16 samples): near-exact for content up to
+    /// about 0.4 × the sample rate, where the cubic already loses several per cent.
+    Sinc,
+}
+
+/// Errors of the TSA chain.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TsaError {
+    /// Bad setting.
+    #[error("{field} = {value}: must be {allowed}")]
+    BadSetting {
+        /// Setting name.
+        field: &'static str,
+        /// Value given.
+        value: f64,
+        /// Allowed range in words.
+        allowed: &'static str,
+    },
+    /// No tach signal to take pulses from.
+    #[error("{0}")]
+    NoTach(String),
+    /// Fewer pulses than one whole revolution needs.
+    #[error("found {found} tach pulses; at least {needed} are needed for one whole revolution")]
+    TooFewPulses {
+        /// Pulses found.
+        found: usize,
+        /// Pulses needed.
+        needed: usize,
+    },
+}
+
+/// Rising-edge times [s] of the tach waveform `tach` sampled at `fs` [Hz]: an edge is armed
+/// when the signal falls below `low` and fires when it then rises above `high` (`low < high`).
+pub fn pulse_times(tach: &[f64], fs: f64, low: f64, high: f64) -> Result<Vec<f64>, TsaError> {
+    if !(fs.is_finite() && fs > 0.0) {
+        return Err(TsaError::BadSetting {
+            field: "sample rate",
+            value: fs,
+            allowed: "> 0 Hz",
+        });
+    }
+    if !(low.is_finite() && high.is_finite() && low < high) {
+        return Err(TsaError::BadSetting {
+            field: "tach threshold low",
+            value: low,
+            allowed: "finite and below the high threshold",
+        });
+    }
+    let mut armed = tach.first().is_some_and(|&v| v < low);
+    let mut out = Vec::new();
+    for i in 1..tach.len() {
+        let (a, b) = (tach[i - 1], tach[i]);
+        if b < low {
+            armed = true;
+        } else if armed && a < high && b >= high {
+            let frac = if b > a { (high - a) / (b - a) } else { 0.0 };
+            out.push((i as f64 - 1.0 + frac) / fs);
+            armed = false;
+        }
+    }
+    Ok(out)
+}
+
+/// Result of a synchronous average.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TsaResult {
+    /// The averaged revolution, N_s samples [unit of the signal].
+    pub average: Vec<f64>,
+    /// Revolutions averaged M [-].
+    pub revolutions: usize,
+    /// Samples per revolution N_s [-].
+    pub samples_per_rev: usize,
+    /// Mean shaft speed over the averaged revolutions [rev/s].
+    pub mean_speed_rev_s: f64,
+}
+
+fn sample_at(x: &[f64], u: f64, how: Interpolation) -> f64 {
+    let n = x.len();
+    let i = (u.floor().max(0.0) as usize).min(n - 2);
+    let t = (u - i as f64).clamp(0.0, 1.0);
+    match how {
+        Interpolation::Linear => x[i] + t * (x[i + 1] - x[i]),
+        Interpolation::Cubic => {
+            let p0 = x[i.saturating_sub(1)];
+            let (p1, p2) = (x[i], x[i + 1]);
+            let p3 = x[(i + 2).min(n - 1)];
+            0.5 * (2.0 * p1
+                + (-p0 + p2) * t
+                + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t * t
+                + (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t * t * t)
+        }
+        Interpolation::Sinc => lanczos(x, i, t),
+    }
+}
+
+/// Lanczos-8 interpolation at sample i + t (t in [0, 1]): Σ_k x_k L(u − k) over the 16
+/// nearest samples, L(d) = sinc(d)·sinc(d/8), weights normalised to sum 1 (so a constant is
+/// exact); samples beyond the ends are clamped to the end values.
+fn lanczos(x: &[f64], i: usize, t: f64) -> f64 {
+    const A: isize = 8;
+    if t == 0.0 {
+        return x[i];
+    }
+    let n = x.len() as isize;
+    let pi = std::f64::consts::PI;
+    // sin(π(t − k)) = (−1)^k sin(πt): one sine for all taps; the window terms
+    // sin(π(t − k)/8) for k = 1−A..A step by −π/8 in angle, so they follow by rotation from
+    // the first one (two multiplications each instead of a sine)
+    let s_t = (pi * t).sin();
+    let (sr, cr) = (pi / A as f64).sin_cos();
+    let first = t - (1 - A) as f64;
+    let (mut sw, mut cw) = (pi * first / A as f64).sin_cos();
+    let (mut sum, mut wsum) = (0.0, 0.0);
+    for k in (1 - A)..=A {
+        let d = t - k as f64;
+        let sign = if k.rem_euclid(2) == 0 { 1.0 } else { -1.0 };
+        let w = sign * s_t * sw * A as f64 / (pi * pi * d * d);
+        let idx = (i as isize + k).clamp(0, n - 1) as usize;
+        sum += w * x[idx];
+        wsum += w;
+        // angle − π/8
+        let (s2, c2) = (sw * cr - cw * sr, cw * cr + sw * sr);
+        sw = s2;
+        cw = c2;
+    }
+    sum / wsum
+}
+
+/// Resamples whole revolution `k` (0-based, counted from the first pulse) at N_s equal angle
+/// steps, handing (j, x(t_{k,j})) to `sink`. `p` must hold pulses up to (k+1)·ppr.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn resample_revolution(
+    x: &[f64],
+    fs: f64,
+    p: &[f64],
+    ppr: usize,
+    k: usize,
+    how: Interpolation,
+    mut sink: impl FnMut(usize, f64),
+    samples_per_rev: usize,
+) {
+    let step = ppr as f64 / samples_per_rev as f64;
+    for j in 0..samples_per_rev {
+        // phase in pulses from the first pulse: k·ppr + j·ppr/N_s
+        let phase = (k * ppr) as f64 + j as f64 * step;
+        let i = (phase.floor() as usize).min(p.len() - 2);
+        let frac = phase - i as f64;
+        let t = p[i] + frac * (p[i + 1] - p[i]);
+        sink(j, sample_at(x, t * fs, how));
+    }
+}
+
+/// Pulses inside the record (0 ≤ t ≤ last sample), checked strictly increasing, and the number
+/// of whole revolutions they span.
+fn usable_pulses(
+    x_len: usize,
+    fs: f64,
+    pulses: &[f64],
+    ppr: usize,
+) -> Result<(Vec<f64>, usize), TsaError> {
+    let t_end = (x_len.max(1) - 1) as f64 / fs;
+    let p: Vec<f64> = pulses
+        .iter()
+        .copied()
+        .filter(|t| t.is_finite() && *t >= 0.0 && *t <= t_end)
+        .collect();
+    if p.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(TsaError::BadSetting {
+            field: "pulse times",
+            value: f64::NAN,
+            allowed: "strictly increasing",
+        });
+    }
+    let whole = p.len().saturating_sub(1) / ppr.max(1);
+    if whole == 0 {
+        return Err(TsaError::TooFewPulses {
+            found: p.len(),
+            needed: ppr + 1,
+        });
+    }
+    Ok((p, whole))
+}
+
+/// The settings every resampling needs: fs > 0, ppr ≥ 1, N_s ≥ 4, at least 4 samples.
+fn check_resampling(
+    len: usize,
+    fs: f64,
+    ppr: usize,
+    samples_per_rev: usize,
+) -> Result<(), TsaError> {
+    if !(fs.is_finite() && fs > 0.0) || ppr == 0 || samples_per_rev < 4 || len < 4 {
+        return Err(TsaError::BadSetting {
+            field: "resampling settings",
+            value: f64::NAN,
+            allowed: "fs > 0, ppr ≥ 1, N_s ≥ 4, ≥ 4 samples",
+        });
+    }
+    Ok(())
+}
+
+/// The first `count` whole revolutions resampled one by one (same resampling as
+/// [`synchronous_average`]), for an overlay of revolutions on their average.
+#[allow(clippy::too_many_arguments)]
+pub fn resampled_revolutions(
+    x: &[f64],
+    fs: f64,
+    pulses: &[f64],
+    ppr: usize,
+    samples_per_rev: usize,
+    count: usize,
+    how: Interpolation,
+) -> Result<Vec<Vec<f64>>, TsaError> {
+    check_resampling(x.len(), fs, ppr, samples_per_rev)?;
+    let (p, whole) = usable_pulses(x.len(), fs, pulses, ppr)?;
+    Ok((0..count.min(whole))
+        .map(|k| {
+            let mut rev = vec![0.0; samples_per_rev];
+            resample_revolution(x, fs, &p, ppr, k, how, |j, v| rev[j] = v, samples_per_rev);
+            rev
+        })
+        .collect())
+}
+
+/// Average of whole revolutions `revs` (0-based, counted from the first pulse); the range is
+/// cut to the revolutions the record holds [unit of x].
+pub fn average_of_revolutions(
+    x: &[f64],
+    fs: f64,
+    pulses: &[f64],
+    ppr: usize,
+    samples_per_rev: usize,
+    revs: std::ops::Range<usize>,
+    how: Interpolation,
+) -> Result<Vec<f64>, TsaError> {
+    check_resampling(x.len(), fs, ppr, samples_per_rev)?;
+    let (p, whole) = usable_pulses(x.len(), fs, pulses, ppr)?;
+    let revs = revs.start.min(whole)..revs.end.min(whole);
+    let m = revs.len().max(1) as f64;
+    let mut avg = vec![0.0; samples_per_rev];
+    for k in revs {
+        resample_revolution(x, fs, &p, ppr, k, how, |j, v| avg[j] += v, samples_per_rev);
+    }
+    avg.iter_mut().for_each(|a| *a /= m);
+    Ok(avg)
+}
+
+/// Averages `max_revs` (or all whole) revolutions of signal `x` (sampled at `fs` [Hz], time 0
+/// at sample 0) synchronously with the shaft whose tach pulses are at `pulses` [s],
+/// `ppr` pulses per revolution, resampled at `samples_per_rev` points per revolution.
+pub fn synchronous_average(
+    x: &[f64],
+    fs: f64,
+    pulses: &[f64],
+    ppr: usize,
+    samples_per_rev: usize,
+    max_revs: Option<usize>,
+    how: Interpolation,
+) -> Result<TsaResult, TsaError> {
+    if !(fs.is_finite() && fs > 0.0) {
+        return Err(TsaError::BadSetting {
+            field: "sample rate",
+            value: fs,
+            allowed: "> 0 Hz",
+        });
+    }
+    if ppr == 0 {
+        return Err(TsaError::BadSetting {
+            field: "pulses per revolution",
+            value: 0.0,
+            allowed: "≥ 1",
+        });
+    }
+    if !(4..=1 << 20).contains(&samples_per_rev) {
+        return Err(TsaError::BadSetting {
+            field: "samples per revolution",
+            value: samples_per_rev as f64,
+            allowed: "in [4, 2^20]",
+        });
+    }
+    if x.len() < 4 {
+        return Err(TsaError::BadSetting {
+            field: "signal length",
+            value: x.len() as f64,
+            allowed: "at least 4 samples",
+        });
+    }
+    let (p, whole) = usable_pulses(x.len(), fs, pulses, ppr)?;
+    let m = max_revs.map_or(whole, |r| r.min(whole)).max(1);
+    let mut avg = vec![0.0; samples_per_rev];
+    for k in 0..m {
+        resample_revolution(x, fs, &p, ppr, k, how, |j, v| avg[j] += v, samples_per_rev);
+    }
+    for a in &mut avg {
+        *a /= m as f64;
+    }
+    Ok(TsaResult {
+        average: avg,
+        revolutions: m,
+        samples_per_rev,
+        mean_speed_rev_s: m as f64 / (p[m * ppr] - p[0]),
+    })
+}
+
+/// Amplitude of shaft order `order` in one averaged revolution: 2|X_order|/N_s (single DFT
+/// bin); 0 at or above the Nyquist order N_s/2 [unit of the average].
+pub fn order_amplitude(average: &[f64], order: usize) -> f64 {
+    if order >= average.len() / 2 {
+        return 0.0;
+    }
+    let n = average.len() as f64;
+    let (mut re, mut im) = (0.0, 0.0);
+    for (j, v) in average.iter().enumerate() {
+        let a = std::f64::consts::TAU * order as f64 * j as f64 / n;
+        re += v * a.cos();
+        im -= v * a.sin();
+    }
+    2.0 * (re * re + im * im).sqrt() / n
+}
+
+/// Order amplitudes of one averaged revolution by FFT (rustfft): entry k is the amplitude of
+/// shaft order k, 2|X_k|/N_s (|X_0|/N_s for the mean), k = 0..=N_s/2 [unit of the average].
+pub fn order_spectrum(average: &[f64]) -> Vec<f64> {
+    let n = average.len();
+    if n < 2 {
+        return vec![];
+    }
+    let mut buf: Vec<Complex<f64>> = average.iter().map(|&v| Complex::new(v, 0.0)).collect();
+    FftPlanner::new().plan_fft_forward(n).process(&mut buf);
+    (0..=n / 2)
+        .map(|k| {
+            let a = buf[k].norm() / n as f64;
+            if k == 0 || (n.is_multiple_of(2) && k == n / 2) {
+                a
+            } else {
+                2.0 * a
+            }
+        })
+        .collect()
+}
+
+/// Which orders [`decompose`] treats as regular.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct DecomposeSettings {
+    /// Mesh order z (teeth on the averaged shaft) [-].
+    pub mesh_order: usize,
+    /// Shaft orders 1..=S removed from the residual [-].
+    pub shaft_orders: usize,
+    /// Sidebands h·z ± 1..=B about every mesh harmonic removed from the difference signal [-].
+    pub sideband_orders: usize,
+}
+
+/// Regular, residual and difference signals of one averaged revolution [unit of the average].
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Decomposition {
+    /// Shaft orders, mesh harmonics and their sidebands only.
+    pub regular: Vec<f64>,
+    /// Average minus mean, shaft orders and mesh harmonics.
+    pub residual: Vec<f64>,
+    /// Residual minus the sidebands.
+    pub difference: Vec<f64>,
+}
+
+/// Splits an averaged revolution into regular, residual and difference signals by zeroing
+/// orders of its FFT (both the positive and the mirrored negative order).
+pub fn decompose(average: &[f64], settings: &DecomposeSettings) -> Result<Decomposition, TsaError> {
+    let n = average.len();
+    let z = settings.mesh_order;
+    if z == 0 || z >= n / 2 {
+        return Err(TsaError::BadSetting {
+            field: "mesh order",
+            value: z as f64,
+            allowed: "≥ 1 and below half the samples per revolution",
+        });
+    }
+    // class of each order 0..=n/2: 0 = other, 1 = shaft/mesh (removed from residual), 2 = sideband
+    let half = n / 2;
+    let mut class = vec![0u8; half + 1];
+    class[0] = 1;
+    for c in class
+        .iter_mut()
+        .take(settings.shaft_orders.min(half) + 1)
+        .skip(1)
+    {
+        *c = 1;
+    }
+    let mut h = z;
+    while h <= half {
+        class[h] = 1;
+        for b in 1..=settings.sideband_orders {
+            for k in [h.checked_sub(b), Some(h + b)].into_iter().flatten() {
+                if k <= half && class[k] == 0 {
+                    class[k] = 2;
+                }
+            }
+        }
+        h += z;
+    }
+    let mut spec: Vec<Complex<f64>> = average.iter().map(|&v| Complex::new(v, 0.0)).collect();
+    let mut planner = FftPlanner::new();
+    planner.plan_fft_forward(n).process(&mut spec);
+    let inverse = planner.plan_fft_inverse(n);
+    let order_of = |i: usize| if i <= half { i } else { n - i };
+    let build = |keep: &dyn Fn(u8) -> bool| {
+        let mut b: Vec<Complex<f64>> = spec
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let cl = class[order_of(i)];
+                if i != 0 && keep(cl) {
+                    *c
+                } else {
+                    Complex::new(0.0, 0.0)
+                }
+            })
+            .collect();
+        inverse.process(&mut b);
+        b.iter().map(|c| c.re / n as f64).collect::<Vec<f64>>()
+    };
+    Ok(Decomposition {
+        regular: build(&|c| c >= 1),
+        residual: build(&|c| c != 1),
+        difference: build(&|c| c == 0),
+    })
+}
+
+/// Amplitudes of mesh harmonics 1..=count from an order spectrum (0 beyond its end) [unit].
+pub fn mesh_harmonics(orders: &[f64], mesh_order: usize, count: usize) -> Vec<f64> {
+    (1..=count)
+        .map(|h| orders.get(h * mesh_order).copied().unwrap_or(0.0))
+        .collect()
+}
+
+/// Speed of each whole revolution from the pulse times: (mid time [s], speed [rpm]).
+pub fn speed_from_pulses(pulses: &[f64], ppr: usize) -> Vec<(f64, f64)> {
+    if ppr == 0 {
+        return vec![];
+    }
+    pulses
+        .windows(ppr + 1)
+        .step_by(ppr)
+        .filter(|w| w[ppr] > w[0])
+        .map(|w| (0.5 * (w[0] + w[ppr]), 60.0 / (w[ppr] - w[0])))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Lanczos-8 interpolator reproduces a sine at 0.3 × the sample rate to 0.3 %
+    /// between samples (where the Catmull–Rom cubic is off by several per cent), and a
+    /// constant exactly.
+    #[test]
+    fn lanczos_interpolates_high_frequencies() {
+        let f = 0.3;
+        let x: Vec<f64> = (0..200)
+            .map(|i| (std::f64::consts::TAU * f * i as f64).sin())
+            .collect();
+        let mut worst: f64 = 0.0;
+        let mut worst_cubic: f64 = 0.0;
+        for k in 0..400 {
+            let u = 50.0 + k as f64 * 0.25 + 0.1;
+            let truth = (std::f64::consts::TAU * f * u).sin();
+            worst = worst.max((sample_at(&x, u, Interpolation::Sinc) - truth).abs());
+            worst_cubic = worst_cubic.max((sample_at(&x, u, Interpolation::Cubic) - truth).abs());
+        }
+        assert!(worst < 3e-3, "sinc {worst}");
+        assert!(worst_cubic > 10.0 * worst, "cubic {worst_cubic}");
+        let c = vec![2.5; 40];
+        assert!((sample_at(&c, 20.37, Interpolation::Sinc) - 2.5).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,347 @@
+//! Assembly of the time-varying mesh stiffness (docs/model.md §3.6): per tooth pair the Hertz,
+//! bending, shear, axial and fillet-foundation compliances of both teeth in series,
+//! 1/k_j = 1/k_h + Σ_{pinion, gear} (1/k_b + 1/k_s + 1/k_a + 1/k_f), and over the pairs in
+//! contact in parallel, k_m(θ) = Σ_j k_j.
+//!
+//! One pair is evaluated over its whole engagement θ ∈ [0, ε·T) (T = 2π/z1, pinion angle from
+//! its start of contact) on the grid θ_j = j·T/N; the mesh stiffness at θ_i (i < N) is the sum
+//! of the pair values at θ_i + k·T for every k with θ_i + k·T < ε·T. So the mesh stiffness and
+//! the per-pair components come from one table and agree exactly.
+
+use super::beam::{BeamCompliance, BeamTable};
+use super::foundation::SainsotCoefficients;
+use super::hertz::hertz_stiffness;
+use crate::error::Warning;
+use crate::geometry::{FlankWear, GearGeometry, GearPair};
+use crate::scenario::{BeamModulus, MaterialParams, Scenario};
+
+/// Options of the mesh-stiffness calculation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TvmsOptions {
+    /// Mesh positions per mesh period N [-] (default 400).
+    pub points: usize,
+    /// Involute slices per tooth in the beam integrals [-] (default 600).
+    pub slices: usize,
+    /// Modulus of the bending and axial terms.
+    pub beam_modulus: BeamModulus,
+    /// Include the Sainsot fillet-foundation compliance (default true).
+    pub foundation: bool,
+}
+
+impl Default for TvmsOptions {
+    fn default() -> Self {
+        Self {
+            points: 400,
+            slices: 600,
+            beam_modulus: BeamModulus::PlaneStress,
+            foundation: true,
+        }
+    }
+}
+
+impl TvmsOptions {
+    /// The options a scenario asks for.
+    pub fn from_scenario(s: &Scenario) -> Self {
+        Self {
+            points: s.numerics.tvms_points as usize,
+            slices: s.numerics.profile_slices as usize,
+            beam_modulus: s.material.beam_modulus,
+            foundation: true,
+        }
+    }
+}
+
+/// Errors of the stiffness calculation.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TvmsError {
+    /// The wear depth removes the whole tooth thickness somewhere.
+    #[error(
+        "the {which} tooth is worn through at roll parameter {roll:.4} (wear deeper than the half-thickness)"
+    )]
+    WornThrough {
+        /// `pinion` or `gear`.
+        which: &'static str,
+        /// Roll parameter of the first node without material [-].
+        roll: f64,
+    },
+}
+
+/// Compliances of one tooth for a unit normal force at one contact point [m/N].
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct ToothCompliance {
+    /// Bending, shear and axial terms of the sliced beam.
+    pub beam: BeamCompliance,
+    /// Fillet-foundation term 1/k_f (0 when disabled) [m/N].
+    pub foundation: f64,
+}
+
+impl ToothCompliance {
+    /// Sum of the four terms [m/N].
+    pub fn total(&self) -> f64 {
+        self.beam.bending + self.beam.shear + self.beam.axial + self.foundation
+    }
+}
+
+/// Compliances of one tooth pair at one mesh position [m/N].
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct PairCompliance {
+    /// Hertz contact 1/k_h [m/N].
+    pub hertz: f64,
+    /// Pinion tooth.
+    pub pinion: ToothCompliance,
+    /// Gear tooth.
+    pub gear: ToothCompliance,
+}
+
+impl PairCompliance {
+    /// 1/k_j [m/N].
+    pub fn total(&self) -> f64 {
+        self.hertz + self.pinion.total() + self.gear.total()
+    }
+
+    /// Pair stiffness k_j [N/m].
+    pub fn stiffness(&self) -> f64 {
+        1.0 / self.total()
+    }
+}
+
+/// Precomputed stiffness model of one (possibly worn) tooth: slice integrals and Sainsot
+/// coefficients, queried per contact point.
+#[derive(Debug, Clone)]
+pub struct ToothModel {
+    geometry: GearGeometry,
+    wear: FlankWear,
+    beam: BeamTable,
+    sainsot: SainsotCoefficients,
+    youngs: f64,
+    width: f64,
+    foundation: bool,
+}
+
+impl ToothModel {
+    /// Builds the model of one tooth of `gear` with flank `wear`.
+    pub fn new(
+        gear: &GearGeometry,
+        wear: &FlankWear,
+        material: &MaterialParams,
+        width: f64,
+        opts: &TvmsOptions,
+        which: &'static str,
+    ) -> Result<Self, TvmsError> {
+        let profile = gear.tooth_profile(opts.slices, wear);
+        if let Some(i) = profile
+            .half_thickness_m
+            .iter()
+            .position(|&x| x.is_nan() || x <= 0.0)
+        {
+            return Err(TvmsError::WornThrough {
+                which,
+                roll: profile.roll[i],
+            });
+        }
+        let e = material.youngs_modulus;
+        let nu = material.poisson_ratio;
+        let e_beam = match opts.beam_modulus {
+            BeamModulus::PlaneStress => e,
+            BeamModulus::PlaneStrain => e / (1.0 - nu * nu),
+        };
+        let g = e / (2.0 * (1.0 + nu));
+        Ok(Self {
+            geometry: gear.clone(),
+            wear: wear.clone(),
+            beam: BeamTable::new(&profile, e_beam, g, width),
+            sainsot: SainsotCoefficients::new(gear),
+            youngs: e,
+            width,
+            foundation: opts.foundation,
+        })
+    }
+
+    /// Sainsot coefficients of this tooth.
+    pub fn sainsot(&self) -> &SainsotCoefficients {
+        &self.sainsot
+    }
+
+    /// Compliances for a unit normal force at the flank point with roll parameter t [-]:
+    /// contact point (X_c, Y_c) of the (worn) flank, load angle α1 = t − α2.
+    pub fn compliance(&self, t: f64) -> ToothCompliance {
+        let ((x, yc), sin_cos) = self.geometry.flank_point_and_normal(t);
+        let xc = x - self.wear.depth_at(t) / sin_cos.1;
+        let beam = self.beam.compliance(xc, yc, sin_cos);
+        let foundation = if self.foundation {
+            self.sainsot.compliance(
+                xc,
+                yc,
+                sin_cos,
+                self.geometry.root_radius,
+                self.youngs,
+                self.width,
+            )
+        } else {
+            0.0
+        };
+        ToothCompliance { beam, foundation }
+    }
+}
+
+/// One tooth pair over its whole engagement, on the grid θ_j = j·T/N.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PairEngagement {
+    /// Pinion angle from the pair's start of contact θ_j [rad].
+    pub angle_rad: Vec<f64>,
+    /// Pinion roll parameter of the contact point [-].
+    pub roll_pinion: Vec<f64>,
+    /// Gear roll parameter of the contact point [-].
+    pub roll_gear: Vec<f64>,
+    /// Component compliances [m/N].
+    pub compliance: Vec<PairCompliance>,
+    /// Pair stiffness k_j [N/m].
+    pub k_n_per_m: Vec<f64>,
+}
+
+/// Summary values of a mesh-stiffness curve [N/m].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct TvmsSummary {
+    /// Minimum over the single-contact zone [N/m].
+    pub single_min: f64,
+    /// Maximum over the single-contact zone [N/m].
+    pub single_max: f64,
+    /// Minimum over the multiple-contact zone [N/m].
+    pub double_min: f64,
+    /// Maximum over the multiple-contact zone [N/m].
+    pub double_max: f64,
+    /// Mean over one mesh period [N/m].
+    pub mean: f64,
+}
+
+/// Mesh stiffness over one mesh period with the per-pair components.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MeshStiffness {
+    /// Pinion angle from the start of contact of the entering pair, θ_i = i·T/N [rad].
+    pub angle_rad: Vec<f64>,
+    /// Mesh stiffness k_m(θ_i) [N/m].
+    pub k_n_per_m: Vec<f64>,
+    /// Number of pairs in contact at θ_i [-].
+    pub pairs_in_contact: Vec<u8>,
+    /// Mesh period T = 2π/z1 [rad].
+    pub period_rad: f64,
+    /// Contact ratio ε [-].
+    pub contact_ratio: f64,
+    /// Hertz stiffness k_h [N/m].
+    pub hertz_n_per_m: f64,
+    /// One pair over its engagement.
+    pub engagement: PairEngagement,
+    /// Summary values.
+    pub summary: TvmsSummary,
+    /// Validity warnings (e.g. Sainsot coefficients outside their fitted range).
+    pub warnings: Vec<Warning>,
+}
+
+impl MeshStiffness {
+    /// Mesh stiffness at any pinion angle θ [rad] (periodic, linear interpolation) [N/m].
+    pub fn at(&self, theta: f64) -> f64 {
+        let n = self.k_n_per_m.len();
+        let x = (theta / self.period_rad).rem_euclid(1.0) * n as f64;
+        let i = (x.floor() as usize).min(n - 1);
+        let w = x - i as f64;
+        (1.0 - w) * self.k_n_per_m[i] + w * self.k_n_per_m[(i + 1) % n]
+    }
+}
+
+/// Time-varying mesh stiffness of `pair` with flank wear on the pinion and gear teeth.
+pub fn mesh_stiffness(
+    pair: &GearPair,
+    material: &MaterialParams,
+    wear_pinion: &FlankWear,
+    wear_gear: &FlankWear,
+    opts: &TvmsOptions,
+) -> Result<MeshStiffness, TvmsError> {
+    let w = pair.face_width;
+    let pin = ToothModel::new(&pair.pinion, wear_pinion, material, w, opts, "pinion")?;
+    let gear = ToothModel::new(&pair.gear, wear_gear, material, w, opts, "gear")?;
+    let kh = hertz_stiffness(material.youngs_modulus, material.poisson_ratio, w);
+    let n = opts.points.max(2);
+    let period = pair.mesh_period();
+    let eps = pair.contact_ratio;
+    let dtheta = period / n as f64;
+    let j_len = ((eps * n as f64).ceil() as usize).max(1);
+    let mut eng = PairEngagement {
+        angle_rad: Vec::with_capacity(j_len),
+        roll_pinion: Vec::with_capacity(j_len),
+        roll_gear: Vec::with_capacity(j_len),
+        compliance: Vec::with_capacity(j_len),
+        k_n_per_m: Vec::with_capacity(j_len),
+    };
+    for j in 0..j_len {
+        let theta = j as f64 * dtheta;
+        let (t1, t2) = pair.rolls_at(theta);
+        let c = PairCompliance {
+            hertz: 1.0 / kh,
+            pinion: pin.compliance(t1),
+            gear: gear.compliance(t2),
+        };
+        eng.angle_rad.push(theta);
+        eng.roll_pinion.push(t1);
+        eng.roll_gear.push(t2);
+        eng.k_n_per_m.push(c.stiffness());
+        eng.compliance.push(c);
+    }
+    let mut k = vec![0.0; n];
+    let mut count = vec![0u8; n];
+    for (i, (ki, ci)) in k.iter_mut().zip(count.iter_mut()).enumerate() {
+        let mut j = i;
+        while j < j_len {
+            *ki += eng.k_n_per_m[j];
+            *ci += 1;
+            j += n;
+        }
+    }
+    let summary = summarise(&k, &count);
+    let mut warnings = pin.sainsot().range_warnings("pinion");
+    warnings.extend(gear.sainsot().range_warnings("gear"));
+    if !opts.foundation {
+        warnings.retain(|w| w.kind != "sainsot_range");
+    }
+    Ok(MeshStiffness {
+        angle_rad: (0..n).map(|i| i as f64 * dtheta).collect(),
+        k_n_per_m: k,
+        pairs_in_contact: count,
+        period_rad: period,
+        contact_ratio: eps,
+        hertz_n_per_m: kh,
+        engagement: eng,
+        summary,
+        warnings,
+    })
+}
+
+fn summarise(k: &[f64], count: &[u8]) -> TvmsSummary {
+    let mut s = TvmsSummary {
+        single_min: f64::INFINITY,
+        single_max: f64::NEG_INFINITY,
+        double_min: f64::INFINITY,
+        double_max: f64::NEG_INFINITY,
+        mean: k.iter().sum::<f64>() / k.len() as f64,
+    };
+    for (&v, &c) in k.iter().zip(count) {
+        if c == 1 {
+            s.single_min = s.single_min.min(v);
+            s.single_max = s.single_max.max(v);
+        } else if c >= 2 {
+            s.double_min = s.double_min.min(v);
+            s.double_max = s.double_max.max(v);
+        }
+    }
+    // A zone that does not occur (ε ≥ 2 has no single zone) reports NaN-free zeros.
+    for v in [
+        &mut s.single_min,
+        &mut s.single_max,
+        &mut s.double_min,
+        &mut s.double_max,
+    ] {
+        if !v.is_finite() {
+            *v = 0.0;
+        }
+    }
+    s
+}

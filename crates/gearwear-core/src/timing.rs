@@ -1,0 +1,169 @@
+//! Timings of the core pipeline's stages, run by the same code natively (`gearwear timing`)
+//! and in the browser (the page `index.html#timing`), so the two can be compared side by side
+//! on one machine. Each stage is the workload of the matching criterion bench; the figure is
+//! the median over a few repeats of the wall time per call [ms] (short stages are called
+//! repeatedly within a repeat).
+
+use crate::Scenario;
+use crate::dynamics::{DynamicsOptions, simulate};
+use crate::io::recording::Recording;
+use crate::pipeline::{GearwearError, healthy_problem, stiffness_report, wear_run};
+use crate::signal::report::{TsaSettings, analyse};
+use crate::signal::spectrum::mesh_harmonics;
+use crate::signal::tsa::Interpolation;
+use std::f64::consts::TAU;
+use web_time::Instant;
+
+/// The median time of one stage.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StageTiming {
+    /// What was timed.
+    pub stage: String,
+    /// Median wall time of the repeats [ms].
+    pub median_ms: f64,
+    /// Repeats [-].
+    pub repeats: usize,
+}
+
+/// A synthetic tach-and-vibration recording: `seconds` at 50 kHz of mesh order 19 and its
+/// second harmonic on a shaft at 25 rev/s with a ±2 % sinusoidal speed swing at 0.7 Hz,
+/// uniform noise (xorshift, fixed seed) and a once-per-rev 0/5 V square-wave tach. The TSA
+/// workload of the benches and of [`core_timings`].
+pub fn synthetic_recording(seconds: f64) -> Recording {
+    let fs = 50_000.0;
+    let n = (seconds * fs).round().max(0.0) as usize;
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut noise = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let phase = |t: f64| 25.0 * t + 0.02 * 25.0 / (TAU * 0.7) * (1.0 - (TAU * 0.7 * t).cos());
+    let mut vib = Vec::with_capacity(n);
+    let mut tach = Vec::with_capacity(n);
+    for i in 0..n {
+        let t = i as f64 / fs;
+        let ph = phase(t);
+        vib.push((TAU * 19.0 * ph).sin() + 0.4 * (TAU * 38.0 * ph + 1.0).sin() + 0.5 * noise());
+        tach.push(if ph.fract() < 0.5 { 5.0 } else { 0.0 });
+    }
+    Recording {
+        sample_rate: fs,
+        vibration: vib,
+        tach: Some(tach),
+    }
+}
+
+/// Median over `repeats` of the time per call [ms]; each repeat calls `f` often enough to
+/// last at least 20 ms (browsers coarsen `performance.now`, so one short call is not timed
+/// alone).
+fn median_ms(
+    repeats: usize,
+    mut f: impl FnMut() -> Result<(), GearwearError>,
+) -> Result<f64, GearwearError> {
+    let start = Instant::now();
+    f()?;
+    let first = start.elapsed().as_secs_f64();
+    let calls = ((0.02 / first.max(1e-9)).ceil() as usize).clamp(1, 100_000);
+    let mut t = Vec::with_capacity(repeats);
+    for _ in 0..repeats.max(1) {
+        let start = Instant::now();
+        for _ in 0..calls {
+            f()?;
+        }
+        t.push(start.elapsed().as_secs_f64() * 1e3 / calls as f64);
+    }
+    t.sort_by(f64::total_cmp);
+    Ok(t[t.len() / 2])
+}
+
+/// Times the core stages on the default scenario, `repeats` times each (median): TVMS of one
+/// state, wear 0 → 3·10⁶ revolutions with 5 checkpoints, 1 s of dynamics, the mesh harmonics
+/// of that second, TSA of 60 s at 50 kHz (3 M samples, cubic).
+pub fn core_timings(repeats: usize) -> Result<Vec<StageTiming>, GearwearError> {
+    let s = Scenario::default();
+    let mut out = Vec::new();
+    let mut push = |stage: &str, ms: f64| {
+        out.push(StageTiming {
+            stage: stage.to_string(),
+            median_ms: ms,
+            repeats: repeats.max(1),
+        })
+    };
+    push(
+        "tvms_one_state",
+        median_ms(repeats, || stiffness_report(&s).map(|_| ()))?,
+    );
+    push(
+        "wear_3e6_revs_5_checkpoints",
+        median_ms(repeats, || {
+            wear_run(&s, &[0.0, 7.5e5, 1.5e6, 2.25e6, 3e6]).map(|_| ())
+        })?,
+    );
+    let (_, p) = healthy_problem(&s)?;
+    let o = one_second(&s);
+    push(
+        "dynamics_1s_default",
+        median_ms(repeats, || simulate(&p, &o).map(|_| ()).map_err(Into::into))?,
+    );
+    let r = simulate(&p, &o)?;
+    push(
+        "mesh_harmonics_1s",
+        median_ms(repeats, || {
+            std::hint::black_box(mesh_harmonics(
+                &r.accel_gear_y,
+                &r.pinion_angle_rad,
+                19,
+                1024,
+                5,
+            ));
+            Ok(())
+        })?,
+    );
+    let rec = synthetic_recording(60.0);
+    let set = TsaSettings {
+        teeth: 19,
+        interpolation: Interpolation::Cubic,
+        ..TsaSettings::default()
+    };
+    push(
+        "tsa_3M_samples_cubic",
+        median_ms(repeats, || {
+            analyse(&rec, None, &set, None)
+                .map(|_| ())
+                .map_err(|e| GearwearError::Input(e.to_string()))
+        })?,
+    );
+    Ok(out)
+}
+
+/// The settings of the "1 s of dynamics" figure (benchmarks, `gearwear timing`, the web timing
+/// page): the scenario's numerics, 1 s of simulated time [s] from equilibrium, no transient.
+pub fn one_second(s: &Scenario) -> DynamicsOptions {
+    DynamicsOptions {
+        time_step: s.numerics.time_step,
+        output_rate: s.numerics.output_rate,
+        duration: 1.0,
+        transient: 0.0,
+        split_at_events: s.numerics.split_steps_at_contact,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn synthetic_recording_has_one_tach_rise_per_revolution() {
+        let rec = synthetic_recording(1.0);
+        assert_eq!(rec.vibration.len(), 50_000);
+        let tach = rec.tach.unwrap();
+        let rises = tach
+            .windows(2)
+            .filter(|w| w[0] < 2.5 && w[1] >= 2.5)
+            .count();
+        // 25 rev/s ± 2 %: 24 to 26 rises in one second
+        assert!((24..=26).contains(&rises), "{rises}");
+    }
+}

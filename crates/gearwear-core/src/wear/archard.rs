@@ -1,0 +1,498 @@
+//! Archard wear of the pinion and gear flanks over revolutions (docs/model.md §5.3).
+//!
+//! Every tooth of a gear is taken to wear alike, so one representative flank per gear is
+//! tracked. Its points are those of the contact path: the flank point of the pinion (gear) in
+//! contact at the pair angle θ_j = j·T/N of the engagement has roll t1(θ_j) (t2(θ_j)). Per pass
+//! (docs/model.md §5.3)
+//!
+//! h ← h + k · p · S
+//!
+//! with the dimensional wear coefficient k [m²/N], the contact pressure p (p_max, or the mean
+//! (π/4)·p_max — [`WearPressure`]) and the sliding distance S of that point (§5.2), all from the
+//! quasi-static contact analysis of [`crate::contact`]. A pinion flank point is loaded
+//! once per pinion revolution, a gear flank point once per gear revolution, i.e. z1/z2 times per
+//! pinion revolution. Revolutions always count the pinion.
+//!
+//! Adaptive steps (explicit Euler in revolutions): ΔN = min(Δh_max / max rate, ΔN_max, distance
+//! to the next checkpoint), then the worn flanks feed back — thinner teeth (the worn
+//! half-thickness hook of the geometry) and profile deviations that shift load sharing — before
+//! the next rates are computed.
+
+use crate::contact::{ContactAnalysis, OperatingPoint, analyse_contact};
+use crate::error::Warning;
+use crate::geometry::{FlankWear, GearPair};
+use crate::scenario::{MaterialParams, Scenario, WearPressure};
+use crate::stiffness::{MeshStiffness, ToothModel, TvmsError, TvmsOptions, mesh_stiffness};
+
+/// Largest number of adaptive steps of one run (bounded loop); reaching it is an error.
+pub const MAX_STEPS: usize = 200_000;
+
+/// Errors of the wear simulation.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum WearError {
+    /// The list of checkpoints is empty or holds a bad value.
+    #[error("revolutions: {0}")]
+    BadCheckpoints(String),
+    /// The stiffness model failed (e.g. a tooth worn through).
+    #[error(transparent)]
+    Tvms(#[from] TvmsError),
+    /// The step bound was reached.
+    #[error(
+        "wear simulation stopped after {steps} steps at {revolutions:.4e} revolutions (step limit); raise wear.max_depth_step or lower the horizon"
+    )]
+    StepLimit {
+        /// Steps taken.
+        steps: usize,
+        /// Revolutions reached.
+        revolutions: f64,
+    },
+}
+
+/// Options of the wear simulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WearOptions {
+    /// Dimensional wear coefficient k [m²/N].
+    pub coefficient: f64,
+    /// Pressure used in the Archard update.
+    pub pressure: WearPressure,
+    /// Largest depth increment per step Δh_max [m].
+    pub max_depth_step: f64,
+    /// Largest step ΔN_max [pinion revolutions].
+    pub max_revolution_step: f64,
+    /// Stiffness discretisation (also the contact grid: `points` positions per mesh period).
+    pub tvms: TvmsOptions,
+}
+
+impl WearOptions {
+    /// The options a scenario asks for.
+    pub fn from_scenario(s: &Scenario) -> Self {
+        Self {
+            coefficient: s.wear.coefficient,
+            pressure: s.wear.pressure,
+            max_depth_step: s.wear.max_depth_step,
+            max_revolution_step: s.wear.max_revolution_step,
+            tvms: TvmsOptions::from_scenario(s),
+        }
+    }
+}
+
+/// Wear depth along one flank at a checkpoint.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FlankDepth {
+    /// Roll parameter t of the flank points, increasing (root to tip) [-].
+    pub roll: Vec<f64>,
+    /// Radius of the flank points r = r_b √(1 + t²) [m].
+    pub radius_m: Vec<f64>,
+    /// Wear depth along the flank normal [m].
+    pub depth_m: Vec<f64>,
+    /// Largest depth [m].
+    pub max_depth_m: f64,
+    /// Roll parameter where the depth is largest [-].
+    pub max_at_roll: f64,
+    /// Radius where the depth is largest [m].
+    pub max_at_radius_m: f64,
+}
+
+impl FlankDepth {
+    fn new(roll: Vec<f64>, depth: Vec<f64>, base_radius: f64) -> Self {
+        let (mut imax, mut hmax) = (0, 0.0);
+        for (i, &h) in depth.iter().enumerate() {
+            if h > hmax {
+                (imax, hmax) = (i, h);
+            }
+        }
+        let radius: Vec<f64> = roll
+            .iter()
+            .map(|t| base_radius * (1.0 + t * t).sqrt())
+            .collect();
+        Self {
+            max_at_roll: roll.get(imax).copied().unwrap_or(0.0),
+            max_at_radius_m: radius.get(imax).copied().unwrap_or(0.0),
+            roll,
+            radius_m: radius,
+            depth_m: depth,
+            max_depth_m: hmax,
+        }
+    }
+
+    /// The depth as a flank-wear function for the geometry and stiffness models.
+    pub fn as_flank_wear(&self) -> FlankWear {
+        FlankWear {
+            roll: self.roll.clone(),
+            depth_m: self.depth_m.clone(),
+        }
+    }
+}
+
+/// Summary of the loaded (quasi-static, with deviations) mesh stiffness F/δ [N/m], and where
+/// the double-contact zone starts and ends compared with the unworn geometry.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct LoadedSummary {
+    /// Mean of F/δ over the period [N/m].
+    pub mean: f64,
+    /// Minimum of F/δ where one pair carries the load [N/m].
+    pub single_min: f64,
+    /// Maximum of F/δ where two or more pairs carry the load [N/m].
+    pub double_max: f64,
+    /// Mean static transmission error [m].
+    pub mean_transmission_error_m: f64,
+    /// Peak-to-peak static transmission error [m].
+    pub transmission_error_ptp_m: f64,
+    /// Shift of the start of load sharing against the start of geometric double contact
+    /// (θ = 0) [rad]; `None` when no position has two loaded pairs.
+    pub double_start_shift_rad: Option<f64>,
+    /// Shift of the end of load sharing against the end of geometric double contact
+    /// (θ ≈ (ε − 1)T on the grid) [rad].
+    pub double_end_shift_rad: Option<f64>,
+}
+
+impl LoadedSummary {
+    fn new(c: &ContactAnalysis) -> Self {
+        let k = &c.loaded_stiffness_n_per_m;
+        let n = k.len();
+        let mut s = Self {
+            mean: k.iter().sum::<f64>() / n as f64,
+            single_min: f64::INFINITY,
+            double_max: 0.0,
+            mean_transmission_error_m: c.transmission_error_m.iter().sum::<f64>() / n as f64,
+            transmission_error_ptp_m: c
+                .transmission_error_m
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max)
+                - c.transmission_error_m
+                    .iter()
+                    .copied()
+                    .fold(f64::INFINITY, f64::min),
+            double_start_shift_rad: None,
+            double_end_shift_rad: None,
+        };
+        for (&v, &m) in k.iter().zip(&c.loaded_pairs) {
+            if m == 1 {
+                s.single_min = s.single_min.min(v);
+            } else if m >= 2 {
+                s.double_max = s.double_max.max(v);
+            }
+        }
+        if !s.single_min.is_finite() {
+            s.single_min = 0.0;
+        }
+        if let Some(i0) = c.loaded_pairs.iter().position(|&m| m >= 2) {
+            s.double_start_shift_rad = Some(c.angle_rad[i0]);
+            let geometric_end = c.pairs_in_contact.iter().position(|&m| m < 2);
+            if let (Some(d), Some(g)) = (
+                c.loaded_pairs[i0..].iter().position(|&m| m < 2),
+                geometric_end,
+            ) {
+                s.double_end_shift_rad = Some(c.angle_rad[i0 + d] - c.angle_rad[g]);
+            }
+        }
+        s
+    }
+}
+
+/// The worn state at one requested number of revolutions.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct WearCheckpoint {
+    /// Pinion revolutions [-].
+    pub revolutions: f64,
+    /// Adaptive steps taken to get here [-].
+    pub steps: usize,
+    /// Pinion flank wear.
+    pub pinion: FlankDepth,
+    /// Gear flank wear.
+    pub gear: FlankDepth,
+    /// Geometric mesh stiffness of the worn teeth (thinner beams, no deviations).
+    pub geometric: MeshStiffness,
+    /// Quasi-static contact with the deviations (load sharing, pressure, F/δ).
+    pub contact: ContactAnalysis,
+    /// Summary of the loaded stiffness.
+    pub loaded: LoadedSummary,
+}
+
+/// Progress of a running simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WearProgress {
+    /// Pinion revolutions simulated so far [-].
+    pub revolutions: f64,
+    /// Last requested checkpoint [-].
+    pub horizon: f64,
+    /// Steps taken [-].
+    pub steps: usize,
+    /// Checkpoints recorded / requested [-].
+    pub checkpoints: (usize, usize),
+}
+
+/// Result of a wear run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WearResult {
+    /// One state per requested revolution count, in increasing order.
+    pub checkpoints: Vec<WearCheckpoint>,
+    /// Validity warnings of the run.
+    pub warnings: Vec<Warning>,
+}
+
+/// A wear run that can be advanced step by step (for progress bars, cancellation and
+/// time-sliced work in the browser) or run to the end with [`WearSimulation::run`].
+#[derive(Debug, Clone)]
+pub struct WearSimulation {
+    pair: GearPair,
+    material: MaterialParams,
+    opts: WearOptions,
+    op: OperatingPoint,
+    targets: Vec<f64>,
+    next: usize,
+    revolutions: f64,
+    steps: usize,
+    /// roll of the pinion flank points (increasing in j)
+    roll_pinion: Vec<f64>,
+    /// roll of the gear flank points, increasing (reversed engagement order)
+    roll_gear: Vec<f64>,
+    depth_pinion: Vec<f64>,
+    depth_gear: Vec<f64>,
+    checkpoints: Vec<WearCheckpoint>,
+    warnings: Vec<Warning>,
+}
+
+/// Sorts and checks a list of requested revolution counts.
+pub fn checked_checkpoints(revs: &[f64]) -> Result<Vec<f64>, WearError> {
+    if revs.is_empty() {
+        return Err(WearError::BadCheckpoints(
+            "give at least one number of revolutions".into(),
+        ));
+    }
+    for (i, &r) in revs.iter().enumerate() {
+        if !(r.is_finite() && (0.0..=1e12).contains(&r)) {
+            return Err(WearError::BadCheckpoints(format!(
+                "revs[{i}] = {r}: must be a finite number of revolutions in [0, 1e12]"
+            )));
+        }
+    }
+    let mut v = revs.to_vec();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    Ok(v)
+}
+
+impl WearSimulation {
+    /// Prepares a run of `pair` (validated) at the scenario's operating point, recording the
+    /// states at `revolutions` (pinion revolutions).
+    pub fn new(
+        pair: &GearPair,
+        scenario: &Scenario,
+        revolutions: &[f64],
+    ) -> Result<Self, WearError> {
+        let targets = checked_checkpoints(revolutions)?;
+        let opts = WearOptions::from_scenario(scenario);
+        let n = opts.tvms.points.max(2);
+        let j_len = ((pair.contact_ratio * n as f64).ceil() as usize).max(1);
+        let dtheta = pair.mesh_period() / n as f64;
+        let mut roll_pinion = Vec::with_capacity(j_len);
+        let mut roll_gear = Vec::with_capacity(j_len);
+        for j in 0..j_len {
+            let (t1, t2) = pair.rolls_at(j as f64 * dtheta);
+            roll_pinion.push(t1);
+            roll_gear.push(t2);
+        }
+        roll_gear.reverse();
+        let op = OperatingPoint {
+            normal_force: scenario.operating.pinion_torque / pair.pinion.base_radius,
+            pinion_speed: scenario.operating.speed_rpm * std::f64::consts::TAU / 60.0,
+        };
+        Ok(Self {
+            pair: pair.clone(),
+            material: scenario.material.clone(),
+            opts,
+            op,
+            targets,
+            next: 0,
+            revolutions: 0.0,
+            steps: 0,
+            depth_pinion: vec![0.0; j_len],
+            depth_gear: vec![0.0; j_len],
+            roll_pinion,
+            roll_gear,
+            checkpoints: Vec::new(),
+            warnings: Vec::new(),
+        })
+    }
+
+    /// Runs to the last checkpoint.
+    pub fn run(
+        pair: &GearPair,
+        scenario: &Scenario,
+        revolutions: &[f64],
+    ) -> Result<WearResult, WearError> {
+        let mut sim = Self::new(pair, scenario, revolutions)?;
+        while !sim.step()? {}
+        Ok(sim.finish())
+    }
+
+    /// How far the run is.
+    pub fn progress(&self) -> WearProgress {
+        WearProgress {
+            revolutions: self.revolutions,
+            horizon: self.targets.last().copied().unwrap_or(0.0),
+            steps: self.steps,
+            checkpoints: (self.checkpoints.len(), self.targets.len()),
+        }
+    }
+
+    /// True when every checkpoint is recorded.
+    pub fn is_done(&self) -> bool {
+        self.next >= self.targets.len()
+    }
+
+    /// Checkpoints recorded so far.
+    pub fn checkpoints(&self) -> &[WearCheckpoint] {
+        &self.checkpoints
+    }
+
+    /// The result (checkpoints recorded so far, and the warnings).
+    pub fn finish(self) -> WearResult {
+        WearResult {
+            checkpoints: self.checkpoints,
+            warnings: self.warnings,
+        }
+    }
+
+    fn flank_wear(&self) -> (FlankWear, FlankWear) {
+        (
+            FlankWear {
+                roll: self.roll_pinion.clone(),
+                depth_m: self.depth_pinion.clone(),
+            },
+            FlankWear {
+                roll: self.roll_gear.clone(),
+                depth_m: self.depth_gear.clone(),
+            },
+        )
+    }
+
+    /// Advances one adaptive step (recording any checkpoint reached). Returns true when done.
+    pub fn step(&mut self) -> Result<bool, WearError> {
+        if self.is_done() {
+            return Ok(true);
+        }
+        if self.steps >= MAX_STEPS {
+            return Err(WearError::StepLimit {
+                steps: self.steps,
+                revolutions: self.revolutions,
+            });
+        }
+        let (wp, wg) = self.flank_wear();
+        let w = self.pair.face_width;
+        let tp = ToothModel::new(
+            &self.pair.pinion,
+            &wp,
+            &self.material,
+            w,
+            &self.opts.tvms,
+            "pinion",
+        )?;
+        let tg = ToothModel::new(
+            &self.pair.gear,
+            &wg,
+            &self.material,
+            w,
+            &self.opts.tvms,
+            "gear",
+        )?;
+        let contact = analyse_contact(
+            &self.pair,
+            &self.material,
+            &tp,
+            &tg,
+            &wp,
+            &wg,
+            &self.op,
+            self.opts.tvms.points,
+        );
+        let target = self.targets[self.next];
+        if self.revolutions >= target {
+            let geometric = mesh_stiffness(&self.pair, &self.material, &wp, &wg, &self.opts.tvms)?;
+            let loaded = LoadedSummary::new(&contact);
+            let cp = WearCheckpoint {
+                revolutions: target,
+                steps: self.steps,
+                pinion: FlankDepth::new(
+                    self.roll_pinion.clone(),
+                    self.depth_pinion.clone(),
+                    self.pair.pinion.base_radius,
+                ),
+                gear: FlankDepth::new(
+                    self.roll_gear.clone(),
+                    self.depth_gear.clone(),
+                    self.pair.gear.base_radius,
+                ),
+                geometric,
+                contact,
+                loaded,
+            };
+            self.check_depth(&cp);
+            self.checkpoints.push(cp);
+            self.next += 1;
+            return Ok(self.is_done());
+        }
+        // Rates per pinion revolution [m/rev]; the engagement index j runs along the pinion
+        // flank upward and along the gear flank downward.
+        let k = self.opts.coefficient;
+        let pf = match self.opts.pressure {
+            WearPressure::Max => 1.0,
+            WearPressure::Mean => std::f64::consts::FRAC_PI_4,
+        };
+        let gear_passes = f64::from(self.pair.pinion.teeth) / f64::from(self.pair.gear.teeth);
+        let j_len = self.depth_pinion.len();
+        let mut max_rate: f64 = 0.0;
+        let mut rate_p = vec![0.0; j_len];
+        let mut rate_g = vec![0.0; j_len];
+        for (j, c) in contact.engagement.iter().enumerate() {
+            let p = pf * c.p_max_pa;
+            rate_p[j] = k * p * c.sliding_pinion_m;
+            rate_g[j_len - 1 - j] = gear_passes * k * p * c.sliding_gear_m;
+            max_rate = max_rate.max(rate_p[j]).max(rate_g[j_len - 1 - j]);
+        }
+        let remaining = target - self.revolutions;
+        let mut dn = remaining.min(self.opts.max_revolution_step);
+        if max_rate > 0.0 {
+            dn = dn.min(self.opts.max_depth_step / max_rate);
+        }
+        // guard against a vanishing step (it would never reach the target)
+        dn = dn.max(remaining * 1e-12).max(f64::MIN_POSITIVE);
+        for j in 0..j_len {
+            self.depth_pinion[j] += dn * rate_p[j];
+            self.depth_gear[j] += dn * rate_g[j];
+        }
+        self.revolutions = if dn >= remaining {
+            target
+        } else {
+            self.revolutions + dn
+        };
+        self.steps += 1;
+        Ok(false)
+    }
+
+    fn check_depth(&mut self, cp: &WearCheckpoint) {
+        for (which, g, d) in [
+            ("pinion", &self.pair.pinion, &cp.pinion),
+            ("gear", &self.pair.gear, &cp.gear),
+        ] {
+            let half = g.flank_point(g.roll_at_radius(g.pitch_radius)).0;
+            let frac = d.max_depth_m / half;
+            if frac > 0.1
+                && !self
+                    .warnings
+                    .iter()
+                    .any(|w| w.kind == "deep_wear" && w.message.starts_with(which))
+            {
+                self.warnings.push(Warning {
+                    kind: "deep_wear",
+                    message: format!(
+                        "{which}: wear depth {:.1} µm at {:.3e} revolutions exceeds 10 % of the tooth half-thickness at the pitch circle ({:.1} µm); unworn radii of curvature and contact points are assumed",
+                        d.max_depth_m * 1e6, cp.revolutions, half * 1e6
+                    ),
+                });
+            }
+        }
+    }
+}

@@ -1,0 +1,242 @@
+//! Recordings: round trips, malformed files with line numbers, the sample files of each
+//! format.
+
+use gearwear_core::io::recording::{CsvLayout, RecordingError, read_csv};
+
+const LAYOUT: CsvLayout = CsvLayout {
+    time_col: Some(0),
+    vib_col: 1,
+    tach_col: Some(2),
+    sample_rate: None,
+};
+
+#[test]
+fn round_trip_with_header_comments_and_delimiters() {
+    for delim in [",", ";", "\t"] {
+        let mut text = String::from("# rig recording\n");
+        text.push_str(&format!("time{delim}accel{delim}tach\n"));
+        let fs = 1000.0;
+        let rows: Vec<(f64, f64, f64)> = (0..500)
+            .map(|i| {
+                (
+                    i as f64 / fs,
+                    (i as f64 * 0.1).sin(),
+                    if i % 50 < 25 { 5.0 } else { 0.0 },
+                )
+            })
+            .collect();
+        for (t, a, k) in &rows {
+            text.push_str(&format!("{t}{delim}{a}{delim}{k}\n"));
+        }
+        let r = read_csv(text.as_bytes(), &LAYOUT).unwrap();
+        assert!(
+            (r.sample_rate - fs).abs() < 1e-6 * fs,
+            "{delim:?}: {}",
+            r.sample_rate
+        );
+        assert_eq!(r.vibration.len(), rows.len());
+        for (v, row) in r.vibration.iter().zip(&rows) {
+            assert_eq!(*v, row.1);
+        }
+        assert_eq!(r.tach.as_ref().unwrap()[30], 0.0);
+    }
+}
+
+#[test]
+fn malformed_files_name_the_line() {
+    let e = read_csv("t,a,k\n0,1,0\n0.001,x,0\n".as_bytes(), &LAYOUT).unwrap_err();
+    assert!(matches!(e, RecordingError::Bad { line: 3, .. }), "{e}");
+    assert!(e.to_string().contains("line 3"));
+    let e = read_csv("0,1,0\n0.001,2\n".as_bytes(), &LAYOUT).unwrap_err();
+    assert!(
+        e.to_string().contains("line 2") && e.to_string().contains("column 2"),
+        "{e}"
+    );
+    let e = read_csv("0,1,0\n0,2,0\n".as_bytes(), &LAYOUT).unwrap_err();
+    assert!(e.to_string().contains("does not increase"), "{e}");
+    assert_eq!(
+        read_csv("".as_bytes(), &LAYOUT).unwrap_err(),
+        RecordingError::Empty
+    );
+    assert_eq!(
+        read_csv("# only a comment\n".as_bytes(), &LAYOUT).unwrap_err(),
+        RecordingError::Empty
+    );
+    let no_rate = CsvLayout {
+        time_col: None,
+        vib_col: 0,
+        tach_col: None,
+        sample_rate: None,
+    };
+    assert!(matches!(
+        read_csv("1\n2\n".as_bytes(), &no_rate),
+        Err(RecordingError::Settings(_))
+    ));
+    let e = read_csv("0,inf,0\n".as_bytes(), &LAYOUT).unwrap_err();
+    assert!(e.to_string().contains("finite"), "{e}");
+}
+
+mod formats {
+    use gearwear_core::io::recording::{
+        CsvLayout, PHM09_PULSES_PER_REV, PHM09_SAMPLE_RATE, Phm09Channel, Recording,
+        RecordingError, read_csv, read_phm09, read_wav, write_csv, write_wav,
+    };
+    use gearwear_core::signal::report::{TsaSettings, analyse};
+
+    fn data(name: &str) -> std::path::PathBuf {
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../tests/data")
+            .join(name)
+    }
+
+    /// The three sample files under tests/data hold the same virtual-rig recording (CSV with
+    /// time column, WAV float 2 channels, PHM 2009 layout with runs of spaces and tabs): all
+    /// load to the same vibration (WAV to f32 precision, PHM to its 7 printed digits) and
+    /// give the same TSA.
+    #[test]
+    fn sample_files_load_alike() {
+        let csv = read_csv(
+            std::fs::File::open(data("rig_sample.csv")).unwrap(),
+            &CsvLayout {
+                time_col: Some(0),
+                vib_col: 1,
+                tach_col: Some(2),
+                sample_rate: None,
+            },
+        )
+        .unwrap();
+        let wav = read_wav(
+            std::fs::File::open(data("rig_sample.wav")).unwrap(),
+            0,
+            Some(1),
+        )
+        .unwrap();
+        let phm = read_phm09(
+            std::fs::File::open(data("phm09_sample.txt")).unwrap(),
+            Phm09Channel::Input,
+        )
+        .unwrap();
+        assert_eq!(csv.vibration.len(), 4803);
+        assert!((csv.sample_rate - 20_000.0).abs() < 1e-6);
+        assert_eq!(wav.sample_rate, 20_000.0);
+        assert_eq!(phm.sample_rate, PHM09_SAMPLE_RATE);
+        assert_eq!(wav.vibration.len(), csv.vibration.len());
+        assert_eq!(phm.vibration.len(), csv.vibration.len());
+        for i in 0..csv.vibration.len() {
+            let c = csv.vibration[i];
+            assert!((wav.vibration[i] - c).abs() <= 1e-6 * c.abs().max(1.0));
+            assert!((phm.vibration[i] - c).abs() <= 1e-6 * c.abs().max(1.0));
+        }
+        let out = read_phm09(
+            std::fs::File::open(data("phm09_sample.txt")).unwrap(),
+            Phm09Channel::Output,
+        )
+        .unwrap();
+        assert!((out.vibration[10] + 0.5 * csv.vibration[10]).abs() < 1e-3);
+        let set = TsaSettings {
+            pulses_per_rev: PHM09_PULSES_PER_REV,
+            teeth: 19,
+            ..TsaSettings::default()
+        };
+        let a = analyse(&csv, None, &set, None).unwrap();
+        let b = analyse(&wav, None, &set, None).unwrap();
+        assert!(a.revolutions_averaged >= 5, "{}", a.revolutions_averaged);
+        assert_eq!(a.revolutions_averaged, b.revolutions_averaged);
+        for h in 0..3 {
+            assert!(
+                (a.mesh_harmonics[h] - b.mesh_harmonics[h]).abs()
+                    < 1e-4 * a.mesh_harmonics[h].max(1.0)
+            );
+        }
+    }
+
+    #[test]
+    fn wav_round_trip_float_and_int16() {
+        let rec = Recording {
+            sample_rate: 8000.0,
+            vibration: (0..1000).map(|i| (i as f64 * 0.05).sin() * 0.8).collect(),
+            tach: Some(
+                (0..1000)
+                    .map(|i| if i % 100 < 50 { 1.0 } else { 0.0 })
+                    .collect(),
+            ),
+        };
+        let mut buf = std::io::Cursor::new(Vec::new());
+        write_wav(&mut buf, &rec).unwrap();
+        let back = read_wav(std::io::Cursor::new(buf.into_inner()), 0, Some(1)).unwrap();
+        assert_eq!(back.sample_rate, 8000.0);
+        for (a, b) in back.vibration.iter().zip(&rec.vibration) {
+            assert!((a - b).abs() < 1e-7);
+        }
+        assert_eq!(back.tach.unwrap()[60], 0.0);
+        // 16-bit PCM, mono: scaled to ±1 full scale
+        let spec = hound::WavSpec {
+            channels: 1,
+            sample_rate: 1000,
+            bits_per_sample: 16,
+            sample_format: hound::SampleFormat::Int,
+        };
+        let mut buf = std::io::Cursor::new(Vec::new());
+        {
+            let mut w = hound::WavWriter::new(&mut buf, spec).unwrap();
+            for v in [0i16, 16384, -32768, 100] {
+                w.write_sample(v).unwrap();
+            }
+            w.finalize().unwrap();
+        }
+        let r = read_wav(std::io::Cursor::new(buf.into_inner()), 0, None).unwrap();
+        assert_eq!(r.vibration, vec![0.0, 0.5, -1.0, 100.0 / 32768.0]);
+        assert!(r.tach.is_none());
+    }
+
+    #[test]
+    fn malformed_wav_and_phm_files() {
+        let e = read_wav(&b"RIFF\x10\x00\x00\x00WAVEjunk"[..], 0, None).unwrap_err();
+        assert!(e.to_string().starts_with("WAV:"), "{e}");
+        let e = read_wav(&b""[..], 0, None).unwrap_err();
+        assert!(e.to_string().starts_with("WAV:"), "{e}");
+        let mut buf = std::io::Cursor::new(Vec::new());
+        write_wav(
+            &mut buf,
+            &Recording {
+                sample_rate: 100.0,
+                vibration: vec![0.0; 10],
+                tach: None,
+            },
+        )
+        .unwrap();
+        let e = read_wav(std::io::Cursor::new(buf.into_inner()), 0, Some(1)).unwrap_err();
+        assert!(e.to_string().contains("1 channel"), "{e}");
+        // PHM with a missing tach column on line 3, and a word on line 2
+        let e = read_phm09(&b"1 2 3\n4 5 6\n7 8\n"[..], Phm09Channel::Input).unwrap_err();
+        assert!(matches!(e, RecordingError::Bad { line: 3, .. }), "{e}");
+        let e = read_phm09(&b"1 2 3\n4 five 6\n"[..], Phm09Channel::Output).unwrap_err();
+        assert!(matches!(e, RecordingError::Bad { line: 2, .. }), "{e}");
+        assert_eq!(
+            read_phm09(&b"\n\n"[..], Phm09Channel::Input).unwrap_err(),
+            RecordingError::Empty
+        );
+    }
+
+    #[test]
+    fn csv_writer_round_trip() {
+        let rec = Recording {
+            sample_rate: 500.0,
+            vibration: vec![1.5, -2.25, 3.0],
+            tach: Some(vec![0.0, 5.0, 0.0]),
+        };
+        let mut out = Vec::new();
+        write_csv(&mut out, &rec).unwrap();
+        let back = read_csv(
+            &out[..],
+            &CsvLayout {
+                time_col: Some(0),
+                vib_col: 1,
+                tach_col: Some(2),
+                sample_rate: None,
+            },
+        )
+        .unwrap();
+        assert_eq!(back, rec);
+    }
+}

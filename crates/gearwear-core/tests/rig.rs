@@ -1,0 +1,262 @@
+//! Virtual rig: the same TSA chain as for recordings must give back the model's own
+//! (noise-free, angle-synchronous) mesh harmonics from a rig recording with speed fluctuation
+//! and noise.
+
+use gearwear_core::Scenario;
+use gearwear_core::pipeline::{SimulatedState, dynamics_options, simulate_state, validate};
+use gearwear_core::rig::{Fluctuation, RigSettings, Shaft, Tone, record};
+use gearwear_core::signal::report::{TsaSettings, analyse, noise_floor_vs_m};
+
+const MESH: [f64; 3] = [2.0, 0.8, 0.3];
+
+/// A steady, exactly revolution-periodic stand-in for a simulated response: mesh harmonics
+/// `MESH` [m/s²] of ÿ_g on a 19-tooth pinion at 1500 rpm, 100 kHz, 20 revolutions, plus a
+/// large 26th mesh harmonic (12.35 kHz, the size the default pair's stiffness jumps excite).
+/// A known signal lets the tolerances be tight; the model's own response goes through the
+/// rig in `rig_records_the_model_response`.
+fn healthy_state() -> (Scenario, SimulatedState) {
+    let s = Scenario::default();
+    let (pair, _) = validate(&s).unwrap();
+    let wear = gearwear_core::wear_run(&s, &[0.0]).unwrap();
+    let mut st = simulate_state(
+        &s,
+        &pair,
+        &wear.checkpoints[0],
+        &dynamics_options(&s, Some(0.1), None),
+    )
+    .unwrap();
+    let fs = 100_000.0;
+    let rev_hz = 25.0;
+    let n = (20.0 / rev_hz * fs) as usize + 1;
+    let tau = std::f64::consts::TAU;
+    let z = 19.0;
+    let sig = &mut st.signals;
+    sig.sample_rate_hz = fs;
+    sig.time_s = (0..n).map(|i| i as f64 / fs).collect();
+    sig.pinion_angle_rad = sig.time_s.iter().map(|t| tau * rev_hz * t + 0.2).collect();
+    let wave = |th: f64| {
+        MESH.iter()
+            .enumerate()
+            .map(|(h, a)| a * ((h + 1) as f64 * z * th + 0.4 * h as f64).sin())
+            .sum::<f64>()
+            + 50.0 * (26.0 * z * th).sin()
+    };
+    sig.accel_gear_y = sig.pinion_angle_rad.iter().map(|&th| wave(th)).collect();
+    sig.accel_pinion_y = sig.accel_gear_y.iter().map(|v| -v).collect();
+    st.harmonics_gear_y = MESH.to_vec();
+    st.rms_gear_y = gearwear_core::signal::indicators::rms(&sig.accel_gear_y);
+    (s, st)
+}
+
+fn tsa_settings(s: &Scenario, teeth: u32, ppr: usize) -> TsaSettings {
+    let _ = s;
+    TsaSettings {
+        pulses_per_rev: ppr,
+        teeth,
+        samples_per_rev: Some(4096),
+        interpolation: gearwear_core::signal::tsa::Interpolation::Sinc,
+        ..TsaSettings::default()
+    }
+}
+
+/// ±5 % sinusoidal speed fluctuation, no noise: the tach-driven TSA of the rig recording
+/// recovers the model's 1×, 2×, 3× mesh harmonics of ÿ_g within 2 %; the speed found from the
+/// pulses spans the imposed ±5 % (within 0.5 % of the mean).
+#[test]
+fn rig_tsa_recovers_the_model_harmonics_under_speed_fluctuation() {
+    let (s, st) = healthy_state();
+    let z = 19;
+    let rig = RigSettings {
+        speed_fluctuation: 0.05,
+        fluctuation: Fluctuation::Sine { frequency_hz: 2.0 },
+        snr_db: None,
+        revolutions: 40.0,
+        pulses_per_rev: 2,
+        ..RigSettings::default()
+    };
+    let rec = record(&st.signals, [z, s.gear.teeth_gear], &rig).unwrap();
+    let r = analyse(&rec.recording, None, &tsa_settings(&s, z, 2), None).unwrap();
+    assert!(r.revolutions_averaged >= 38, "{}", r.revolutions_averaged);
+    for h in 0..3 {
+        let (a, m) = (r.mesh_harmonics[h], st.harmonics_gear_y[h]);
+        assert!(
+            (a / m - 1.0).abs() < 0.02,
+            "{}x: TSA {a} vs model {m}",
+            h + 1
+        );
+    }
+    let mean = rec.mean_speed_rpm;
+    assert!(
+        (r.speed_rpm.max / mean - 1.05).abs() < 0.005,
+        "{:?}",
+        r.speed_rpm
+    );
+    assert!(
+        (r.speed_rpm.min / mean - 0.95).abs() < 0.005,
+        "{:?}",
+        r.speed_rpm
+    );
+}
+
+/// The gear shaft as tach shaft: order z_g carries the same mesh harmonics.
+#[test]
+fn rig_on_the_gear_shaft() {
+    let (s, st) = healthy_state();
+    let teeth = [19, s.gear.teeth_gear];
+    let rig = RigSettings {
+        shaft: Shaft::Gear,
+        snr_db: None,
+        speed_fluctuation: 0.0,
+        revolutions: 12.0,
+        ..RigSettings::default()
+    };
+    let rec = record(&st.signals, teeth, &rig).unwrap();
+    assert_eq!(rec.shaft_teeth, teeth[1]);
+    let r = analyse(
+        &rec.recording,
+        None,
+        &TsaSettings {
+            teeth: teeth[1],
+            samples_per_rev: Some(2048),
+            ..TsaSettings::default()
+        },
+        None,
+    )
+    .unwrap();
+    let (a, m) = (r.mesh_harmonics[0], st.harmonics_gear_y[0]);
+    assert!((a / m - 1.0).abs() < 0.02, "TSA {a} vs model {m}");
+}
+
+/// Noise at a set SNR is added with the stated σ, reproducibly for a seed, and the TSA noise
+/// floor falls as 1/√M (teaching-plot estimate within 25 % of σ/√M at M = 1…16: the estimate
+/// of one block pair carries ≈ 1/√N_s ≈ 3 % scatter, plus the synchronous part's leakage).
+#[test]
+fn noise_is_reproducible_and_averages_out() {
+    let (s, st) = healthy_state();
+    let teeth = [19, s.gear.teeth_gear];
+    let rig = RigSettings {
+        snr_db: Some(0.0),
+        speed_fluctuation: 0.02,
+        fluctuation: Fluctuation::Random { bandwidth_hz: 3.0 },
+        // 64 pulses per rev: with one, linear phase between pulses misplaces the large 26th
+        // mesh harmonic by ~0.7 of its period under this fluctuation, which then averages
+        // out like noise and would hide the 1/√M law being checked
+        pulses_per_rev: 64,
+        revolutions: 34.0,
+        tones: vec![Tone {
+            frequency_hz: 1234.5,
+            relative_amplitude: 0.3,
+        }],
+        ..RigSettings::default()
+    };
+    let a = record(&st.signals, teeth, &rig).unwrap();
+    let b = record(&st.signals, teeth, &rig).unwrap();
+    assert_eq!(a, b, "same seed, same recording");
+    let c = record(
+        &st.signals,
+        teeth,
+        &RigSettings {
+            seed: 7,
+            ..rig.clone()
+        },
+    )
+    .unwrap();
+    assert_ne!(a.recording.vibration, c.recording.vibration);
+    // the teaching plot is about asynchronous noise: the deterministic tone (which the comb
+    // filter of the average suppresses by its own law, not as 1/√M) is left out here
+    let a = record(
+        &st.signals,
+        teeth,
+        &RigSettings {
+            tones: vec![],
+            ..rig.clone()
+        },
+    )
+    .unwrap();
+    assert!(
+        (a.noise_sigma / st.rms_gear_y - 1.0).abs() < 0.02,
+        "{}",
+        a.noise_sigma
+    );
+    let set = tsa_settings(&s, teeth[0], 64);
+    let r = analyse(&a.recording, None, &set, None).unwrap();
+    let floor = noise_floor_vs_m(&a.recording, &r.pulse_times, &set).unwrap();
+    assert!(floor.len() >= 5);
+    for (m, v) in floor {
+        let expect = a.noise_sigma / (m as f64).sqrt();
+        assert!((v / expect - 1.0).abs() < 0.25, "M = {m}: {v} vs {expect}");
+    }
+    // the harmonics survive 0 dB noise: 1× within 5 % after 33 revolutions
+    assert!((r.mesh_harmonics[0] / st.harmonics_gear_y[0] - 1.0).abs() < 0.05);
+}
+
+#[test]
+fn bad_rig_settings_are_errors() {
+    let (s, st) = healthy_state();
+    let teeth = [19, s.gear.teeth_gear];
+    for bad in [
+        RigSettings {
+            pulses_per_rev: 0,
+            ..RigSettings::default()
+        },
+        RigSettings {
+            sample_rate_hz: f64::NAN,
+            ..RigSettings::default()
+        },
+        RigSettings {
+            speed_fluctuation: 0.9,
+            ..RigSettings::default()
+        },
+        RigSettings {
+            snr_db: Some(f64::INFINITY),
+            ..RigSettings::default()
+        },
+    ] {
+        let e = record(&st.signals, teeth, &bad).unwrap_err();
+        assert!(e.to_string().contains("must be"), "{e}");
+    }
+}
+
+/// The default pair's simulated response (friction on) through `rig_sweep` (simulated at
+/// 100 kHz for a 50 kHz rig), no fluctuation or noise: the TSA gives back the model's own
+/// mesh harmonics within 3 % (measured 1.2 %, 0.2 %, 0.02 %: the stiffness-jump content at
+/// the 26th–30th mesh harmonic is ~600× the 1× and is resampled twice, by the rig's angle
+/// table and by the TSA).
+#[test]
+fn rig_records_the_model_response() {
+    let s = Scenario::default();
+    let rig = RigSettings {
+        speed_fluctuation: 0.0,
+        snr_db: None,
+        revolutions: 60.0,
+        ..RigSettings::default()
+    };
+    let recs = gearwear_core::pipeline::rig_sweep(&s, &[0.0], &rig).unwrap();
+    let r = analyse(
+        &recs[0].recording,
+        None,
+        &TsaSettings {
+            teeth: s.gear.teeth_pinion,
+            ..TsaSettings::default()
+        },
+        None,
+    )
+    .unwrap();
+    let (pair, _) = validate(&s).unwrap();
+    let wear = gearwear_core::wear_run(&s, &[0.0]).unwrap();
+    let st = simulate_state(
+        &s,
+        &pair,
+        &wear.checkpoints[0],
+        &dynamics_options(&s, None, None),
+    )
+    .unwrap();
+    for h in 0..3 {
+        let (a, m) = (r.mesh_harmonics[h], st.harmonics_gear_y[h]);
+        assert!(
+            (a / m - 1.0).abs() < 0.03,
+            "{}x: TSA {a} vs model {m}",
+            h + 1
+        );
+    }
+}

@@ -1,0 +1,238 @@
+//! Tach processing, time synchronous averaging and simple indicators against closed-form
+//! answers.
+
+use gearwear_core::signal::indicators::{crest_factor, kurtosis, rms};
+use gearwear_core::signal::tsa::{Interpolation, pulse_times, synchronous_average};
+use rand_chacha::ChaCha8Rng;
+use rand_core::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
+use std::f64::consts::{PI, TAU};
+
+/// Reproducible standard-normal samples (ChaCha8 stream, rand_distr's standard normal).
+fn normal(seed: u64) -> impl FnMut() -> f64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    move || StandardNormal.sample(&mut rng)
+}
+
+/// Asynchronous noise in the average falls as 1/√M: with the resampling instants on the
+/// samples (no interpolation smoothing), RMS(average)·√M/σ within 15 % of 1 at M = 4, 16, 64
+/// (the RMS of 256 averaged points scatters by ≈ 1/√512 ≈ 4.4 %).
+#[test]
+fn noise_falls_as_one_over_sqrt_m() {
+    let ns = 256;
+    let rev_hz = 10.0;
+    let fs = ns as f64 * rev_hz;
+    let revs = 70;
+    let mut g = normal(0x1234_5678_9abc_def1);
+    let x: Vec<f64> = (0..revs * ns + 10).map(|_| g()).collect();
+    let pulses: Vec<f64> = (0..=revs).map(|k| k as f64 / rev_hz).collect();
+    for m in [4usize, 16, 64] {
+        let r =
+            synchronous_average(&x, fs, &pulses, 1, ns, Some(m), Interpolation::Linear).unwrap();
+        assert_eq!(r.revolutions, m);
+        let ratio = rms(&r.average) * (m as f64).sqrt();
+        assert!((ratio - 1.0).abs() < 0.15, "M = {m}: {ratio}");
+    }
+}
+
+/// Order amplitude of the averaged revolution: 2|X_order|/N_s.
+fn order_amplitude(avg: &[f64], order: usize) -> f64 {
+    let n = avg.len() as f64;
+    let (mut re, mut im) = (0.0, 0.0);
+    for (j, v) in avg.iter().enumerate() {
+        let a = TAU * order as f64 * j as f64 / n;
+        re += v * a.cos();
+        im -= v * a.sin();
+    }
+    2.0 * (re * re + im * im).sqrt() / n
+}
+
+/// ±5 % sinusoidal speed fluctuation: averaging driven by the tach recovers the mesh order
+/// (z = 19) within 2 %, while averaging at the nominal speed smears it.
+#[test]
+fn tach_driven_average_survives_speed_fluctuation() {
+    let fs = 20_000.0;
+    let f0 = 25.0; // nominal rev/s
+    let z = 19;
+    let fm = 1.3; // modulation frequency [Hz]
+    let eps = 0.05 * f0 / fm; // phase amplitude in revolutions for ±5 % speed
+    let phase = |t: f64| f0 * t + eps / TAU * (TAU * fm * t).sin(); // revolutions
+    let n = (8.0 * fs) as usize;
+    let x: Vec<f64> = (0..n)
+        .map(|i| (TAU * z as f64 * phase(i as f64 / fs)).sin())
+        .collect();
+    // exact pulse times: phase(t) = k by Newton
+    let mut pulses = Vec::new();
+    let mut t = 0.0;
+    for k in 0..190 {
+        for _ in 0..30 {
+            let d = f0 + eps * fm * (TAU * fm * t).cos();
+            t -= (phase(t) - k as f64) / d;
+        }
+        pulses.push(t);
+    }
+    let ns = 1024;
+    let r = synchronous_average(&x, fs, &pulses, 1, ns, None, Interpolation::Cubic).unwrap();
+    let a = order_amplitude(&r.average, z);
+    assert!((a - 1.0).abs() < 0.02, "tach-driven: {a}");
+    let nominal: Vec<f64> = (0..190).map(|k| k as f64 / f0).collect();
+    let rn = synchronous_average(&x, fs, &nominal, 1, ns, None, Interpolation::Cubic).unwrap();
+    let an = order_amplitude(&rn.average, z);
+    assert!(
+        an < 0.5,
+        "nominal-speed average should smear the mesh order: {an}"
+    );
+    assert!(a - an > 0.5);
+}
+
+/// A tach square wave with ragged (two-sample ramp) edges, noise and 3 pulses per revolution:
+/// every pulse found, each within 0.1 samples of the true upper-threshold crossing (noise
+/// 0.05 on a 2.5-per-sample ramp moves a crossing by about 0.02 samples).
+#[test]
+fn pulse_detection_counts_and_times_edges() {
+    let fs = 10_000.0;
+    let period = 0.0137; // s between pulses (not a whole number of samples)
+    let n = 20_000;
+    let mut g = normal(42);
+    let level = |t: f64| {
+        let ph = (t / period).fract();
+        // rising ramp over 2 samples at ph = 0, falling at ph = 0.5
+        let ramp = 2.0 / fs / period;
+        if ph < ramp {
+            5.0 * ph / ramp
+        } else if ph < 0.5 {
+            5.0
+        } else if ph < 0.5 + ramp {
+            5.0 * (1.0 - (ph - 0.5) / ramp)
+        } else {
+            0.0
+        }
+    };
+    let tach: Vec<f64> = (0..n).map(|i| level(i as f64 / fs) + 0.05 * g()).collect();
+    let p = pulse_times(&tach, fs, 1.0, 2.5).unwrap();
+    // edges at t = k·period, k = 0, 1, … inside the record (the record starts low, armed)
+    let expected = ((n - 1) as f64 / fs / period).floor() as usize + 1;
+    assert_eq!(p.len(), expected, "count");
+    let ramp_s = 2.0 / fs;
+    for (k, t) in p.iter().enumerate() {
+        let truth = k as f64 * period + 0.5 * ramp_s; // crossing of 2.5 on the ramp
+        assert!(
+            (t - truth).abs() < 0.05 / fs * 2.0,
+            "pulse {k}: {t} vs {truth}"
+        );
+    }
+    assert!(pulse_times(&tach, fs, 3.0, 2.0).is_err());
+}
+
+#[test]
+fn indicators_of_signals_with_known_answers() {
+    let sine: Vec<f64> = (0..10_000)
+        .map(|i| (TAU * 7.0 * i as f64 / 10_000.0).sin())
+        .collect();
+    assert!((kurtosis(&sine) - 1.5).abs() < 1e-9);
+    assert!((crest_factor(&sine) - 2f64.sqrt()).abs() < 1e-6);
+    assert!((rms(&sine) - 0.5f64.sqrt()).abs() < 1e-12);
+    let mut g = normal(7);
+    let noise: Vec<f64> = (0..200_000).map(|_| g()).collect();
+    // sampling spread of the kurtosis of 2e5 Gaussian samples ≈ √(24/n) ≈ 0.011
+    assert!(
+        (kurtosis(&noise) - 3.0).abs() < 0.05,
+        "{}",
+        kurtosis(&noise)
+    );
+    let _ = PI;
+}
+
+#[test]
+fn bad_settings_are_errors() {
+    let x = vec![0.0; 100];
+    assert!(
+        synchronous_average(&x, 100.0, &[0.1, 0.5], 0, 64, None, Interpolation::Linear).is_err()
+    );
+    assert!(synchronous_average(&x, 100.0, &[0.1], 1, 64, None, Interpolation::Linear).is_err());
+    assert!(
+        synchronous_average(&x, -1.0, &[0.1, 0.5], 1, 64, None, Interpolation::Linear).is_err()
+    );
+    assert!(
+        synchronous_average(
+            &x,
+            100.0,
+            &[0.5, 0.1, 0.7],
+            1,
+            64,
+            None,
+            Interpolation::Linear
+        )
+        .is_err()
+    );
+}
+
+/// Blocks of two revolutions: a component at shaft order ½ (a gear with twice the teeth on
+/// the other shaft) cancels in a revolution-by-revolution average over an even number of
+/// revolutions but is kept, at block order 1, when blocks of two revolutions are averaged;
+/// the mesh order becomes 2z in block orders and keeps its amplitude.
+#[test]
+fn block_averaging_keeps_the_other_shafts_orders() {
+    use gearwear_core::io::recording::Recording;
+    use gearwear_core::signal::report::{TsaSettings, analyse};
+    let fs = 10_240.0;
+    let rev_hz = 10.0;
+    let n = (40.0 / rev_hz * fs) as usize + 10;
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let ph = rev_hz * i as f64 / fs;
+            (TAU * 19.0 * ph).sin() + 0.5 * (TAU * 0.5 * ph + 0.3).sin()
+        })
+        .collect();
+    let pulses: Vec<f64> = (0..=40).map(|k| k as f64 / rev_hz).collect();
+    let rec = Recording {
+        sample_rate: fs,
+        vibration: x,
+        tach: None,
+    };
+    let one = analyse(
+        &rec,
+        Some(&pulses),
+        &TsaSettings {
+            teeth: 19,
+            max_revolutions: Some(40),
+            ..TsaSettings::default()
+        },
+        None,
+    )
+    .unwrap();
+    let two = analyse(
+        &rec,
+        Some(&pulses),
+        &TsaSettings {
+            teeth: 19,
+            block_revolutions: 2,
+            ..TsaSettings::default()
+        },
+        None,
+    )
+    .unwrap();
+    assert_eq!(two.block_revolutions, 2);
+    assert_eq!(two.revolutions_averaged, 40);
+    assert!(one.average.iter().all(|v| v.is_finite()));
+    assert!(
+        (one.mesh_harmonics[0] - 1.0).abs() < 1e-3,
+        "{:?}",
+        one.mesh_harmonics
+    );
+    assert!(
+        one.orders[1].abs() < 1e-3,
+        "order ½ must cancel per revolution: {}",
+        one.orders[1]
+    );
+    assert!(
+        (two.orders[1] - 0.5).abs() < 5e-3,
+        "block order 1: {}",
+        two.orders[1]
+    );
+    assert!(
+        (two.mesh_harmonics[0] - 1.0).abs() < 1e-3,
+        "{:?}",
+        two.mesh_harmonics
+    );
+}
