@@ -314,3 +314,51 @@ fn tsa_command_recovers_the_mesh_order() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("line 1"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Exit codes: 2 for input the user must change (an absurd run is refused with its cost before
+/// it starts), 1 for a run or a write that failed on valid input.
+#[test]
+fn exit_codes_separate_bad_input_from_failed_runs() {
+    let (code, _, err) = gearwear(&["simulate", "--revs", "0", "--duration", "1e6"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("duration"), "{err}");
+
+    let t = std::time::Instant::now();
+    let (code, _, err) = gearwear(&[
+        "simulate",
+        "--revs",
+        "0",
+        "--set",
+        "numerics.time_step=1e-12",
+        "--duration",
+        "0.01",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("integration steps") && err.contains("limit"),
+        "{err}"
+    );
+    // refused from the estimate, not after integrating (10^10 steps would take hours)
+    assert!(t.elapsed().as_secs() < 60);
+
+    // a CSV directory that cannot be created: the run was fine, the write failed
+    let file = std::env::temp_dir().join(format!("gearwear-not-a-dir-{}", std::process::id()));
+    std::fs::write(&file, "x").unwrap();
+    let target = file.join("sub");
+    let (code, _, err) = gearwear(&[
+        "simulate",
+        "--revs",
+        "0",
+        "--duration",
+        "0.05",
+        "--csv",
+        target.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("cannot write") && err.contains("sub"), "{err}");
+    let _ = std::fs::remove_file(&file);
+
+    let (code, _, err) = gearwear(&["tvms", "--scenario", "/nonexistent/gearwear.toml"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("cannot read"), "{err}");
+}

@@ -6,137 +6,73 @@
 //! slices.
 
 use gearwear_core::Scenario;
-use gearwear_core::dynamics::modal::Mode;
-use gearwear_core::geometry::GearPair;
-use gearwear_core::pipeline::{SimulatedState, StateRun, dynamics_options, healthy_problem};
-use gearwear_core::wear::{WearProgress, WearResult, WearSimulation};
+use gearwear_core::pipeline::{
+    GearwearError, SimulationReport, Sweep, SweepOptions, SweepStatus, ValidScenario,
+};
+use gearwear_core::wear::WearResult;
 
-/// Everything the background job produces.
-#[derive(Debug, Clone)]
-pub struct JobResult {
-    /// The wear run.
-    pub wear: WearResult,
-    /// Dynamics of each checkpoint.
-    pub states: Vec<SimulatedState>,
-    /// Natural frequencies of the healthy linearised system.
-    pub modes: Vec<Mode>,
-    /// Mesh frequency [Hz].
-    pub mesh_frequency_hz: f64,
-}
+/// Everything the background job produces: the core's sweep report.
+pub type JobResult = SimulationReport;
 
-/// Where a job is.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Progress {
-    /// Wear steps.
-    Wear(WearProgress),
-    /// Dynamics of checkpoint `done` of `total`.
-    Dynamics {
-        /// Checkpoints simulated.
-        done: usize,
-        /// Checkpoints in all.
-        total: usize,
-        /// Fraction of the current checkpoint's integration done [-].
-        fraction: f64,
-    },
-}
+/// Where a job is: the core's sweep progress.
+pub use gearwear_core::pipeline::SweepProgress as Progress;
 
 /// Integration steps of one unit of work (about 0.5 ms natively, 1 ms in the browser): the
 /// granularity of cancellation and of the web frame slices.
-pub const SLICE_STEPS: usize = 2048;
+pub use gearwear_core::pipeline::UNIT_STEPS as SLICE_STEPS;
 
-/// The steps of a job, shared by the thread (native) and the frame slices (web).
+/// The core's resumable sweep plus the hand-over of its wear result as soon as the wear
+/// stage ends (the thread and the frame slices share it).
 #[derive(Debug)]
 struct Pipeline {
-    scenario: Scenario,
-    pair: GearPair,
-    wear: Option<WearSimulation>,
-    result: Option<WearResult>,
-    states: Vec<SimulatedState>,
-    /// The checkpoint whose dynamics are being integrated.
-    current: Option<StateRun>,
-    modes: Vec<Mode>,
+    sweep: Option<Sweep>,
+    wear_sent: bool,
     /// The wear result, handed out once as soon as the wear stage ends.
     wear_event: Option<WearResult>,
 }
 
 impl Pipeline {
-    fn new(scenario: &Scenario) -> Result<Self, String> {
-        let (pair, _) = gearwear_core::validate(scenario).map_err(|e| e.to_string())?;
-        let revs = app_checkpoints(scenario.wear.horizon_revolutions, APP_INTERVALS);
-        let sim = WearSimulation::new(&pair, scenario, &revs).map_err(|e| e.to_string())?;
-        let (_, healthy) = healthy_problem(scenario).map_err(|e| e.to_string())?;
+    fn new(valid: &ValidScenario) -> Result<Self, GearwearError> {
+        let revs = app_checkpoints(valid.scenario().wear.horizon_revolutions, APP_INTERVALS);
+        let sweep = Sweep::new(
+            valid,
+            &SweepOptions {
+                revolutions: revs,
+                ..SweepOptions::default()
+            },
+        )?;
         Ok(Self {
-            scenario: scenario.clone(),
-            pair,
-            wear: Some(sim),
-            result: None,
-            states: Vec::new(),
-            current: None,
-            modes: gearwear_core::dynamics::modal::modes(&healthy),
+            sweep: Some(sweep),
+            wear_sent: false,
             wear_event: None,
         })
     }
 
     /// One unit of work; `Some` when finished.
-    fn step(&mut self) -> Result<Option<JobResult>, String> {
-        if let Some(sim) = &mut self.wear {
-            if sim.step().map_err(|e| e.to_string())? {
-                let sim = self.wear.take().expect("present");
-                let mut r = sim.finish();
-                if let Ok((_, w)) = gearwear_core::validate(&self.scenario) {
-                    let mut all = w;
-                    all.append(&mut r.warnings);
-                    r.warnings = all;
-                }
-                self.wear_event = Some(r.clone());
-                self.result = Some(r);
-            }
-            return Ok(None);
+    fn step(&mut self) -> Result<Option<JobResult>, GearwearError> {
+        let sweep = self.sweep.as_mut().expect("stepped after the end");
+        let status = sweep.advance(1)?;
+        if !self.wear_sent
+            && let Some(w) = sweep.wear_result()
+        {
+            self.wear_event = Some(w.clone());
+            self.wear_sent = true;
         }
-        let Some(r) = &self.result else {
-            return Err("no wear result".into());
-        };
-        let i = self.states.len();
-        if i < r.checkpoints.len() {
-            let run = match &mut self.current {
-                Some(run) => run,
-                None => {
-                    let o = dynamics_options(&self.scenario, None, None);
-                    let run = StateRun::new(&self.scenario, &self.pair, &r.checkpoints[i], &o)
-                        .map_err(|e| e.to_string())?;
-                    self.current.insert(run)
-                }
-            };
-            if run.advance(SLICE_STEPS).map_err(|e| e.to_string())? {
-                let run = self.current.take().expect("present");
-                self.states.push(run.finish());
-            }
-            return Ok(None);
+        match status {
+            SweepStatus::Running(_) => Ok(None),
+            SweepStatus::Done => Ok(Some(self.sweep.take().expect("present").finish()?)),
         }
-        Ok(Some(JobResult {
-            wear: self.result.take().expect("present"),
-            states: std::mem::take(&mut self.states),
-            modes: std::mem::take(&mut self.modes),
-            mesh_frequency_hz: f64::from(self.pair.pinion.teeth)
-                * self.scenario.operating.speed_rpm
-                / 60.0,
-        }))
     }
 
     fn progress(&self) -> Progress {
-        match (&self.wear, &self.result) {
-            (Some(sim), _) => Progress::Wear(sim.progress()),
-            (None, Some(r)) => Progress::Dynamics {
-                done: self.states.len(),
-                total: r.checkpoints.len(),
-                fraction: self.current.as_ref().map_or(0.0, StateRun::fraction_done),
-            },
-            (None, None) => Progress::Dynamics {
+        self.sweep.as_ref().map_or(
+            Progress::Dynamics {
                 done: 0,
                 total: 0,
-                fraction: 0.0,
+                fraction: 1.0,
             },
-        }
+            Sweep::progress,
+        )
     }
 }
 
@@ -153,7 +89,7 @@ const PROGRESS_INTERVAL: std::time::Duration = std::time::Duration::from_millis(
 pub const APP_INTERVALS: usize = 10;
 
 /// What a finished job hands back.
-pub type JobOutcome = Result<JobResult, String>;
+pub type JobOutcome = Result<JobResult, GearwearError>;
 
 /// A running wear simulation.
 pub struct WearJob {
@@ -189,9 +125,9 @@ impl std::fmt::Debug for WearJob {
 }
 
 impl WearJob {
-    /// Starts the wear simulation of `scenario` (validated by the caller).
-    pub fn start(scenario: &Scenario, ctx: &egui::Context) -> Result<Self, String> {
-        let sim = Pipeline::new(scenario)?;
+    /// Starts the sweep of `scenario` (wear, then the dynamics of every checkpoint).
+    pub fn start(scenario: &Scenario, ctx: &egui::Context) -> Result<Self, GearwearError> {
+        let sim = Pipeline::new(&scenario.validate()?)?;
         #[cfg(not(target_arch = "wasm32"))]
         {
             use std::sync::atomic::Ordering;
@@ -236,7 +172,7 @@ impl WearJob {
                     let _ = tx.send(Msg::Done(outcome));
                     ctx.request_repaint();
                 })
-                .map_err(|e| format!("cannot start the wear thread: {e}"))?;
+                .map_err(|e| GearwearError::Failed(format!("cannot start the wear thread: {e}")))?;
             Ok(Self {
                 key: scenario.clone(),
                 progress: None,
@@ -271,7 +207,9 @@ impl WearJob {
                     Ok(Msg::Done(o)) => return Some(o),
                     Err(std::sync::mpsc::TryRecvError::Empty) => return None,
                     Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                        return Some(Err("the wear thread stopped unexpectedly".into()));
+                        return Some(Err(GearwearError::Failed(
+                            "the wear thread stopped unexpectedly".into(),
+                        )));
                     }
                 }
             }
@@ -309,7 +247,11 @@ impl WearJob {
                 Ok(Msg::Progress(p)) => self.progress = Some(p),
                 Ok(Msg::Wear(w)) => self.partial = Some(w),
                 Ok(Msg::Done(o)) => return o,
-                Err(_) => return Err("the wear thread stopped unexpectedly".into()),
+                Err(_) => {
+                    return Err(GearwearError::Failed(
+                        "the wear thread stopped unexpectedly".into(),
+                    ));
+                }
             }
         }
     }

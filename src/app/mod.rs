@@ -413,7 +413,7 @@ impl GearwearApp {
                             c.wear_error = None;
                         }
                         Err(e) => {
-                            c.wear_error = Some(e);
+                            c.wear_error = Some(e.to_string());
                             c.wear_key = Some(self.scenario.clone());
                         }
                     }
@@ -427,7 +427,7 @@ impl GearwearApp {
                 match WearJob::start(&self.scenario, ctx) {
                     Ok(j) => c.job = Some(j),
                     Err(e) => {
-                        c.wear_error = Some(e);
+                        c.wear_error = Some(e.to_string());
                         c.wear_key = Some(self.scenario.clone());
                     }
                 }
@@ -454,7 +454,7 @@ impl GearwearApp {
             match WearJob::start(&self.scenario, ctx) {
                 Ok(j) => self.computed.job = Some(j),
                 Err(e) => {
-                    self.computed.wear_error = Some(e);
+                    self.computed.wear_error = Some(e.to_string());
                     return;
                 }
             }
@@ -468,7 +468,7 @@ impl GearwearApp {
                     self.computed.dynamics = Some(r);
                     self.computed.wear_error = None;
                 }
-                Err(e) => self.computed.wear_error = Some(e),
+                Err(e) => self.computed.wear_error = Some(e.to_string()),
             }
         }
     }

@@ -10,6 +10,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 use serde_json::json;
 
+use gearwear_core::pipeline::IoAction;
 use gearwear_core::scenario::{PRESETS, Scenario};
 use gearwear_core::{GearwearError, ScenarioError, StiffnessReport, stiffness_report};
 
@@ -360,12 +361,8 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             let revs = parse_revs(&revs)?;
             let r = gearwear_core::simulate_sweep(&s, &revs, duration, fs)?;
             if let Some(dir) = &csv {
-                write_csv(dir, &r).map_err(|e| {
-                    GearwearError::Scenario(ScenarioError::Parse(format!(
-                        "cannot write CSV into {}: {e}",
-                        dir.display()
-                    )))
-                })?;
+                write_csv(dir, &r)
+                    .map_err(|e| GearwearError::io(IoAction::Write, dir.display(), &e))?;
             }
             Ok(if json {
                 simulate_json(&r)
@@ -384,9 +381,10 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         } => input.load().map_err(GearwearError::from).and_then(|s| {
             let revs = parse_revs(&revs)?;
             let mut file: Box<dyn Write + Send> = match &out_path {
-                Some(p) => Box::new(std::io::BufWriter::new(std::fs::File::create(p).map_err(
-                    |e| GearwearError::Input(format!("cannot write {}: {e}", p.display())),
-                )?)),
+                Some(p) => Box::new(std::io::BufWriter::new(
+                    std::fs::File::create(p)
+                        .map_err(|e| GearwearError::io(IoAction::Write, p.display(), &e))?,
+                )),
                 None => Box::new(std::io::stdout()),
             };
             let summary = sweep::run(&s, &grid, shard.as_deref(), &revs, duration, fs, &mut *file)?;
@@ -528,7 +526,7 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 seed,
                 ..RigSettings::default()
             };
-            let recs = gearwear_core::pipeline::rig_sweep(&s, &revs, &rig)?;
+            let recs = gearwear_core::pipeline::rig_sweep(&s.validate()?, &revs, &rig)?;
             let mut text = String::new();
             for (rv, r) in revs.iter().zip(&recs) {
                 let path = if revs.len() == 1 {
@@ -549,7 +547,11 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                             gearwear_core::io::recording::write_csv(f, &r.recording).map_err(|e| e.to_string())
                         }
                     });
-                res.map_err(|e| bad(format!("cannot write {}: {e}", path.display())))?;
+                res.map_err(|message| GearwearError::Io {
+                    action: IoAction::Write,
+                    path: path.display().to_string(),
+                    message,
+                })?;
                 text.push_str(&format!(
                     "{}: {} samples at {} Hz, {:.1} rpm tach shaft ({} teeth, {} pulses/rev), noise σ {:.4} m/s²; TSA with --ppr {} --teeth {}{}\n",
                     path.display(),
@@ -606,7 +608,7 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         }
         Err(e) => {
             let _ = writeln!(err, "error: {e}");
-            if e.is_input_error() { 2 } else { 1 }
+            e.exit_code()
         }
     }
 }
@@ -730,7 +732,7 @@ fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
     let bad = GearwearError::Input;
     let input = &a.input;
     let file = std::fs::File::open(input)
-        .map_err(|e| bad(format!("cannot read {}: {e}", input.display())))?;
+        .map_err(|e| GearwearError::io(IoAction::Read, input.display(), &e))?;
     let rec = match a.format.as_str() {
         "phm09" => read_phm09(
             file,
@@ -755,7 +757,7 @@ fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
     let pulse_list = match &a.pulses {
         Some(path) => {
             let text = std::fs::read_to_string(path)
-                .map_err(|e| bad(format!("cannot read {}: {e}", path.display())))?;
+                .map_err(|e| GearwearError::io(IoAction::Read, path.display(), &e))?;
             let mut v = Vec::new();
             for (i, l) in text.lines().enumerate() {
                 let l = l.trim();

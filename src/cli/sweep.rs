@@ -181,8 +181,13 @@ pub fn run(
     fs: Option<f64>,
     out: &mut (dyn Write + Send),
 ) -> Result<String, GearwearError> {
-    let text = std::fs::read_to_string(grid_file)
-        .map_err(|e| bad(format!("cannot read {}: {e}", grid_file.display())))?;
+    let text = std::fs::read_to_string(grid_file).map_err(|e| {
+        GearwearError::io(
+            gearwear_core::pipeline::IoAction::Read,
+            grid_file.display(),
+            &e,
+        )
+    })?;
     let grid = parse_grid(&text)?;
     let shard = shard.map(parse_shard).transpose()?.unwrap_or((1, 1));
     let revs = grid.revs.clone().unwrap_or_else(|| revs.to_vec());
@@ -215,10 +220,15 @@ pub fn run(
         .into_inner()
         .map_err(|_| bad("output lock poisoned".into()))?;
     if let Some(e) = io {
-        return Err(bad(format!("cannot write the results: {e}")));
+        return Err(GearwearError::io(
+            gearwear_core::pipeline::IoAction::Write,
+            "the results",
+            &e,
+        ));
     }
-    out.flush()
-        .map_err(|e| bad(format!("cannot write the results: {e}")))?;
+    out.flush().map_err(|e| {
+        GearwearError::io(gearwear_core::pipeline::IoAction::Write, "the results", &e)
+    })?;
     Ok(format!(
         "{} scenarios of shard {}/{} ({} with an error line)",
         pts.len(),

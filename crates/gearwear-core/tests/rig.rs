@@ -16,11 +16,10 @@ const MESH: [f64; 3] = [2.0, 0.8, 0.3];
 /// rig in `rig_records_the_model_response`.
 fn healthy_state() -> (Scenario, SimulatedState) {
     let s = Scenario::default();
-    let (pair, _) = validate(&s).unwrap();
-    let wear = gearwear_core::wear_run(&s, &[0.0]).unwrap();
+    let v = validate(&s).unwrap();
+    let wear = v.wear_run(&[0.0]).unwrap();
     let mut st = simulate_state(
-        &s,
-        &pair,
+        &v,
         &wear.checkpoints[0],
         &dynamics_options(&s, Some(0.1), None),
     )
@@ -231,7 +230,7 @@ fn rig_records_the_model_response() {
         revolutions: 60.0,
         ..RigSettings::default()
     };
-    let recs = gearwear_core::pipeline::rig_sweep(&s, &[0.0], &rig).unwrap();
+    let recs = gearwear_core::pipeline::rig_sweep(&validate(&s).unwrap(), &[0.0], &rig).unwrap();
     let r = analyse(
         &recs[0].recording,
         None,
@@ -242,15 +241,9 @@ fn rig_records_the_model_response() {
         None,
     )
     .unwrap();
-    let (pair, _) = validate(&s).unwrap();
-    let wear = gearwear_core::wear_run(&s, &[0.0]).unwrap();
-    let st = simulate_state(
-        &s,
-        &pair,
-        &wear.checkpoints[0],
-        &dynamics_options(&s, None, None),
-    )
-    .unwrap();
+    let v = validate(&s).unwrap();
+    let wear = v.wear_run(&[0.0]).unwrap();
+    let st = simulate_state(&v, &wear.checkpoints[0], &dynamics_options(&s, None, None)).unwrap();
     for h in 0..3 {
         let (a, m) = (r.mesh_harmonics[h], st.harmonics_gear_y[h]);
         assert!(

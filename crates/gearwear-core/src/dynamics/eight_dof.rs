@@ -80,7 +80,35 @@ pub enum DynamicsError {
         /// Allowed range in words.
         allowed: &'static str,
     },
+    /// The run would take far too long: more integration steps than [`MAX_INTEGRATION_STEPS`].
+    #[error(
+        "the run needs {steps:.3e} integration steps (transient + duration over numerics.time_step), about {estimate_s:.0} s of computing; the limit is {limit:.1e} steps: raise numerics.time_step or shorten the run"
+    )]
+    TooCostly {
+        /// Steps the run would take [-].
+        steps: f64,
+        /// Estimated computing time at [`SECONDS_PER_STEP`] [s].
+        estimate_s: f64,
+        /// The limit, [`MAX_INTEGRATION_STEPS`] [-].
+        limit: f64,
+    },
 }
+
+impl DynamicsError {
+    /// True for errors of the settings (as opposed to a run that failed).
+    pub fn is_input_error(&self) -> bool {
+        !matches!(self, DynamicsError::Diverged { .. })
+    }
+}
+
+/// Most integration steps one run may take [-] (2·10⁸: about 50 s of computing natively,
+/// [`SECONDS_PER_STEP`]); a run asking for more is refused before it starts.
+pub const MAX_INTEGRATION_STEPS: f64 = 2e8;
+
+/// Computing time of one integration step of the default pair, natively on one core [s]
+/// (1 s of simulated time, 400 000 steps, takes about 97 ms: `cargo bench --bench dynamics`).
+/// For cost estimates only.
+pub const SECONDS_PER_STEP: f64 = 2.5e-7;
 
 /// Friction used in the dynamic model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -221,6 +249,13 @@ pub struct DynamicsOptions {
     pub transient: f64,
     /// Split a step where a pair enters or leaves contact (see [`DynamicsRun::advance`]).
     pub split_at_events: bool,
+}
+
+impl DynamicsOptions {
+    /// Integration steps of one run, (transient + duration) / Δt [-].
+    pub fn integration_steps(&self) -> f64 {
+        (self.transient + self.duration) / self.time_step
+    }
 }
 
 /// The physical system of one simulation (SI units).
@@ -680,6 +715,14 @@ impl DynamicsRun {
                 field: "numerics.output_rate",
                 value: o.output_rate,
                 allowed: "> 0 Hz",
+            });
+        }
+        let steps = o.integration_steps();
+        if steps > MAX_INTEGRATION_STEPS {
+            return Err(DynamicsError::TooCostly {
+                steps,
+                estimate_s: steps * SECONDS_PER_STEP,
+                limit: MAX_INTEGRATION_STEPS,
             });
         }
         let mut warnings = Vec::new();

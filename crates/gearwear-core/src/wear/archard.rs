@@ -328,6 +328,16 @@ impl WearSimulation {
         Ok(sim.finish())
     }
 
+    /// The unworn state (the checkpoint at 0 revolutions, before any wear step).
+    pub fn unworn_checkpoint(
+        pair: &GearPair,
+        scenario: &Scenario,
+    ) -> Result<WearCheckpoint, WearError> {
+        let mut sim = Self::new(pair, scenario, &[0.0])?;
+        sim.step()?;
+        Ok(sim.checkpoints.swap_remove(0))
+    }
+
     /// How far the run is.
     pub fn progress(&self) -> WearProgress {
         WearProgress {

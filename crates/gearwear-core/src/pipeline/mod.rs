@@ -1,0 +1,19 @@
+//! Scenario → results: validation once ([`ValidScenario`]), the stages chained for a scenario
+//! (stiffness report, wear run, dynamics of a worn state) and one resumable sweep
+//! ([`Sweep`]: wear, then the dynamics of every checkpoint) that the CLI, the app's native
+//! thread and the browser's frame slices all advance.
+
+mod cost;
+mod error;
+mod stages;
+mod sweep;
+mod valid;
+
+pub use cost::{MAX_INTEGRATION_STEPS, RunCost, SECONDS_PER_STEP};
+pub use error::{GearwearError, IoAction};
+pub use stages::*;
+pub use sweep::{
+    SimulationReport, Sweep, SweepOptions, SweepProgress, SweepStatus, UNIT_STEPS, rig_sweep,
+    simulate_sweep,
+};
+pub use valid::{ValidScenario, validate};

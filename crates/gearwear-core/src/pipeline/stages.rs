@@ -1,0 +1,217 @@
+//! The stages of a run on a validated scenario: stiffness report, wear run, the dynamics of
+//! one worn state.
+
+use super::{GearwearError, ValidScenario};
+use crate::dynamics::{DynamicsOptions, DynamicsProblem, DynamicsResult, MeshTables};
+use crate::error::Warning;
+use crate::geometry::{FlankWear, GearPair};
+use crate::scenario::Scenario;
+use crate::signal::spectrum::mesh_harmonics;
+use crate::stiffness::iso6336::{Iso6336Input, Iso6336Stiffness, iso6336_stiffness};
+use crate::stiffness::{MeshStiffness, TvmsOptions, mesh_stiffness};
+use crate::wear::{WearCheckpoint, WearResult, WearSimulation};
+
+/// Geometry, healthy mesh stiffness and the ISO 6336 reference of a scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StiffnessReport {
+    /// The gear pair.
+    pub pair: GearPair,
+    /// Mesh stiffness over one mesh period.
+    pub mesh: MeshStiffness,
+    /// ISO 6336-1 reference values.
+    pub iso: Iso6336Stiffness,
+    /// Warnings of validation and of the stiffness model.
+    pub warnings: Vec<Warning>,
+}
+
+impl ValidScenario {
+    /// The healthy stiffness report: geometry, mesh stiffness over one mesh period, ISO 6336.
+    pub fn stiffness_report(&self) -> Result<StiffnessReport, GearwearError> {
+        let (s, pair) = (self.scenario(), self.pair());
+        let mut warnings = self.warnings().to_vec();
+        let opts = TvmsOptions::from_scenario(s);
+        let none = FlankWear::none();
+        let mesh = mesh_stiffness(pair, &s.material, &none, &none, &opts)?;
+        warnings.extend(mesh.warnings.iter().cloned());
+        let iso = iso6336_stiffness(&Iso6336Input::from_pair(pair, &s.gear));
+        Ok(StiffnessReport {
+            pair: pair.clone(),
+            mesh,
+            iso,
+            warnings,
+        })
+    }
+
+    /// Runs the wear simulation and records the worn states at `revolutions` (pinion
+    /// revolutions). Validation warnings come first in the result's warnings.
+    pub fn wear_run(&self, revolutions: &[f64]) -> Result<WearResult, GearwearError> {
+        let mut sim = WearSimulation::new(self.pair(), self.scenario(), revolutions)?;
+        while !sim.step()? {}
+        Ok(with_validation_warnings(self, sim.finish()))
+    }
+
+    /// The linearised problem of the unworn pair (for modes and checks).
+    pub fn healthy_problem(&self) -> Result<DynamicsProblem, GearwearError> {
+        let cp = WearSimulation::unworn_checkpoint(self.pair(), self.scenario())?;
+        Ok(problem_of(self, &cp))
+    }
+}
+
+/// The wear result with the validation warnings and those of the unworn stiffness first.
+pub(crate) fn with_validation_warnings(v: &ValidScenario, mut r: WearResult) -> WearResult {
+    let mut warnings = v.warnings().to_vec();
+    if let Some(first) = r.checkpoints.first() {
+        warnings.extend(first.geometric.warnings.iter().cloned());
+    }
+    warnings.append(&mut r.warnings);
+    r.warnings = warnings;
+    r
+}
+
+/// The dynamic problem of one worn state.
+pub(crate) fn problem_of(v: &ValidScenario, cp: &WearCheckpoint) -> DynamicsProblem {
+    let s = v.scenario();
+    let tables = MeshTables::new(
+        s,
+        &cp.geometric,
+        &cp.contact,
+        DynamicsProblem::friction_mode(s),
+    );
+    DynamicsProblem::new(s, v.pair(), tables, cp.contact.transmission_error_m[0])
+}
+
+/// Validates `s` and computes its healthy stiffness report
+/// ([`ValidScenario::stiffness_report`]).
+pub fn stiffness_report(s: &Scenario) -> Result<StiffnessReport, GearwearError> {
+    s.validate()?.stiffness_report()
+}
+
+/// Validates `s` and builds the problem of its unworn pair ([`ValidScenario::healthy_problem`]).
+pub fn healthy_problem(s: &Scenario) -> Result<(GearPair, DynamicsProblem), GearwearError> {
+    let v = s.validate()?;
+    let p = v.healthy_problem()?;
+    Ok((v.pair().clone(), p))
+}
+
+/// Validates `s` and runs its wear simulation ([`ValidScenario::wear_run`]).
+pub fn wear_run(s: &Scenario, revolutions: &[f64]) -> Result<WearResult, GearwearError> {
+    s.validate()?.wear_run(revolutions)
+}
+
+/// Harmonic amplitudes and signals of one worn state.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SimulatedState {
+    /// Pinion revolutions of the wear checkpoint [-].
+    pub revolutions: f64,
+    /// Amplitudes of mesh harmonics 1..=5 of ÿ_g [m/s²].
+    pub harmonics_gear_y: Vec<f64>,
+    /// Amplitudes of mesh harmonics 1..=5 of ÿ_p [m/s²].
+    pub harmonics_pinion_y: Vec<f64>,
+    /// RMS of ÿ_g (mean removed) [m/s²].
+    pub rms_gear_y: f64,
+    /// RMS of ÿ_p (mean removed) [m/s²].
+    pub rms_pinion_y: f64,
+    /// The time signals.
+    pub signals: DynamicsResult,
+}
+
+/// Time settings of a sweep: kept duration [s] and transient [s] (from the scenario's
+/// revolution counts unless given).
+pub fn dynamics_options(
+    s: &Scenario,
+    duration: Option<f64>,
+    output_rate: Option<f64>,
+) -> DynamicsOptions {
+    let rev_s = 60.0 / s.operating.speed_rpm;
+    DynamicsOptions {
+        time_step: s.numerics.time_step,
+        output_rate: output_rate.unwrap_or(s.numerics.output_rate),
+        duration: duration.unwrap_or(s.numerics.analysis_revolutions * rev_s),
+        transient: s.numerics.transient_revolutions * rev_s,
+        split_at_events: s.numerics.split_steps_at_contact,
+    }
+}
+
+/// Simulates one worn state (a [`StateRun`] advanced to its end).
+pub fn simulate_state(
+    v: &ValidScenario,
+    cp: &WearCheckpoint,
+    opts: &DynamicsOptions,
+) -> Result<SimulatedState, GearwearError> {
+    let mut run = StateRun::new(v, cp, opts)?;
+    while !run.advance(usize::MAX)? {}
+    Ok(run.finish())
+}
+
+/// The dynamics of one worn state as a resumable run ([`DynamicsRun`] plus the harmonics and
+/// RMS of its signals): advance it in slices of integration steps, then finish it.
+///
+/// [`DynamicsRun`]: crate::dynamics::DynamicsRun
+#[derive(Debug, Clone)]
+pub struct StateRun {
+    run: crate::dynamics::DynamicsRun,
+    revolutions: f64,
+    friction_warning: Option<Warning>,
+    samples_per_rev: usize,
+    teeth: u32,
+}
+
+impl StateRun {
+    /// Builds the mesh tables of checkpoint `cp` and sets the run up from static equilibrium.
+    pub fn new(
+        v: &ValidScenario,
+        cp: &WearCheckpoint,
+        opts: &DynamicsOptions,
+    ) -> Result<Self, GearwearError> {
+        let (s, pair) = (v.scenario(), v.pair());
+        let problem = problem_of(v, cp);
+        let s0 = problem.equilibrium();
+        Ok(Self {
+            run: crate::dynamics::DynamicsRun::new(problem, opts, s0)?,
+            revolutions: cp.revolutions,
+            friction_warning: MeshTables::friction_warning(s, &cp.contact),
+            samples_per_rev: s.numerics.samples_per_rev as usize,
+            teeth: pair.pinion.teeth,
+        })
+    }
+
+    /// Integrates up to `max_steps` steps; `Ok(true)` once the run is complete.
+    pub fn advance(&mut self, max_steps: usize) -> Result<bool, GearwearError> {
+        Ok(self.run.advance(max_steps)?)
+    }
+
+    /// Fraction of the integration done [-].
+    pub fn fraction_done(&self) -> f64 {
+        self.run.fraction_done()
+    }
+
+    /// The state's signals, mesh harmonics 1..=5 (order tracking, [`mesh_harmonics`]) and RMS.
+    pub fn finish(self) -> SimulatedState {
+        let mut sig = self.run.finish();
+        if let Some(w) = self.friction_warning {
+            sig.warnings.push(w);
+        }
+        let (z, per_rev) = (self.teeth, self.samples_per_rev);
+        let rms = crate::signal::indicators::rms;
+        SimulatedState {
+            revolutions: self.revolutions,
+            harmonics_gear_y: mesh_harmonics(
+                &sig.accel_gear_y,
+                &sig.pinion_angle_rad,
+                z,
+                per_rev,
+                5,
+            ),
+            harmonics_pinion_y: mesh_harmonics(
+                &sig.accel_pinion_y,
+                &sig.pinion_angle_rad,
+                z,
+                per_rev,
+                5,
+            ),
+            rms_gear_y: rms(&sig.accel_gear_y),
+            rms_pinion_y: rms(&sig.accel_pinion_y),
+            signals: sig,
+        }
+    }
+}

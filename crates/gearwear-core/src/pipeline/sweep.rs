@@ -1,0 +1,330 @@
+//! One resumable sweep: the wear run to its checkpoints, then the dynamics of every worn
+//! state. The CLI runs it to the end (natively the states in parallel), the app's native
+//! thread advances it unit by unit between checks of its cancel flag, and the browser
+//! advances it within a time budget per frame — the same object and the same result.
+
+use super::cost::RunCost;
+use super::stages::{
+    SimulatedState, StateRun, dynamics_options, problem_of, simulate_state,
+    with_validation_warnings,
+};
+use super::{GearwearError, ValidScenario};
+use crate::dynamics::DynamicsOptions;
+use crate::dynamics::modal::{Mode, modes};
+use crate::error::Warning;
+use crate::rig::{RigRecording, RigSettings};
+use crate::wear::{WearProgress, WearResult, WearSimulation};
+
+/// Integration steps of one unit of work of [`Sweep::advance`] (about 0.5 ms natively, 1 ms
+/// in the browser): the granularity of cancellation and of the browser's frame slices. A
+/// unit of the wear stage is one adaptive wear step (well under a millisecond).
+pub const UNIT_STEPS: usize = 2048;
+
+/// What a sweep computes. `Default`: the unworn state only, the scenario's time settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOptions {
+    /// Wear checkpoints [pinion revolutions] (default `[0]`); sorted and deduplicated.
+    pub revolutions: Vec<f64>,
+    /// Kept duration of each state's dynamics [s] (default `None`: the scenario's
+    /// `numerics.analysis_revolutions` at the operating speed).
+    pub duration_s: Option<f64>,
+    /// Output sample rate [Hz] (default `None`: the scenario's `numerics.output_rate`).
+    pub output_rate_hz: Option<f64>,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        Self {
+            revolutions: vec![0.0],
+            duration_s: None,
+            output_rate_hz: None,
+        }
+    }
+}
+
+/// Where a sweep is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SweepProgress {
+    /// Wear steps.
+    Wear(WearProgress),
+    /// Dynamics of checkpoint `done` of `total`.
+    Dynamics {
+        /// Checkpoints simulated [-].
+        done: usize,
+        /// Checkpoints in all [-].
+        total: usize,
+        /// Fraction of the current checkpoint's integration done [-].
+        fraction: f64,
+    },
+}
+
+/// What [`Sweep::advance`] reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SweepStatus {
+    /// More work is left.
+    Running(SweepProgress),
+    /// Every stage is done: [`Sweep::finish`] hands over the report at once.
+    Done,
+}
+
+/// A wear sweep through the dynamic model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationReport {
+    /// Mesh frequency at the operating speed [Hz].
+    pub mesh_frequency_hz: f64,
+    /// Natural frequencies of the linearised unworn system [Hz].
+    pub modes: Vec<Mode>,
+    /// The wear run.
+    pub wear: WearResult,
+    /// One dynamic state per wear checkpoint.
+    pub states: Vec<SimulatedState>,
+    /// Warnings of every stage, each once.
+    pub warnings: Vec<Warning>,
+}
+
+/// The resumable sweep (see the module docs).
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    valid: ValidScenario,
+    opts: DynamicsOptions,
+    cost: RunCost,
+    wear: Option<WearSimulation>,
+    result: Option<WearResult>,
+    states: Vec<SimulatedState>,
+    current: Option<StateRun>,
+    modes: Vec<Mode>,
+}
+
+impl Sweep {
+    /// Sets the sweep up; refuses checkpoints that are not valid revolution counts and a run
+    /// whose dynamics would take more than
+    /// [`MAX_INTEGRATION_STEPS`](crate::dynamics::MAX_INTEGRATION_STEPS) per state.
+    pub fn new(v: &ValidScenario, o: &SweepOptions) -> Result<Self, GearwearError> {
+        let sim = WearSimulation::new(v.pair(), v.scenario(), &o.revolutions)?;
+        let opts = dynamics_options(v.scenario(), o.duration_s, o.output_rate_hz);
+        let cost = RunCost::new(sim.progress().checkpoints.1, &opts);
+        if cost.steps_per_checkpoint > crate::dynamics::MAX_INTEGRATION_STEPS {
+            return Err(crate::dynamics::DynamicsError::TooCostly {
+                steps: cost.steps_per_checkpoint,
+                estimate_s: cost.steps_per_checkpoint * crate::dynamics::SECONDS_PER_STEP,
+                limit: crate::dynamics::MAX_INTEGRATION_STEPS,
+            }
+            .into());
+        }
+        Ok(Self {
+            valid: v.clone(),
+            opts,
+            cost,
+            wear: Some(sim),
+            result: None,
+            states: Vec::new(),
+            current: None,
+            modes: Vec::new(),
+        })
+    }
+
+    /// The estimated cost of the sweep's dynamics.
+    pub fn cost(&self) -> RunCost {
+        self.cost
+    }
+
+    /// The time settings of each state's dynamics.
+    pub fn dynamics_options(&self) -> &DynamicsOptions {
+        &self.opts
+    }
+
+    /// The wear result, once the wear stage is done (before the dynamics).
+    pub fn wear_result(&self) -> Option<&WearResult> {
+        self.result.as_ref()
+    }
+
+    /// Does up to `units` units of work (a wear step, or [`UNIT_STEPS`] integration steps of
+    /// the current state).
+    pub fn advance(&mut self, units: usize) -> Result<SweepStatus, GearwearError> {
+        for _ in 0..units {
+            if self.unit()? {
+                return Ok(SweepStatus::Done);
+            }
+        }
+        Ok(if self.is_done() {
+            SweepStatus::Done
+        } else {
+            SweepStatus::Running(self.progress())
+        })
+    }
+
+    /// True once every stage is done.
+    pub fn is_done(&self) -> bool {
+        self.result
+            .as_ref()
+            .is_some_and(|r| self.states.len() == r.checkpoints.len())
+    }
+
+    /// One unit of work; true when the sweep is done.
+    fn unit(&mut self) -> Result<bool, GearwearError> {
+        if let Some(sim) = &mut self.wear {
+            if sim.step()? {
+                let sim = self.wear.take().expect("present");
+                self.end_wear_stage(sim.finish())?;
+            }
+            return Ok(false);
+        }
+        let Some(r) = &self.result else {
+            unreachable!("the wear result exists once the wear stage ended")
+        };
+        let i = self.states.len();
+        if i >= r.checkpoints.len() {
+            return Ok(true);
+        }
+        let run = match &mut self.current {
+            Some(run) => run,
+            None => {
+                let run = StateRun::new(&self.valid, &r.checkpoints[i], &self.opts)?;
+                self.current.insert(run)
+            }
+        };
+        if run.advance(UNIT_STEPS)? {
+            let run = self.current.take().expect("present");
+            self.states.push(run.finish());
+        }
+        Ok(self.is_done())
+    }
+
+    /// Keeps the wear result and computes the modes of the unworn state (the first
+    /// checkpoint when it is at 0 revolutions, else the unworn checkpoint on its own).
+    fn end_wear_stage(&mut self, r: WearResult) -> Result<(), GearwearError> {
+        let r = with_validation_warnings(&self.valid, r);
+        let healthy = match r.checkpoints.first() {
+            Some(cp) if cp.revolutions == 0.0 => problem_of(&self.valid, cp),
+            _ => self.valid.healthy_problem()?,
+        };
+        self.modes = modes(&healthy);
+        self.result = Some(r);
+        Ok(())
+    }
+
+    /// Where the sweep is.
+    pub fn progress(&self) -> SweepProgress {
+        match (&self.wear, &self.result) {
+            (Some(sim), _) => SweepProgress::Wear(sim.progress()),
+            (None, r) => SweepProgress::Dynamics {
+                done: self.states.len(),
+                total: r.as_ref().map_or(0, |r| r.checkpoints.len()),
+                fraction: self.current.as_ref().map_or(0.0, StateRun::fraction_done),
+            },
+        }
+    }
+
+    /// Runs whatever is left, one state after the other, and hands over the report.
+    pub fn finish(mut self) -> Result<SimulationReport, GearwearError> {
+        while self.advance(usize::MAX)? != SweepStatus::Done {}
+        Ok(self.report())
+    }
+
+    /// Runs whatever is left with the states' dynamics in parallel on all cores (native).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn finish_parallel(mut self) -> Result<SimulationReport, GearwearError> {
+        use rayon::prelude::*;
+        while self.wear.is_some() {
+            self.unit()?;
+        }
+        let r = self.result.as_ref().expect("wear stage done");
+        let first = self.states.len() + usize::from(self.current.is_some());
+        let rest: Result<Vec<_>, _> = r.checkpoints[first..]
+            .par_iter()
+            .map(|cp| simulate_state(&self.valid, cp, &self.opts))
+            .collect();
+        let rest = rest?;
+        if let Some(mut run) = self.current.take() {
+            while !run.advance(usize::MAX)? {}
+            self.states.push(run.finish());
+        }
+        self.states.extend(rest);
+        Ok(self.report())
+    }
+
+    fn report(self) -> SimulationReport {
+        let wear = self.result.expect("wear stage done");
+        let mut warnings = wear.warnings.clone();
+        if let Some(top) = self.modes.last() {
+            let steps = 1.0 / (top.frequency_hz * self.opts.time_step);
+            if steps < 20.0 {
+                warnings.push(Warning {
+                    kind: "time_step",
+                    message: format!(
+                        "time step {:.2e} s gives only {steps:.1} steps per period of the highest natural frequency ({:.0} Hz); use ≤ {:.2e} s",
+                        self.opts.time_step,
+                        top.frequency_hz,
+                        1.0 / (20.0 * top.frequency_hz)
+                    ),
+                });
+            }
+        }
+        for st in &self.states {
+            for w in &st.signals.warnings {
+                if !warnings.iter().any(|x| x.message == w.message) {
+                    warnings.push(w.clone());
+                }
+            }
+        }
+        SimulationReport {
+            mesh_frequency_hz: self.valid.mesh_frequency_hz(),
+            modes: self.modes,
+            wear,
+            states: self.states,
+            warnings,
+        }
+    }
+}
+
+/// Wear checkpoints → dynamics → mesh-harmonic amplitudes (the chapter's Figure 8 chain):
+/// validates `s` once and runs a [`Sweep`] to its end, natively with the states in parallel.
+pub fn simulate_sweep(
+    s: &crate::scenario::Scenario,
+    revolutions: &[f64],
+    duration: Option<f64>,
+    output_rate: Option<f64>,
+) -> Result<SimulationReport, GearwearError> {
+    let sweep = Sweep::new(
+        &s.validate()?,
+        &SweepOptions {
+            revolutions: revolutions.to_vec(),
+            duration_s: duration,
+            output_rate_hz: output_rate,
+        },
+    )?;
+    #[cfg(not(target_arch = "wasm32"))]
+    return sweep.finish_parallel();
+    #[cfg(target_arch = "wasm32")]
+    return sweep.finish();
+}
+
+/// Virtual-rig recordings of the wear checkpoints at `revolutions`: each checkpoint is
+/// simulated at an output rate of at least twice the rig's sample rate (so the rig resamples a
+/// signal that holds everything it can record), then recorded (see [`crate::rig`]).
+pub fn rig_sweep(
+    v: &ValidScenario,
+    revolutions: &[f64],
+    rig: &RigSettings,
+) -> Result<Vec<RigRecording>, GearwearError> {
+    let s = v.scenario();
+    let rate = s.numerics.output_rate.max(2.0 * rig.sample_rate_hz);
+    let sweep = Sweep::new(
+        v,
+        &SweepOptions {
+            revolutions: revolutions.to_vec(),
+            duration_s: None,
+            output_rate_hz: Some(rate),
+        },
+    )?;
+    #[cfg(not(target_arch = "wasm32"))]
+    let report = sweep.finish_parallel()?;
+    #[cfg(target_arch = "wasm32")]
+    let report = sweep.finish()?;
+    let teeth = [v.pair().pinion.teeth, v.pair().gear.teeth];
+    report
+        .states
+        .iter()
+        .map(|st| Ok(crate::rig::record(&st.signals, teeth, rig)?))
+        .collect()
+}

@@ -1,0 +1,75 @@
+//! A scenario checked once: every rule of the scenario and of its geometry, the gear pair
+//! built, the warnings that go with any result computed from it.
+
+use crate::error::{ScenarioError, Warning};
+use crate::geometry::GearPair;
+use crate::scenario::Scenario;
+
+/// A scenario that passed validation, with its gear pair and warnings. Only
+/// [`Scenario::validate`] (or [`validate`]) makes one, so a function that takes a
+/// `&ValidScenario` never checks it again.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidScenario {
+    scenario: Scenario,
+    pair: GearPair,
+    warnings: Vec<Warning>,
+}
+
+impl ValidScenario {
+    /// The scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The gear pair built from it.
+    pub fn pair(&self) -> &GearPair {
+        &self.pair
+    }
+
+    /// Warnings of validation (geometry near a limit), first in every result's warnings.
+    pub fn warnings(&self) -> &[Warning] {
+        &self.warnings
+    }
+
+    /// Mesh frequency at the operating speed, z_p · n / 60 [Hz].
+    pub fn mesh_frequency_hz(&self) -> f64 {
+        f64::from(self.pair.pinion.teeth) * self.scenario.operating.speed_rpm / 60.0
+    }
+
+    /// Pinion (driving shaft) speed [rev/s].
+    pub fn shaft_speed_rev_s(&self) -> f64 {
+        self.scenario.operating.speed_rpm / 60.0
+    }
+}
+
+impl Scenario {
+    /// Checks every rule at once and builds the gear pair.
+    ///
+    /// Returns all problems together in [`ScenarioError::Invalid`], or the validated scenario
+    /// with the warnings that go with any result computed from it.
+    pub fn validate(&self) -> Result<ValidScenario, ScenarioError> {
+        let mut problems = self.problems();
+        let geometry_inputs_ok = !problems.iter().any(|p| p.field.starts_with("gear."));
+        let mut warnings = Vec::new();
+        let pair = GearPair::new(&self.gear);
+        if geometry_inputs_ok {
+            let (p, w) = pair.problems();
+            problems.extend(p);
+            warnings.extend(w);
+        }
+        if problems.is_empty() {
+            Ok(ValidScenario {
+                scenario: self.clone(),
+                pair,
+                warnings,
+            })
+        } else {
+            Err(ScenarioError::Invalid(problems))
+        }
+    }
+}
+
+/// [`Scenario::validate`] as a function.
+pub fn validate(s: &Scenario) -> Result<ValidScenario, ScenarioError> {
+    s.validate()
+}

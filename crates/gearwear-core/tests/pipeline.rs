@@ -1,0 +1,113 @@
+//! The one resumable sweep: sliced, run to the end or run in parallel, it gives the same
+//! report; absurd runs are refused with their cost before they start.
+
+use gearwear_core::Scenario;
+use gearwear_core::dynamics::DynamicsError;
+use gearwear_core::pipeline::{
+    GearwearError, Sweep, SweepOptions, SweepProgress, SweepStatus, simulate_sweep,
+};
+
+fn options() -> SweepOptions {
+    SweepOptions {
+        revolutions: vec![0.0, 1e6, 2e6],
+        duration_s: Some(0.05),
+        output_rate_hz: None,
+    }
+}
+
+#[test]
+fn sliced_sweep_equals_one_call_and_the_parallel_run() {
+    let s = Scenario::default();
+    let v = s.validate().unwrap();
+    let mut sweep = Sweep::new(&v, &options()).unwrap();
+    let mut wear_seen_at = None;
+    let mut units = 0usize;
+    let mut last_dynamics = (0usize, 0.0f64);
+    loop {
+        let status = sweep.advance(7).unwrap();
+        units += 7;
+        if wear_seen_at.is_none() && sweep.wear_result().is_some() {
+            wear_seen_at = Some(units);
+        }
+        match status {
+            SweepStatus::Done => break,
+            SweepStatus::Running(SweepProgress::Dynamics {
+                done,
+                total,
+                fraction,
+            }) => {
+                assert_eq!(total, 3);
+                // progress never goes backwards
+                assert!((done, fraction) >= last_dynamics || done > last_dynamics.0);
+                last_dynamics = (done, fraction);
+            }
+            SweepStatus::Running(SweepProgress::Wear(_)) => {
+                assert!(sweep.wear_result().is_none())
+            }
+        }
+    }
+    assert!(wear_seen_at.is_some());
+    let sliced = sweep.finish().unwrap();
+    let whole = Sweep::new(&v, &options()).unwrap().finish().unwrap();
+    let parallel = simulate_sweep(&s, &[0.0, 1e6, 2e6], Some(0.05), None).unwrap();
+    assert_eq!(sliced, whole);
+    assert_eq!(sliced, parallel);
+    assert_eq!(sliced.states.len(), 3);
+    assert!(!sliced.modes.is_empty());
+}
+
+/// The modes come from the unworn state whether or not the checkpoints include 0 revolutions.
+#[test]
+fn modes_are_those_of_the_unworn_pair() {
+    let s = Scenario::default();
+    let v = s.validate().unwrap();
+    let with_zero = Sweep::new(&v, &options()).unwrap().finish().unwrap();
+    let without = Sweep::new(
+        &v,
+        &SweepOptions {
+            revolutions: vec![1e6],
+            ..options()
+        },
+    )
+    .unwrap()
+    .finish()
+    .unwrap();
+    assert_eq!(with_zero.modes, without.modes);
+    let healthy = gearwear_core::dynamics::modal::modes(&v.healthy_problem().unwrap());
+    assert_eq!(with_zero.modes, healthy);
+}
+
+#[test]
+fn absurd_runs_are_refused_with_their_cost() {
+    let mut s = Scenario::default();
+    s.numerics.time_step = 1e-12;
+    let v = s.validate().unwrap();
+    let e = Sweep::new(
+        &v,
+        &SweepOptions {
+            duration_s: Some(0.01),
+            ..SweepOptions::default()
+        },
+    )
+    .unwrap_err();
+    match &e {
+        GearwearError::Dynamics(DynamicsError::TooCostly {
+            steps,
+            estimate_s,
+            limit,
+        }) => {
+            assert!(*steps > 1e10 && *steps > *limit, "{e}");
+            assert!(*estimate_s > 3600.0, "{e}");
+        }
+        other => panic!("expected TooCostly, got {other:?}"),
+    }
+    assert_eq!(e.exit_code(), 2);
+    // the default run costs a fraction of a second per state
+    let v = Scenario::default().validate().unwrap();
+    let c = Sweep::new(&v, &options()).unwrap().cost();
+    assert_eq!(c.checkpoints, 3);
+    assert!(
+        c.estimated_seconds > 0.0 && c.estimated_seconds < 10.0,
+        "{c:?}"
+    );
+}
