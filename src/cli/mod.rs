@@ -209,6 +209,16 @@ pub enum Command {
     },
     /// List the presets with their sources.
     Presets,
+    /// List every scenario key that `--set` and scenario files take: its unit, valid range,
+    /// value in the chosen scenario and meaning.
+    Fields {
+        /// Scenario whose values are listed.
+        #[command(flatten)]
+        input: ScenarioArgs,
+        /// Print a JSON array instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Integrate the healthy scenario's dynamics once from static equilibrium with a given
     /// time step and print the record as JSON (convergence studies, comparisons with other
     /// integrators): wall time of the integration, steps, time, dynamic transmission error, and
@@ -254,7 +264,8 @@ pub struct ScenarioArgs {
     /// Start from a TOML scenario file.
     #[arg(long)]
     pub scenario: Option<PathBuf>,
-    /// Override one value: dotted key = value, e.g. `--set gear.module=0.004` (repeatable).
+    /// Override one value: dotted key = value in SI units, e.g. `--set gear.module=0.004`
+    /// (repeatable); `gearwear fields` lists every key with its unit and range.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
 }
@@ -572,6 +583,10 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             gearwear_core::validate(&s)?;
             Ok(s.to_toml_string())
         }),
+        Command::Fields { input, json } => input
+            .load()
+            .map_err(GearwearError::from)
+            .map(|s| fields_listing(&s, json)),
         Command::Presets => Ok(PRESETS
             .iter()
             .map(|p| format!("{:<12} {}\n", p.name, (p.build)().source))
@@ -611,6 +626,46 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             e.exit_code()
         }
     }
+}
+
+/// `gearwear fields`: the field table with the values of `s`.
+fn fields_listing(s: &Scenario, json: bool) -> String {
+    use gearwear_core::scenario::FIELDS;
+    if json {
+        let v: Vec<_> = FIELDS
+            .iter()
+            .map(|f| {
+                json!({
+                    "key": f.key,
+                    "group": f.group.title(),
+                    "label": f.label,
+                    "unit": f.unit,
+                    "accepts": f.accepts(),
+                    "value": f.value_text(s),
+                    "description": f.tooltip,
+                })
+            })
+            .collect();
+        return format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default());
+    }
+    use std::fmt::Write as _;
+    let mut t = String::new();
+    let mut group = None;
+    for f in FIELDS {
+        if group != Some(f.group) {
+            let _ = writeln!(t, "\n[{}]", f.group.title());
+            group = Some(f.group);
+        }
+        let _ = writeln!(
+            t,
+            "  {:<36} {:<14} {:<44} {}",
+            f.key,
+            f.value_text(s),
+            f.accepts(),
+            f.label
+        );
+    }
+    t
 }
 
 /// `gearwear integrate`: one timed integration of the healthy problem, as JSON.

@@ -51,7 +51,7 @@ pub enum ScenarioError {
         supported: u32,
     },
     /// `--set` named a key that does not exist.
-    #[error("unknown scenario key `{0}`")]
+    #[error("unknown scenario key `{0}` (`gearwear fields` lists the keys)")]
     UnknownKey(String),
     /// `--set` gave a value of the wrong type.
     #[error("`{key} = {value}`: expected {expected}")]

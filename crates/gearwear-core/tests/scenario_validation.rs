@@ -160,3 +160,75 @@ fn huge_values_are_rejected_with_their_ceiling() {
         );
     }
 }
+
+/// The field table covers every parameter of the scenario file exactly once, each entry reads
+/// and writes the value `--set` addresses by its key, and its slider lies in its valid range.
+#[test]
+fn the_field_table_covers_every_parameter() {
+    use gearwear_core::scenario::fields::Access;
+    use gearwear_core::scenario::{FIELDS, field};
+    let s = Scenario::default();
+    let toml: toml::Table = toml::from_str(&s.to_toml_string()).unwrap();
+    let mut keys = Vec::new();
+    for (group, v) in &toml {
+        if let Some(t) = v.as_table() {
+            for k in t.keys() {
+                keys.push(format!("{group}.{k}"));
+            }
+        }
+    }
+    keys.sort();
+    let mut table: Vec<String> = FIELDS.iter().map(|f| f.key.to_string()).collect();
+    table.sort();
+    let before = table.len();
+    table.dedup();
+    assert_eq!(table.len(), before, "a key appears twice in FIELDS");
+    assert_eq!(keys, table);
+    for f in FIELDS {
+        assert!(std::ptr::eq(field(f.key).unwrap(), f));
+        // the table's accessor and the file's key address the same value
+        let mut a = s.clone();
+        let mut b = s.clone();
+        match f.access {
+            Access::Real { set, .. } => {
+                let v = if f.valid.contains(f.valid.hi) {
+                    f.valid.hi
+                } else {
+                    f.valid.lo + 0.5 * (f.valid.hi - f.valid.lo)
+                };
+                set(&mut a, v);
+                b.set(f.key, &format!("{v:e}")).unwrap();
+            }
+            Access::Count { set, .. } => {
+                set(&mut a, 17);
+                b.set(f.key, "17").unwrap();
+            }
+            Access::Choice { options, set, .. } => {
+                set(&mut a, options.len() - 1);
+                b.set(f.key, options[options.len() - 1].0).unwrap();
+            }
+            Access::Flag { get, set } => {
+                let v = !get(&s);
+                set(&mut a, v);
+                b.set(f.key, &v.to_string()).unwrap();
+            }
+        }
+        assert_eq!(a, b, "{}", f.key);
+        assert_eq!(f.value_text(&a), f.value_text(&b));
+        if matches!(f.access, Access::Real { .. } | Access::Count { .. }) {
+            let (lo, hi) = (f.slider.0 / f.display_factor, f.slider.1 / f.display_factor);
+            assert!(lo < hi && lo >= f.valid.lo && hi <= f.valid.hi, "{}", f.key);
+            // the default lies in the valid range
+            assert!(f.problem(&s).is_none(), "{}", f.key);
+            // a value past the ceiling is a problem naming the key
+            let mut c = s.clone();
+            match f.access {
+                Access::Real { set, .. } => set(&mut c, f.valid.hi * 2.0 + 1.0),
+                Access::Count { set, .. } => set(&mut c, f.valid.hi as u32 + 1),
+                _ => unreachable!(),
+            }
+            let p = c.problems();
+            assert!(p.iter().any(|q| q.field == f.key), "{}: {p:?}", f.key);
+        }
+    }
+}

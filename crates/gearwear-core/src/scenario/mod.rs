@@ -1,5 +1,7 @@
 //! The scenario: every parameter of a gearwear run in SI units, presets and validation.
 
 mod definition;
+pub mod fields;
 
 pub use definition::*;
+pub use fields::{FIELDS, Field, Group, field};
