@@ -18,6 +18,11 @@ fn harness() -> Harness<'static, GearwearApp> {
 /// while a background wear run reports progress.)
 fn settle(h: &mut Harness<'_, GearwearApp>) {
     h.run_steps(3);
+    // the TSA view's results come from a background task: wait for it, then draw them
+    if h.state().computed.tsa.is_computing() {
+        h.state_mut().computed.tsa.wait();
+        h.run_steps(3);
+    }
 }
 
 fn summary(h: &Harness<'_, GearwearApp>) -> String {

@@ -10,9 +10,41 @@ use gearwear_core::pipeline::{
     GearwearError, SimulationReport, Sweep, SweepOptions, SweepStatus, ValidScenario,
 };
 use gearwear_core::wear::WearResult;
+use std::sync::Arc;
 
-/// Everything the background job produces: the core's sweep report.
-pub type JobResult = SimulationReport;
+/// Everything the background job produces: the core's sweep report (shared, so the TSA job
+/// can read it on its own thread) and what the views draw from it, computed by the job as the
+/// report arrives: the spectrum of ÿ_g of each state, 0–7 kHz in dB re 1 m/s².
+#[derive(Debug, Clone)]
+pub struct JobResult {
+    /// The sweep: wear, dynamics of every checkpoint, modes.
+    pub report: Arc<SimulationReport>,
+    /// Per state: (frequency [Hz], level [dB re 1 m/s²]) of ÿ_g, Hann window, up to
+    /// [`SPECTRUM_MAX_HZ`] or the Nyquist frequency.
+    pub spectra: Vec<Vec<[f64; 2]>>,
+}
+
+impl std::ops::Deref for JobResult {
+    type Target = SimulationReport;
+    fn deref(&self) -> &SimulationReport {
+        &self.report
+    }
+}
+
+/// Upper end of the spectra the dynamics view draws [Hz].
+pub const SPECTRUM_MAX_HZ: f64 = 7000.0;
+
+/// The spectrum of ÿ_g the dynamics view draws (one unit of the job's work: ~3 ms).
+fn gear_spectrum(r: &gearwear_core::dynamics::DynamicsResult) -> Vec<[f64; 2]> {
+    use gearwear_core::signal::spectrum::{Window, amplitude_spectrum, to_db};
+    let (f, a) = amplitude_spectrum(&r.accel_gear_y, r.sample_rate_hz, Window::Hann);
+    let fmax = SPECTRUM_MAX_HZ.min(r.sample_rate_hz / 2.0);
+    f.iter()
+        .zip(&a)
+        .take_while(|(f, _)| **f <= fmax)
+        .map(|(f, a)| [*f, to_db(*a, 1.0)])
+        .collect()
+}
 
 /// Where a job is: the core's sweep progress.
 pub use gearwear_core::pipeline::SweepProgress as Progress;
@@ -26,6 +58,9 @@ pub use gearwear_core::pipeline::UNIT_STEPS as SLICE_STEPS;
 #[derive(Debug)]
 struct Pipeline {
     sweep: Option<Sweep>,
+    /// The finished report, while its spectra are computed.
+    report: Option<SimulationReport>,
+    spectra: Vec<Vec<[f64; 2]>>,
     wear_sent: bool,
     /// The wear result, handed out once as soon as the wear stage ends.
     wear_event: Option<WearResult>,
@@ -43,6 +78,8 @@ impl Pipeline {
         )?;
         Ok(Self {
             sweep: Some(sweep),
+            report: None,
+            spectra: Vec::new(),
             wear_sent: false,
             wear_event: None,
         })
@@ -50,6 +87,17 @@ impl Pipeline {
 
     /// One unit of work; `Some` when finished.
     fn step(&mut self) -> Result<Option<JobResult>, GearwearError> {
+        if let Some(r) = &self.report {
+            // after the sweep: one spectrum a unit
+            if let Some(st) = r.states.get(self.spectra.len()) {
+                self.spectra.push(gear_spectrum(&st.signals));
+                return Ok(None);
+            }
+            return Ok(Some(JobResult {
+                report: Arc::new(self.report.take().expect("present")),
+                spectra: std::mem::take(&mut self.spectra),
+            }));
+        }
         let sweep = self.sweep.as_mut().expect("stepped after the end");
         let status = sweep.advance(1)?;
         if !self.wear_sent
@@ -60,15 +108,19 @@ impl Pipeline {
         }
         match status {
             SweepStatus::Running(_) => Ok(None),
-            SweepStatus::Done => Ok(Some(self.sweep.take().expect("present").finish()?)),
+            SweepStatus::Done => {
+                self.report = Some(self.sweep.take().expect("present").finish()?);
+                Ok(None)
+            }
         }
     }
 
     fn progress(&self) -> Progress {
+        let total = self.report.as_ref().map_or(0, |r| r.states.len());
         self.sweep.as_ref().map_or(
             Progress::Dynamics {
-                done: 0,
-                total: 0,
+                done: total,
+                total,
                 fraction: 1.0,
             },
             Sweep::progress,
@@ -296,5 +348,110 @@ impl WearJob {
 impl Drop for WearJob {
     fn drop(&mut self) {
         self.cancel();
+    }
+}
+
+/// Work that a [`Task`] advances: one unit per call of [`Step::step`], each well under a
+/// frame's budget, `Some` with the output when done.
+pub trait Step: Send + 'static {
+    /// What the work hands over.
+    type Output: Send + 'static;
+    /// One unit of work.
+    fn step(&mut self) -> Option<Self::Output>;
+}
+
+/// A background task over [`Step`] work: natively a named thread that runs it to the end
+/// (checking its cancel flag between units), on the web units advanced within a time budget
+/// of each frame. Dropping the task cancels it.
+pub struct Task<W: Step> {
+    #[cfg(not(target_arch = "wasm32"))]
+    rx: std::sync::mpsc::Receiver<W::Output>,
+    #[cfg(not(target_arch = "wasm32"))]
+    cancel: Arc<std::sync::atomic::AtomicBool>,
+    #[cfg(target_arch = "wasm32")]
+    work: Option<W>,
+}
+
+impl<W: Step> std::fmt::Debug for Task<W> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Task").finish_non_exhaustive()
+    }
+}
+
+impl<W: Step> Task<W> {
+    /// Starts `work` on a thread called `name` (native) or for the next frames (web).
+    pub fn start(name: &str, work: W, ctx: &egui::Context) -> Result<Self, GearwearError> {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            use std::sync::atomic::Ordering;
+            let (tx, rx) = std::sync::mpsc::channel();
+            let cancel = Arc::new(std::sync::atomic::AtomicBool::new(false));
+            let stop = cancel.clone();
+            let ctx = ctx.clone();
+            let mut work = work;
+            std::thread::Builder::new()
+                .name(name.into())
+                .spawn(move || {
+                    loop {
+                        if stop.load(Ordering::Relaxed) {
+                            return;
+                        }
+                        if let Some(out) = work.step() {
+                            let _ = tx.send(out);
+                            ctx.request_repaint();
+                            return;
+                        }
+                    }
+                })
+                .map_err(|e| {
+                    GearwearError::Failed(format!("cannot start the {name} thread: {e}"))
+                })?;
+            Ok(Self { rx, cancel })
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = name;
+            ctx.request_repaint();
+            Ok(Self { work: Some(work) })
+        }
+    }
+
+    /// The output once the work is done; on the web this advances the work for about
+    /// `budget_ms` of this frame.
+    pub fn poll(&mut self, ctx: &egui::Context, budget_ms: f64) -> Option<W::Output> {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let _ = (ctx, budget_ms);
+            self.rx.try_recv().ok()
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let work = self.work.as_mut()?;
+            let start = web_time::Instant::now();
+            loop {
+                if let Some(out) = work.step() {
+                    self.work = None;
+                    return Some(out);
+                }
+                if start.elapsed().as_secs_f64() * 1e3 > budget_ms {
+                    ctx.request_repaint();
+                    return None;
+                }
+            }
+        }
+    }
+
+    /// Blocks until the work is done (tests and headless use; native only).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn wait(&mut self) -> Option<W::Output> {
+        self.rx.recv().ok()
+    }
+}
+
+impl<W: Step> Drop for Task<W> {
+    fn drop(&mut self) {
+        #[cfg(not(target_arch = "wasm32"))]
+        self.cancel
+            .store(true, std::sync::atomic::Ordering::Relaxed);
     }
 }

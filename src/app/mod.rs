@@ -664,6 +664,16 @@ impl GearwearApp {
         self.refresh();
         let now = ui.input(|i| i.time);
         self.update_jobs(&ui.ctx().clone(), now);
+        let tsa_shown = self.view.tab == Tab::Tsa
+            || (self.view.side_by_side && self.view.second_tab == Tab::Tsa);
+        if tsa_shown {
+            views::tsa::update(
+                &mut self.computed,
+                &self.view.tsa,
+                self.view.checkpoint,
+                ui.ctx(),
+            );
+        }
         self.take_dropped_files(ui.ctx());
         self.take_screenshot(ui.ctx());
         egui::CentralPanel::default().show(ui, |ui| {

@@ -8,7 +8,6 @@ use serde::{Deserialize, Serialize};
 
 use super::super::{Computed, ViewOptions};
 use gearwear_core::dynamics::DynamicsResult;
-use gearwear_core::signal::spectrum::{Window, amplitude_spectrum, to_db};
 
 /// The second signal plot's quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -179,7 +178,7 @@ pub(super) fn ui(ui: &mut Ui, c: &Computed, view: &mut ViewOptions) {
         });
     egui::CentralPanel::default().show(ui, |ui| {
         let hgt = (ui.available_height() - 40.0) / 2.0;
-        spectrum_plot(ui, r, d, hgt);
+        spectrum_plot(ui, sel, d, hgt);
         ui.columns(2, |cols| {
             bars_plot(&mut cols[0], &st.harmonics_gear_y, hgt);
             trend_plot(&mut cols[1], d, st.revolutions, hgt);
@@ -221,15 +220,13 @@ fn cycle_plot(ui: &mut Ui, r: &DynamicsResult, values: &[f64], label: &str, fm: 
         });
 }
 
-fn spectrum_plot(ui: &mut Ui, r: &DynamicsResult, d: &super::super::jobs::JobResult, hgt: f32) {
-    let (f, a) = amplitude_spectrum(&r.accel_gear_y, r.sample_rate_hz, Window::Hann);
-    let fmax = 7000.0_f64.min(r.sample_rate_hz / 2.0);
-    let pts: Vec<[f64; 2]> = f
-        .iter()
-        .zip(&a)
-        .take_while(|(f, _)| **f <= fmax)
-        .map(|(f, a)| [*f, to_db(*a, 1.0)])
-        .collect();
+fn spectrum_plot(ui: &mut Ui, sel: usize, d: &super::super::jobs::JobResult, hgt: f32) {
+    let pts = d.spectra.get(sel).cloned().unwrap_or_default();
+    let fs = d
+        .states
+        .get(sel)
+        .map_or(0.0, |st| st.signals.sample_rate_hz);
+    let fmax = super::super::jobs::SPECTRUM_MAX_HZ.min(fs / 2.0);
     ui.label("Spectrum of ÿ_g (Hann window), dB re 1 m/s²: mesh harmonics (grey) and natural frequencies (red, dashed)");
     Plot::new("dyn_spectrum")
         .x_grid_spacer(super::nice_grid())

@@ -9,11 +9,12 @@ use egui_plot::{Corner, Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine
 use serde::{Deserialize, Serialize};
 
 use super::super::Computed;
+use super::super::jobs::{Step, Task};
 use gearwear_core::io::recording::{
     CsvLayout, PHM09_PULSES_PER_REV, Phm09Channel, Recording, read_csv, read_phm09, read_wav,
 };
-use gearwear_core::rig::{Fluctuation, RigSettings, Shaft, record};
-use gearwear_core::signal::indicators::Na4Baseline;
+use gearwear_core::pipeline::{RigTsaRun, TrendPoint};
+use gearwear_core::rig::{Fluctuation, RigSettings, Shaft};
 use gearwear_core::signal::report::{TsaReport, TsaSettings, analyse, noise_floor_vs_m};
 use gearwear_core::signal::tsa::Interpolation;
 
@@ -106,31 +107,97 @@ pub struct LoadedFile {
     pub bytes: std::sync::Arc<Vec<u8>>,
 }
 
-/// One checkpoint of the TSA trend: revolutions, TSA 1×/2×/3×, model 1×/2×/3× [m/s²], NA4.
-pub type TrendPoint = (f64, [f64; 3], [f64; 3], Option<f64>);
-
 /// Files read asynchronously (web), waiting to be taken: name and bytes or error.
 pub type PendingFiles = std::sync::Arc<std::sync::Mutex<Vec<(String, Result<Vec<u8>, String>)>>>;
 
 /// What the cached results were computed from (compared every frame, so no formatting).
 #[derive(Debug, Clone)]
-struct CacheKey {
+pub struct CacheKey {
     options: TsaOptions,
     checkpoint: usize,
     scenario: Option<gearwear_core::Scenario>,
     /// The recording's bytes, compared by identity (a new file is a new allocation).
     file: Option<std::sync::Arc<Vec<u8>>>,
+    /// The dynamics result, compared by identity.
+    dynamics: Option<std::sync::Arc<gearwear_core::SimulationReport>>,
+}
+
+impl PartialEq for CacheKey {
+    fn eq(&self, o: &Self) -> bool {
+        fn same<T>(a: &Option<std::sync::Arc<T>>, b: &Option<std::sync::Arc<T>>) -> bool {
+            match (a, b) {
+                (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b),
+                (None, None) => true,
+                _ => false,
+            }
+        }
+        self.options == o.options
+            && self.checkpoint == o.checkpoint
+            && self.scenario == o.scenario
+            && same(&self.file, &o.file)
+            && same(&self.dynamics, &o.dynamics)
+    }
+}
+
+/// What the TSA view draws, computed by a background task.
+#[derive(Debug, Default)]
+pub struct TsaOutput {
+    /// Report of the selected record, or the message why there is none.
+    pub report: Option<Result<TsaReport, String>>,
+    /// Noise floor of the average against M.
+    pub floor: Vec<(usize, f64)>,
+    /// TSA and model harmonics per checkpoint (rig source).
+    pub trend: Vec<TrendPoint>,
+}
+
+/// The TSA view's work for one set of inputs: the rig and TSA of every checkpoint (one a
+/// unit), or the TSA of an opened recording (one unit).
+#[derive(Debug)]
+pub enum TsaWork {
+    /// Rig source.
+    Rig(Box<RigTsaRun>),
+    /// File source: the recording and the options that read and average it.
+    File(LoadedFile, Box<TsaOptions>),
+    /// Nothing to compute (no dynamics yet, no file).
+    Nothing,
+}
+
+impl Step for TsaWork {
+    type Output = TsaOutput;
+    fn step(&mut self) -> Option<TsaOutput> {
+        match self {
+            TsaWork::Rig(run) => {
+                if !run.step() {
+                    return None;
+                }
+                let TsaWork::Rig(run) = std::mem::replace(self, TsaWork::Nothing) else {
+                    unreachable!()
+                };
+                let r = run.finish();
+                Some(TsaOutput {
+                    report: r.selected.map(|r| r.map_err(|e| e.to_string())),
+                    floor: r.floor,
+                    trend: r.trend,
+                })
+            }
+            TsaWork::File(f, o) => Some(analyse_file(f, o)),
+            TsaWork::Nothing => Some(TsaOutput::default()),
+        }
+    }
 }
 
 /// Results of the TSA view for one set of inputs (not persisted).
 #[derive(Debug, Default)]
 pub struct TsaCache {
+    /// Inputs of the results shown.
     key: Option<CacheKey>,
+    /// The task computing the results of newer inputs.
+    job: Option<(CacheKey, Task<TsaWork>)>,
     /// Report of the selected record, or the message why there is none.
     pub report: Option<Result<TsaReport, String>>,
     /// Noise floor of the average against M.
     pub floor: Vec<(usize, f64)>,
-    /// (revolutions, TSA 1×2×3×, model 1×2×3×, NA4) per checkpoint (rig source).
+    /// TSA and model harmonics per checkpoint (rig source).
     pub trend: Vec<TrendPoint>,
     /// The opened recording.
     pub file: Option<LoadedFile>,
@@ -158,6 +225,28 @@ impl TsaCache {
         }
         self.file_changed = true;
     }
+
+    /// True while a task computes results for newer inputs.
+    pub fn is_computing(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// Blocks until the running task is done and takes its results (tests; native only).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn wait(&mut self) {
+        if let Some((key, mut task)) = self.job.take()
+            && let Some(out) = task.wait()
+        {
+            self.take(key, out);
+        }
+    }
+
+    fn take(&mut self, key: CacheKey, out: TsaOutput) {
+        self.key = Some(key);
+        self.report = out.report;
+        self.floor = out.floor;
+        self.trend = out.trend;
+    }
 }
 
 fn load_file(f: &LoadedFile, o: &TsaOptions) -> Result<Recording, String> {
@@ -181,11 +270,11 @@ fn load_file(f: &LoadedFile, o: &TsaOptions) -> Result<Recording, String> {
     r.map_err(|e| format!("{}: {e}", f.name))
 }
 
-fn rig_settings(o: &TsaOptions, fs: f64) -> RigSettings {
+/// The rig settings of the options (the sample rate is each state's output rate).
+fn rig_settings(o: &TsaOptions) -> RigSettings {
     RigSettings {
         pulses_per_rev: o.ppr,
         revolutions: o.revolutions,
-        sample_rate_hz: fs,
         speed_fluctuation: o.fluctuation_pct / 100.0,
         fluctuation: Fluctuation::Sine {
             frequency_hz: o.fluctuation_hz,
@@ -206,64 +295,45 @@ fn same_ns(set: &TsaSettings, r: &TsaReport) -> TsaSettings {
     }
 }
 
-/// Recomputes the cache when its inputs changed (rig: a few ms per checkpoint).
-fn refresh(c: &mut Computed, o: &TsaOptions, checkpoint: usize) {
-    let file = c.tsa.file.as_ref().map(|f| f.bytes.clone());
-    let same = c.tsa.key.as_ref().is_some_and(|k| {
-        k.options == *o
-            && k.checkpoint == checkpoint
-            && k.scenario == c.wear_key
-            && match (&k.file, &file) {
-                (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b),
-                (None, None) => true,
-                _ => false,
-            }
-    });
-    if same {
-        return;
-    }
-    c.tsa.key = Some(CacheKey {
-        options: o.clone(),
-        checkpoint,
-        scenario: c.wear_key.clone(),
-        file,
-    });
-    c.tsa.trend.clear();
-    c.tsa.floor.clear();
+/// The TSA of an opened recording with the noise floor of its average.
+fn analyse_file(f: &LoadedFile, o: &TsaOptions) -> TsaOutput {
     let max_revs = (o.max_revs > 0).then_some(o.max_revs);
+    let set = TsaSettings {
+        pulses_per_rev: o.file_ppr,
+        teeth: o.file_teeth,
+        interpolation: o.interpolation,
+        max_revolutions: max_revs,
+        block_revolutions: o.block.max(1),
+        samples_per_rev: (o.samples_per_rev > 0).then_some(o.samples_per_rev),
+        ..TsaSettings::default()
+    };
+    let mut floor = Vec::new();
+    let report = load_file(f, o).and_then(|rec| {
+        let r = analyse(&rec, None, &set, None).map_err(|e| e.to_string())?;
+        floor = noise_floor_vs_m(&rec, &r.pulse_times, &same_ns(&set, &r)).unwrap_or_default();
+        Ok(r)
+    });
+    TsaOutput {
+        report: Some(report),
+        floor,
+        trend: Vec::new(),
+    }
+}
+
+/// The work for the current inputs.
+fn work_for(c: &Computed, o: &TsaOptions, checkpoint: usize) -> TsaWork {
     match o.source {
-        TsaSource::File => {
-            let Some(f) = &c.tsa.file else {
-                c.tsa.report = None;
-                return;
-            };
-            let set = TsaSettings {
-                pulses_per_rev: o.file_ppr,
-                teeth: o.file_teeth,
-                interpolation: o.interpolation,
-                max_revolutions: max_revs,
-                block_revolutions: o.block.max(1),
-                samples_per_rev: (o.samples_per_rev > 0).then_some(o.samples_per_rev),
-                ..TsaSettings::default()
-            };
-            let out = load_file(f, o).and_then(|rec| {
-                let r = analyse(&rec, None, &set, None).map_err(|e| e.to_string())?;
-                c.tsa.floor =
-                    noise_floor_vs_m(&rec, &r.pulse_times, &same_ns(&set, &r)).unwrap_or_default();
-                Ok(r)
-            });
-            c.tsa.report = Some(out);
-        }
+        TsaSource::File => match &c.tsa.file {
+            Some(f) => TsaWork::File(f.clone(), Box::new(o.clone())),
+            None => TsaWork::Nothing,
+        },
         TsaSource::Rig => {
             let Some(d) = &c.dynamics else {
-                c.tsa.report = None;
-                return;
+                return TsaWork::Nothing;
             };
             if d.states.is_empty() {
-                c.tsa.report = None;
-                return;
+                return TsaWork::Nothing;
             }
-            let sel = checkpoint.min(d.states.len() - 1);
             let teeth = c
                 .wear_key
                 .as_ref()
@@ -276,44 +346,58 @@ fn refresh(c: &mut Computed, o: &TsaOptions, checkpoint: usize) {
                 pulses_per_rev: o.ppr,
                 teeth: shaft_teeth,
                 interpolation: o.interpolation,
-                max_revolutions: max_revs,
+                max_revolutions: (o.max_revs > 0).then_some(o.max_revs),
                 block_revolutions: o.block.max(1),
                 samples_per_rev: (o.samples_per_rev > 0).then_some(o.samples_per_rev),
                 ..TsaSettings::default()
             };
-            let mut baseline = Na4Baseline::new();
-            let mut selected = None;
-            for (i, st) in d.states.iter().enumerate() {
-                let rig = rig_settings(o, st.signals.sample_rate_hz);
-                let out = record(&st.signals, teeth, &rig)
-                    .map_err(|e| e.to_string())
-                    .and_then(|rec| {
-                        let r = analyse(&rec.recording, None, &set, Some(&mut baseline))
-                            .map_err(|e| e.to_string())?;
-                        if i == sel {
-                            c.tsa.floor = noise_floor_vs_m(
-                                &rec.recording,
-                                &r.pulse_times,
-                                &same_ns(&set, &r),
-                            )
-                            .unwrap_or_default();
-                        }
-                        Ok(r)
-                    });
-                if let Ok(r) = &out {
-                    let h = |v: &[f64]| [v[0], v[1], v[2]];
-                    c.tsa.trend.push((
-                        st.revolutions,
-                        h(&r.mesh_harmonics),
-                        h(&st.harmonics_gear_y),
-                        r.indicators.na4,
-                    ));
-                }
-                if i == sel {
-                    selected = Some(out);
-                }
+            TsaWork::Rig(Box::new(RigTsaRun::new(
+                d.report.clone(),
+                teeth,
+                rig_settings(o),
+                set,
+                checkpoint,
+            )))
+        }
+    }
+}
+
+/// Keeps the TSA results up to date with their inputs (called by the app's logic before the
+/// view draws, while the view is shown): starts a background task when the inputs changed,
+/// takes its results when it is done; the last results stay on screen meanwhile.
+pub fn update(c: &mut Computed, o: &TsaOptions, checkpoint: usize, ctx: &egui::Context) {
+    let key = CacheKey {
+        options: o.clone(),
+        checkpoint,
+        scenario: c.wear_key.clone(),
+        file: c.tsa.file.as_ref().map(|f| f.bytes.clone()),
+        dynamics: c.dynamics.as_ref().map(|d| d.report.clone()),
+    };
+    if let Some((k, task)) = &mut c.tsa.job {
+        if *k == key {
+            if let Some(out) = task.poll(ctx, 8.0) {
+                let (k, _) = c.tsa.job.take().expect("present");
+                c.tsa.take(k, out);
             }
-            c.tsa.report = selected;
+            return;
+        }
+        // inputs moved on: drop (cancel) the outdated task
+        c.tsa.job = None;
+    }
+    if c.tsa.key.as_ref() == Some(&key) {
+        return;
+    }
+    let work = work_for(c, o, checkpoint);
+    match Task::start("gearwear-tsa", work, ctx) {
+        Ok(task) => c.tsa.job = Some((key, task)),
+        Err(e) => {
+            c.tsa.take(
+                key,
+                TsaOutput {
+                    report: Some(Err(e.to_string())),
+                    ..TsaOutput::default()
+                },
+            );
         }
     }
 }
@@ -446,11 +530,12 @@ pub(super) fn ui(ui: &mut Ui, c: &mut Computed, o: &mut TsaOptions, checkpoint: 
     if let Some(e) = &c.tsa.file_error {
         ui.label(RichText::new(e).color(Color32::from_rgb(0xe0, 0x40, 0x40)));
     }
-    refresh(c, o, checkpoint);
+    let _ = checkpoint;
     ui.separator();
     let Some(rep) = &c.tsa.report else {
         ui.label(match o.source {
             TsaSource::Rig if c.job.is_some() => "The dynamics are being computed…",
+            _ if c.tsa.is_computing() => "The TSA is being computed…",
             TsaSource::Rig => "No dynamics result yet.",
             TsaSource::File => {
                 "Drop a recording on the window: .csv (time, vibration, tach columns), .wav (vibration and tach channels) or a PHM 2009 text file (3 columns, 66.67 kHz, 10 pulses/rev)."
@@ -630,7 +715,7 @@ fn indicator_table(ui: &mut Ui, r: &TsaReport) {
 
 fn trend_plot(ui: &mut Ui, trend: &[TrendPoint], hgt: f32) {
     ui.label("TSA mesh harmonics (points) against the model's noise-free ones (dashed)");
-    let max = trend.iter().map(|t| t.0).fold(0.0, f64::max);
+    let max = trend.iter().map(|t| t.revolutions).fold(0.0, f64::max);
     let (div, axis, unit) = super::revolutions_axis(max);
     Plot::new("tsa_trend")
         // in a scrolling column: the wheel scrolls the column, not the plot
@@ -647,8 +732,14 @@ fn trend_plot(ui: &mut Ui, trend: &[TrendPoint], hgt: f32) {
         .label_formatter(move |hp| super::hover(hp, "N", unit, "a", 1.0, "m/s²"))
         .show(ui, |p| {
             for (i, colour) in COLOURS.iter().enumerate() {
-                let tsa: Vec<[f64; 2]> = trend.iter().map(|t| [t.0 / div, t.1[i]]).collect();
-                let model: Vec<[f64; 2]> = trend.iter().map(|t| [t.0 / div, t.2[i]]).collect();
+                let tsa: Vec<[f64; 2]> = trend
+                    .iter()
+                    .map(|t| [t.revolutions / div, t.tsa[i]])
+                    .collect();
+                let model: Vec<[f64; 2]> = trend
+                    .iter()
+                    .map(|t| [t.revolutions / div, t.model[i]])
+                    .collect();
                 // one legend entry per harmonic for both (the caption tells points from
                 // dashes), so the legend stays small enough for a short plot
                 p.line(

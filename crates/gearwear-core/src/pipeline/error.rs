@@ -3,6 +3,7 @@
 use crate::dynamics::DynamicsError;
 use crate::error::ScenarioError;
 use crate::rig::RigError;
+use crate::signal::tsa::TsaError;
 use crate::stiffness::TvmsError;
 use crate::wear::WearError;
 
@@ -37,6 +38,9 @@ pub enum GearwearError {
     /// The virtual rig's settings are invalid or its input too short.
     #[error(transparent)]
     Rig(#[from] RigError),
+    /// The TSA chain could not process a recording (too short, no tach pulses, settings).
+    #[error(transparent)]
+    Tsa(#[from] TsaError),
     /// A file could not be read or written.
     #[error("cannot {} {path}: {message}", match action { IoAction::Read => "read", IoAction::Write => "write" })]
     Io {
@@ -69,7 +73,10 @@ impl GearwearError {
     /// True for errors caused by the input (as opposed to a failed run).
     pub fn is_input_error(&self) -> bool {
         match self {
-            GearwearError::Scenario(_) | GearwearError::Input(_) | GearwearError::Rig(_) => true,
+            GearwearError::Scenario(_)
+            | GearwearError::Input(_)
+            | GearwearError::Rig(_)
+            | GearwearError::Tsa(_) => true,
             GearwearError::Wear(WearError::BadCheckpoints(_)) => true,
             GearwearError::Dynamics(e) => e.is_input_error(),
             GearwearError::Io { action, .. } => *action == IoAction::Read,

@@ -5,12 +5,14 @@
 
 mod cost;
 mod error;
+mod rig_tsa;
 mod stages;
 mod sweep;
 mod valid;
 
 pub use cost::{MAX_INTEGRATION_STEPS, RunCost, SECONDS_PER_STEP};
 pub use error::{GearwearError, IoAction};
+pub use rig_tsa::{RigTsaResult, RigTsaRun, TrendPoint};
 pub use stages::*;
 pub use sweep::{
     SimulationReport, Sweep, SweepOptions, SweepProgress, SweepStatus, UNIT_STEPS, rig_sweep,

@@ -5,8 +5,7 @@
 
 use super::cost::RunCost;
 use super::stages::{
-    SimulatedState, StateRun, dynamics_options, problem_of, simulate_state,
-    with_validation_warnings,
+    SimulatedState, StateRun, dynamics_options, problem_of, with_validation_warnings,
 };
 use super::{GearwearError, ValidScenario};
 use crate::dynamics::DynamicsOptions;
@@ -232,7 +231,7 @@ impl Sweep {
         let first = self.states.len() + usize::from(self.current.is_some());
         let rest: Result<Vec<_>, _> = r.checkpoints[first..]
             .par_iter()
-            .map(|cp| simulate_state(&self.valid, cp, &self.opts))
+            .map(|cp| super::stages::simulate_state(&self.valid, cp, &self.opts))
             .collect();
         let rest = rest?;
         if let Some(mut run) = self.current.take() {
