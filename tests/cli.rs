@@ -294,6 +294,40 @@ fn tsa_command_recovers_the_mesh_order() {
     assert!((h[1].as_f64().unwrap() - 0.5).abs() < 0.02 * 0.5, "{h:?}");
     assert!((v["speed_rpm"]["mean"].as_f64().unwrap() - 1500.0).abs() < 1.0);
     assert!(v["revolutions_averaged"].as_u64().unwrap() >= 98);
+    // columns by header name read the same columns
+    let (code, by_name, err) = gearwear(&[
+        "tsa",
+        "--input",
+        path.to_str().unwrap(),
+        "--fs",
+        "10000",
+        "--vib-col",
+        "accel",
+        "--tach-col",
+        "TACH",
+        "--teeth",
+        "19",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let w: serde_json::Value = serde_json::from_str(&by_name).unwrap();
+    assert_eq!(w["mesh_harmonics"], v["mesh_harmonics"]);
+    let (code, _, err) = gearwear(&[
+        "tsa",
+        "--input",
+        path.to_str().unwrap(),
+        "--fs",
+        "10000",
+        "--vib-col",
+        "velocity",
+        "--teeth",
+        "19",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("no column `velocity`") && err.contains("accel, tach"),
+        "{err}"
+    );
     let bad = std::process::Command::new(env!("CARGO_BIN_EXE_gearwear"))
         .args([
             "tsa",

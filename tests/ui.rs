@@ -131,13 +131,13 @@ fn wear_view_follows_the_scrubber() {
         .with_size(egui::vec2(1280.0, 800.0))
         .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
     settle(&mut h);
-    h.get_by_label_contains("N = 3.000e6 rev: max wear pinion");
+    h.get_by_label_contains("N = 3·10⁶ rev: max wear pinion");
     // scrub back to checkpoint 5 (1.5e6 revolutions): the summary follows
     h.get_by_role_and_label(Role::Slider, "checkpoint")
         .set_value_accesskit(5.0);
     settle(&mut h);
     assert_eq!(h.state().view.checkpoint, 5);
-    h.get_by_label_contains("N = 1.500e6 rev: max wear pinion");
+    h.get_by_label_contains("N = 1.5·10⁶ rev: max wear pinion");
     h.get_by_label("Static transmission error").click();
     settle(&mut h);
     assert!(h.state().view.show_te);
@@ -205,11 +205,11 @@ fn dynamics_view_shows_harmonics_and_follows_the_scrubber() {
         .with_size(egui::vec2(1280.0, 800.0))
         .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
     settle(&mut h);
-    h.get_by_label_contains("N = 3.000e6 rev · mesh frequency 475.0 Hz");
+    h.get_by_label_contains("N = 3·10⁶ rev · mesh frequency 475.0 Hz");
     h.get_by_role_and_label(Role::Slider, "checkpoint")
         .set_value_accesskit(0.0);
     settle(&mut h);
-    h.get_by_label_contains("N = 0.000e0 rev · mesh frequency 475.0 Hz");
+    h.get_by_label_contains("N = 0 rev · mesh frequency 475.0 Hz");
     // the second signal over one mesh cycle, and every channel renders
     h.get_by_label("over one mesh cycle").click();
     settle(&mut h);

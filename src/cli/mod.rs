@@ -10,6 +10,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 use serde_json::json;
 
+use gearwear_core::io::recording::Column;
 use gearwear_core::pipeline::IoAction;
 use gearwear_core::scenario::{PRESETS, Scenario};
 use gearwear_core::{GearwearError, ScenarioError, StiffnessReport, stiffness_report};
@@ -739,15 +740,16 @@ pub struct TsaArgs {
     /// Sample rate [Hz] for CSV without a time column.
     #[arg(long)]
     fs: Option<f64>,
-    /// CSV: 0-based column of the time [s].
+    /// CSV: column of the time [s], by 0-based number or header name.
     #[arg(long)]
-    time_col: Option<usize>,
-    /// 0-based column (CSV) or channel (WAV) of the vibration signal.
-    #[arg(long, default_value_t = 1)]
-    vib_col: usize,
-    /// 0-based column (CSV) or channel (WAV) of the raw tach waveform.
+    time_col: Option<Column>,
+    /// Column (CSV: 0-based number or header name) or channel (WAV: number) of the
+    /// vibration signal.
+    #[arg(long, default_value = "1")]
+    vib_col: Column,
+    /// Column (CSV: number or header name) or channel (WAV: number) of the raw tach waveform.
     #[arg(long)]
-    tach_col: Option<usize>,
+    tach_col: Option<Column>,
     /// PHM 2009: accelerometer to use.
     #[arg(long, default_value = "input", value_parser = ["input", "output"])]
     phm_channel: String,
@@ -780,14 +782,30 @@ pub struct TsaArgs {
 
 fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
     use gearwear_core::io::recording::{
-        CsvLayout, PHM09_PULSES_PER_REV, Phm09Channel, read_csv, read_phm09, read_wav,
+        CsvLayout, PHM09_PULSES_PER_REV, Phm09Channel, read_csv, read_csv_header, read_phm09,
+        read_wav,
     };
     use gearwear_core::signal::report::{TsaSettings, analyse};
     use gearwear_core::signal::tsa::Interpolation;
     let bad = GearwearError::Input;
     let input = &a.input;
-    let file = std::fs::File::open(input)
-        .map_err(|e| GearwearError::io(IoAction::Read, input.display(), &e))?;
+    let open = || {
+        std::fs::File::open(input)
+            .map_err(|e| GearwearError::io(IoAction::Read, input.display(), &e))
+    };
+    let header = if a.format == "csv" {
+        read_csv_header(open()?).map_err(|e| bad(format!("{}: {e}", input.display())))?
+    } else {
+        None
+    };
+    let col = |c: &Column| {
+        c.resolve(header.as_deref())
+            .map_err(|e| bad(format!("{}: {e}", input.display())))
+    };
+    let vib_col = col(&a.vib_col)?;
+    let tach_col = a.tach_col.as_ref().map(&col).transpose()?;
+    let time_col = a.time_col.as_ref().map(&col).transpose()?;
+    let file = open()?;
     let rec = match a.format.as_str() {
         "phm09" => read_phm09(
             file,
@@ -797,13 +815,13 @@ fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
                 Phm09Channel::Input
             },
         ),
-        "wav" => read_wav(file, a.vib_col, a.tach_col),
+        "wav" => read_wav(file, vib_col, tach_col),
         _ => read_csv(
             file,
             &CsvLayout {
-                time_col: a.time_col,
-                vib_col: a.vib_col,
-                tach_col: a.tach_col,
+                time_col,
+                vib_col,
+                tach_col,
                 sample_rate: a.fs,
             },
         ),

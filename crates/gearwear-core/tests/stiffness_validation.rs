@@ -70,8 +70,15 @@ fn sliced_form_matches_closed_forms_on_both_root_branches() {
         } else {
             assert!(g.root_radius > g.base_radius);
         }
-        let model =
-            ToothModel::new(g, &FlankWear::none(), &mat, p.face_width, &opts, "pinion").unwrap();
+        let model = ToothModel::new(
+            g,
+            &FlankWear::none(),
+            &mat,
+            p.face_width,
+            &opts,
+            gearwear_core::geometry::Member::Pinion,
+        )
+        .unwrap();
         let (t_lo, _) = pair.rolls_at(0.0);
         let (t_hi, _) = pair.rolls_at(pair.contact_ratio * pair.mesh_period());
         for k in 0..=6 {
@@ -113,7 +120,7 @@ fn published_compliances_of_the_19_tooth_tooth() {
         &mat,
         p.face_width,
         &TvmsOptions::default(),
-        "pinion",
+        gearwear_core::geometry::Member::Pinion,
     )
     .unwrap();
     let c = model.compliance(0.30 + g.half_base_angle).beam;
@@ -137,11 +144,18 @@ fn slice_convergence() {
             slices: n,
             ..TvmsOptions::default()
         };
-        ToothModel::new(g, &FlankWear::none(), &mat, p.face_width, &o, "p")
-            .unwrap()
-            .compliance(t)
-            .beam
-            .bending
+        ToothModel::new(
+            g,
+            &FlankWear::none(),
+            &mat,
+            p.face_width,
+            &o,
+            gearwear_core::geometry::Member::Pinion,
+        )
+        .unwrap()
+        .compliance(t)
+        .beam
+        .bending
     };
     let (a, b, cc) = (c(150), c(300), c(600));
     assert!(((b - cc) / 3.0).abs() / cc < 1e-4);
@@ -208,7 +222,15 @@ fn one_to_one_mesh_stiffness_is_symmetric() {
     let mesh = mesh_stiffness(&pair, &s.material, &none, &none, &opts).unwrap();
     let t = mesh.period_rad;
     let mid = pair.contact_ratio * t / 2.0;
-    let pin = ToothModel::new(&pair.pinion, &none, &s.material, 0.016, &opts, "p").unwrap();
+    let pin = ToothModel::new(
+        &pair.pinion,
+        &none,
+        &s.material,
+        0.016,
+        &opts,
+        gearwear_core::geometry::Member::Pinion,
+    )
+    .unwrap();
     let kpair = |theta: f64| {
         let (t1, t2) = pair.rolls_at(theta);
         1.0 / (1.0 / mesh.hertz_n_per_m + pin.compliance(t1).total() + pin.compliance(t2).total())

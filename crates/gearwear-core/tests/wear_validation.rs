@@ -150,8 +150,24 @@ fn hand_calculation_of_one_pass() {
         // contact analysis
         let none = FlankWear::none();
         let o = TvmsOptions::from_scenario(&s);
-        let tp = ToothModel::new(&pair.pinion, &none, &s.material, w, &o, "p").unwrap();
-        let tg = ToothModel::new(&pair.gear, &none, &s.material, w, &o, "g").unwrap();
+        let tp = ToothModel::new(
+            &pair.pinion,
+            &none,
+            &s.material,
+            w,
+            &o,
+            gearwear_core::geometry::Member::Pinion,
+        )
+        .unwrap();
+        let tg = ToothModel::new(
+            &pair.gear,
+            &none,
+            &s.material,
+            w,
+            &o,
+            gearwear_core::geometry::Member::Gear,
+        )
+        .unwrap();
         let op = OperatingPoint {
             normal_force: f,
             pinion_speed: w1,
@@ -191,7 +207,15 @@ fn load_sharing_follows_stiffness_and_deviation() {
     let n = 400;
     let o = TvmsOptions::default();
     let none = FlankWear::none();
-    let tp = ToothModel::new(&pair.pinion, &none, &s.material, 0.016, &o, "p").unwrap();
+    let tp = ToothModel::new(
+        &pair.pinion,
+        &none,
+        &s.material,
+        0.016,
+        &o,
+        gearwear_core::geometry::Member::Pinion,
+    )
+    .unwrap();
     let op = OperatingPoint {
         normal_force: 2100.0,
         pinion_speed: 157.0,

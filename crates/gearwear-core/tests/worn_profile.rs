@@ -67,8 +67,24 @@ fn uniform_depth_lowers_every_component_stiffness() {
     let g = &pair.pinion;
     let opts = TvmsOptions::default();
     let wear = FlankWear::uniform(0.0, g.tip_roll(), 30e-6);
-    let h = ToothModel::new(g, &FlankWear::none(), &s.material, 0.016, &opts, "p").unwrap();
-    let w = ToothModel::new(g, &wear, &s.material, 0.016, &opts, "p").unwrap();
+    let h = ToothModel::new(
+        g,
+        &FlankWear::none(),
+        &s.material,
+        0.016,
+        &opts,
+        gearwear_core::geometry::Member::Pinion,
+    )
+    .unwrap();
+    let w = ToothModel::new(
+        g,
+        &wear,
+        &s.material,
+        0.016,
+        &opts,
+        gearwear_core::geometry::Member::Pinion,
+    )
+    .unwrap();
     for k in 0..=10 {
         let (t, _) = pair.rolls_at(pair.contact_ratio * pair.mesh_period() * k as f64 / 10.0);
         let (a, b) = (h.compliance(t), w.compliance(t));

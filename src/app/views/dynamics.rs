@@ -80,8 +80,8 @@ pub(super) fn ui(ui: &mut Ui, c: &Computed, view: &mut ViewOptions) {
     let h = &st.harmonics_gear_y;
     ui.label(
         RichText::new(format!(
-            "N = {:.3e} rev · mesh frequency {:.1} Hz · ÿ_g harmonics 1× {:.3} · 2× {:.3} · 3× {:.3} m/s² · RMS {:.1} m/s² · contact loss {:.1} % of samples",
-            st.revolutions,
+            "N = {} rev · mesh frequency {:.1} Hz · ÿ_g harmonics 1× {:.3} · 2× {:.3} · 3× {:.3} m/s² · RMS {:.1} m/s² · contact loss {:.1} % of samples",
+            super::readable(st.revolutions),
             d.mesh_frequency_hz,
             h[0],
             h[1],

@@ -108,6 +108,52 @@ pub(super) fn tick_label(
     format!("{v:.decimals$}")
 }
 
+/// A count such as revolutions as a person writes it: `0`, `500`, `1.5·10⁶`, `3·10⁶`
+/// (up to four significant digits, trailing zeros dropped; powers of ten from 10⁴ up and below
+/// 10⁻³).
+pub(crate) fn readable(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    let trim = |t: String| {
+        if t.contains('.') {
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            t
+        }
+    };
+    if (1e-3..1e4).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+        return trim(format!("{v:.decimals$}"));
+    }
+    let text = format!("{v:.3e}");
+    let (m, e) = text.split_once('e').unwrap_or((&text, "0"));
+    let sup: String = e
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            '0' => '⁰',
+            '1' => '¹',
+            '2' => '²',
+            '3' => '³',
+            '4' => '⁴',
+            '5' => '⁵',
+            '6' => '⁶',
+            '7' => '⁷',
+            '8' => '⁸',
+            '9' => '⁹',
+            c => c,
+        })
+        .collect();
+    let m = trim(m.to_string());
+    if m == "1" {
+        format!("10{sup}")
+    } else {
+        format!("{m}·10{sup}")
+    }
+}
+
 /// A number with 4 significant digits, in scientific notation only when it is very large or
 /// very small.
 pub(super) fn number(v: f64) -> String {
@@ -175,7 +221,7 @@ pub(super) fn scrubber(ui: &mut Ui, s: &Scenario, c: &mut Computed, view: &mut V
                     .custom_formatter(|v, _| format!("{}", v as usize)),
             )
             .on_hover_text("Pick the worn state shown by every wear view");
-            ui.label(RichText::new(format!("N = {revs:.3e} pinion revolutions")).strong());
+            ui.label(RichText::new(format!("N = {} pinion revolutions", readable(revs))).strong());
         } else {
             ui.label("(no wear result yet)");
         }
@@ -184,8 +230,12 @@ pub(super) fn scrubber(ui: &mut Ui, s: &Scenario, c: &mut Computed, view: &mut V
                 Some(super::jobs::Progress::Wear(p)) => (
                     0.3 * (p.revolutions / p.horizon.max(1.0)) as f32,
                     format!(
-                        "wear step {} — {:.2e} / {:.2e} revolutions, checkpoint {}/{}",
-                        p.steps, p.revolutions, p.horizon, p.checkpoints.0, p.checkpoints.1
+                        "wear step {} — {} / {} revolutions, checkpoint {}/{}",
+                        p.steps,
+                        readable(p.revolutions),
+                        readable(p.horizon),
+                        p.checkpoints.0,
+                        p.checkpoints.1
                     ),
                 ),
                 Some(super::jobs::Progress::Dynamics {
@@ -324,4 +374,23 @@ fn show_view(ui: &mut Ui, tab: Tab, c: &mut Computed, view: &mut ViewOptions) {
     egui::CentralPanel::default().show(ui, |ui| {
         tvms::ui(ui, report, view);
     });
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn counts_read_as_written() {
+        for (v, t) in [
+            (0.0, "0"),
+            (500.0, "500"),
+            (1.5e6, "1.5·10⁶"),
+            (3e6, "3·10⁶"),
+            (1e7, "10⁷"),
+            (123456.0, "1.235·10⁵"),
+            (2.5e-6, "2.5·10⁻⁶"),
+            (0.25, "0.25"),
+        ] {
+            assert_eq!(super::readable(v), t);
+        }
+    }
 }

@@ -97,8 +97,8 @@ fn summary(cp: &WearCheckpoint) -> String {
     let shift =
         |s: Option<f64>| s.map_or("–".to_string(), |v| format!("{:+.3}°", v.to_degrees()));
     format!(
-        "N = {:.3e} rev: max wear pinion {:.2} µm at r = {:.2} mm, gear {:.2} µm at r = {:.2} mm · k_m mean {:.3e} N/m (beam), loaded F/δ mean {:.3e} N/m · static TE p-p {:.2} µm · load-sharing start/end shift {} / {}",
-        cp.revolutions,
+        "N = {} rev: max wear pinion {:.2} µm at r = {:.2} mm, gear {:.2} µm at r = {:.2} mm · k_m mean {:.3e} N/m (beam), loaded F/δ mean {:.3e} N/m · static TE p-p {:.2} µm · load-sharing start/end shift {} / {}",
+        super::readable(cp.revolutions),
         cp.pinion.max_depth_m * 1e6,
         cp.pinion.max_at_radius_m * 1e3,
         cp.gear.max_depth_m * 1e6,
@@ -153,7 +153,7 @@ fn depth_plot(
                     .collect();
                 let strength = 0.25 + 0.75 * (i as f32 + 1.0) / (sel as f32 + 1.0);
                 if i == sel {
-                    let name = format!("N = {:.2e} rev", cp.revolutions);
+                    let name = format!("N = {} rev", super::readable(cp.revolutions));
                     p.line(
                         Line::new(name, PlotPoints::from(pts))
                             .color(colour)

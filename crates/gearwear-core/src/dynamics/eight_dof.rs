@@ -53,6 +53,7 @@ use crate::error::Warning;
 use crate::geometry::GearPair;
 use crate::scenario::{DriveModel, FrictionModel, Scenario};
 use crate::stiffness::MeshStiffness;
+use dof::{GEAR, GEAR_X, GEAR_Y, LOAD, MOTOR, PINION, PINION_X, PINION_Y, vel};
 
 /// Most pairs in contact at once that the model tracks (ε < 4).
 pub const MAX_PAIRS: usize = 4;
@@ -355,9 +356,17 @@ impl DynamicsProblem {
         let thg = (rbp * thp + yp - yg - self.static_deflection) / rbg;
         let thl = thg - self.load_torque() / self.coupling_stiffness[1];
         let wg = self.speed * self.teeth[0] / self.teeth[1];
-        let mut s = [0.0; 16];
-        s[..8].copy_from_slice(&[thm, thp, thg, thl, 0.0, yp, 0.0, yg]);
-        s[8..].copy_from_slice(&[self.speed, self.speed, wg, wg, 0.0, 0.0, 0.0, 0.0]);
+        let mut s = [0.0; 2 * DOF];
+        s[MOTOR] = thm;
+        s[PINION] = thp;
+        s[GEAR] = thg;
+        s[LOAD] = thl;
+        s[PINION_Y] = yp;
+        s[GEAR_Y] = yg;
+        s[vel(MOTOR)] = self.speed;
+        s[vel(PINION)] = self.speed;
+        s[vel(GEAR)] = wg;
+        s[vel(LOAD)] = wg;
         s
     }
 
@@ -411,7 +420,7 @@ impl DynamicsProblem {
         m: &mut MeshValues,
         full: bool,
     ) {
-        self.rhs_on(pk, s, ds, m, full, &Branch::at(pk, s[1]));
+        self.rhs_on(pk, s, ds, m, full, &Branch::at(pk, s[PINION]));
     }
 
     /// [`DynamicsProblem::rhs`] on a given contact branch: the pairs of `branch` are taken
@@ -430,10 +439,10 @@ impl DynamicsProblem {
         branch: &Branch,
     ) {
         let [rbp, rbg] = self.base_radius;
-        let q = &s[..8];
-        let v = &s[8..];
-        let delta = rbp * q[1] - rbg * q[2] + q[5] - q[7];
-        let ddelta = rbp * v[1] - rbg * v[2] + v[5] - v[7];
+        let q = &s[..DOF];
+        let v = &s[DOF..];
+        let delta = rbp * q[PINION] - rbg * q[GEAR] + q[PINION_Y] - q[GEAR_Y];
+        let ddelta = rbp * v[PINION] - rbg * v[GEAR] + v[PINION_Y] - v[GEAR_Y];
         let last = pk.nodes.len() - 1;
         let cscale = pk.damping_per_stiffness;
         let (mut sum_f, mut sum_ff, mut mom_p, mut mom_g, mut km, mut mu_f) =
@@ -447,7 +456,7 @@ impl DynamicsProblem {
             m.pair_force[0] = sum_f;
             k_pair = 1;
         } else {
-            let mut theta = q[1] - branch.origin;
+            let mut theta = q[PINION] - branch.origin;
             while k_pair < branch.pairs {
                 // node below θ, clamped to the table (w < 0 or > 1 extrapolates the end
                 // interval; `as usize` saturates negative values at 0)
@@ -486,30 +495,30 @@ impl DynamicsProblem {
         let [ijm, ijp, ijg, ijl] = pk.inv_inertia;
         let [kc1, kc2] = self.coupling_stiffness;
         let [cc1, cc2] = self.coupling_damping;
-        let t_c1 = kc1 * (q[0] - q[1]) + cc1 * (v[0] - v[1]);
-        let t_c2 = kc2 * (q[2] - q[3]) + cc2 * (v[2] - v[3]);
+        let t_c1 = kc1 * (q[MOTOR] - q[PINION]) + cc1 * (v[MOTOR] - v[PINION]);
+        let t_c2 = kc2 * (q[GEAR] - q[LOAD]) + cc2 * (v[GEAR] - v[LOAD]);
         let tl = pk.load_torque;
         let tm = match self.drive {
             DriveModel::SpeedRegulator => {
-                self.pinion_torque + self.regulator_gain * (self.speed - v[0])
+                self.pinion_torque + self.regulator_gain * (self.speed - v[MOTOR])
             }
             DriveModel::PrescribedMotorSpeed => 0.0,
         };
         ds[..8].copy_from_slice(v);
-        ds[8] = match self.drive {
+        ds[vel(MOTOR)] = match self.drive {
             DriveModel::SpeedRegulator => (tm - t_c1) * ijm,
             DriveModel::PrescribedMotorSpeed => 0.0,
         };
-        ds[9] = (t_c1 - rbp * sum_f + mom_p) * ijp;
-        ds[10] = (rbg * sum_f + mom_g - t_c2) * ijg;
-        ds[11] = (t_c2 - tl) * ijl;
+        ds[vel(PINION)] = (t_c1 - rbp * sum_f + mom_p) * ijp;
+        ds[vel(GEAR)] = (rbg * sum_f + mom_g - t_c2) * ijg;
+        ds[vel(LOAD)] = (t_c2 - tl) * ijl;
         let [imp, img] = pk.inv_mass;
         let [kp, kg] = self.bearing_stiffness;
         let [cp, cg] = self.bearing_damping;
-        ds[12] = (-sum_ff - cp * v[4] - kp * q[4]) * imp;
-        ds[13] = (-sum_f - cp * v[5] - kp * q[5]) * imp;
-        ds[14] = (sum_ff - cg * v[6] - kg * q[6]) * img;
-        ds[15] = (sum_f - cg * v[7] - kg * q[7]) * img;
+        ds[vel(PINION_X)] = (-sum_ff - cp * v[PINION_X] - kp * q[PINION_X]) * imp;
+        ds[vel(PINION_Y)] = (-sum_f - cp * v[PINION_Y] - kp * q[PINION_Y]) * imp;
+        ds[vel(GEAR_X)] = (sum_ff - cg * v[GEAR_X] - kg * q[GEAR_X]) * img;
+        ds[vel(GEAR_Y)] = (sum_f - cg * v[GEAR_Y] - kg * q[GEAR_Y]) * img;
         if !full {
             return;
         }
@@ -523,12 +532,13 @@ impl DynamicsProblem {
             // the torque the prescribed motor must deliver is what the coupling transmits
             DriveModel::PrescribedMotorSpeed => t_c1,
         };
-        m.friction_power = mom_p * v[1] + mom_g * v[2] - sum_ff * v[4] + sum_ff * v[6];
+        m.friction_power =
+            mom_p * v[PINION] + mom_g * v[GEAR] - sum_ff * v[PINION_X] + sum_ff * v[GEAR_X];
         m.mesh_power = sum_f * ddelta;
-        m.damping_power = cc1 * (v[0] - v[1]).powi(2)
-            + cc2 * (v[2] - v[3]).powi(2)
-            + cp * (v[4] * v[4] + v[5] * v[5])
-            + cg * (v[6] * v[6] + v[7] * v[7]);
+        m.damping_power = cc1 * (v[MOTOR] - v[PINION]).powi(2)
+            + cc2 * (v[GEAR] - v[LOAD]).powi(2)
+            + cp * (v[PINION_X] * v[PINION_X] + v[PINION_Y] * v[PINION_Y])
+            + cg * (v[GEAR_X] * v[GEAR_X] + v[GEAR_Y] * v[GEAR_Y]);
     }
 }
 
@@ -551,8 +561,38 @@ pub struct PackedTables {
     events: Vec<f64>,
 }
 
-/// State [θ_m, θ_p, θ_g, θ_L, x_p, y_p, x_g, y_g, then their rates] (rad, m, rad/s, m/s).
-pub type State = [f64; 16];
+/// State [θ_m, θ_p, θ_g, θ_L, x_p, y_p, x_g, y_g, then their rates] (rad, m, rad/s, m/s),
+/// addressed by the names of [`dof`].
+pub type State = [f64; 2 * DOF];
+
+/// Degrees of freedom of the model [-].
+pub const DOF: usize = 8;
+
+/// Named positions in the [`State`]: the coordinate of a degree of freedom at its index,
+/// its rate at [`vel`]`(index)`.
+pub mod dof {
+    /// Motor rotation θ_m [rad].
+    pub const MOTOR: usize = 0;
+    /// Pinion rotation θ_p [rad].
+    pub const PINION: usize = 1;
+    /// Gear rotation θ_g [rad].
+    pub const GEAR: usize = 2;
+    /// Load rotation θ_L [rad].
+    pub const LOAD: usize = 3;
+    /// Pinion translation x_p (friction direction) [m].
+    pub const PINION_X: usize = 4;
+    /// Pinion translation y_p (line of action) [m].
+    pub const PINION_Y: usize = 5;
+    /// Gear translation x_g [m].
+    pub const GEAR_X: usize = 6;
+    /// Gear translation y_g [m].
+    pub const GEAR_Y: usize = 7;
+
+    /// Position of the rate of degree of freedom `i` in the state.
+    pub const fn vel(i: usize) -> usize {
+        i + super::DOF
+    }
+}
 
 /// Mesh quantities evaluated with the right-hand side.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -834,7 +874,12 @@ impl DynamicsRun {
         );
         let ring_len = taps.len();
         let mut s = self.s;
-        let (mut k1, mut k2, mut k3, mut k4) = ([0.0; 16], [0.0; 16], [0.0; 16], [0.0; 16]);
+        let (mut k1, mut k2, mut k3, mut k4) = (
+            [0.0; 2 * DOF],
+            [0.0; 2 * DOF],
+            [0.0; 2 * DOF],
+            [0.0; 2 * DOF],
+        );
         let mut mv = MeshValues::default();
         let split = self.split_at_events;
         let (mut lost, mut n_power, mut power) = (self.lost, self.n_power, self.power);
@@ -843,9 +888,14 @@ impl DynamicsRun {
         let end = self.step.saturating_add(max_steps.max(1));
         let mut step = self.step;
         while step < end {
-            let own = Branch::at(pk, s[1]);
+            let own = Branch::at(pk, s[PINION]);
             p.rhs_on(pk, &s, &mut k1, &mut mv, false, &own);
-            let acc = [k1[12], k1[13], k1[14], k1[15]];
+            let acc = [
+                k1[vel(PINION_X)],
+                k1[vel(PINION_Y)],
+                k1[vel(GEAR_X)],
+                k1[vel(GEAR_Y)],
+            ];
             if step == 0 {
                 // history before the start: the first value
                 for (r, a) in ring.iter_mut().zip(acc) {
@@ -858,18 +908,18 @@ impl DynamicsRun {
                 r[slot + ring_len] = a;
             }
             if step <= total && step >= n_transient && (step - n_transient).is_multiple_of(every) {
-                let mut ds = [0.0; 16];
+                let mut ds = [0.0; 2 * DOF];
                 p.rhs_on(pk, &s, &mut ds, &mut mv, true, &own);
                 r.time_s.push((step - n_transient) as f64 * dt);
-                r.pinion_angle_rad.push(s[1]);
+                r.pinion_angle_rad.push(s[PINION]);
                 r.dte_m.push(mv.delta);
                 r.mesh_force_n.push(mv.mesh_force);
                 r.pair_force_n.push(mv.pair_force);
                 r.friction_force_n.push(mv.friction_force);
                 r.mu.push(mv.mu_eff);
                 r.k_mesh_n_per_m.push(mv.k_mesh);
-                r.speed_pinion.push(s[9]);
-                r.speed_gear.push(s[10]);
+                r.speed_pinion.push(s[vel(PINION)]);
+                r.speed_gear.push(s[vel(GEAR)]);
                 let in_contact = if p.tables.constant_mesh_stiffness.is_some() {
                     1
                 } else {
@@ -879,8 +929,8 @@ impl DynamicsRun {
                 if loaded < in_contact {
                     lost += 1;
                 }
-                power.input_w += mv.motor_torque * s[8];
-                power.output_w += tl * s[11];
+                power.input_w += mv.motor_torque * s[vel(MOTOR)];
+                power.output_w += tl * s[vel(LOAD)];
                 power.damping_w += mv.damping_power;
                 power.friction_w -= mv.friction_power;
                 power.mesh_w += mv.mesh_power;
@@ -915,11 +965,11 @@ impl DynamicsRun {
             // method's order through the jumps. A pinion at rest or running backwards (no
             // prediction) and a step holding more than three jumps take each stage on its own
             // branch, as without the split.
-            if split && s[9] > 0.0 {
+            if split && s[vel(PINION)] > 0.0 {
                 let mut rest = dt;
                 let mut current = own;
                 for sub in 0..4 {
-                    let e = next_event(pk, &s, s[1] - current.origin, k1[9], rest);
+                    let e = next_event(pk, &s, s[PINION] - current.origin, k1[vel(PINION)], rest);
                     let (h, crossing) = match e.at {
                         Some(t) if sub < 3 => (t, false),
                         Some(_) => (rest, true),
@@ -933,7 +983,7 @@ impl DynamicsRun {
                     } else {
                         Some(Branch::at(
                             pk,
-                            s[1] + 0.5 * h * s[9] + 0.125 * h * h * k1[9],
+                            s[PINION] + 0.5 * h * s[vel(PINION)] + 0.125 * h * h * k1[vel(PINION)],
                         ))
                     };
                     if let Some(b) = &branch
@@ -956,7 +1006,7 @@ impl DynamicsRun {
                     if last {
                         break;
                     }
-                    current = Branch::at(pk, s[1]);
+                    current = Branch::at(pk, s[PINION]);
                     p.rhs_on(pk, &s, &mut k1, &mut mv, false, &current);
                 }
             } else {
@@ -973,8 +1023,10 @@ impl DynamicsRun {
             }
             if step.is_multiple_of(64) {
                 let bad = s.iter().any(|x| !x.is_finite())
-                    || s[9].abs() > limit_speed
-                    || (p.base_radius[0] * s[1] - p.base_radius[1] * s[2] + s[5] - s[7]).abs()
+                    || s[vel(PINION)].abs() > limit_speed
+                    || (p.base_radius[0] * s[PINION] - p.base_radius[1] * s[GEAR] + s[PINION_Y]
+                        - s[GEAR_Y])
+                        .abs()
                         > 1e-2;
                 if bad {
                     return Err(DynamicsError::Diverged {
@@ -1039,7 +1091,7 @@ fn rk4(
             None => p.rhs(pk, x, k, mv, false),
         }
     }
-    let mut tmp = [0.0; 16];
+    let mut tmp = [0.0; 2 * DOF];
     for i in 0..16 {
         tmp[i] = s[i] + 0.5 * h * k1[i];
     }
@@ -1118,7 +1170,7 @@ struct NextEvent {
 /// but flagged as `near`. For ω ≤ 0 nothing is predicted.
 #[inline(always)]
 fn next_event(pk: &PackedTables, s: &State, phi: f64, accel: f64, horizon: f64) -> NextEvent {
-    let w = s[9];
+    let w = s[vel(PINION)];
     let mut out = NextEvent {
         at: None,
         near: false,

@@ -9,6 +9,35 @@ use std::f64::consts::PI;
 use crate::error::{Problem, Warning};
 use crate::scenario::GearParams;
 
+/// One of the two members of the pair.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Member {
+    /// The driving pinion (index 1 or p).
+    Pinion,
+    /// The driven gear (index 2 or g).
+    Gear,
+}
+
+impl Member {
+    /// Both, pinion first.
+    pub const BOTH: [Member; 2] = [Member::Pinion, Member::Gear];
+
+    /// `pinion` or `gear`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Member::Pinion => "pinion",
+            Member::Gear => "gear",
+        }
+    }
+}
+
+impl std::fmt::Display for Member {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// Involute function inv φ = tan φ − φ [rad].
 pub fn involute(phi: f64) -> f64 {
     phi.tan() - phi
@@ -65,11 +94,6 @@ impl GearGeometry {
             root_half_angle: (PI / 2.0 + 2.0 * a0.tan() * (hc - rho) + 2.0 * rho / a0.cos()) / z,
             rack_straight_depth: hc - rho * (1.0 - a0.sin()),
         }
-    }
-
-    /// Radius of the flank point with roll parameter t: r = r_b √(1 + t²) [m].
-    pub fn radius_at_roll(&self, t: f64) -> f64 {
-        self.base_radius * (1.0 + t * t).sqrt()
     }
 
     /// Roll parameter of the flank point at radius r ≥ r_b: t = √((r/r_b)² − 1) [-].
@@ -389,20 +413,12 @@ impl GearPair {
         }
     }
 
-    /// Contact ratio from the textbook formula of docs/model.md §2, written out independently of
-    /// the line-of-action points (used to cross-check them).
-    pub fn contact_ratio_formula(p: &GearParams) -> f64 {
-        let m = p.module;
-        let a0 = p.pressure_angle_deg.to_radians();
-        let (z1, z2) = (f64::from(p.teeth_pinion), f64::from(p.teeth_gear));
-        let (ra1, ra2) = (
-            m * z1 / 2.0 + p.addendum_coeff * m,
-            m * z2 / 2.0 + p.addendum_coeff * m,
-        );
-        let (rb1, rb2) = (m * z1 / 2.0 * a0.cos(), m * z2 / 2.0 * a0.cos());
-        let a = m * (z1 + z2) / 2.0;
-        ((ra1 * ra1 - rb1 * rb1).sqrt() + (ra2 * ra2 - rb2 * rb2).sqrt() - a * a0.sin())
-            / (PI * m * a0.cos())
+    /// The geometry of one member.
+    pub fn member(&self, m: Member) -> &GearGeometry {
+        match m {
+            Member::Pinion => &self.pinion,
+            Member::Gear => &self.gear,
+        }
     }
 
     /// Pinion mesh period 2π/z1 [rad].

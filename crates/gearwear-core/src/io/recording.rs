@@ -116,6 +116,87 @@ fn number(f: &[u8]) -> Option<f64> {
     std::str::from_utf8(f).ok()?.parse::<f64>().ok()
 }
 
+/// A CSV column (or WAV channel) chosen by 0-based index or by its header name.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Column {
+    /// 0-based index.
+    Index(usize),
+    /// Name in the header line (compared without surrounding blanks and quotes, ignoring
+    /// case).
+    Name(String),
+}
+
+impl std::str::FromStr for Column {
+    type Err = std::convert::Infallible;
+    /// A whole number is an index, anything else a name.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Ok(match s.trim().parse::<usize>() {
+            Ok(i) => Column::Index(i),
+            Err(_) => Column::Name(s.trim().to_string()),
+        })
+    }
+}
+
+impl Column {
+    /// The 0-based index: itself, or the position of the name in `header`.
+    pub fn resolve(&self, header: Option<&[String]>) -> Result<usize, RecordingError> {
+        match self {
+            Column::Index(i) => Ok(*i),
+            Column::Name(n) => {
+                let Some(h) = header else {
+                    return Err(RecordingError::Settings(format!(
+                        "column `{n}`: the file has no header line, give the column's number"
+                    )));
+                };
+                h.iter()
+                    .position(|c| c.eq_ignore_ascii_case(n))
+                    .ok_or_else(|| {
+                        RecordingError::Settings(format!(
+                            "no column `{n}` in the header; it has: {}",
+                            h.join(", ")
+                        ))
+                    })
+            }
+        }
+    }
+}
+
+/// The header of a delimited text recording: the names of its first line that is not blank
+/// or a `#` comment, when that line is a header (its first field is not a number, as
+/// [`read_csv`] decides); `None` when the file starts with data.
+pub fn read_csv_header<R: Read>(input: R) -> Result<Option<Vec<String>>, RecordingError> {
+    let rd = std::io::BufReader::new(input);
+    for (i, line) in rd.split(b'\n').enumerate() {
+        let line = line.map_err(|e| RecordingError::Bad {
+            line: i + 1,
+            message: e.to_string(),
+        })?;
+        let s = trim(&line);
+        if s.is_empty() || s[0] == b'#' {
+            continue;
+        }
+        let fields: Vec<&[u8]> = match sniff(s) {
+            Separator::Byte(d) => s.split(|&b| b == d).map(trim).collect(),
+            Separator::Whitespace => s
+                .split(|b| b.is_ascii_whitespace())
+                .filter(|f| !f.is_empty())
+                .collect(),
+        };
+        if fields.first().is_some_and(|f| number(f).is_some()) {
+            return Ok(None);
+        }
+        let name = |f: &[u8]| {
+            String::from_utf8_lossy(f)
+                .trim()
+                .trim_matches('"')
+                .trim()
+                .to_string()
+        };
+        return Ok(Some(fields.into_iter().map(name).collect()));
+    }
+    Ok(None)
+}
+
 /// Reads a delimited text recording (see the module docs).
 pub fn read_csv<R: Read>(input: R, layout: &CsvLayout) -> Result<Recording, RecordingError> {
     if layout.time_col.is_none() && layout.sample_rate.is_none() {

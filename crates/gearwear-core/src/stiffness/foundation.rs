@@ -7,7 +7,7 @@
 //! coefficient X* = A/θ_f² + B h_f² + C h_f/θ_f + D/θ_f + E h_f + F.
 
 use crate::error::Warning;
-use crate::geometry::GearGeometry;
+use crate::geometry::{GearGeometry, Member};
 
 /// Polynomial coefficients [A, B, C, D, E, F] of L*, M*, P*, Q* (Sainsot 2004, Table 1).
 const COEFFS: [[f64; 6]; 4] = [
@@ -68,7 +68,7 @@ impl SainsotCoefficients {
     }
 
     /// A warning for each coefficient outside the range of the fitted data, naming the gear.
-    pub fn range_warnings(&self, which: &str) -> Vec<Warning> {
+    pub fn range_warnings(&self, which: Member) -> Vec<Warning> {
         [self.l, self.m, self.p, self.q]
             .iter()
             .zip(FITTED)

@@ -12,7 +12,7 @@ use super::beam::{BeamCompliance, BeamTable};
 use super::foundation::SainsotCoefficients;
 use super::hertz::hertz_stiffness;
 use crate::error::Warning;
-use crate::geometry::{FlankWear, GearGeometry, GearPair};
+use crate::geometry::{FlankWear, GearGeometry, GearPair, Member};
 use crate::scenario::{BeamModulus, MaterialParams, Scenario};
 
 /// Options of the mesh-stiffness calculation.
@@ -59,8 +59,8 @@ pub enum TvmsError {
         "the {which} tooth is worn through at roll parameter {roll:.4} (wear deeper than the half-thickness)"
     )]
     WornThrough {
-        /// `pinion` or `gear`.
-        which: &'static str,
+        /// The worn member.
+        which: Member,
         /// Roll parameter of the first node without material [-].
         roll: f64,
     },
@@ -126,7 +126,7 @@ impl ToothModel {
         material: &MaterialParams,
         width: f64,
         opts: &TvmsOptions,
-        which: &'static str,
+        which: Member,
     ) -> Result<Self, TvmsError> {
         let profile = gear.tooth_profile(opts.slices, wear);
         if let Some(i) = profile
@@ -257,8 +257,8 @@ pub fn mesh_stiffness(
     opts: &TvmsOptions,
 ) -> Result<MeshStiffness, TvmsError> {
     let w = pair.face_width;
-    let pin = ToothModel::new(&pair.pinion, wear_pinion, material, w, opts, "pinion")?;
-    let gear = ToothModel::new(&pair.gear, wear_gear, material, w, opts, "gear")?;
+    let pin = ToothModel::new(&pair.pinion, wear_pinion, material, w, opts, Member::Pinion)?;
+    let gear = ToothModel::new(&pair.gear, wear_gear, material, w, opts, Member::Gear)?;
     let kh = hertz_stiffness(material.youngs_modulus, material.poisson_ratio, w);
     let n = opts.points.max(2);
     let period = pair.mesh_period();
@@ -297,8 +297,8 @@ pub fn mesh_stiffness(
         }
     }
     let summary = summarise(&k, &count);
-    let mut warnings = pin.sainsot().range_warnings("pinion");
-    warnings.extend(gear.sainsot().range_warnings("gear"));
+    let mut warnings = pin.sainsot().range_warnings(Member::Pinion);
+    warnings.extend(gear.sainsot().range_warnings(Member::Gear));
     if !opts.foundation {
         warnings.retain(|w| w.kind != "sainsot_range");
     }

@@ -20,7 +20,7 @@
 
 use crate::contact::{ContactAnalysis, OperatingPoint, analyse_contact};
 use crate::error::Warning;
-use crate::geometry::{FlankWear, GearPair};
+use crate::geometry::{FlankWear, GearPair, Member};
 use crate::scenario::{MaterialParams, Scenario, WearPressure};
 use crate::stiffness::{MeshStiffness, ToothModel, TvmsError, TvmsOptions, mesh_stiffness};
 
@@ -398,7 +398,7 @@ impl WearSimulation {
             &self.material,
             w,
             &self.opts.tvms,
-            "pinion",
+            Member::Pinion,
         )?;
         let tg = ToothModel::new(
             &self.pair.gear,
@@ -406,7 +406,7 @@ impl WearSimulation {
             &self.material,
             w,
             &self.opts.tvms,
-            "gear",
+            Member::Gear,
         )?;
         let contact = analyse_contact(
             &self.pair,
@@ -484,8 +484,8 @@ impl WearSimulation {
 
     fn check_depth(&mut self, cp: &WearCheckpoint) {
         for (which, g, d) in [
-            ("pinion", &self.pair.pinion, &cp.pinion),
-            ("gear", &self.pair.gear, &cp.gear),
+            (Member::Pinion, &self.pair.pinion, &cp.pinion),
+            (Member::Gear, &self.pair.gear, &cp.gear),
         ] {
             let half = g.flank_point(g.roll_at_radius(g.pitch_radius)).0;
             let frac = d.max_depth_m / half;
@@ -493,7 +493,7 @@ impl WearSimulation {
                 && !self
                     .warnings
                     .iter()
-                    .any(|w| w.kind == "deep_wear" && w.message.starts_with(which))
+                    .any(|w| w.kind == "deep_wear" && w.message.starts_with(which.name()))
             {
                 self.warnings.push(Warning {
                     kind: "deep_wear",
