@@ -473,3 +473,44 @@ fn every_control_group_opens() {
         );
     }
 }
+
+/// A run estimated above a minute is not started without asking; keeping the last results
+/// leaves the scenario without a run (and says so) until a value changes.
+#[test]
+fn a_long_run_asks_before_it_starts() {
+    let mut app = GearwearApp::default();
+    app.scenario.numerics.time_step = 5e-8;
+    let cost = gearwear::app::run_cost(&app.scenario);
+    assert!(
+        cost.estimated_seconds > gearwear::app::ASK_ABOVE_S,
+        "{cost:?}"
+    );
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    for _ in 0..120 {
+        h.run_steps(1);
+        if h.state().computed.cost_prompt.is_some() {
+            break;
+        }
+    }
+    assert!(h.state().computed.cost_prompt.is_some());
+    h.run_steps(2);
+    assert!(h.state().computed.job.is_none(), "started without asking");
+    h.get_by_label_contains("integration steps");
+    h.get_by_label("Keep the last results").click();
+    h.run_steps(3);
+    assert!(h.state().computed.cost_prompt.is_none());
+    assert!(h.state().computed.job.is_none());
+    h.get_by_label_contains("the run was not started");
+    // the default time step runs without asking
+    h.state_mut().scenario.numerics.time_step = 2.5e-6;
+    for _ in 0..120 {
+        h.run_steps(1);
+        if h.state().computed.job.is_some() {
+            break;
+        }
+    }
+    assert!(h.state().computed.job.is_some());
+    assert!(h.state().computed.cost_prompt.is_none());
+}

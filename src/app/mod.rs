@@ -133,6 +133,11 @@ pub struct Computed {
     pub wear_error: Option<String>,
     /// Running wear job.
     pub job: Option<WearJob>,
+    /// A run estimated above [`ASK_ABOVE_S`] waits for the user's word: its scenario and
+    /// estimated cost.
+    pub cost_prompt: Option<(Scenario, gearwear_core::pipeline::RunCost)>,
+    /// The scenario whose costly run the user accepted.
+    cost_accepted: Option<Scenario>,
     /// Time of the first frame that saw the scenario differ from `wear_key` [s].
     pending_since: Option<f64>,
     /// TSA view results and the opened recording.
@@ -424,6 +429,17 @@ impl GearwearApp {
         if c.job.is_none() && valid && c.wear_key.as_ref() != Some(&self.scenario) {
             let since = *c.pending_since.get_or_insert(now);
             if now - since >= DEBOUNCE_S {
+                let cost = run_cost(&self.scenario);
+                if cost.estimated_seconds > ASK_ABOVE_S
+                    && c.cost_accepted.as_ref() != Some(&self.scenario)
+                {
+                    // ask first; the last results stay on screen meanwhile
+                    if c.cost_prompt.as_ref().is_none_or(|p| p.0 != self.scenario) {
+                        c.cost_prompt = Some((self.scenario.clone(), cost));
+                    }
+                    return;
+                }
+                c.cost_prompt = None;
                 match WearJob::start(&self.scenario, ctx) {
                     Ok(j) => c.job = Some(j),
                     Err(e) => {
@@ -435,6 +451,49 @@ impl GearwearApp {
             } else {
                 ctx.request_repaint_after(std::time::Duration::from_secs_f64(DEBOUNCE_S));
             }
+        }
+    }
+
+    /// The question before a run estimated above [`ASK_ABOVE_S`]: run it, or keep the last
+    /// results and change the settings.
+    fn cost_prompt_window(&mut self, ctx: &egui::Context) {
+        let Some((scenario, cost)) = &self.computed.cost_prompt else {
+            return;
+        };
+        if *scenario != self.scenario {
+            self.computed.cost_prompt = None;
+            return;
+        }
+        let (mut run, mut keep) = (false, false);
+        egui::Window::new("A long run")
+            .collapsible(false)
+            .resizable(false)
+            .anchor(egui::Align2::CENTER_CENTER, egui::vec2(0.0, 0.0))
+            .show(ctx, |ui| {
+                ui.label(format!(
+                    "The dynamics of the {} checkpoints take {} integration steps: about {} of computing{}.",
+                    cost.checkpoints,
+                    views::readable(cost.integration_steps),
+                    duration_words(cost.estimated_seconds * WASM_FACTOR),
+                    if cfg!(target_arch = "wasm32") { " in the browser" } else { "" },
+                ));
+                ui.label("Numerics: time step, transient and record length set the cost.");
+                ui.horizontal(|ui| {
+                    run = ui.button("Run it").clicked();
+                    keep = ui.button("Keep the last results").clicked();
+                });
+            });
+        if run {
+            self.computed.cost_accepted = Some(self.scenario.clone());
+            self.computed.cost_prompt = None;
+            self.computed.pending_since = Some(f64::NEG_INFINITY);
+        } else if keep {
+            // do not ask again for this scenario: it stays without results until changed
+            self.computed.cost_prompt = None;
+            self.computed.wear_key = Some(self.scenario.clone());
+            self.computed.wear_error = Some(
+                "the run was not started (estimated too long); change a value to run again".into(),
+            );
         }
     }
 
@@ -679,6 +738,7 @@ impl GearwearApp {
         egui::CentralPanel::default().show(ui, |ui| {
             views::central(ui, &mut self.computed, &mut self.view);
         });
+        self.cost_prompt_window(ui.ctx());
         let mut open = self.computed.about_open;
         egui::Window::new("About gearwear")
             .open(&mut open)
@@ -688,6 +748,35 @@ impl GearwearApp {
         self.computed.about_open = open;
         #[cfg(target_arch = "wasm32")]
         self.sync_page();
+    }
+}
+
+/// Runs estimated above this many seconds of computing wait for the user's word [s].
+pub const ASK_ABOVE_S: f64 = 60.0;
+
+/// Cost of the app's sweep of `s` (its checkpoints at the scenario's time settings).
+pub fn run_cost(s: &Scenario) -> gearwear_core::pipeline::RunCost {
+    gearwear_core::pipeline::RunCost::new(
+        jobs::APP_INTERVALS + 1,
+        &gearwear_core::pipeline::dynamics_options(s, None, None),
+    )
+}
+
+/// Computing time in the browser against native (measured 1.6–1.8 for the dynamics).
+const WASM_FACTOR: f64 = if cfg!(target_arch = "wasm32") {
+    1.8
+} else {
+    1.0
+};
+
+/// A duration in words: `40 s`, `3 min`, `2.5 h`.
+fn duration_words(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.0} min", s / 60.0)
+    } else {
+        format!("{:.1} h", s / 3600.0)
     }
 }
 

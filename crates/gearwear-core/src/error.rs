@@ -42,7 +42,7 @@ pub enum ScenarioError {
     Parse(String),
     /// The file was written by an unknown format version.
     #[error(
-        "scenario format_version {found} is not supported (this build reads version {supported})"
+        "scenario format_version {found} is not supported (this build reads versions 1 to {supported}; a newer file needs a newer gearwear)"
     )]
     Version {
         /// Version in the file.

@@ -232,3 +232,23 @@ fn the_field_table_covers_every_parameter() {
         }
     }
 }
+
+/// Scenario files of format 1, as `gearwear scenario` writes them (tests/data), load to the
+/// scenario they were written from.
+#[test]
+fn format_1_files_still_load() {
+    for (file, preset) in [
+        ("scenario-format-1.toml", "default"),
+        ("scenario-format-1-bgu.toml", "bgu-17-38"),
+    ] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../tests/data")
+            .join(file);
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains("format_version = 1"));
+        let s = Scenario::from_toml_str(&text).unwrap();
+        assert_eq!(s, Scenario::preset(preset).unwrap(), "{file}");
+    }
+    let e = Scenario::from_toml_str("format_version = 0\n").unwrap_err();
+    assert!(e.to_string().contains("format_version 0"), "{e}");
+}

@@ -12,6 +12,19 @@ use crate::error::{Problem, ScenarioError};
 /// Version of the scenario file format written by this build.
 pub const FORMAT_VERSION: u32 = 1;
 
+/// Brings a scenario table of format `from` to the current [`FORMAT_VERSION`]: renamed or
+/// moved keys are rewritten here, one step per version; fields added since `from` take
+/// their defaults when the table is read (every field has a `serde(default)`). Format 1 is
+/// the current one, so nothing is rewritten yet.
+pub fn migrate(from: u32, table: &mut toml::Table) {
+    if from < FORMAT_VERSION {
+        table.insert(
+            "format_version".into(),
+            toml::Value::Integer(i64::from(FORMAT_VERSION)),
+        );
+    }
+}
+
 /// A complete set of inputs for geometry, stiffness, wear and dynamics.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -434,12 +447,17 @@ impl Scenario {
     }
 
     /// Parses a TOML scenario file. Unknown keys and wrong types are errors naming the key.
+    /// Files of an older format version are migrated (see [`migrate`]); the result is in the
+    /// current format.
     pub fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
         let value: toml::Table =
             toml::from_str(text).map_err(|e| ScenarioError::Parse(e.to_string()))?;
+        let mut value = value;
         if let Some(v) = value.get("format_version") {
             match v.as_integer() {
-                Some(n) if n == i64::from(FORMAT_VERSION) => {}
+                Some(n) if (1..=i64::from(FORMAT_VERSION)).contains(&n) => {
+                    migrate(n as u32, &mut value);
+                }
                 Some(n) => {
                     return Err(ScenarioError::Version {
                         found: n,
@@ -464,7 +482,7 @@ impl Scenario {
         })
     }
 
-    /// Writes the scenario as TOML.
+    /// Writes the scenario as TOML (always in the current format, [`FORMAT_VERSION`]).
     pub fn to_toml_string(&self) -> String {
         // Serialising plain structs of numbers, strings and enums cannot fail.
         toml::to_string_pretty(self).unwrap_or_default()

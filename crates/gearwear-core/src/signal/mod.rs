@@ -1,6 +1,7 @@
 //! Signal processing (docs/model.md §8): amplitude spectra and mesh harmonics, tach processing and
 //! time synchronous averaging, condition indicators, and the one chain that joins them.
 
+pub mod fft;
 pub mod indicators;
 pub mod report;
 pub mod spectrum;

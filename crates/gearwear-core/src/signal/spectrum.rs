@@ -10,7 +10,6 @@
 //!   h·z_p, exactly bin h·z_p·M of the M·N_s-point DFT, amplitude 2|X|/(M N_s). Speed
 //!   fluctuation does not smear it, and no window is needed.
 
-use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
 
 /// Spectral window.
@@ -56,7 +55,7 @@ pub fn amplitude_spectrum(x: &[f64], fs: f64, w: Window) -> (Vec<f64>, Vec<f64>)
         .zip(&win)
         .map(|(v, w)| Complex::new((v - mean) * w, 0.0))
         .collect();
-    FftPlanner::new().plan_fft_forward(n).process(&mut buf);
+    super::fft::forward_in_place(&mut buf);
     let half = n / 2 + 1;
     let freqs = (0..half).map(|k| k as f64 * fs / n as f64).collect();
     let amps = (0..half)

@@ -17,7 +17,6 @@
 //!   **difference** is the residual minus the sidebands too.
 //! * [`speed_from_pulses`]: instantaneous speed per revolution from the pulse times.
 
-use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
 
 /// Interpolation of the signal at the resampling instants.
@@ -355,7 +354,7 @@ pub fn order_spectrum(average: &[f64]) -> Vec<f64> {
         return vec![];
     }
     let mut buf: Vec<Complex<f64>> = average.iter().map(|&v| Complex::new(v, 0.0)).collect();
-    FftPlanner::new().plan_fft_forward(n).process(&mut buf);
+    super::fft::forward_in_place(&mut buf);
     (0..=n / 2)
         .map(|k| {
             let a = buf[k].norm() / n as f64;
@@ -426,9 +425,8 @@ pub fn decompose(average: &[f64], settings: &DecomposeSettings) -> Result<Decomp
         h += z;
     }
     let mut spec: Vec<Complex<f64>> = average.iter().map(|&v| Complex::new(v, 0.0)).collect();
-    let mut planner = FftPlanner::new();
-    planner.plan_fft_forward(n).process(&mut spec);
-    let inverse = planner.plan_fft_inverse(n);
+    super::fft::forward_in_place(&mut spec);
+    let inverse = super::fft::inverse(n);
     let order_of = |i: usize| if i <= half { i } else { n - i };
     let build = |keep: &dyn Fn(u8) -> bool| {
         let mut b: Vec<Complex<f64>> = spec
