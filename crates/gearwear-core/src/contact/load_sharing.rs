@@ -19,7 +19,7 @@
 
 use crate::geometry::{FlankWear, GearPair};
 use crate::scenario::MaterialParams;
-use crate::stiffness::ToothModel;
+use crate::stiffness::{FlankPoint, ToothModel};
 
 /// Effective modulus of two gears of the same material, E* = E / (2(1 − ν²)) [Pa].
 pub fn effective_modulus(youngs: f64, poisson: f64) -> f64 {
@@ -141,32 +141,83 @@ pub fn analyse_contact(
     op: &OperatingPoint,
     points: usize,
 ) -> ContactAnalysis {
-    let n = points.max(2);
-    let period = pair.mesh_period();
-    let dtheta = period / n as f64;
-    let j_len = ((pair.contact_ratio * n as f64).ceil() as usize).max(1);
-    let kh = crate::stiffness::hertz_stiffness(
-        material.youngs_modulus,
-        material.poisson_ratio,
-        pair.face_width,
+    let plan = ContactPlan::new(pair, material, pinion, gear, op, points);
+    let mut out = plan.empty();
+    plan.analyse_into(
+        pinion,
+        gear,
+        |_, t| pinion.wear().depth_at(t),
+        |_, t| gear.wear().depth_at(t),
+        |t1, t2| wear_pinion.depth_at(t1) + wear_gear.depth_at(t2),
+        &mut out,
     );
-    let e_star = effective_modulus(material.youngs_modulus, material.poisson_ratio);
-    let w1 = op.pinion_speed;
-    let w2 = w1 * f64::from(pair.pinion.teeth) / f64::from(pair.gear.teeth);
-    let (rb1, rb2) = (pair.pinion.base_radius, pair.gear.base_radius);
-    let mut eng: Vec<PairContact> = (0..j_len)
-        .map(|j| {
+    out
+}
+
+/// The parts of the quasi-static contact analysis that do not change with wear — mesh
+/// positions, contact rolls, the flank points of both teeth ([`FlankPoint`]), radii of
+/// curvature and rolling speeds — computed once, so a wear step only evaluates compliances,
+/// shares the load and updates the Hertz values, into buffers it reuses.
+#[derive(Debug, Clone)]
+pub struct ContactPlan {
+    n: usize,
+    dtheta: f64,
+    period: f64,
+    kh: f64,
+    e_star: f64,
+    face_width: f64,
+    normal_force: f64,
+    pinion: Vec<FlankPoint>,
+    gear: Vec<FlankPoint>,
+    /// Kinematics of each engagement point (load fields zero).
+    base: Vec<PairContact>,
+}
+
+impl ContactPlan {
+    /// The plan of `pair` at `points` mesh positions per period; `pinion` and `gear` give the
+    /// slice tables the flank points are placed in (any wear: the places do not change).
+    pub fn new(
+        pair: &GearPair,
+        material: &MaterialParams,
+        pinion: &ToothModel,
+        gear: &ToothModel,
+        op: &OperatingPoint,
+        points: usize,
+    ) -> Self {
+        let n = points.max(2);
+        let period = pair.mesh_period();
+        let dtheta = period / n as f64;
+        let j_len = ((pair.contact_ratio * n as f64).ceil() as usize).max(1);
+        let w1 = op.pinion_speed;
+        let w2 = w1 * f64::from(pair.pinion.teeth) / f64::from(pair.gear.teeth);
+        let (rb1, rb2) = (pair.pinion.base_radius, pair.gear.base_radius);
+        let mut plan = Self {
+            n,
+            dtheta,
+            period,
+            kh: crate::stiffness::hertz_stiffness(
+                material.youngs_modulus,
+                material.poisson_ratio,
+                pair.face_width,
+            ),
+            e_star: effective_modulus(material.youngs_modulus, material.poisson_ratio),
+            face_width: pair.face_width,
+            normal_force: op.normal_force,
+            pinion: Vec::with_capacity(j_len),
+            gear: Vec::with_capacity(j_len),
+            base: Vec::with_capacity(j_len),
+        };
+        for j in 0..j_len {
             let theta = j as f64 * dtheta;
             let (t1, t2) = pair.rolls_at(theta);
-            let c = 1.0 / kh + pinion.compliance(t1).total() + gear.compliance(t2).total();
+            plan.pinion.push(pinion.flank_point(t1));
+            plan.gear.push(gear.flank_point(t2));
             let (r1, r2) = (rb1 * t1, rb2 * t2);
             let (u1, u2) = (w1 * r1, w2 * r2);
-            PairContact {
+            plan.base.push(PairContact {
                 angle_rad: theta,
                 roll_pinion: t1,
                 roll_gear: t2,
-                stiffness_n_per_m: 1.0 / c,
-                deviation_m: wear_pinion.depth_at(t1) + wear_gear.depth_at(t2),
                 radius_pinion_m: r1,
                 radius_gear_m: r2,
                 rolling_speed_pinion: u1,
@@ -174,52 +225,108 @@ pub fn analyse_contact(
                 slide_to_roll: 2.0 * (u1 - u2) / (u1 + u2),
                 entraining_speed: 0.5 * (u1 + u2),
                 ..PairContact::default()
-            }
-        })
-        .collect();
-    let mut te = vec![0.0; n];
-    let mut kl = vec![0.0; n];
-    let mut loaded = vec![0u8; n];
-    let mut in_contact = vec![0u8; n];
-    let mut buf: Vec<(f64, f64)> = Vec::with_capacity(4);
-    for i in 0..n {
-        buf.clear();
-        let mut j = i;
-        while j < j_len {
-            buf.push((eng[j].stiffness_n_per_m, eng[j].deviation_m));
-            j += n;
+            });
         }
-        let delta = solve_load_sharing(&mut buf, op.normal_force);
-        te[i] = delta;
-        kl[i] = op.normal_force / delta;
-        let mut j = i;
-        while j < j_len {
-            in_contact[i] += 1;
-            let c = &mut eng[j];
-            c.force_n = (c.stiffness_n_per_m * (delta - c.deviation_m)).max(0.0);
-            if c.force_n > 0.0 {
-                loaded[i] += 1;
-            }
-            let r_eq = c.radius_pinion_m * c.radius_gear_m / (c.radius_pinion_m + c.radius_gear_m);
-            let (a, p) = hertz_line_contact(c.force_n, r_eq, pair.face_width, e_star);
-            c.half_width_m = a;
-            c.p_max_pa = p;
-            let slip = (c.rolling_speed_pinion - c.rolling_speed_gear).abs();
-            c.sliding_pinion_m = 2.0 * a * slip / c.rolling_speed_pinion;
-            c.sliding_gear_m = 2.0 * a * slip / c.rolling_speed_gear;
-            j += n;
+        plan
+    }
+
+    /// Engagement points per pair [-].
+    pub fn engagement_len(&self) -> usize {
+        self.base.len()
+    }
+
+    /// An analysis to fill with [`ContactPlan::analyse_into`].
+    pub fn empty(&self) -> ContactAnalysis {
+        ContactAnalysis {
+            engagement: Vec::new(),
+            angle_rad: Vec::new(),
+            transmission_error_m: Vec::new(),
+            loaded_stiffness_n_per_m: Vec::new(),
+            loaded_pairs: Vec::new(),
+            pairs_in_contact: Vec::new(),
+            points: self.n,
+            period_rad: self.period,
+            normal_force: self.normal_force,
         }
     }
-    ContactAnalysis {
-        engagement: eng,
-        angle_rad: (0..n).map(|i| i as f64 * dtheta).collect(),
-        transmission_error_m: te,
-        loaded_stiffness_n_per_m: kl,
-        loaded_pairs: loaded,
-        pairs_in_contact: in_contact,
-        points: n,
-        period_rad: period,
-        normal_force: op.normal_force,
+
+    /// The analysis with the teeth `pinion` and `gear`, written into `out` (its buffers
+    /// reused). At engagement point j with rolls (t1, t2): `depth_pinion(j, t1)` and
+    /// `depth_gear(j, t2)` are the wear depths that thin the teeth [m], `deviation(t1, t2)`
+    /// the profile deviation e_j of the pair [m].
+    pub fn analyse_into(
+        &self,
+        pinion: &ToothModel,
+        gear: &ToothModel,
+        depth_pinion: impl Fn(usize, f64) -> f64,
+        depth_gear: impl Fn(usize, f64) -> f64,
+        deviation: impl Fn(f64, f64) -> f64,
+        out: &mut ContactAnalysis,
+    ) {
+        let n = self.n;
+        let j_len = self.base.len();
+        out.engagement.clear();
+        out.engagement
+            .extend(self.base.iter().enumerate().map(|(j, b)| {
+                let (t1, t2) = (b.roll_pinion, b.roll_gear);
+                let c = 1.0 / self.kh
+                    + pinion
+                        .compliance_at(&self.pinion[j], depth_pinion(j, t1))
+                        .total()
+                    + gear.compliance_at(&self.gear[j], depth_gear(j, t2)).total();
+                PairContact {
+                    stiffness_n_per_m: 1.0 / c,
+                    deviation_m: deviation(t1, t2),
+                    ..*b
+                }
+            }));
+        let eng = &mut out.engagement;
+        for v in [
+            &mut out.transmission_error_m,
+            &mut out.loaded_stiffness_n_per_m,
+        ] {
+            v.clear();
+            v.resize(n, 0.0);
+        }
+        for v in [&mut out.loaded_pairs, &mut out.pairs_in_contact] {
+            v.clear();
+            v.resize(n, 0);
+        }
+        let mut buf: Vec<(f64, f64)> = Vec::with_capacity(4);
+        for i in 0..n {
+            buf.clear();
+            let mut j = i;
+            while j < j_len {
+                buf.push((eng[j].stiffness_n_per_m, eng[j].deviation_m));
+                j += n;
+            }
+            let delta = solve_load_sharing(&mut buf, self.normal_force);
+            out.transmission_error_m[i] = delta;
+            out.loaded_stiffness_n_per_m[i] = self.normal_force / delta;
+            let mut j = i;
+            while j < j_len {
+                out.pairs_in_contact[i] += 1;
+                let c = &mut eng[j];
+                c.force_n = (c.stiffness_n_per_m * (delta - c.deviation_m)).max(0.0);
+                if c.force_n > 0.0 {
+                    out.loaded_pairs[i] += 1;
+                }
+                let r_eq =
+                    c.radius_pinion_m * c.radius_gear_m / (c.radius_pinion_m + c.radius_gear_m);
+                let (a, p) = hertz_line_contact(c.force_n, r_eq, self.face_width, self.e_star);
+                c.half_width_m = a;
+                c.p_max_pa = p;
+                let slip = (c.rolling_speed_pinion - c.rolling_speed_gear).abs();
+                c.sliding_pinion_m = 2.0 * a * slip / c.rolling_speed_pinion;
+                c.sliding_gear_m = 2.0 * a * slip / c.rolling_speed_gear;
+                j += n;
+            }
+        }
+        out.angle_rad.clear();
+        out.angle_rad.extend((0..n).map(|i| i as f64 * self.dtheta));
+        out.points = n;
+        out.period_rad = self.period;
+        out.normal_force = self.normal_force;
     }
 }
 

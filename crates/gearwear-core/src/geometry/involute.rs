@@ -151,43 +151,55 @@ impl GearGeometry {
     /// `slices` is the number of involute slices; the straight block below the base circle
     /// (r_f < r_b, §3.3) gets `slices/10` more (at least 8).
     pub fn tooth_profile(&self, slices: usize, wear: &FlankWear) -> ToothProfile {
+        self.profile_slices(slices).worn(wear)
+    }
+
+    /// The unworn slices of the sliced tooth (see [`GearGeometry::tooth_profile`]) with the
+    /// flank normal of each involute slice, so a worn profile can be made from them without
+    /// any trigonometry ([`ProfileSlices::worn`], [`ProfileSlices::worn_into`]).
+    pub fn profile_slices(&self, slices: usize) -> ProfileSlices {
         let slices = slices.max(4);
-        let mut height = Vec::with_capacity(slices + slices / 10 + 10);
-        let mut half = Vec::with_capacity(height.capacity());
-        let mut roll = Vec::with_capacity(height.capacity());
+        let cap = slices + slices / 10 + 10;
+        let mut out = ProfileSlices {
+            unworn: ToothProfile {
+                height_m: Vec::with_capacity(cap),
+                half_thickness_m: Vec::with_capacity(cap),
+                roll: Vec::with_capacity(cap),
+                root_height_m: 0.0,
+            },
+            cos_psi: Vec::with_capacity(cap),
+            first_involute: 0,
+        };
+        let p = &mut out.unworn;
         let t_low = self.lowest_involute_roll();
-        let root_height;
         if self.root_radius < self.base_radius {
             // Block of constant half-thickness X_b = r_b sin α2 from y = r_f cos α3 to r_b cos α2.
             let xb = self.base_radius * self.half_base_angle.sin();
             let a3 = (xb / self.root_radius).min(1.0).asin();
             let y0 = self.root_radius * a3.cos();
             let y1 = self.base_radius * self.half_base_angle.cos();
-            root_height = y0;
+            p.root_height_m = y0;
             let nb = (slices / 10).max(8);
             for i in 0..nb {
-                height.push(y0 + (y1 - y0) * i as f64 / nb as f64);
-                half.push(xb);
-                roll.push(0.0);
+                p.height_m.push(y0 + (y1 - y0) * i as f64 / nb as f64);
+                p.half_thickness_m.push(xb);
+                p.roll.push(0.0);
+                out.cos_psi.push(1.0);
             }
         } else {
-            root_height = self.flank_point(t_low).1;
+            p.root_height_m = self.flank_point(t_low).1;
         }
+        out.first_involute = p.height_m.len();
         let t_tip = self.tip_roll();
         for i in 0..=slices {
             let t = t_low + (t_tip - t_low) * i as f64 / slices as f64;
             let ((x, y), (_, cos_psi)) = self.flank_point_and_normal(t);
-            let h = wear.depth_at(t);
-            height.push(y);
-            half.push(x - h / cos_psi);
-            roll.push(t);
+            p.height_m.push(y);
+            p.half_thickness_m.push(x);
+            p.roll.push(t);
+            out.cos_psi.push(cos_psi);
         }
-        ToothProfile {
-            height_m: height,
-            half_thickness_m: half,
-            roll,
-            root_height_m: root_height,
-        }
+        out
     }
 
     /// Closed outline of one tooth with its root, centred on the +y axis, from the left root
@@ -341,6 +353,49 @@ pub struct ToothProfile {
     pub roll: Vec<f64>,
     /// Height where the beam is clamped (start of the block or of the involute) [m].
     pub root_height_m: f64,
+}
+
+/// The unworn slices of a tooth and the flank normal of each, from which worn profiles are
+/// made without trigonometry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProfileSlices {
+    /// The unworn profile.
+    pub unworn: ToothProfile,
+    /// cos ψ of the flank normal at each node (1 in the block below the base circle) [-].
+    pub cos_psi: Vec<f64>,
+    /// Index of the first involute node (the block below r_b comes first) [-].
+    pub first_involute: usize,
+}
+
+impl ProfileSlices {
+    /// The profile with flank `wear`: the half-thickness of each involute node becomes
+    /// X − h(t)/cos ψ (docs/model.md §3.7); heights and rolls stay those of the unworn flank.
+    pub fn worn(&self, wear: &FlankWear) -> ToothProfile {
+        let mut p = self.unworn.clone();
+        self.worn_into(wear, &mut p.half_thickness_m);
+        p
+    }
+
+    /// The worn half-thicknesses written into `half` (resized to the node count), so a wear
+    /// step reuses its buffer.
+    pub fn worn_into(&self, wear: &FlankWear, half: &mut Vec<f64>) {
+        half.clear();
+        half.extend_from_slice(&self.unworn.half_thickness_m);
+        if wear.depth_m.is_empty() {
+            return;
+        }
+        let k = self.first_involute;
+        for ((x, &t), &c) in half[k..]
+            .iter_mut()
+            .zip(&self.unworn.roll[k..])
+            .zip(&self.cos_psi[k..])
+        {
+            let h = wear.depth_at(t);
+            if h != 0.0 {
+                *x -= h / c;
+            }
+        }
+    }
 }
 
 /// Points along the line of action, as distances from N1 (tangency with the pinion base

@@ -48,47 +48,76 @@ impl BeamTable {
     ///
     /// * `e_beam`: E′ of the bending/axial terms [Pa]; `shear_modulus`: G [Pa]; `width`: W [m].
     pub fn new(profile: &ToothProfile, e_beam: f64, shear_modulus: f64, width: f64) -> Self {
-        let y = profile.height_m.clone();
-        let n = y.len();
-        let y_ref = y.first().copied().unwrap_or(0.0);
-        let mut c0 = vec![0.0; n];
-        let mut c1 = vec![0.0; n];
-        let mut c2 = vec![0.0; n];
-        let mut ca = vec![0.0; n];
-        let node: Vec<[f64; 4]> = (0..n)
-            .map(|i| integrands(y[i] - y_ref, profile.half_thickness_m[i], width))
-            .collect();
-        for i in 1..n {
-            let (prev, cur) = (node[i - 1], node[i]);
-            let dy = y[i] - y[i - 1];
-            c0[i] = c0[i - 1] + 0.5 * dy * (prev[0] + cur[0]);
-            c1[i] = c1[i - 1] + 0.5 * dy * (prev[1] + cur[1]);
-            c2[i] = c2[i - 1] + 0.5 * dy * (prev[2] + cur[2]);
-            ca[i] = ca[i - 1] + 0.5 * dy * (prev[3] + cur[3]);
-        }
-        Self {
-            y,
-            y_ref,
-            c0,
-            c1,
-            c2,
-            ca,
-            node,
+        let mut t = Self {
+            y: profile.height_m.clone(),
+            y_ref: profile.height_m.first().copied().unwrap_or(0.0),
+            c0: Vec::new(),
+            c1: Vec::new(),
+            c2: Vec::new(),
+            ca: Vec::new(),
+            node: Vec::new(),
             e_beam,
             shear_modulus,
             width,
+        };
+        t.rebuild(&profile.half_thickness_m);
+        t
+    }
+
+    /// Accumulates the integrals again for new half-thicknesses at the same heights (a worn
+    /// tooth's next wear step), reusing the table's buffers.
+    ///
+    /// Panics if `half` does not have one value per height (a caller bug).
+    pub fn rebuild(&mut self, half: &[f64]) {
+        let n = self.y.len();
+        assert_eq!(half.len(), n, "one half-thickness per height");
+        let (y, y_ref, w) = (&self.y, self.y_ref, self.width);
+        self.node.clear();
+        self.node
+            .extend((0..n).map(|i| integrands(y[i] - y_ref, half[i], w)));
+        for c in [&mut self.c0, &mut self.c1, &mut self.c2, &mut self.ca] {
+            c.clear();
+            c.resize(n, 0.0);
+        }
+        let node = &self.node;
+        for i in 1..n {
+            let (prev, cur) = (node[i - 1], node[i]);
+            let dy = y[i] - y[i - 1];
+            self.c0[i] = self.c0[i - 1] + 0.5 * dy * (prev[0] + cur[0]);
+            self.c1[i] = self.c1[i - 1] + 0.5 * dy * (prev[1] + cur[1]);
+            self.c2[i] = self.c2[i - 1] + 0.5 * dy * (prev[2] + cur[2]);
+            self.ca[i] = self.ca[i - 1] + 0.5 * dy * (prev[3] + cur[3]);
         }
     }
 
     /// Compliances for a unit normal force at the flank point (X_c, Y_c) [m] with load angle
     /// α1 (Tian angle, docs/model.md §2) given as `(sin α1, cos α1)` [-].
-    pub fn compliance(&self, xc: f64, yc: f64, (s, c): (f64, f64)) -> BeamCompliance {
-        let n = self.y.len();
-        if n < 2 {
+    pub fn compliance(&self, xc: f64, yc: f64, sc: (f64, f64)) -> BeamCompliance {
+        if self.y.len() < 2 {
             return BeamCompliance::default();
         }
-        // last node at or below Y_c
-        let i = self.y.partition_point(|&v| v <= yc).clamp(1, n) - 1;
+        self.compliance_from(self.node_below(yc), xc, yc, sc)
+    }
+
+    /// Index of the last node at or below height `yc` [m] (at least 0, at most n − 1): fixed
+    /// for a contact point, so a caller that evaluates the same points again keeps it.
+    pub fn node_below(&self, yc: f64) -> usize {
+        let n = self.y.len();
+        self.y.partition_point(|&v| v <= yc).clamp(1, n.max(1)) - 1
+    }
+
+    /// [`BeamTable::compliance`] with the node below the contact point already known
+    /// ([`BeamTable::node_below`]).
+    pub fn compliance_from(
+        &self,
+        i: usize,
+        xc: f64,
+        yc: f64,
+        (s, c): (f64, f64),
+    ) -> BeamCompliance {
+        if self.y.len() < 2 {
+            return BeamCompliance::default();
+        }
         let yp = yc - self.y_ref;
         let yi = self.y[i] - self.y_ref;
         let dy = (yp - yi).max(0.0);

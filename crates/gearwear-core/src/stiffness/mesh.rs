@@ -12,7 +12,7 @@ use super::beam::{BeamCompliance, BeamTable};
 use super::foundation::SainsotCoefficients;
 use super::hertz::hertz_stiffness;
 use crate::error::Warning;
-use crate::geometry::{FlankWear, GearGeometry, GearPair, Member};
+use crate::geometry::{FlankWear, GearGeometry, GearPair, Member, ProfileSlices};
 use crate::scenario::{BeamModulus, MaterialParams, Scenario};
 
 /// Options of the mesh-stiffness calculation.
@@ -106,16 +106,36 @@ impl PairCompliance {
 }
 
 /// Precomputed stiffness model of one (possibly worn) tooth: slice integrals and Sainsot
-/// coefficients, queried per contact point.
+/// coefficients, queried per contact point. A wear simulation keeps one per gear and
+/// [`ToothModel::rewear`]s it each step: the unworn slices and their normals are computed
+/// once, the integrals are accumulated again into the same buffers.
 #[derive(Debug, Clone)]
 pub struct ToothModel {
     geometry: GearGeometry,
+    which: Member,
+    slices: ProfileSlices,
+    /// The worn half-thicknesses of the last [`ToothModel::rewear`] [m].
+    half: Vec<f64>,
     wear: FlankWear,
     beam: BeamTable,
     sainsot: SainsotCoefficients,
     youngs: f64,
     width: f64,
     foundation: bool,
+}
+
+/// A contact point on a tooth's flank whose geometry does not change with wear (the unworn
+/// involute point, its normal and its place in the slice table), computed once by
+/// [`ToothModel::flank_point`] and evaluated at any wear depth by
+/// [`ToothModel::compliance_at`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlankPoint {
+    /// Roll parameter t [-].
+    pub roll: f64,
+    x: f64,
+    y: f64,
+    sin_cos: (f64, f64),
+    node: usize,
 }
 
 impl ToothModel {
@@ -128,17 +148,7 @@ impl ToothModel {
         opts: &TvmsOptions,
         which: Member,
     ) -> Result<Self, TvmsError> {
-        let profile = gear.tooth_profile(opts.slices, wear);
-        if let Some(i) = profile
-            .half_thickness_m
-            .iter()
-            .position(|&x| x.is_nan() || x <= 0.0)
-        {
-            return Err(TvmsError::WornThrough {
-                which,
-                roll: profile.roll[i],
-            });
-        }
+        let slices = gear.profile_slices(opts.slices);
         let e = material.youngs_modulus;
         let nu = material.poisson_ratio;
         let e_beam = match opts.beam_modulus {
@@ -146,15 +156,79 @@ impl ToothModel {
             BeamModulus::PlaneStrain => e / (1.0 - nu * nu),
         };
         let g = e / (2.0 * (1.0 + nu));
-        Ok(Self {
+        let mut model = Self {
             geometry: gear.clone(),
-            wear: wear.clone(),
-            beam: BeamTable::new(&profile, e_beam, g, width),
+            which,
+            beam: BeamTable::new(&slices.unworn, e_beam, g, width),
+            half: Vec::new(),
+            slices,
+            wear: FlankWear::none(),
             sainsot: SainsotCoefficients::new(gear),
             youngs: e,
             width,
             foundation: opts.foundation,
-        })
+        };
+        model.rewear(wear)?;
+        Ok(model)
+    }
+
+    /// The same tooth with new flank `wear` (a wear step): half-thicknesses and slice
+    /// integrals again, in the model's own buffers. A tooth worn through is an error and
+    /// leaves the model as it was.
+    pub fn rewear(&mut self, wear: &FlankWear) -> Result<(), TvmsError> {
+        let mut half = std::mem::take(&mut self.half);
+        self.slices.worn_into(wear, &mut half);
+        if let Some(i) = half.iter().position(|&x| x.is_nan() || x <= 0.0) {
+            let roll = self.slices.unworn.roll[i];
+            self.half = half;
+            self.slices.worn_into(&self.wear, &mut self.half);
+            return Err(TvmsError::WornThrough {
+                which: self.which,
+                roll,
+            });
+        }
+        self.beam.rebuild(&half);
+        self.half = half;
+        self.wear.roll.clone_from(&wear.roll);
+        self.wear.depth_m.clone_from(&wear.depth_m);
+        Ok(())
+    }
+
+    /// The flank wear of the last [`ToothModel::rewear`].
+    pub fn wear(&self) -> &FlankWear {
+        &self.wear
+    }
+
+    /// The contact point at roll parameter `t` [-] (see [`FlankPoint`]).
+    pub fn flank_point(&self, t: f64) -> FlankPoint {
+        let ((x, y), sin_cos) = self.geometry.flank_point_and_normal(t);
+        FlankPoint {
+            roll: t,
+            x,
+            y,
+            sin_cos,
+            node: self.beam.node_below(y),
+        }
+    }
+
+    /// Compliances for a unit normal force at `p` on the flank worn `depth` [m] deep there:
+    /// contact point (X_c, Y_c) of the worn flank, X_c = X − h/cos ψ.
+    pub fn compliance_at(&self, p: &FlankPoint, depth: f64) -> ToothCompliance {
+        let xc = p.x - depth / p.sin_cos.1;
+        let beam = self.beam.compliance_from(p.node, xc, p.y, p.sin_cos);
+        let foundation = if self.foundation {
+            self.sainsot.compliance(
+                xc,
+                p.y,
+                p.sin_cos,
+                self.geometry.root_radius,
+                self.youngs,
+                self.width,
+            )
+        } else {
+            0.0
+        };
+        ToothCompliance { beam, foundation }
     }
 
     /// Sainsot coefficients of this tooth.
@@ -165,22 +239,7 @@ impl ToothModel {
     /// Compliances for a unit normal force at the flank point with roll parameter t [-]:
     /// contact point (X_c, Y_c) of the (worn) flank, load angle α1 = t − α2.
     pub fn compliance(&self, t: f64) -> ToothCompliance {
-        let ((x, yc), sin_cos) = self.geometry.flank_point_and_normal(t);
-        let xc = x - self.wear.depth_at(t) / sin_cos.1;
-        let beam = self.beam.compliance(xc, yc, sin_cos);
-        let foundation = if self.foundation {
-            self.sainsot.compliance(
-                xc,
-                yc,
-                sin_cos,
-                self.geometry.root_radius,
-                self.youngs,
-                self.width,
-            )
-        } else {
-            0.0
-        };
-        ToothCompliance { beam, foundation }
+        self.compliance_at(&self.flank_point(t), self.wear.depth_at(t))
     }
 }
 
@@ -259,6 +318,18 @@ pub fn mesh_stiffness(
     let w = pair.face_width;
     let pin = ToothModel::new(&pair.pinion, wear_pinion, material, w, opts, Member::Pinion)?;
     let gear = ToothModel::new(&pair.gear, wear_gear, material, w, opts, Member::Gear)?;
+    Ok(mesh_stiffness_of(pair, material, &pin, &gear, opts))
+}
+
+/// [`mesh_stiffness`] of two tooth models already built (a wear simulation's own).
+pub fn mesh_stiffness_of(
+    pair: &GearPair,
+    material: &MaterialParams,
+    pin: &ToothModel,
+    gear: &ToothModel,
+    opts: &TvmsOptions,
+) -> MeshStiffness {
+    let w = pair.face_width;
     let kh = hertz_stiffness(material.youngs_modulus, material.poisson_ratio, w);
     let n = opts.points.max(2);
     let period = pair.mesh_period();
@@ -302,7 +373,7 @@ pub fn mesh_stiffness(
     if !opts.foundation {
         warnings.retain(|w| w.kind != "sainsot_range");
     }
-    Ok(MeshStiffness {
+    MeshStiffness {
         angle_rad: (0..n).map(|i| i as f64 * dtheta).collect(),
         k_n_per_m: k,
         pairs_in_contact: count,
@@ -312,7 +383,7 @@ pub fn mesh_stiffness(
         engagement: eng,
         summary,
         warnings,
-    })
+    }
 }
 
 fn summarise(k: &[f64], count: &[u8]) -> TvmsSummary {

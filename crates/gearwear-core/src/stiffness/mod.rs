@@ -14,6 +14,6 @@ pub use beam::{BeamCompliance, BeamTable};
 pub use foundation::SainsotCoefficients;
 pub use hertz::hertz_stiffness;
 pub use mesh::{
-    MeshStiffness, PairCompliance, PairEngagement, ToothCompliance, ToothModel, TvmsError,
-    TvmsOptions, TvmsSummary, mesh_stiffness,
+    FlankPoint, MeshStiffness, PairCompliance, PairEngagement, ToothCompliance, ToothModel,
+    TvmsError, TvmsOptions, TvmsSummary, mesh_stiffness, mesh_stiffness_of,
 };

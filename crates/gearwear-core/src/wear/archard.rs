@@ -18,11 +18,11 @@
 //! half-thickness hook of the geometry) and profile deviations that shift load sharing — before
 //! the next rates are computed.
 
-use crate::contact::{ContactAnalysis, OperatingPoint, analyse_contact};
+use crate::contact::{ContactAnalysis, ContactPlan, OperatingPoint};
 use crate::error::Warning;
 use crate::geometry::{FlankWear, GearPair, Member};
 use crate::scenario::{MaterialParams, Scenario, WearPressure};
-use crate::stiffness::{MeshStiffness, ToothModel, TvmsError, TvmsOptions, mesh_stiffness};
+use crate::stiffness::{MeshStiffness, ToothModel, TvmsError, TvmsOptions, mesh_stiffness_of};
 
 /// Largest number of adaptive steps of one run (bounded loop); reaching it is an error.
 pub const MAX_STEPS: usize = 200_000;
@@ -239,17 +239,24 @@ pub struct WearSimulation {
     pair: GearPair,
     material: MaterialParams,
     opts: WearOptions,
-    op: OperatingPoint,
     targets: Vec<f64>,
     next: usize,
     revolutions: f64,
     steps: usize,
-    /// roll of the pinion flank points (increasing in j)
-    roll_pinion: Vec<f64>,
-    /// roll of the gear flank points, increasing (reversed engagement order)
-    roll_gear: Vec<f64>,
-    depth_pinion: Vec<f64>,
-    depth_gear: Vec<f64>,
+    /// Pinion flank: roll of its points (increasing in the engagement index j) and depth.
+    wear_pinion: FlankWear,
+    /// Gear flank: roll increasing (the engagement order reversed) and depth.
+    wear_gear: FlankWear,
+    /// The tooth models, re-worn each step (built once).
+    tooth_pinion: ToothModel,
+    tooth_gear: ToothModel,
+    /// What the contact analysis computes once.
+    plan: ContactPlan,
+    /// The contact analysis of the current step (buffers reused).
+    contact: ContactAnalysis,
+    /// Wear rates of the current step per flank point [m/rev] (buffers reused).
+    rate_pinion: Vec<f64>,
+    rate_gear: Vec<f64>,
     checkpoints: Vec<WearCheckpoint>,
     warnings: Vec<Warning>,
 }
@@ -299,19 +306,35 @@ impl WearSimulation {
             normal_force: scenario.operating.pinion_torque / pair.pinion.base_radius,
             pinion_speed: scenario.operating.speed_rpm * std::f64::consts::TAU / 60.0,
         };
+        let none = FlankWear::none();
+        let w = pair.face_width;
+        let m = &scenario.material;
+        let tooth_pinion = ToothModel::new(&pair.pinion, &none, m, w, &opts.tvms, Member::Pinion)?;
+        let tooth_gear = ToothModel::new(&pair.gear, &none, m, w, &opts.tvms, Member::Gear)?;
+        let plan = ContactPlan::new(pair, m, &tooth_pinion, &tooth_gear, &op, opts.tvms.points);
+        let contact = plan.empty();
         Ok(Self {
             pair: pair.clone(),
             material: scenario.material.clone(),
             opts,
-            op,
             targets,
             next: 0,
             revolutions: 0.0,
             steps: 0,
-            depth_pinion: vec![0.0; j_len],
-            depth_gear: vec![0.0; j_len],
-            roll_pinion,
-            roll_gear,
+            wear_pinion: FlankWear {
+                roll: roll_pinion,
+                depth_m: vec![0.0; j_len],
+            },
+            wear_gear: FlankWear {
+                roll: roll_gear,
+                depth_m: vec![0.0; j_len],
+            },
+            tooth_pinion,
+            tooth_gear,
+            plan,
+            contact,
+            rate_pinion: vec![0.0; j_len],
+            rate_gear: vec![0.0; j_len],
             checkpoints: Vec::new(),
             warnings: Vec::new(),
         })
@@ -366,19 +389,6 @@ impl WearSimulation {
         }
     }
 
-    fn flank_wear(&self) -> (FlankWear, FlankWear) {
-        (
-            FlankWear {
-                roll: self.roll_pinion.clone(),
-                depth_m: self.depth_pinion.clone(),
-            },
-            FlankWear {
-                roll: self.roll_gear.clone(),
-                depth_m: self.depth_gear.clone(),
-            },
-        )
-    }
-
     /// Advances one adaptive step (recording any checkpoint reached). Returns true when done.
     pub fn step(&mut self) -> Result<bool, WearError> {
         if self.is_done() {
@@ -390,49 +400,45 @@ impl WearSimulation {
                 revolutions: self.revolutions,
             });
         }
-        let (wp, wg) = self.flank_wear();
-        let w = self.pair.face_width;
-        let tp = ToothModel::new(
-            &self.pair.pinion,
-            &wp,
-            &self.material,
-            w,
-            &self.opts.tvms,
-            Member::Pinion,
-        )?;
-        let tg = ToothModel::new(
-            &self.pair.gear,
-            &wg,
-            &self.material,
-            w,
-            &self.opts.tvms,
-            Member::Gear,
-        )?;
-        let contact = analyse_contact(
-            &self.pair,
-            &self.material,
-            &tp,
-            &tg,
-            &wp,
-            &wg,
-            &self.op,
-            self.opts.tvms.points,
+        self.tooth_pinion.rewear(&self.wear_pinion)?;
+        self.tooth_gear.rewear(&self.wear_gear)?;
+        // engagement index j runs along the pinion flank upward and along the gear flank
+        // downward: the depths at the contact points are the flank tables' own nodes
+        let j_len = self.wear_pinion.depth_m.len();
+        let (dp, dg) = (&self.wear_pinion.depth_m, &self.wear_gear.depth_m);
+        let depth_p = |j: usize, _: f64| dp[j];
+        let depth_g = |j: usize, _: f64| dg[j_len - 1 - j];
+        let (wp, wg) = (&self.wear_pinion, &self.wear_gear);
+        self.plan.analyse_into(
+            &self.tooth_pinion,
+            &self.tooth_gear,
+            depth_p,
+            depth_g,
+            |t1, t2| wp.depth_at(t1) + wg.depth_at(t2),
+            &mut self.contact,
         );
         let target = self.targets[self.next];
         if self.revolutions >= target {
-            let geometric = mesh_stiffness(&self.pair, &self.material, &wp, &wg, &self.opts.tvms)?;
+            let geometric = mesh_stiffness_of(
+                &self.pair,
+                &self.material,
+                &self.tooth_pinion,
+                &self.tooth_gear,
+                &self.opts.tvms,
+            );
+            let contact = self.contact.clone();
             let loaded = LoadedSummary::new(&contact);
             let cp = WearCheckpoint {
                 revolutions: target,
                 steps: self.steps,
                 pinion: FlankDepth::new(
-                    self.roll_pinion.clone(),
-                    self.depth_pinion.clone(),
+                    self.wear_pinion.roll.clone(),
+                    self.wear_pinion.depth_m.clone(),
                     self.pair.pinion.base_radius,
                 ),
                 gear: FlankDepth::new(
-                    self.roll_gear.clone(),
-                    self.depth_gear.clone(),
+                    self.wear_gear.roll.clone(),
+                    self.wear_gear.depth_m.clone(),
                     self.pair.gear.base_radius,
                 ),
                 geometric,
@@ -444,19 +450,16 @@ impl WearSimulation {
             self.next += 1;
             return Ok(self.is_done());
         }
-        // Rates per pinion revolution [m/rev]; the engagement index j runs along the pinion
-        // flank upward and along the gear flank downward.
+        // Rates per pinion revolution [m/rev].
         let k = self.opts.coefficient;
         let pf = match self.opts.pressure {
             WearPressure::Max => 1.0,
             WearPressure::Mean => std::f64::consts::FRAC_PI_4,
         };
         let gear_passes = f64::from(self.pair.pinion.teeth) / f64::from(self.pair.gear.teeth);
-        let j_len = self.depth_pinion.len();
         let mut max_rate: f64 = 0.0;
-        let mut rate_p = vec![0.0; j_len];
-        let mut rate_g = vec![0.0; j_len];
-        for (j, c) in contact.engagement.iter().enumerate() {
+        let (rate_p, rate_g) = (&mut self.rate_pinion, &mut self.rate_gear);
+        for (j, c) in self.contact.engagement.iter().enumerate() {
             let p = pf * c.p_max_pa;
             rate_p[j] = k * p * c.sliding_pinion_m;
             rate_g[j_len - 1 - j] = gear_passes * k * p * c.sliding_gear_m;
@@ -470,8 +473,8 @@ impl WearSimulation {
         // guard against a vanishing step (it would never reach the target)
         dn = dn.max(remaining * 1e-12).max(f64::MIN_POSITIVE);
         for j in 0..j_len {
-            self.depth_pinion[j] += dn * rate_p[j];
-            self.depth_gear[j] += dn * rate_g[j];
+            self.wear_pinion.depth_m[j] += dn * rate_p[j];
+            self.wear_gear.depth_m[j] += dn * rate_g[j];
         }
         self.revolutions = if dn >= remaining {
             target
