@@ -1,8 +1,15 @@
-//! The 8-DOF dynamic model (docs/model.md §7): problem, tables, integrator and output; the
-//! anti-alias decimation of the output and the modal analysis of the linearised system.
+//! The 8-DOF dynamic model (docs/model.md §7): the problem (equations of motion, state), the
+//! mesh tables of a worn state, the integrator and what it records; the anti-alias decimation
+//! of the output and the modal analysis of the linearised system.
 
 pub mod decimation;
-mod eight_dof;
+mod integrator;
 pub mod modal;
+mod output;
+mod problem;
+mod tables;
 
-pub use eight_dof::*;
+pub use integrator::*;
+pub use output::*;
+pub use problem::*;
+pub use tables::*;

@@ -1,0 +1,62 @@
+//! What a dynamic run records: the output signals and the power balance.
+
+use super::*;
+use crate::error::Warning;
+
+/// Sampled output of a simulation.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct DynamicsResult {
+    /// Sample times, from the end of the transient [s].
+    pub time_s: Vec<f64>,
+    /// Output sampling rate actually used [Hz].
+    pub sample_rate_hz: f64,
+    /// Pinion angle θ_p (unwrapped) [rad].
+    pub pinion_angle_rad: Vec<f64>,
+    /// ÿ_p [m/s²].
+    pub accel_pinion_y: Vec<f64>,
+    /// ÿ_g [m/s²].
+    pub accel_gear_y: Vec<f64>,
+    /// ẍ_p [m/s²].
+    pub accel_pinion_x: Vec<f64>,
+    /// ẍ_g [m/s²].
+    pub accel_gear_x: Vec<f64>,
+    /// Dynamic transmission error δ [m].
+    pub dte_m: Vec<f64>,
+    /// Total mesh force [N].
+    pub mesh_force_n: Vec<f64>,
+    /// Per-pair mesh forces [N].
+    pub pair_force_n: Vec<[f64; MAX_PAIRS]>,
+    /// Total friction force [N].
+    pub friction_force_n: Vec<f64>,
+    /// Load-weighted friction coefficient μ(t) [-].
+    pub mu: Vec<f64>,
+    /// Mesh stiffness k_m(t) [N/m].
+    pub k_mesh_n_per_m: Vec<f64>,
+    /// Pinion speed [rad/s].
+    pub speed_pinion: Vec<f64>,
+    /// Gear speed [rad/s].
+    pub speed_gear: Vec<f64>,
+    /// Mean powers over the kept record.
+    pub power: PowerBalance,
+    /// Fraction of samples with fewer loaded pairs than pairs in geometric contact [-].
+    pub contact_loss_fraction: f64,
+    /// Integration steps taken [-].
+    pub steps: usize,
+    /// Validity warnings.
+    pub warnings: Vec<Warning>,
+}
+
+/// Mean powers over the kept record [W] (input = output + dissipated + stored-energy drift).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct PowerBalance {
+    /// Motor power T_m θ̇_m [W].
+    pub input_w: f64,
+    /// Load power T_L θ̇_L [W].
+    pub output_w: f64,
+    /// Coupling and bearing damping [W].
+    pub damping_w: f64,
+    /// Friction dissipation (positive) [W].
+    pub friction_w: f64,
+    /// Net power into the mesh springs and dampers [W].
+    pub mesh_w: f64,
+}

@@ -1,0 +1,156 @@
+//! The per-pair mesh tables of one worn state over the engagement (stiffness, deviation,
+//! friction coefficient and moment arms), and their packed form for the time loop.
+
+use crate::contact::ContactAnalysis;
+use crate::contact::friction::{FrictionInput, xu2007};
+use crate::error::Warning;
+use crate::scenario::{FrictionModel, Scenario};
+use crate::stiffness::MeshStiffness;
+
+/// Most pairs in contact at once that the model tracks (ε < 4).
+pub const MAX_PAIRS: usize = 4;
+
+/// Friction used in the dynamic model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrictionMode {
+    /// Xu 2007 regression, tabulated over the engagement.
+    Xu2007,
+    /// A constant coefficient.
+    Constant(f64),
+    /// No friction.
+    Off,
+}
+
+/// Per-pair tables over the engagement θ ∈ [0, ε T) on the grid j·T/N.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshTables {
+    /// Grid spacing T/N [rad].
+    pub dtheta: f64,
+    /// Mesh period T [rad].
+    pub period: f64,
+    /// Engagement length ε T [rad].
+    pub engagement: f64,
+    /// Pair stiffness k_j [N/m].
+    pub stiffness: Vec<f64>,
+    /// Profile deviation e_j [m].
+    pub deviation: Vec<f64>,
+    /// Friction coefficient μ_j [-].
+    pub mu: Vec<f64>,
+    /// Sliding direction λ_j = sign(U_p − U_g) [-].
+    pub lambda: Vec<f64>,
+    /// Friction moment arm on the pinion R1 = r_b1 t1 [m].
+    pub arm_pinion: Vec<f64>,
+    /// Friction moment arm on the gear R2 = r_b2 t2 [m].
+    pub arm_gear: Vec<f64>,
+    /// Mean mesh stiffness k̄_m [N/m].
+    pub mean_stiffness: f64,
+    /// Comparison mode: a constant mesh stiffness [N/m], no deviations, no friction.
+    pub constant_mesh_stiffness: Option<f64>,
+}
+
+impl MeshTables {
+    /// Tables from a (worn) state: pair stiffness from `mesh`, deviations, pressure and
+    /// kinematics from the quasi-static `contact` analysis at the same grid.
+    pub fn new(
+        s: &Scenario,
+        mesh: &MeshStiffness,
+        contact: &ContactAnalysis,
+        friction: FrictionMode,
+    ) -> Self {
+        let eng = &contact.engagement;
+        let mu = eng
+            .iter()
+            .map(|c| match friction {
+                FrictionMode::Off => 0.0,
+                FrictionMode::Constant(m) => m,
+                FrictionMode::Xu2007 => xu2007(
+                    &FrictionInput {
+                        slide_to_roll: c.slide_to_roll,
+                        hertz_pressure_pa: c.p_max_pa,
+                        entraining_speed: c.entraining_speed,
+                        viscosity_pa_s: s.lubricant.viscosity,
+                        radius_m: c.radius_pinion_m * c.radius_gear_m
+                            / (c.radius_pinion_m + c.radius_gear_m),
+                        roughness_m: s.lubricant.roughness_rms,
+                    },
+                    (s.lubricant.slide_to_roll_clamp > 0.0)
+                        .then_some(s.lubricant.slide_to_roll_clamp),
+                ),
+            })
+            .collect();
+        Self {
+            dtheta: mesh.period_rad / mesh.k_n_per_m.len() as f64,
+            period: mesh.period_rad,
+            engagement: mesh.contact_ratio * mesh.period_rad,
+            stiffness: mesh.engagement.k_n_per_m.clone(),
+            deviation: eng.iter().map(|c| c.deviation_m).collect(),
+            mu,
+            lambda: eng
+                .iter()
+                .map(|c| (c.rolling_speed_pinion - c.rolling_speed_gear).signum())
+                .collect(),
+            arm_pinion: eng.iter().map(|c| c.radius_pinion_m).collect(),
+            arm_gear: eng.iter().map(|c| c.radius_gear_m).collect(),
+            mean_stiffness: mesh.summary.mean,
+            constant_mesh_stiffness: None,
+        }
+    }
+
+    /// A warning when the Xu 2007 regression is used at large slide-to-roll ratios (its fitted
+    /// range is not published; |SR| > 1 is treated as extrapolation), saying whether |SR| was
+    /// clamped.
+    pub fn friction_warning(s: &Scenario, contact: &ContactAnalysis) -> Option<Warning> {
+        if s.lubricant.friction_model != FrictionModel::Xu2007 {
+            return None;
+        }
+        let max_sr = contact
+            .engagement
+            .iter()
+            .map(|c| c.slide_to_roll.abs())
+            .fold(0.0, f64::max);
+        if max_sr <= 1.0 {
+            return None;
+        }
+        let clamp = s.lubricant.slide_to_roll_clamp;
+        Some(Warning {
+            kind: "xu_range",
+            message: if clamp > 0.0 {
+                format!(
+                    "Xu 2007 friction: |SR| reaches {max_sr:.2}; clamped to {clamp} (lubricant.slide_to_roll_clamp)"
+                )
+            } else {
+                format!(
+                    "Xu 2007 friction extrapolated: |SR| reaches {max_sr:.2} near the ends of contact (fitted range not published; set lubricant.slide_to_roll_clamp to clamp)"
+                )
+            },
+        })
+    }
+
+    /// Comparison mode: the mesh acts as one spring of constant stiffness `k_mesh` [N/m]
+    /// (F = max(k δ + c_m δ̇, 0)), without deviations and without friction — the reference
+    /// case with no parametric excitation.
+    pub fn with_constant_mesh_stiffness(mut self, k_mesh: f64) -> Self {
+        self.constant_mesh_stiffness = Some(k_mesh);
+        self.mean_stiffness = k_mesh;
+        self
+    }
+}
+
+/// Per-pair tables packed for the time loop (rows [k, e, μλ, μλR1, μλR2, μ] per grid node,
+/// in N/m, m, -, m, m, -; node j at engagement angle j/inv_dtheta [rad]). Serialisable so
+/// another integrator can be given exactly the same system (`gearwear integrate --problem`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PackedTables {
+    pub(super) nodes: Vec<[f64; 6]>,
+    pub(super) inv_dtheta: f64,
+    pub(super) period: f64,
+    pub(super) inv_period: f64,
+    pub(super) engagement: f64,
+    pub(super) inv_inertia: [f64; 4],
+    pub(super) inv_mass: [f64; 2],
+    pub(super) load_torque: f64,
+    pub(super) damping_per_stiffness: f64,
+    /// Mesh phases θ_p mod T [rad] in (0, T] where a pair enters (T) or leaves (ε T mod T)
+    /// contact: the jumps of the mesh stiffness, where the integrator splits its step.
+    pub(super) events: Vec<f64>,
+}
