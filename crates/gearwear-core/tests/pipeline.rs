@@ -111,3 +111,21 @@ fn absurd_runs_are_refused_with_their_cost() {
         "{c:?}"
     );
 }
+
+/// The options structs' defaults are those of the default scenario.
+#[test]
+fn option_defaults_follow_the_default_scenario() {
+    let s = Scenario::default();
+    assert_eq!(
+        gearwear_core::dynamics::DynamicsOptions::default(),
+        gearwear_core::pipeline::dynamics_options(&s, None, None)
+    );
+    assert_eq!(
+        gearwear_core::wear::WearOptions::default(),
+        gearwear_core::wear::WearOptions::from_scenario(&s)
+    );
+    assert_eq!(
+        gearwear_core::stiffness::TvmsOptions::default(),
+        gearwear_core::stiffness::TvmsOptions::from_scenario(&s)
+    );
+}

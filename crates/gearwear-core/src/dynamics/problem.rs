@@ -51,19 +51,36 @@ use super::*;
 use crate::geometry::GearPair;
 use crate::scenario::{DriveModel, FrictionModel, Scenario};
 
-/// Run settings of one simulation.
+/// Run settings of one simulation. `Default`: those of the default scenario.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DynamicsOptions {
-    /// Integration step Δt [s].
+    /// Integration step Δt (default 2.5·10⁻⁶, s).
     pub time_step: f64,
-    /// Output sampling rate [Hz] (rounded to a whole number of steps per sample).
+    /// Output sampling rate, rounded to a whole number of steps per sample (default 20 000, Hz).
     pub output_rate: f64,
-    /// Simulated time kept in the output, after the transient [s].
+    /// Simulated time kept in the output, after the transient (default 20 pinion revolutions
+    /// at 1500 rpm: 0.8, s).
     pub duration: f64,
-    /// Simulated time discarded first [s].
+    /// Simulated time discarded first (default 10 revolutions: 0.4, s).
     pub transient: f64,
-    /// Split a step where a pair enters or leaves contact (see [`DynamicsRun::advance`]).
+    /// Split a step where a pair enters or leaves contact (default true; see
+    /// [`DynamicsRun::advance`]).
     pub split_at_events: bool,
+}
+
+impl Default for DynamicsOptions {
+    fn default() -> Self {
+        let s = Scenario::default();
+        let n = &s.numerics;
+        let rev_s = 60.0 / s.operating.speed_rpm;
+        Self {
+            time_step: n.time_step,
+            output_rate: n.output_rate,
+            duration: n.analysis_revolutions * rev_s,
+            transient: n.transient_revolutions * rev_s,
+            split_at_events: n.split_steps_at_contact,
+        }
+    }
 }
 
 impl DynamicsOptions {

@@ -51,16 +51,24 @@ pub enum WearError {
 /// Options of the wear simulation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WearOptions {
-    /// Dimensional wear coefficient k [m²/N].
+    /// Dimensional wear coefficient k (default 5·10⁻¹⁷, m²/N).
     pub coefficient: f64,
-    /// Pressure used in the Archard update.
+    /// Pressure used in the Archard update (default the peak pressure p_max).
     pub pressure: WearPressure,
-    /// Largest depth increment per step Δh_max [m].
+    /// Largest depth increment per step Δh_max (default 0.5·10⁻⁶, m).
     pub max_depth_step: f64,
-    /// Largest step ΔN_max [pinion revolutions].
+    /// Largest step ΔN_max (default 5·10⁴, pinion revolutions).
     pub max_revolution_step: f64,
-    /// Stiffness discretisation (also the contact grid: `points` positions per mesh period).
+    /// Stiffness discretisation (also the contact grid: `points` positions per mesh period;
+    /// default [`TvmsOptions::default`]).
     pub tvms: TvmsOptions,
+}
+
+impl Default for WearOptions {
+    /// The options of the default scenario.
+    fn default() -> Self {
+        Self::from_scenario(&Scenario::default())
+    }
 }
 
 impl WearOptions {
