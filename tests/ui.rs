@@ -19,8 +19,8 @@ fn harness() -> Harness<'static, GearwearApp> {
 fn settle(h: &mut Harness<'_, GearwearApp>) {
     h.run_steps(3);
     // the TSA view's results come from a background task: wait for it, then draw them
-    if h.state().computed.tsa.is_computing() {
-        h.state_mut().computed.tsa.wait();
+    if h.state().view.tsa.cache.is_computing() {
+        h.state_mut().view.tsa.cache.wait();
         h.run_steps(3);
     }
 }
@@ -104,7 +104,7 @@ fn preset_switch_and_tvms_mode() {
     h.get_by_label("Pair components (stacked)").click();
     settle(&mut h);
     assert_eq!(
-        h.state().view.tvms_mode,
+        h.state().view.stiffness.tvms_mode,
         gearwear::app::TvmsMode::Components
     );
     assert!(h.query_all_by_role(Role::Slider).count() >= 8);
@@ -140,7 +140,7 @@ fn wear_view_follows_the_scrubber() {
     h.get_by_label_contains("N = 1.5·10⁶ rev: max wear pinion");
     h.get_by_label("Static transmission error").click();
     settle(&mut h);
-    assert!(h.state().view.show_te);
+    assert!(h.state().view.wear.show_te);
 }
 
 #[test]
@@ -213,7 +213,7 @@ fn dynamics_view_shows_harmonics_and_follows_the_scrubber() {
     // the second signal over one mesh cycle, and every channel renders
     h.get_by_label("over one mesh cycle").click();
     settle(&mut h);
-    assert!(h.state().view.one_cycle);
+    assert!(h.state().view.dynamics.one_cycle);
     for ch in [
         gearwear::app::Channel::Dte,
         gearwear::app::Channel::MeshForce,
@@ -221,7 +221,7 @@ fn dynamics_view_shows_harmonics_and_follows_the_scrubber() {
         gearwear::app::Channel::Mu,
         gearwear::app::Channel::Stiffness,
     ] {
-        h.state_mut().view.channel = ch;
+        h.state_mut().view.dynamics.channel = ch;
         settle(&mut h);
     }
 }
@@ -257,7 +257,7 @@ fn tsa_view_on_the_rig_and_on_a_recording() {
     h.get_by_label("FM4");
     h.get_by_label("NA4");
     assert_eq!(
-        h.state().computed.tsa.trend.len(),
+        h.state().view.tsa.cache.trend.len(),
         gearwear::app::jobs::APP_INTERVALS + 1
     );
     let bytes = std::fs::read(concat!(
@@ -266,7 +266,7 @@ fn tsa_view_on_the_rig_and_on_a_recording() {
     ))
     .unwrap();
     h.state_mut().open_recording("rig_sample.csv", bytes);
-    h.state_mut().view.tsa.file_teeth = 19;
+    h.state_mut().view.tsa.options.file_teeth = 19;
     settle(&mut h);
     h.get_by_label_contains("recording rig_sample.csv");
     h.get_by_label_contains("revolutions × ");

@@ -47,16 +47,11 @@ pub enum Tab {
     Tsa,
 }
 
-/// View settings that persist with the scenario.
+/// View settings that persist with the scenario: which views are shown, the scrubber, and
+/// one struct per view with its own options (and, for the TSA view, its derived cache).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct ViewOptions {
-    /// TVMS view mode.
-    pub tvms_mode: TvmsMode,
-    /// Mesh periods shown in the TVMS view.
-    pub periods: u32,
-    /// Draw the ISO 6336 c_γα·b reference line.
-    pub show_iso: bool,
     /// Central view.
     pub tab: Tab,
     /// Show a second view beside the central one.
@@ -67,40 +62,28 @@ pub struct ViewOptions {
     pub hide_controls: bool,
     /// Wear checkpoint selected by the scrubber (index into the checkpoints).
     pub checkpoint: usize,
-    /// Depth exaggeration of the worn tooth outline [-].
-    pub exaggeration: f64,
-    /// Show the static transmission error instead of the mesh stiffness in the wear view.
-    pub show_te: bool,
-    /// Dynamics view: show ÿ_g.
-    pub show_gear_y: bool,
-    /// Dynamics view: show ÿ_p.
-    pub show_pinion_y: bool,
-    /// Dynamics view: the second signal.
-    pub channel: views::Channel,
-    /// Dynamics view: plot the second signal over one mesh cycle.
-    pub one_cycle: bool,
-    /// TSA view settings.
-    pub tsa: views::tsa::TsaOptions,
+    /// The geometry & stiffness view.
+    pub stiffness: views::tvms::StiffnessView,
+    /// The wear view.
+    pub wear: views::wear::WearView,
+    /// The dynamics view.
+    pub dynamics: views::dynamics::DynamicsView,
+    /// The TSA view.
+    pub tsa: views::tsa::TsaView,
 }
 
 impl Default for ViewOptions {
     fn default() -> Self {
         Self {
-            tvms_mode: TvmsMode::Mesh,
-            periods: 3,
-            show_iso: true,
             tab: Tab::Stiffness,
             side_by_side: false,
             second_tab: Tab::Dynamics,
             hide_controls: false,
             checkpoint: jobs::APP_INTERVALS,
-            exaggeration: 50.0,
-            show_te: false,
-            show_gear_y: true,
-            show_pinion_y: false,
-            channel: views::Channel::Dte,
-            one_cycle: false,
-            tsa: views::tsa::TsaOptions::default(),
+            stiffness: Default::default(),
+            wear: Default::default(),
+            dynamics: Default::default(),
+            tsa: Default::default(),
         }
     }
 }
@@ -140,8 +123,6 @@ pub struct Computed {
     cost_accepted: Option<Scenario>,
     /// Time of the first frame that saw the scenario differ from `wear_key` [s].
     pending_since: Option<f64>,
-    /// TSA view results and the opened recording.
-    pub tsa: views::tsa::TsaCache,
     /// A message for the status line (e.g. a link that could not be read).
     pub notice: Option<String>,
     /// The URL hash last written (web).
@@ -283,7 +264,7 @@ impl GearwearApp {
                     gearwear_core::io::export::signals_csv(&st.signals, st.revolutions),
                 ))
             }),
-            Tab::Tsa => match &c.tsa.report {
+            Tab::Tsa => match &self.view.tsa.cache.report {
                 Some(Ok(r)) => Some((
                     format!("{stem}-tsa.csv"),
                     gearwear_core::io::export::tsa_csv(r),
@@ -535,9 +516,9 @@ impl GearwearApp {
     /// Opens a recording for the TSA view (bytes and file name; the extension picks the
     /// format) and switches to that view.
     pub fn open_recording(&mut self, name: &str, bytes: Vec<u8>) {
-        self.computed.tsa.arrived(name.to_string(), Ok(bytes));
-        self.computed.tsa.file_changed = false;
-        self.view.tsa.source = views::tsa::TsaSource::File;
+        self.view.tsa.cache.arrived(name.to_string(), Ok(bytes));
+        self.view.tsa.cache.file_changed = false;
+        self.view.tsa.options.source = views::tsa::TsaSource::File;
         self.view.tab = Tab::Tsa;
     }
 
@@ -545,7 +526,7 @@ impl GearwearApp {
     /// keeps the current one); anything else is a recording for the TSA view.
     pub fn file_arrived(&mut self, name: String, read: Result<Vec<u8>, String>) {
         if !name.to_lowercase().ends_with(".toml") {
-            self.computed.tsa.arrived(name, read);
+            self.view.tsa.cache.arrived(name, read);
             return;
         }
         let parsed = read
@@ -580,7 +561,7 @@ impl GearwearApp {
             }
             #[cfg(target_arch = "wasm32")]
             {
-                let slot = self.computed.tsa.pending.clone();
+                let slot = self.view.tsa.cache.pending.clone();
                 let ctx = ctx.clone();
                 wasm_bindgen_futures::spawn_local(async move {
                     let read = f.bytes_async().await;
@@ -592,8 +573,9 @@ impl GearwearApp {
             }
         }
         let arrived: Vec<_> = self
-            .computed
+            .view
             .tsa
+            .cache
             .pending
             .lock()
             .map(|mut v| std::mem::take(&mut *v))
@@ -601,9 +583,9 @@ impl GearwearApp {
         for (name, read) in arrived {
             self.file_arrived(name, read);
         }
-        if self.computed.tsa.file_changed {
-            self.computed.tsa.file_changed = false;
-            self.view.tsa.source = views::tsa::TsaSource::File;
+        if self.view.tsa.cache.file_changed {
+            self.view.tsa.cache.file_changed = false;
+            self.view.tsa.options.source = views::tsa::TsaSource::File;
             self.view.tab = Tab::Tsa;
         }
     }
@@ -633,7 +615,7 @@ impl GearwearApp {
                     )
                     .clicked()
                 {
-                    export::open_dialog(ui.ctx(), &self.computed.tsa.pending, &self.computed.notices);
+                    export::open_dialog(ui.ctx(), &self.view.tsa.cache.pending, &self.computed.notices);
                 }
                 if ui
                     .button("Save scenario")
@@ -725,13 +707,8 @@ impl GearwearApp {
         self.update_jobs(&ui.ctx().clone(), now);
         let tsa_shown = self.view.tab == Tab::Tsa
             || (self.view.side_by_side && self.view.second_tab == Tab::Tsa);
-        if tsa_shown {
-            views::tsa::update(
-                &mut self.computed,
-                &self.view.tsa,
-                self.view.checkpoint,
-                ui.ctx(),
-            );
+        if tsa_shown && let Some(r) = views::Results::of(&self.computed, self.view.checkpoint) {
+            self.view.tsa.update(&r, ui.ctx());
         }
         self.take_dropped_files(ui.ctx());
         self.take_screenshot(ui.ctx());

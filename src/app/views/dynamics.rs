@@ -6,7 +6,7 @@ use egui::{Color32, RichText, Ui};
 use egui_plot::{Bar, BarChart, Corner, Legend, Line, LineStyle, Plot, PlotPoints, VLine};
 use serde::{Deserialize, Serialize};
 
-use super::super::{Computed, ViewOptions};
+use super::Results;
 use gearwear_core::dynamics::DynamicsResult;
 
 /// The second signal plot's quantity.
@@ -61,9 +61,41 @@ const HARMONIC_COLOURS: [Color32; 3] = [
     Color32::from_rgb(0x30, 0xb0, 0x60),
 ];
 
-pub(super) fn ui(ui: &mut Ui, c: &Computed, view: &mut ViewOptions) {
-    let Some(d) = &c.dynamics else {
-        ui.label(if c.job.is_some() {
+/// The dynamics view at the scrubber's checkpoint; owns its options.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct DynamicsView {
+    /// Show ÿ_g.
+    pub show_gear_y: bool,
+    /// Show ÿ_p.
+    pub show_pinion_y: bool,
+    /// The second signal.
+    pub channel: Channel,
+    /// Plot the second signal over one mesh cycle.
+    pub one_cycle: bool,
+}
+
+impl Default for DynamicsView {
+    fn default() -> Self {
+        Self {
+            show_gear_y: true,
+            show_pinion_y: false,
+            channel: Channel::Dte,
+            one_cycle: false,
+        }
+    }
+}
+
+impl DynamicsView {
+    /// Draws the view.
+    pub(super) fn ui(&mut self, ui: &mut Ui, res: &Results) {
+        draw(ui, res, self);
+    }
+}
+
+fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
+    let Some(d) = res.dynamics else {
+        ui.label(if res.computing {
             "Dynamics are being computed…"
         } else {
             "No dynamics result yet."
@@ -74,7 +106,7 @@ pub(super) fn ui(ui: &mut Ui, c: &Computed, view: &mut ViewOptions) {
         ui.label("No checkpoint was simulated.");
         return;
     }
-    let sel = view.checkpoint.min(d.states.len() - 1);
+    let sel = res.checkpoint.min(d.states.len() - 1);
     let st = &d.states[sel];
     let r = &st.signals;
     let h = &st.harmonics_gear_y;

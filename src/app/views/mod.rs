@@ -1,23 +1,24 @@
 //! The central views and the status line. Each view draws results computed before `ui` runs.
 
-mod dynamics;
+pub(super) mod dynamics;
 mod profile;
 pub(super) mod tsa;
-mod tvms;
-mod wear;
+pub(super) mod tvms;
+pub(super) mod wear;
 
 pub use dynamics::Channel;
 
 use egui::{RichText, Ui};
 
 use super::{Computed, Tab, ViewOptions};
+use gearwear_core::StiffnessReport;
 use gearwear_core::scenario::Scenario;
+use gearwear_core::wear::WearResult;
 
 /// One-line summary of what is shown (also read by the UI tests).
-pub(super) fn summary_text(c: &Computed) -> Option<String> {
-    let r = c.report.as_ref()?;
+pub(super) fn summary_text(r: &StiffnessReport) -> String {
     let s = &r.mesh.summary;
-    Some(format!(
+    format!(
         "ε = {:.3}   k_m single min {:.3e} · single max {:.3e} · double max {:.3e} · mean {:.3e} N/m   ISO c_γα·b = {:.3e} N/m",
         r.pair.contact_ratio,
         s.single_min,
@@ -25,7 +26,7 @@ pub(super) fn summary_text(c: &Computed) -> Option<String> {
         s.double_max,
         s.mean,
         r.iso.c_gamma_alpha_n_per_m
-    ))
+    )
 }
 
 /// Hover text of a plot: the item's name, then x and y with their quantities and units
@@ -339,41 +340,49 @@ pub(super) fn central(ui: &mut Ui, c: &mut Computed, view: &mut ViewOptions) {
     show_view(ui, tab, c, view);
 }
 
+/// What the views draw: the results of the core and of the background jobs, read-only. The
+/// views compute nothing from them in `ui` (spectra, TSA reports and trends come from the jobs).
+#[derive(Debug, Clone, Copy)]
+pub struct Results<'a> {
+    /// Geometry, healthy stiffness and ISO reference of the last valid scenario.
+    pub report: &'a StiffnessReport,
+    /// The last finished wear run.
+    pub wear: Option<&'a WearResult>,
+    /// The dynamics of its checkpoints, with their spectra.
+    pub dynamics: Option<&'a super::jobs::JobResult>,
+    /// The scenario of `wear` and `dynamics`.
+    pub wear_key: Option<&'a Scenario>,
+    /// A sweep job is running (newer results are on their way).
+    pub computing: bool,
+    /// The checkpoint the scrubber selects (index).
+    pub checkpoint: usize,
+}
+
+impl<'a> Results<'a> {
+    /// The results in `c`, if there is a valid stiffness report to draw.
+    pub fn of(c: &'a Computed, checkpoint: usize) -> Option<Self> {
+        Some(Self {
+            report: c.report.as_ref()?,
+            wear: c.wear.as_ref(),
+            dynamics: c.dynamics.as_ref(),
+            wear_key: c.wear_key.as_ref(),
+            computing: c.job.is_some(),
+            checkpoint,
+        })
+    }
+}
+
 /// One view (the main one or the side-by-side one); each view is shown at most once a frame.
 fn show_view(ui: &mut Ui, tab: Tab, c: &mut Computed, view: &mut ViewOptions) {
+    let Some(r) = Results::of(c, view.checkpoint) else {
+        return;
+    };
     match tab {
-        Tab::Wear => {
-            if let Some(report) = &c.report {
-                wear::ui(ui, report, c, view);
-            }
-            return;
-        }
-        Tab::Dynamics => return dynamics::ui(ui, c, view),
-        Tab::Tsa => {
-            let cp = view.checkpoint;
-            return tsa::ui(ui, c, &mut view.tsa, cp);
-        }
-        Tab::Stiffness => {}
+        Tab::Stiffness => view.stiffness.ui(ui, &r),
+        Tab::Wear => view.wear.ui(ui, &r),
+        Tab::Dynamics => view.dynamics.ui(ui, &r),
+        Tab::Tsa => view.tsa.ui(ui, &r),
     }
-    let Some(report) = &c.report else { return };
-    if let Some(text) = summary_text(c) {
-        ui.label(RichText::new(text).strong());
-    }
-    ui.separator();
-    let width = ui.available_width();
-    egui::Panel::left("profile_view")
-        .resizable(true)
-        .default_size((width * 0.4).max(220.0))
-        .size_range(180.0..=width * 0.7)
-        .show(ui, |ui| {
-            let size = ui.available_size();
-            profile::ui(ui, report, size);
-            ui.add_space(6.0);
-            egui::ScrollArea::vertical().show(ui, |ui| profile::table(ui, report));
-        });
-    egui::CentralPanel::default().show(ui, |ui| {
-        tvms::ui(ui, report, view);
-    });
 }
 
 #[cfg(test)]

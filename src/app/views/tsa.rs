@@ -8,8 +8,8 @@ use egui::{Color32, RichText, Ui};
 use egui_plot::{Corner, Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine};
 use serde::{Deserialize, Serialize};
 
-use super::super::Computed;
 use super::super::jobs::{Step, Task};
+use super::Results;
 use gearwear_core::io::recording::{
     CsvLayout, PHM09_PULSES_PER_REV, Phm09Channel, Recording, read_csv, read_phm09, read_wav,
 };
@@ -321,22 +321,22 @@ fn analyse_file(f: &LoadedFile, o: &TsaOptions) -> TsaOutput {
 }
 
 /// The work for the current inputs.
-fn work_for(c: &Computed, o: &TsaOptions, checkpoint: usize) -> TsaWork {
+fn work_for(res: &Results, cache: &TsaCache, o: &TsaOptions) -> TsaWork {
+    let checkpoint = res.checkpoint;
     match o.source {
-        TsaSource::File => match &c.tsa.file {
+        TsaSource::File => match &cache.file {
             Some(f) => TsaWork::File(f.clone(), Box::new(o.clone())),
             None => TsaWork::Nothing,
         },
         TsaSource::Rig => {
-            let Some(d) = &c.dynamics else {
+            let Some(d) = res.dynamics else {
                 return TsaWork::Nothing;
             };
             if d.states.is_empty() {
                 return TsaWork::Nothing;
             }
-            let teeth = c
+            let teeth = res
                 .wear_key
-                .as_ref()
                 .map_or([19, 38], |s| [s.gear.teeth_pinion, s.gear.teeth_gear]);
             let shaft_teeth = match o.shaft {
                 Shaft::Pinion => teeth[0],
@@ -362,47 +362,84 @@ fn work_for(c: &Computed, o: &TsaOptions, checkpoint: usize) -> TsaWork {
     }
 }
 
-/// Keeps the TSA results up to date with their inputs (called by the app's logic before the
-/// view draws, while the view is shown): starts a background task when the inputs changed,
-/// takes its results when it is done; the last results stay on screen meanwhile.
-pub fn update(c: &mut Computed, o: &TsaOptions, checkpoint: usize, ctx: &egui::Context) {
-    let key = CacheKey {
-        options: o.clone(),
-        checkpoint,
-        scenario: c.wear_key.clone(),
-        file: c.tsa.file.as_ref().map(|f| f.bytes.clone()),
-        dynamics: c.dynamics.as_ref().map(|d| d.report.clone()),
-    };
-    if let Some((k, task)) = &mut c.tsa.job {
-        if *k == key {
-            if let Some(out) = task.poll(ctx, 8.0) {
-                let (k, _) = c.tsa.job.take().expect("present");
-                c.tsa.take(k, out);
-            }
-            return;
-        }
-        // inputs moved on: drop (cancel) the outdated task
-        c.tsa.job = None;
-    }
-    if c.tsa.key.as_ref() == Some(&key) {
-        return;
-    }
-    let work = work_for(c, o, checkpoint);
-    match Task::start("gearwear-tsa", work, ctx) {
-        Ok(task) => c.tsa.job = Some((key, task)),
-        Err(e) => {
-            c.tsa.take(
-                key,
-                TsaOutput {
-                    report: Some(Err(e.to_string())),
-                    ..TsaOutput::default()
-                },
-            );
+/// The TSA view: its options (persisted) and its derived cache (the results shown, the task
+/// computing newer ones, the opened recording).
+#[derive(Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TsaView {
+    /// Settings.
+    pub options: TsaOptions,
+    /// Results and the opened recording (not persisted).
+    #[serde(skip)]
+    pub cache: TsaCache,
+}
+
+impl Clone for TsaView {
+    /// The options; the cache starts empty (results are recomputed for the copy).
+    fn clone(&self) -> Self {
+        Self {
+            options: self.options.clone(),
+            cache: TsaCache::default(),
         }
     }
 }
 
-fn settings_ui(ui: &mut Ui, c: &Computed, o: &mut TsaOptions) {
+impl PartialEq for TsaView {
+    /// Views with the same options are equal (the cache derives from the options).
+    fn eq(&self, other: &Self) -> bool {
+        self.options == other.options
+    }
+}
+
+impl TsaView {
+    /// Keeps the results up to date with their inputs (called by the app's logic before the
+    /// view draws, while the view is shown): starts a background task when the inputs changed,
+    /// takes its results when it is done; the last results stay on screen meanwhile.
+    pub fn update(&mut self, res: &Results, ctx: &egui::Context) {
+        let (o, cache) = (&self.options, &mut self.cache);
+        let key = CacheKey {
+            options: o.clone(),
+            checkpoint: res.checkpoint,
+            scenario: res.wear_key.cloned(),
+            file: cache.file.as_ref().map(|f| f.bytes.clone()),
+            dynamics: res.dynamics.map(|d| d.report.clone()),
+        };
+        if let Some((k, task)) = &mut cache.job {
+            if *k == key {
+                if let Some(out) = task.poll(ctx, 8.0) {
+                    let (k, _) = cache.job.take().expect("present");
+                    cache.take(k, out);
+                }
+                return;
+            }
+            // inputs moved on: drop (cancel) the outdated task
+            cache.job = None;
+        }
+        if cache.key.as_ref() == Some(&key) {
+            return;
+        }
+        let work = work_for(res, cache, o);
+        match Task::start("gearwear-tsa", work, ctx) {
+            Ok(task) => cache.job = Some((key, task)),
+            Err(e) => {
+                cache.take(
+                    key,
+                    TsaOutput {
+                        report: Some(Err(e.to_string())),
+                        ..TsaOutput::default()
+                    },
+                );
+            }
+        }
+    }
+
+    /// Draws the view.
+    pub(super) fn ui(&mut self, ui: &mut Ui, res: &Results) {
+        draw(ui, res, &self.cache, &mut self.options);
+    }
+}
+
+fn settings_ui(ui: &mut Ui, cache: &TsaCache, o: &mut TsaOptions) {
     ui.horizontal_wrapped(|ui| {
         ui.label("Source:");
         ui.selectable_value(
@@ -410,8 +447,7 @@ fn settings_ui(ui: &mut Ui, c: &Computed, o: &mut TsaOptions) {
             TsaSource::Rig,
             "virtual rig (selected checkpoint)",
         );
-        let file_label = c
-            .tsa
+        let file_label = cache
             .file
             .as_ref()
             .map_or("recording (drop a file on the window)".to_string(), |f| {
@@ -525,17 +561,16 @@ fn settings_ui(ui: &mut Ui, c: &Computed, o: &mut TsaOptions) {
     });
 }
 
-pub(super) fn ui(ui: &mut Ui, c: &mut Computed, o: &mut TsaOptions, checkpoint: usize) {
-    settings_ui(ui, c, o);
-    if let Some(e) = &c.tsa.file_error {
+fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
+    settings_ui(ui, cache, o);
+    if let Some(e) = &cache.file_error {
         ui.label(RichText::new(e).color(Color32::from_rgb(0xe0, 0x40, 0x40)));
     }
-    let _ = checkpoint;
     ui.separator();
-    let Some(rep) = &c.tsa.report else {
+    let Some(rep) = &cache.report else {
         ui.label(match o.source {
-            TsaSource::Rig if c.job.is_some() => "The dynamics are being computed…",
-            _ if c.tsa.is_computing() => "The TSA is being computed…",
+            TsaSource::Rig if res.computing => "The dynamics are being computed…",
+            _ if cache.is_computing() => "The TSA is being computed…",
             TsaSource::Rig => "No dynamics result yet.",
             TsaSource::File => {
                 "Drop a recording on the window: .csv (time, vibration, tach columns), .wav (vibration and tach channels) or a PHM 2009 text file (3 columns, 66.67 kHz, 10 pulses/rev)."
@@ -552,7 +587,7 @@ pub(super) fn ui(ui: &mut Ui, c: &mut Computed, o: &mut TsaOptions, checkpoint: 
     };
     let teeth = r.block_revolutions
         * match o.source {
-            TsaSource::Rig => c.wear_key.as_ref().map_or(19, |s| match o.shaft {
+            TsaSource::Rig => res.wear_key.map_or(19, |s| match o.shaft {
                 Shaft::Pinion => s.gear.teeth_pinion as usize,
                 Shaft::Gear => s.gear.teeth_gear as usize,
             }),
@@ -594,15 +629,15 @@ pub(super) fn ui(ui: &mut Ui, c: &mut Computed, o: &mut TsaOptions, checkpoint: 
         // scrolls when the window is too low for the table and two readable plots
         egui::ScrollArea::vertical().show(ui, |ui| {
             indicator_table(ui, r);
-            let trend = o.source == TsaSource::Rig && !c.tsa.trend.is_empty();
+            let trend = o.source == TsaSource::Rig && !cache.trend.is_empty();
             // what is left below the table, less the plots' captions (the trend's wraps to two
             // lines in a narrow column) and spacing
             let plots = if trend { 2.0 } else { 1.0 };
             let hgt = ((ui.available_height() - 40.0 * plots) / plots).max(140.0);
             if trend {
-                trend_plot(ui, &c.tsa.trend, hgt);
+                trend_plot(ui, &cache.trend, hgt);
             }
-            floor_plot(ui, &c.tsa.floor, unit, hgt);
+            floor_plot(ui, &cache.floor, unit, hgt);
         });
     });
 }

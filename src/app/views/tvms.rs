@@ -4,7 +4,10 @@
 use egui::{Color32, Ui};
 use egui_plot::{Corner, FilledArea, HLine, Legend, Line, LineStyle, Plot, PlotPoints, Span};
 
-use super::super::{TvmsMode, ViewOptions};
+use serde::{Deserialize, Serialize};
+
+use super::super::TvmsMode;
+use super::Results;
 use gearwear_core::StiffnessReport;
 
 /// One stacked layer: name, colour, and its compliance [m/N] of a pair.
@@ -16,7 +19,54 @@ type Layer = (
 
 const ZONE: Color32 = Color32::from_rgba_premultiplied(0x40, 0x40, 0x90, 0x48);
 
-pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, view: &mut ViewOptions) {
+/// The geometry & stiffness view: the meshing profiles with the path of contact and the
+/// geometry table beside the mesh stiffness (or the stacked pair compliances); owns its
+/// options.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct StiffnessView {
+    /// What the stiffness plot shows.
+    pub tvms_mode: TvmsMode,
+    /// Mesh periods shown.
+    pub periods: u32,
+    /// Draw the ISO 6336 c_γα·b reference line.
+    pub show_iso: bool,
+}
+
+impl Default for StiffnessView {
+    fn default() -> Self {
+        Self {
+            tvms_mode: TvmsMode::Mesh,
+            periods: 3,
+            show_iso: true,
+        }
+    }
+}
+
+impl StiffnessView {
+    /// Draws the view.
+    pub(super) fn ui(&mut self, ui: &mut Ui, res: &Results) {
+        let report = res.report;
+        ui.label(egui::RichText::new(super::summary_text(report)).strong());
+        ui.separator();
+        let width = ui.available_width();
+        egui::Panel::left("profile_view")
+            .resizable(true)
+            .default_size((width * 0.4).max(220.0))
+            .size_range(180.0..=width * 0.7)
+            .show(ui, |ui| {
+                let size = ui.available_size();
+                super::profile::ui(ui, report, size);
+                ui.add_space(6.0);
+                egui::ScrollArea::vertical().show(ui, |ui| super::profile::table(ui, report));
+            });
+        egui::CentralPanel::default().show(ui, |ui| {
+            plots(ui, report, self);
+        });
+    }
+}
+
+fn plots(ui: &mut Ui, r: &StiffnessReport, view: &mut StiffnessView) {
     ui.horizontal_wrapped(|ui| {
         ui.selectable_value(&mut view.tvms_mode, TvmsMode::Mesh, "Mesh stiffness k_m(θ)");
         ui.selectable_value(
@@ -35,7 +85,7 @@ pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, view: &mut ViewOptions) {
     }
 }
 
-fn mesh(ui: &mut Ui, r: &StiffnessReport, view: &ViewOptions) {
+fn mesh(ui: &mut Ui, r: &StiffnessReport, view: &StiffnessView) {
     let m = &r.mesh;
     let t_deg = m.period_rad.to_degrees();
     let eps = m.contact_ratio;

@@ -5,7 +5,9 @@
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Corner, Legend, Line, LineStyle, Plot, PlotPoints, VLine};
 
-use super::super::{Computed, ViewOptions};
+use serde::{Deserialize, Serialize};
+
+use super::Results;
 use gearwear_core::StiffnessReport;
 use gearwear_core::geometry::GearGeometry;
 use gearwear_core::wear::{FlankDepth, WearCheckpoint};
@@ -14,9 +16,35 @@ const PINION: Color32 = Color32::from_rgb(0x3a, 0x8e, 0xe6);
 const GEAR: Color32 = Color32::from_rgb(0xe6, 0x8a, 0x3a);
 const WORN: Color32 = Color32::from_rgb(0xd0, 0x40, 0x40);
 
-pub(super) fn ui(ui: &mut Ui, report: &StiffnessReport, c: &Computed, view: &mut ViewOptions) {
-    let Some(w) = &c.wear else {
-        ui.label(if c.job.is_some() {
+/// The wear view at the scrubber's checkpoint; owns its options.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct WearView {
+    /// Depth exaggeration of the worn tooth outline [-].
+    pub exaggeration: f64,
+    /// Show the static transmission error instead of the mesh stiffness.
+    pub show_te: bool,
+}
+
+impl Default for WearView {
+    fn default() -> Self {
+        Self {
+            exaggeration: 50.0,
+            show_te: false,
+        }
+    }
+}
+
+impl WearView {
+    /// Draws the view.
+    pub(super) fn ui(&mut self, ui: &mut Ui, res: &Results) {
+        draw(ui, res.report, res, self);
+    }
+}
+
+fn draw(ui: &mut Ui, report: &StiffnessReport, res: &Results, view: &mut WearView) {
+    let Some(w) = res.wear else {
+        ui.label(if res.computing {
             "Wear is being computed…"
         } else {
             "No wear result yet."
@@ -27,7 +55,7 @@ pub(super) fn ui(ui: &mut Ui, report: &StiffnessReport, c: &Computed, view: &mut
         ui.label("The wear run recorded no checkpoint.");
         return;
     }
-    let sel = view.checkpoint.min(w.checkpoints.len() - 1);
+    let sel = res.checkpoint.min(w.checkpoints.len() - 1);
     let cp = &w.checkpoints[sel];
     ui.label(RichText::new(summary(cp)).strong());
     if !w.warnings.is_empty() {
