@@ -48,9 +48,26 @@ impl BeamTable {
     ///
     /// * `e_beam`: E′ of the bending/axial terms [Pa]; `shear_modulus`: G [Pa]; `width`: W [m].
     pub fn new(profile: &ToothProfile, e_beam: f64, shear_modulus: f64, width: f64) -> Self {
+        Self::with_half_thickness(
+            profile.height_m.clone(),
+            &profile.half_thickness_m,
+            e_beam,
+            shear_modulus,
+            width,
+        )
+    }
+
+    /// [`BeamTable::new`] from the node heights `y` [m] and half-thicknesses `half` [m].
+    pub fn with_half_thickness(
+        y: Vec<f64>,
+        half: &[f64],
+        e_beam: f64,
+        shear_modulus: f64,
+        width: f64,
+    ) -> Self {
         let mut t = Self {
-            y: profile.height_m.clone(),
-            y_ref: profile.height_m.first().copied().unwrap_or(0.0),
+            y_ref: y.first().copied().unwrap_or(0.0),
+            y,
             c0: Vec::new(),
             c1: Vec::new(),
             c2: Vec::new(),
@@ -60,7 +77,7 @@ impl BeamTable {
             shear_modulus,
             width,
         };
-        t.rebuild(&profile.half_thickness_m);
+        t.rebuild(half);
         t
     }
 
@@ -92,6 +109,7 @@ impl BeamTable {
 
     /// Compliances for a unit normal force at the flank point (X_c, Y_c) [m] with load angle
     /// α1 (Tian angle, docs/model.md §2) given as `(sin α1, cos α1)` [-].
+    #[inline]
     pub fn compliance(&self, xc: f64, yc: f64, sc: (f64, f64)) -> BeamCompliance {
         if self.y.len() < 2 {
             return BeamCompliance::default();
@@ -101,6 +119,7 @@ impl BeamTable {
 
     /// Index of the last node at or below height `yc` [m] (at least 0, at most n − 1): fixed
     /// for a contact point, so a caller that evaluates the same points again keeps it.
+    #[inline]
     pub fn node_below(&self, yc: f64) -> usize {
         let n = self.y.len();
         self.y.partition_point(|&v| v <= yc).clamp(1, n.max(1)) - 1
@@ -108,6 +127,7 @@ impl BeamTable {
 
     /// [`BeamTable::compliance`] with the node below the contact point already known
     /// ([`BeamTable::node_below`]).
+    #[inline]
     pub fn compliance_from(
         &self,
         i: usize,

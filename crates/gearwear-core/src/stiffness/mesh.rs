@@ -156,20 +156,32 @@ impl ToothModel {
             BeamModulus::PlaneStrain => e / (1.0 - nu * nu),
         };
         let g = e / (2.0 * (1.0 + nu));
-        let mut model = Self {
+        let mut half = Vec::new();
+        slices.worn_into(wear, &mut half);
+        if let Some(i) = half.iter().position(|&x| x.is_nan() || x <= 0.0) {
+            return Err(TvmsError::WornThrough {
+                which,
+                roll: slices.unworn.roll[i],
+            });
+        }
+        Ok(Self {
             geometry: gear.clone(),
             which,
-            beam: BeamTable::new(&slices.unworn, e_beam, g, width),
-            half: Vec::new(),
+            beam: BeamTable::with_half_thickness(
+                slices.unworn.height_m.clone(),
+                &half,
+                e_beam,
+                g,
+                width,
+            ),
+            half,
             slices,
-            wear: FlankWear::none(),
+            wear: wear.clone(),
             sainsot: SainsotCoefficients::new(gear),
             youngs: e,
             width,
             foundation: opts.foundation,
-        };
-        model.rewear(wear)?;
-        Ok(model)
+        })
     }
 
     /// The same tooth with new flank `wear` (a wear step): half-thicknesses and slice
@@ -200,6 +212,7 @@ impl ToothModel {
     }
 
     /// The contact point at roll parameter `t` [-] (see [`FlankPoint`]).
+    #[inline]
     pub fn flank_point(&self, t: f64) -> FlankPoint {
         let ((x, y), sin_cos) = self.geometry.flank_point_and_normal(t);
         FlankPoint {
@@ -213,6 +226,7 @@ impl ToothModel {
 
     /// Compliances for a unit normal force at `p` on the flank worn `depth` [m] deep there:
     /// contact point (X_c, Y_c) of the worn flank, X_c = X − h/cos ψ.
+    #[inline]
     pub fn compliance_at(&self, p: &FlankPoint, depth: f64) -> ToothCompliance {
         let xc = p.x - depth / p.sin_cos.1;
         let beam = self.beam.compliance_from(p.node, xc, p.y, p.sin_cos);
@@ -238,6 +252,7 @@ impl ToothModel {
 
     /// Compliances for a unit normal force at the flank point with roll parameter t [-]:
     /// contact point (X_c, Y_c) of the (worn) flank, load angle α1 = t − α2.
+    #[inline]
     pub fn compliance(&self, t: f64) -> ToothCompliance {
         self.compliance_at(&self.flank_point(t), self.wear.depth_at(t))
     }
