@@ -1,7 +1,7 @@
 //! Saving what the user exports and opening files: natively through the system file dialog
 //! (rfd, on a background thread so the window keeps drawing) or straight into a given folder,
 //! on the web as a browser download and through the browser's file picker. The content
-//! (scenario TOML, view CSV from `core::export`, PNG of the window) is made by the caller.
+//! (scenario TOML, view CSV from `gearwear_core::io::export`, PNG of the window) is made by the caller.
 
 use super::views::tsa::PendingFiles;
 

@@ -789,7 +789,7 @@ const REFERENCES: &[(&str, &str)] = &[
     ),
     (
         "Condition indicators",
-        "FM0, FM4, M6A, M8A, NA4, energy ratio, sideband level: definitions and sources in core::indicators",
+        "FM0, FM4, M6A, M8A, NA4, energy ratio, sideband level: definitions and sources in docs/model.md §8.1",
     ),
 ];
 
@@ -812,7 +812,7 @@ fn about(ui: &mut egui::Ui) {
             }
         });
     ui.separator();
-    ui.label("Model choices, validity warnings and the equations each function implements are documented in the source (src/core) and the README.");
+    ui.label("Model choices, validity warnings and the equations each function implements are described in docs/model.md and in the source (crates/gearwear-core) and the README.");
 }
 
 /// Theme choice with plain-text labels.

@@ -1,4 +1,4 @@
-//! TSA view: the same TSA + indicator chain (core::tsa_report) on the virtual rig's recording
+//! TSA view: the same TSA + indicator chain (gearwear_core::signal::report) on the virtual rig's recording
 //! of the selected wear checkpoint or on an opened / dragged-in recording: the resampled
 //! revolutions over their average, the order spectrum with the mesh orders marked, the
 //! indicators, the TSA mesh harmonics against revolutions beside the model's noise-free ones,
@@ -743,7 +743,7 @@ fn indicator_table(ui: &mut Ui, r: &TsaReport) {
             }
         });
     ui.label(
-        RichText::new("FM4, M6A, M8A: moments of the difference signal; NA4: residual against the running baseline of the earlier checkpoints; definitions in core::indicators")
+        RichText::new("FM4, M6A, M8A: moments of the difference signal; NA4: residual against the running baseline of the earlier checkpoints; definitions in docs/model.md §8.1")
             .small(),
     );
 }

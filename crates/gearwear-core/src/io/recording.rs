@@ -48,16 +48,7 @@ pub struct CsvLayout {
     pub sample_rate: Option<f64>,
 }
 
-/// A loaded recording.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Recording {
-    /// Sample rate [Hz].
-    pub sample_rate: f64,
-    /// Vibration samples [unit of the file].
-    pub vibration: Vec<f64>,
-    /// Tach waveform samples, if a tach column was given.
-    pub tach: Option<Vec<f64>>,
-}
+pub use crate::signal::Recording;
 
 /// Column separator of a delimited file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -20,7 +20,7 @@
 //!
 //! A fixed seed (ChaCha8, portable across platforms) makes every recording reproducible.
 
-use crate::io::recording::Recording;
+use crate::signal::Recording;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
 use rand_distr::{Distribution, Normal};

@@ -525,7 +525,7 @@ impl Scenario {
     /// Checks every rule and returns every problem at once (empty when the scenario is valid).
     ///
     /// Geometric rules (undercut, interference, contact ratio, bore) are in
-    /// [`crate::geometry::GearPair::problems`]; this adds the range checks of every
+    /// `GearPair::problems` (geometry); this adds the range checks of every
     /// other field.
     pub fn problems(&self) -> Vec<Problem> {
         super::fields::field_problems(self)

@@ -3,6 +3,9 @@
 
 pub mod fft;
 pub mod indicators;
+mod recording;
 pub mod report;
 pub mod spectrum;
 pub mod tsa;
+
+pub use recording::Recording;

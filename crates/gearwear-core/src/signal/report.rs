@@ -4,7 +4,7 @@
 //! [`analyse`].
 
 use crate::error::Warning;
-use crate::io::recording::Recording;
+use crate::signal::Recording;
 use crate::signal::indicators::{Indicators, Na4Baseline};
 use crate::signal::tsa::{
     DecomposeSettings, Decomposition, Interpolation, TsaError, average_of_revolutions, decompose,

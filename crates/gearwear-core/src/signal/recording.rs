@@ -1,0 +1,13 @@
+//! A sampled vibration signal with its optional tach waveform: what the TSA chain reads, the
+//! virtual rig writes, and the file readers of `io::recording` load.
+
+/// A recording: vibration and tach sampled at one rate.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Recording {
+    /// Sample rate [Hz].
+    pub sample_rate: f64,
+    /// Vibration samples [unit of the file, m/s² from the rig].
+    pub vibration: Vec<f64>,
+    /// Tach waveform samples [V], if there is a tach channel.
+    pub tach: Option<Vec<f64>>,
+}
