@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::Results;
 use gearwear_core::StiffnessReport;
 use gearwear_core::geometry::GearGeometry;
+use gearwear_core::scenario::WornFlanks;
 use gearwear_core::wear::{FlankDepth, WearCheckpoint};
 
 const PINION: Color32 = Color32::from_rgb(0x3a, 0x8e, 0xe6);
@@ -108,7 +109,8 @@ fn draw(ui: &mut Ui, report: &StiffnessReport, res: &Results, view: &mut WearVie
                 .text("× depth"),
         )
         .on_hover_text("Exaggeration of the wear depth in the tooth outlines");
-        outline_plot(ui, report, cp, view.exaggeration, h);
+        let flanks = res.wear_key.map_or(WornFlanks::Loaded, |s| s.wear.flanks);
+        outline_plot(ui, report, cp, (view.exaggeration, flanks), h);
         ui.horizontal_wrapped(|ui| {
             ui.selectable_value(&mut view.show_te, false, "Mesh stiffness");
             ui.selectable_value(&mut view.show_te, true, "Static transmission error");
@@ -203,7 +205,7 @@ fn outline_plot(
     ui: &mut Ui,
     report: &StiffnessReport,
     cp: &WearCheckpoint,
-    factor: f64,
+    (factor, flanks): (f64, WornFlanks),
     height: f32,
 ) {
     let pair = &report.pair;
@@ -216,16 +218,17 @@ fn outline_plot(
     };
     let wp = cp.pinion.as_flank_wear();
     let wg = cp.gear.as_flank_wear();
+
     let healthy_p = place(&pair.pinion, pair.pinion.tooth_outline(60, None), -1.6 * m);
     let worn_p = place(
         &pair.pinion,
-        pair.pinion.tooth_outline(60, Some((&wp, factor))),
+        pair.pinion.tooth_outline(60, Some((&wp, factor, flanks))),
         -1.6 * m,
     );
     let healthy_g = place(&pair.gear, pair.gear.tooth_outline(60, None), 1.6 * m);
     let worn_g = place(
         &pair.gear,
-        pair.gear.tooth_outline(60, Some((&wg, factor))),
+        pair.gear.tooth_outline(60, Some((&wg, factor, flanks))),
         1.6 * m,
     );
     Plot::new("worn_outline")
@@ -236,7 +239,7 @@ fn outline_plot(
         .legend(Legend::default().position(Corner::LeftTop))
         .width(ui.available_width())
         .x_axis_label(format!(
-            "pinion tooth | gear tooth [mm]; wear drawn × {factor:.0}"
+            "pinion tooth | gear tooth [mm]; loaded flank on the right; wear drawn × {factor:.0}"
         ))
         .y_axis_label("height above root circle [mm]")
         .label_formatter(|h| super::hover(h, "x", "mm", "y", 1.0, "mm"))

@@ -7,7 +7,7 @@
 use std::f64::consts::PI;
 
 use crate::error::{Problem, Warning};
-use crate::scenario::GearParams;
+use crate::scenario::{GearParams, WornFlanks};
 
 /// One of the two members of the pair.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -145,13 +145,14 @@ impl GearGeometry {
         self.half_base_angle - (self.tip_roll() - self.tip_roll().atan())
     }
 
-    /// Sliced tooth profile from the root of the beam model to the tip, with the flank moved
-    /// inward by `wear` (docs/model.md §3.7: X_worn(y) = X(y) − h/cos ψ at the same height).
+    /// Sliced tooth profile from the root of the beam model to the tip, with the loaded flank
+    /// moved inward by `wear` (docs/model.md §3.7: X_worn(y) = X(y) − h/cos ψ at the same
+    /// height) and the coast flank unworn.
     ///
     /// `slices` is the number of involute slices; the straight block below the base circle
     /// (r_f < r_b, §3.3) gets `slices/10` more (at least 8).
     pub fn tooth_profile(&self, slices: usize, wear: &FlankWear) -> ToothProfile {
-        self.profile_slices(slices).worn(wear)
+        self.profile_slices(slices).worn(wear, WornFlanks::Loaded)
     }
 
     /// The unworn slices of the sliced tooth (see [`GearGeometry::tooth_profile`]) with the
@@ -164,6 +165,7 @@ impl GearGeometry {
             unworn: ToothProfile {
                 height_m: Vec::with_capacity(cap),
                 half_thickness_m: Vec::with_capacity(cap),
+                coast_half_thickness_m: Vec::new(),
                 roll: Vec::with_capacity(cap),
                 root_height_m: 0.0,
             },
@@ -199,13 +201,20 @@ impl GearGeometry {
             p.roll.push(t);
             out.cos_psi.push(cos_psi);
         }
+        p.coast_half_thickness_m = p.half_thickness_m.clone();
         out
     }
 
     /// Closed outline of one tooth with its root, centred on the +y axis, from the left root
-    /// circle to the right root circle, as points `[x, y]` [m]. With `wear`, each involute
-    /// point moves along the inward normal by `exaggeration`·h.
-    pub fn tooth_outline(&self, n_flank: usize, wear: Option<(&FlankWear, f64)>) -> Vec<[f64; 2]> {
+    /// circle to the right root circle, as points `[x, y]` [m]. With `wear` = (depths,
+    /// exaggeration, flanks), each involute point of the right-hand (loaded) flank moves along
+    /// the inward normal by exaggeration·h; the left-hand (coast) flank too when both flanks
+    /// wear.
+    pub fn tooth_outline(
+        &self,
+        n_flank: usize,
+        wear: Option<(&FlankWear, f64, WornFlanks)>,
+    ) -> Vec<[f64; 2]> {
         let n_flank = n_flank.max(4);
         let t_low = self.lowest_involute_roll();
         let t_tip = self.tip_roll();
@@ -215,25 +224,30 @@ impl GearGeometry {
             let g = self.half_base_angle;
             right.push([self.root_radius * g.sin(), self.root_radius * g.cos()]);
         }
+        let mut left = right.clone();
         for i in 0..=n_flank {
             let t = t_low + (t_tip - t_low) * i as f64 / n_flank as f64;
-            let ((mut x, mut y), (sin_psi, cos_psi)) = self.flank_point_and_normal(t);
-            if let Some((w, f)) = wear {
+            let ((x0, y0), (sin_psi, cos_psi)) = self.flank_point_and_normal(t);
+            let (mut x, mut y) = (x0, y0);
+            if let Some((w, f, _)) = wear {
                 let h = f * w.depth_at(t);
                 x -= h * cos_psi;
                 y -= h * sin_psi;
             }
             right.push([x, y]);
+            let both = matches!(wear, Some((_, _, WornFlanks::Both)));
+            left.push(if both { [x, y] } else { [x0, y0] });
         }
-        let mut out: Vec<[f64; 2]> = right.iter().map(|p| [-p[0], p[1]]).collect();
-        // tip land
-        let last = right[right.len() - 1];
-        let left_tip = [-last[0], last[1]];
-        let g_tip = left_tip[0].atan2(left_tip[1]);
-        let r_tip = (last[0] * last[0] + last[1] * last[1]).sqrt();
+        let mut out: Vec<[f64; 2]> = left.iter().map(|p| [-p[0], p[1]]).collect();
+        // tip land, from the left flank's tip to the right flank's
+        let (l, r) = (left[left.len() - 1], right[right.len() - 1]);
+        let (g_l, g_r) = ((-l[0]).atan2(l[1]), r[0].atan2(r[1]));
+        let (r_l, r_r) = (l[0].hypot(l[1]), r[0].hypot(r[1]));
         for i in 1..8 {
-            let g = g_tip * (1.0 - 2.0 * i as f64 / 8.0);
-            out.push([r_tip * g.sin(), r_tip * g.cos()]);
+            let f = i as f64 / 8.0;
+            let g = g_l + (g_r - g_l) * f;
+            let rad = r_l + (r_r - r_l) * f;
+            out.push([rad * g.sin(), rad * g.cos()]);
         }
         out.extend(right.iter().rev());
         out
@@ -347,8 +361,12 @@ fn interval_index(r: &[f64], t: f64) -> usize {
 pub struct ToothProfile {
     /// Heights y of the slice boundaries along the centreline, increasing [m].
     pub height_m: Vec<f64>,
-    /// Half-thickness X(y) at each height (worn if wear was given) [m].
+    /// Distance X_d(y) of the loaded (drive) flank from the tooth centreline at each height
+    /// (worn if wear was given) [m].
     pub half_thickness_m: Vec<f64>,
+    /// Distance X_c(y) of the coast flank from the centreline [m]: the unworn X(y) when only
+    /// the loaded flank wears, equal to `half_thickness_m` when both do.
+    pub coast_half_thickness_m: Vec<f64>,
     /// Roll parameter of the healthy flank point at each node (0 in the block below r_b) [-].
     pub roll: Vec<f64>,
     /// Height where the beam is clamped (start of the block or of the involute) [m].
@@ -368,16 +386,20 @@ pub struct ProfileSlices {
 }
 
 impl ProfileSlices {
-    /// The profile with flank `wear`: the half-thickness of each involute node becomes
-    /// X − h(t)/cos ψ (docs/model.md §3.7); heights and rolls stay those of the unworn flank.
-    pub fn worn(&self, wear: &FlankWear) -> ToothProfile {
+    /// The profile with flank `wear`: the loaded flank's distance from the centreline at each
+    /// involute node becomes X − h(t)/cos ψ (docs/model.md §3.7), the coast flank's too when
+    /// `flanks` is [`WornFlanks::Both`]; heights and rolls stay those of the unworn flank.
+    pub fn worn(&self, wear: &FlankWear, flanks: WornFlanks) -> ToothProfile {
         let mut p = self.unworn.clone();
         self.worn_into(wear, &mut p.half_thickness_m);
+        if flanks == WornFlanks::Both {
+            p.coast_half_thickness_m.clone_from(&p.half_thickness_m);
+        }
         p
     }
 
-    /// The worn half-thicknesses written into `half` (resized to the node count), so a wear
-    /// step reuses its buffer.
+    /// The worn flank's distances from the centreline written into `half` (resized to the
+    /// node count), so a wear step reuses its buffer.
     pub fn worn_into(&self, wear: &FlankWear, half: &mut Vec<f64>) {
         half.clear();
         half.extend_from_slice(&self.unworn.half_thickness_m);

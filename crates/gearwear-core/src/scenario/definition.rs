@@ -154,6 +154,21 @@ pub struct WearParams {
     pub max_depth_step: f64,
     /// Largest number of pinion revolutions per adaptive step [-].
     pub max_revolution_step: f64,
+    /// Which flanks the wear removes material from (docs/model.md §3.7).
+    pub flanks: WornFlanks,
+}
+
+/// Which flanks of a tooth wear (docs/model.md §3.7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum WornFlanks {
+    /// The loaded (drive) flank only; the coast flank keeps its involute (the torque does not
+    /// reverse). The tooth section becomes asymmetric (default).
+    #[default]
+    Loaded,
+    /// Both flanks thinned alike (the symmetric section of earlier releases; doubles the
+    /// beam-stiffness loss to first order). For comparison.
+    Both,
 }
 
 /// How the drive end is modelled (docs/model.md §7).
@@ -295,6 +310,7 @@ impl Default for WearParams {
             horizon_revolutions: 3e6,
             max_depth_step: 0.5e-6,
             max_revolution_step: 5e4,
+            flanks: WornFlanks::Loaded,
         }
     }
 }

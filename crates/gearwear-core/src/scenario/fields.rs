@@ -4,7 +4,9 @@
 //! line's `gearwear fields` (the keys `--set` takes) and the URL links all read it, so adding
 //! a parameter is one entry here (plus the struct field and its default).
 
-use super::definition::{BeamModulus, DriveModel, FrictionModel, Scenario, WearPressure};
+use super::definition::{
+    BeamModulus, DriveModel, FrictionModel, Scenario, WearPressure, WornFlanks,
+};
 use crate::error::Problem;
 
 /// The groups of the side panel, in their order.
@@ -587,6 +589,22 @@ pub static FIELDS: &[Field] = &[
             wear.pressure,
             WearPressure,
             [(Max, "max", "p_max"), (Mean, "mean", "mean")]
+        ),
+    ),
+    f(
+        "wear.flanks",
+        WearOperating,
+        "Worn flanks",
+        "",
+        ("", 1.0),
+        Valid::closed(0.0, 1.0),
+        (0.0, 1.0),
+        Linear,
+        "Only the loaded (drive) flank wears while the torque keeps its direction: the tooth section becomes asymmetric (default). 'both' thins both flanks alike, for comparison (about twice the beam-stiffness loss).",
+        choice!(
+            wear.flanks,
+            WornFlanks,
+            [(Loaded, "loaded", "loaded flank"), (Both, "both", "both")]
         ),
     ),
     f(

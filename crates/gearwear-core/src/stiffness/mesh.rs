@@ -13,7 +13,7 @@ use super::foundation::SainsotCoefficients;
 use super::hertz::hertz_stiffness;
 use crate::error::Warning;
 use crate::geometry::{FlankWear, GearGeometry, GearPair, Member, ProfileSlices};
-use crate::scenario::{BeamModulus, MaterialParams, Scenario};
+use crate::scenario::{BeamModulus, MaterialParams, Scenario, WornFlanks};
 
 /// Options of the mesh-stiffness calculation.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,6 +26,8 @@ pub struct TvmsOptions {
     pub beam_modulus: BeamModulus,
     /// Include the Sainsot fillet-foundation compliance (default true).
     pub foundation: bool,
+    /// Which flanks the wear thins (default the loaded flank only).
+    pub flanks: WornFlanks,
 }
 
 impl Default for TvmsOptions {
@@ -35,6 +37,7 @@ impl Default for TvmsOptions {
             slices: 600,
             beam_modulus: BeamModulus::PlaneStress,
             foundation: true,
+            flanks: WornFlanks::Loaded,
         }
     }
 }
@@ -47,6 +50,7 @@ impl TvmsOptions {
             slices: s.numerics.profile_slices as usize,
             beam_modulus: s.material.beam_modulus,
             foundation: true,
+            flanks: s.wear.flanks,
         }
     }
 }
@@ -114,8 +118,13 @@ pub struct ToothModel {
     geometry: GearGeometry,
     which: Member,
     slices: ProfileSlices,
-    /// The worn half-thicknesses of the last [`ToothModel::rewear`] [m].
+    /// Which flanks wear.
+    flanks: WornFlanks,
+    /// The loaded flank's distances from the centreline after the last
+    /// [`ToothModel::rewear`] [m].
     half: Vec<f64>,
+    /// The coast flank's distances [m] (unworn unless both flanks wear).
+    coast: Vec<f64>,
     wear: FlankWear,
     beam: BeamTable,
     sainsot: SainsotCoefficients,
@@ -164,17 +173,24 @@ impl ToothModel {
                 roll: slices.unworn.roll[i],
             });
         }
+        let coast = match opts.flanks {
+            WornFlanks::Loaded => slices.unworn.half_thickness_m.clone(),
+            WornFlanks::Both => half.clone(),
+        };
         Ok(Self {
             geometry: gear.clone(),
             which,
-            beam: BeamTable::with_half_thickness(
+            beam: BeamTable::with_sides(
                 slices.unworn.height_m.clone(),
                 &half,
+                &coast,
                 e_beam,
                 g,
                 width,
             ),
             half,
+            coast,
+            flanks: opts.flanks,
             slices,
             wear: wear.clone(),
             sainsot: SainsotCoefficients::new(gear),
@@ -199,7 +215,10 @@ impl ToothModel {
                 roll,
             });
         }
-        self.beam.rebuild(&half);
+        if self.flanks == WornFlanks::Both {
+            self.coast.clone_from(&half);
+        }
+        self.beam.rebuild(&half, &self.coast);
         self.half = half;
         self.wear.roll.clone_from(&wear.roll);
         self.wear.depth_m.clone_from(&wear.depth_m);
@@ -229,7 +248,11 @@ impl ToothModel {
     #[inline]
     pub fn compliance_at(&self, p: &FlankPoint, depth: f64) -> ToothCompliance {
         let xc = p.x - depth / p.sin_cos.1;
-        let beam = self.beam.compliance_from(p.node, xc, p.y, p.sin_cos);
+        let coast = match self.flanks {
+            WornFlanks::Loaded => p.x,
+            WornFlanks::Both => xc,
+        };
+        let beam = self.beam.compliance_from(p.node, xc, coast, p.y, p.sin_cos);
         let foundation = if self.foundation {
             self.sainsot.compliance(
                 xc,
