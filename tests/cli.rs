@@ -112,8 +112,23 @@ fn wear_json_lists_the_checkpoints() {
         assert!(max > 1e-6 && max < 1e-4, "{side}: {max}");
         assert!(f["max_at"].as_f64().is_some());
     }
-    for kind in ["geometric", "loaded"] {
-        assert!(cps[1]["tvms_summary"][kind]["mean"].as_f64().unwrap() > 0.0);
+    assert!(
+        cps[1]["tvms_summary"]["geometric"]["mean"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+    for kind in ["loaded_tangent", "loaded_effective"] {
+        for key in [
+            "mean",
+            "single_mean",
+            "double_mean",
+            "single_min",
+            "double_max",
+        ] {
+            let k = cps[1]["tvms_summary"][kind][key].as_f64().unwrap();
+            assert!(k > 1e8 && k < 1e9, "{kind}.{key} = {k}");
+        }
     }
     let (code, _, err) = gearwear(&["wear", "--revs", "1e5,many"]);
     assert_eq!(code, 2);

@@ -1046,7 +1046,16 @@ fn wear_json(r: &gearwear_core::wear::WearResult) -> String {
                 "gear": flank_json(&c.gear),
                 "tvms_summary": {
                     "geometric": c.geometric.summary,
-                    "loaded": c.loaded,
+                    "loaded_tangent": c.loaded.tangent,
+                    "loaded_effective": c.loaded.effective,
+                    "force_over_te_mean": c.loaded.force_over_te_mean,
+                    "unloaded_fraction": c.loaded.unloaded_fraction,
+                    "transmission_error": {
+                        "mean_m": c.loaded.mean_transmission_error_m,
+                        "ptp_m": c.loaded.transmission_error_ptp_m,
+                    },
+                    "double_start_shift_rad": c.loaded.double_start_shift_rad,
+                    "double_end_shift_rad": c.loaded.double_end_shift_rad,
                 },
             })
         })
@@ -1095,14 +1104,14 @@ fn wear_table(s: &Scenario, r: &gearwear_core::wear::WearResult) -> String {
     let _ = writeln!(
         t,
         "\n{:>12} {:>14} {:>16} {:>16}",
-        "revolutions", "loaded F/δ mean", "static TE mean µm", "static TE p-p µm"
+        "revolutions", "tangent k mean", "static TE mean µm", "static TE p-p µm"
     );
     for c in &r.checkpoints {
         let _ = writeln!(
             t,
             "{:>12.4e} {:>14.4e} {:>16.3} {:>16.3}",
             c.revolutions,
-            c.loaded.mean,
+            c.loaded.tangent.mean,
             c.loaded.mean_transmission_error_m * 1e6,
             c.loaded.transmission_error_ptp_m * 1e6
         );

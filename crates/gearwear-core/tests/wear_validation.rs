@@ -94,8 +94,11 @@ fn depth_never_decreases_and_the_step_bound_converges() {
         for (a, b) in w[0].gear.depth_m.iter().zip(&w[1].gear.depth_m) {
             assert!(b >= a);
         }
-        // the loaded (quasi-static, with deviations) mean mesh stiffness drops as wear grows
-        assert!(w[1].loaded.mean < w[0].loaded.mean);
+        // the loaded (quasi-static, with deviations) tangent stiffness drops as wear unloads
+        // pairs, and F/δ from the unworn position drops with it
+        assert!(w[1].loaded.tangent.mean <= w[0].loaded.tangent.mean);
+        assert!(w[1].loaded.unloaded_fraction >= w[0].loaded.unloaded_fraction);
+        assert!(w[1].loaded.force_over_te_mean < w[0].loaded.force_over_te_mean);
         // and the worn beams are (slightly) softer
         assert!(w[1].geometric.summary.mean < w[0].geometric.summary.mean);
     }
@@ -241,13 +244,94 @@ fn load_sharing_follows_stiffness_and_deviation() {
     assert_eq!(c.engagement[i].force_n, 0.0);
     assert!(rel(c.engagement[i + n].force_n, 2100.0) < 1e-12);
     assert_eq!(c.loaded_pairs[i], 1);
-    // F/δ is then the single pair's stiffness
-    assert!(
-        rel(
-            c.loaded_stiffness_n_per_m[i],
-            c.engagement[i + n].stiffness_n_per_m
-        ) < 1e-12
-    );
+    // the tangent and the effective stiffness are then the loaded pair's stiffness
+    for k in [
+        c.tangent_stiffness_n_per_m[i],
+        c.effective_stiffness_n_per_m[i],
+    ] {
+        assert!(rel(k, c.engagement[i + n].stiffness_n_per_m) < 1e-12);
+    }
+}
+
+/// What each loaded stiffness measures: without deviations the tangent and the effective
+/// stiffness are the beam TVMS at every position (an identity of F_j = k_j δ); a uniform
+/// deviation on every pair (a uniform wear depth, which changes nothing dynamically) leaves
+/// both unchanged and only shifts the static transmission error, while F/δ from the unworn
+/// position falls — which is why it is not reported as a stiffness.
+#[test]
+fn tangent_and_effective_stiffness_ignore_a_uniform_deviation() {
+    let s = Scenario::default();
+    let pair = GearPair::new(&s.gear);
+    let o = TvmsOptions::from_scenario(&s);
+    let w = pair.face_width;
+    let none = FlankWear::none();
+    let tp = ToothModel::new(
+        &pair.pinion,
+        &none,
+        &s.material,
+        w,
+        &o,
+        gearwear_core::geometry::Member::Pinion,
+    )
+    .unwrap();
+    let tg = ToothModel::new(
+        &pair.gear,
+        &none,
+        &s.material,
+        w,
+        &o,
+        gearwear_core::geometry::Member::Gear,
+    )
+    .unwrap();
+    let op = OperatingPoint {
+        normal_force: 2100.0,
+        pinion_speed: 157.0,
+    };
+    let n = o.points;
+    let healthy = analyse_contact(&pair, &s.material, &tp, &tg, &none, &none, &op, n);
+    let beam =
+        gearwear_core::stiffness::mesh_stiffness(&pair, &s.material, &none, &none, &o).unwrap();
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    for i in 0..n {
+        let k = beam.k_n_per_m[i];
+        assert!(
+            rel(healthy.tangent_stiffness_n_per_m[i], k) < 1e-12,
+            "tangent at {i}"
+        );
+        assert!(
+            rel(healthy.effective_stiffness_n_per_m[i], k) < 1e-12,
+            "effective at {i}"
+        );
+        assert!(
+            rel(healthy.force_over_te_n_per_m[i], k) < 1e-12,
+            "F/δ at {i}"
+        );
+    }
+    // a uniform 10 µm deviation of every contact point of the pinion flank (its tooth model
+    // unworn: only the deviation changes)
+    let uniform = FlankWear::uniform(0.0, pair.pinion.tip_roll(), 10e-6);
+    let shifted = analyse_contact(&pair, &s.material, &tp, &tg, &uniform, &none, &op, n);
+    for i in 0..n {
+        assert!(
+            rel(
+                shifted.tangent_stiffness_n_per_m[i],
+                healthy.tangent_stiffness_n_per_m[i]
+            ) < 1e-12
+        );
+        assert!(
+            rel(
+                shifted.effective_stiffness_n_per_m[i],
+                healthy.effective_stiffness_n_per_m[i]
+            ) < 1e-9
+        );
+        assert!(
+            rel(
+                shifted.transmission_error_m[i] - 10e-6,
+                healthy.transmission_error_m[i]
+            ) < 1e-9
+        );
+        assert!(shifted.force_over_te_n_per_m[i] < 0.5 * healthy.force_over_te_n_per_m[i]);
+    }
 }
 
 #[test]

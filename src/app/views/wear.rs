@@ -3,7 +3,7 @@
 //! loaded). All follow the wear scrubber.
 
 use egui::{Color32, RichText, Ui};
-use egui_plot::{Corner, Legend, Line, LineStyle, Plot, PlotPoints, VLine};
+use egui_plot::{Corner, Legend, Line, LineStyle, Plot, PlotPoints, Span, VLine};
 
 use serde::{Deserialize, Serialize};
 
@@ -16,6 +16,7 @@ use gearwear_core::wear::{FlankDepth, WearCheckpoint};
 const PINION: Color32 = Color32::from_rgb(0x3a, 0x8e, 0xe6);
 const GEAR: Color32 = Color32::from_rgb(0xe6, 0x8a, 0x3a);
 const WORN: Color32 = Color32::from_rgb(0xd0, 0x40, 0x40);
+const LOST: Color32 = Color32::from_rgba_premultiplied(0x60, 0x20, 0x20, 0x40);
 
 /// The wear view at the scrubber's checkpoint; owns its options.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -127,15 +128,17 @@ fn summary(cp: &WearCheckpoint) -> String {
     let shift =
         |s: Option<f64>| s.map_or("–".to_string(), |v| format!("{:+.3}°", v.to_degrees()));
     format!(
-        "N = {} rev: max wear pinion {:.2} µm at r = {:.2} mm, gear {:.2} µm at r = {:.2} mm · k_m mean {:.3e} N/m (beam), loaded F/δ mean {:.3e} N/m · static TE p-p {:.2} µm · load-sharing start/end shift {} / {}",
+        "N = {} rev: max wear pinion {:.2} µm at r = {:.2} mm, gear {:.2} µm at r = {:.2} mm · mean k_m: beam {:.3e}, tangent {:.3e}, effective {:.3e} N/m · static TE p-p {:.2} µm · a pair unloaded at {:.0} % of positions · load-sharing start/end shift {} / {}",
         super::readable(cp.revolutions),
         cp.pinion.max_depth_m * 1e6,
         cp.pinion.max_at_radius_m * 1e3,
         cp.gear.max_depth_m * 1e6,
         cp.gear.max_at_radius_m * 1e3,
         cp.geometric.summary.mean,
-        cp.loaded.mean,
+        cp.loaded.tangent.mean,
+        cp.loaded.effective.mean,
         cp.loaded.transmission_error_ptp_m * 1e6,
+        100.0 * cp.loaded.unloaded_fraction,
         shift(cp.loaded.double_start_shift_rad),
         shift(cp.loaded.double_end_shift_rad),
     )
@@ -310,16 +313,42 @@ fn tvms_plot(ui: &mut Ui, healthy: &WearCheckpoint, cp: &WearCheckpoint, height:
                 .style(LineStyle::dashed_dense())
                 .width(1.5),
             );
+            // where a pair in geometric contact carries no load
+            let c = &cp.contact;
+            let step = t / c.angle_rad.len().max(1) as f64;
+            for period in 0..2 {
+                let mut i = 0;
+                while i < c.loaded_pairs.len() {
+                    if c.loaded_pairs[i] < c.pairs_in_contact[i] {
+                        let start = i;
+                        while i < c.loaded_pairs.len() && c.loaded_pairs[i] < c.pairs_in_contact[i]
+                        {
+                            i += 1;
+                        }
+                        let a = c.angle_rad[start].to_degrees() + period as f64 * t;
+                        p.span(
+                            Span::new("a pair out of contact", a..=a + (i - start) as f64 * step)
+                                .fill(LOST),
+                        );
+                    }
+                    i += 1;
+                }
+            }
             p.line(
                 Line::new(
-                    "worn: loaded F/δ (with deviations)",
-                    PlotPoints::from(series(
-                        &cp.contact.loaded_stiffness_n_per_m,
-                        &cp.contact.angle_rad,
-                    )),
+                    "worn: tangent Σk_j of the loaded pairs",
+                    PlotPoints::from(series(&c.tangent_stiffness_n_per_m, &c.angle_rad)),
                 )
                 .color(WORN)
                 .width(2.0),
+            );
+            p.line(
+                Line::new(
+                    "worn: effective F/(δ − min e_j)",
+                    PlotPoints::from(series(&c.effective_stiffness_n_per_m, &c.angle_rad)),
+                )
+                .color(GEAR)
+                .width(1.5),
             );
         });
 }

@@ -93,8 +93,15 @@ pub struct ContactAnalysis {
     pub angle_rad: Vec<f64>,
     /// Static transmission error (mesh deflection along the line of action) δ(θ_i) [m].
     pub transmission_error_m: Vec<f64>,
-    /// Loaded mesh stiffness F/δ [N/m].
-    pub loaded_stiffness_n_per_m: Vec<f64>,
+    /// Tangent (incremental) loaded stiffness dF/dδ = Σ k_j over the pairs carrying load at
+    /// θ_i [N/m]: what the dynamic model linearises about (docs/model.md §3.7, §4).
+    pub tangent_stiffness_n_per_m: Vec<f64>,
+    /// Effective (secant) stiffness F / (δ − min_j e_j), the load over the elastic approach
+    /// measured from first contact of the pairs in contact at θ_i [N/m].
+    pub effective_stiffness_n_per_m: Vec<f64>,
+    /// F/δ with δ measured from the unworn kinematic position [N/m]. Not a stiffness: a
+    /// uniform wear depth lowers it as much as real wear (kept for comparison only).
+    pub force_over_te_n_per_m: Vec<f64>,
     /// Pairs carrying load at θ_i [-].
     pub loaded_pairs: Vec<u8>,
     /// Pairs geometrically in contact at θ_i (with or without load) [-].
@@ -241,7 +248,9 @@ impl ContactPlan {
             engagement: Vec::new(),
             angle_rad: Vec::new(),
             transmission_error_m: Vec::new(),
-            loaded_stiffness_n_per_m: Vec::new(),
+            tangent_stiffness_n_per_m: Vec::new(),
+            effective_stiffness_n_per_m: Vec::new(),
+            force_over_te_n_per_m: Vec::new(),
             loaded_pairs: Vec::new(),
             pairs_in_contact: Vec::new(),
             points: self.n,
@@ -283,7 +292,9 @@ impl ContactPlan {
         let eng = &mut out.engagement;
         for v in [
             &mut out.transmission_error_m,
-            &mut out.loaded_stiffness_n_per_m,
+            &mut out.tangent_stiffness_n_per_m,
+            &mut out.effective_stiffness_n_per_m,
+            &mut out.force_over_te_n_per_m,
         ] {
             v.clear();
             v.resize(n, 0.0);
@@ -300,9 +311,11 @@ impl ContactPlan {
                 buf.push((eng[j].stiffness_n_per_m, eng[j].deviation_m));
                 j += n;
             }
+            let first_contact = buf.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
             let delta = solve_load_sharing(&mut buf, self.normal_force);
             out.transmission_error_m[i] = delta;
-            out.loaded_stiffness_n_per_m[i] = self.normal_force / delta;
+            out.force_over_te_n_per_m[i] = self.normal_force / delta;
+            out.effective_stiffness_n_per_m[i] = self.normal_force / (delta - first_contact);
             let mut j = i;
             while j < j_len {
                 out.pairs_in_contact[i] += 1;
@@ -310,6 +323,7 @@ impl ContactPlan {
                 c.force_n = (c.stiffness_n_per_m * (delta - c.deviation_m)).max(0.0);
                 if c.force_n > 0.0 {
                     out.loaded_pairs[i] += 1;
+                    out.tangent_stiffness_n_per_m[i] += c.stiffness_n_per_m;
                 }
                 let r_eq =
                     c.radius_pinion_m * c.radius_gear_m / (c.radius_pinion_m + c.radius_gear_m);

@@ -132,20 +132,67 @@ impl FlankDepth {
     }
 }
 
-/// Summary of the loaded (quasi-static, with deviations) mesh stiffness F/δ [N/m], and where
-/// the double-contact zone starts and ends compared with the unworn geometry.
+/// Summary of a stiffness over one mesh period, with the zones of the unworn pair (where one
+/// or two pairs are in geometric contact) [N/m].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ZoneSummary {
+    /// Mean over the period [N/m].
+    pub mean: f64,
+    /// Mean over the single-contact zone [N/m].
+    pub single_mean: f64,
+    /// Mean over the double-contact zone [N/m].
+    pub double_mean: f64,
+    /// Minimum over the single-contact zone [N/m].
+    pub single_min: f64,
+    /// Maximum over the double-contact zone [N/m].
+    pub double_max: f64,
+}
+
+impl ZoneSummary {
+    /// The summary of `k` with `pairs` the pairs in geometric contact per position.
+    pub fn new(k: &[f64], pairs: &[u8]) -> Self {
+        let (mut s1, mut n1, mut s2, mut n2) = (0.0, 0usize, 0.0, 0usize);
+        let (mut min1, mut max2) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (&v, &m) in k.iter().zip(pairs) {
+            if m <= 1 {
+                s1 += v;
+                n1 += 1;
+                min1 = min1.min(v);
+            } else {
+                s2 += v;
+                n2 += 1;
+                max2 = max2.max(v);
+            }
+        }
+        let mean = |s: f64, n: usize| if n > 0 { s / n as f64 } else { 0.0 };
+        Self {
+            mean: mean(k.iter().sum(), k.len()),
+            single_mean: mean(s1, n1),
+            double_mean: mean(s2, n2),
+            single_min: if min1.is_finite() { min1 } else { 0.0 },
+            double_max: if max2.is_finite() { max2 } else { 0.0 },
+        }
+    }
+}
+
+/// The loaded quasi-static state of a checkpoint (docs/model.md §3.7, §4): the tangent and
+/// effective stiffness, the static transmission error, and the shifts of the load-sharing
+/// zone.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct LoadedSummary {
-    /// Mean of F/δ over the period [N/m].
-    pub mean: f64,
-    /// Minimum of F/δ where one pair carries the load [N/m].
-    pub single_min: f64,
-    /// Maximum of F/δ where two or more pairs carry the load [N/m].
-    pub double_max: f64,
+    /// Tangent loaded stiffness Σ k_j over the loaded pairs (what the dynamics see).
+    pub tangent: ZoneSummary,
+    /// Effective stiffness F / (δ − min e_j).
+    pub effective: ZoneSummary,
+    /// Mean of F/δ with δ from the unworn position: not a stiffness (a uniform wear depth
+    /// lowers it as much as real wear); for comparison only [N/m].
+    pub force_over_te_mean: f64,
     /// Mean static transmission error [m].
     pub mean_transmission_error_m: f64,
     /// Peak-to-peak static transmission error [m].
     pub transmission_error_ptp_m: f64,
+    /// Share of the mesh positions where a pair in geometric contact carries no load [-].
+    pub unloaded_fraction: f64,
     /// Shift of the start of load sharing against the start of geometric double contact
     /// (θ = 0) [rad]; `None` when no position has two loaded pairs.
     pub double_start_shift_rad: Option<f64>,
@@ -156,35 +203,25 @@ pub struct LoadedSummary {
 
 impl LoadedSummary {
     fn new(c: &ContactAnalysis) -> Self {
-        let k = &c.loaded_stiffness_n_per_m;
-        let n = k.len();
+        let n = c.transmission_error_m.len().max(1);
+        let te = &c.transmission_error_m;
         let mut s = Self {
-            mean: k.iter().sum::<f64>() / n as f64,
-            single_min: f64::INFINITY,
-            double_max: 0.0,
-            mean_transmission_error_m: c.transmission_error_m.iter().sum::<f64>() / n as f64,
-            transmission_error_ptp_m: c
-                .transmission_error_m
+            tangent: ZoneSummary::new(&c.tangent_stiffness_n_per_m, &c.pairs_in_contact),
+            effective: ZoneSummary::new(&c.effective_stiffness_n_per_m, &c.pairs_in_contact),
+            force_over_te_mean: c.force_over_te_n_per_m.iter().sum::<f64>() / n as f64,
+            mean_transmission_error_m: te.iter().sum::<f64>() / n as f64,
+            transmission_error_ptp_m: te.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - te.iter().copied().fold(f64::INFINITY, f64::min),
+            unloaded_fraction: c
+                .loaded_pairs
                 .iter()
-                .copied()
-                .fold(f64::NEG_INFINITY, f64::max)
-                - c.transmission_error_m
-                    .iter()
-                    .copied()
-                    .fold(f64::INFINITY, f64::min),
+                .zip(&c.pairs_in_contact)
+                .filter(|(l, g)| l < g)
+                .count() as f64
+                / n as f64,
             double_start_shift_rad: None,
             double_end_shift_rad: None,
         };
-        for (&v, &m) in k.iter().zip(&c.loaded_pairs) {
-            if m == 1 {
-                s.single_min = s.single_min.min(v);
-            } else if m >= 2 {
-                s.double_max = s.double_max.max(v);
-            }
-        }
-        if !s.single_min.is_finite() {
-            s.single_min = 0.0;
-        }
         if let Some(i0) = c.loaded_pairs.iter().position(|&m| m >= 2) {
             s.double_start_shift_rad = Some(c.angle_rad[i0]);
             let geometric_end = c.pairs_in_contact.iter().position(|&m| m < 2);
@@ -214,7 +251,7 @@ pub struct WearCheckpoint {
     pub geometric: MeshStiffness,
     /// Quasi-static contact with the deviations (load sharing, pressure, F/δ).
     pub contact: ContactAnalysis,
-    /// Summary of the loaded stiffness.
+    /// The loaded quasi-static state: tangent and effective stiffness, static TE.
     pub loaded: LoadedSummary,
 }
 
