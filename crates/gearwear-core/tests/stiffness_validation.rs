@@ -105,11 +105,13 @@ fn sliced_form_matches_closed_forms_on_both_root_branches() {
     }
 }
 
-/// The values printed in docs/model.md §3.2 for α1 = 0.30 rad on the 19-tooth m 3.2 tooth
-/// (1/k_b = 3.1504e-10, 1/k_s = 6.9647e-10, 1/k_a = 2.1360e-11 m/N, five digits): agreement
-/// to 1e-4 relative.
+/// Regression values for α1 = 0.30 rad on the 19-tooth m 3.2 tooth (1/k_b = 3.1504e-10,
+/// 1/k_s = 6.9647e-10, 1/k_a = 2.1360e-11 m/N, five digits), computed for the project's physics
+/// notes from the closed forms of Tian / Chen & Shao with an independent implementation — not
+/// a published value (the independent references are the closed-form comparison above, the
+/// ISO/TR 6336-30 example and ROSS's doctest value below): agreement to 1e-4 relative.
 #[test]
-fn published_compliances_of_the_19_tooth_tooth() {
+fn physics_reference_compliances_of_the_19_tooth_tooth() {
     let mat = MaterialParams::default();
     let p = GearParams::default();
     let pair = GearPair::new(&p);
@@ -273,4 +275,41 @@ fn default_pair_against_iso_reference() {
     .unwrap();
     let f = rigid.summary.mean / r.mesh.summary.mean;
     assert!(f > 1.5 && f < 2.5, "no-foundation / with = {f}");
+}
+
+/// An external anchor: the doctest of ROSS 2.3.0 (`ross/gear_element.py`) gives a maximum mesh
+/// stiffness of 4.2979·10⁸ N/m for its 62/62 pair (module 2 mm, 20° pressure angle, face width
+/// 20 mm, bore radius 17.5 mm, E 2.11·10¹¹ Pa, ν 0.3). ROSS takes the fillet half-angle θ_f of
+/// the Sainsot term with the gear addendum instead of the cutter addendum and drops the
+/// −X_c tan α_m term of its lever arm (docs/model.md §3.5); on the default pair those choices
+/// make ROSS's k_m 2.2–3.6 % higher (the peer comparison in the README), so agreement is asked
+/// within 5 %, ROSS above.
+#[test]
+fn ross_doctest_pair_maximum_mesh_stiffness() {
+    let mut s = gearwear_core::Scenario::default();
+    s.gear.teeth_pinion = 62;
+    s.gear.teeth_gear = 62;
+    s.gear.module = 2e-3;
+    s.gear.pressure_angle_deg = 20.0;
+    s.gear.face_width = 0.02;
+    s.gear.bore_radius_pinion = 17.5e-3;
+    s.gear.bore_radius_gear = 17.5e-3;
+    s.material.youngs_modulus = 2.11e11;
+    s.material.poisson_ratio = 0.3;
+    let r = gearwear_core::stiffness_report(&s).unwrap();
+    let max = r
+        .mesh
+        .k_n_per_m
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    let ross = 4.2979e8;
+    eprintln!(
+        "62/62: gearwear k_m max {max:.5e} N/m, ROSS {ross:.5e} (ratio {:.4})",
+        ross / max
+    );
+    assert!(
+        rel(max, ross) < 0.05,
+        "gearwear {max:e} against ROSS {ross:e}"
+    );
 }

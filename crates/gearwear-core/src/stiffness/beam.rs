@@ -39,6 +39,9 @@ pub struct BeamTable {
     cum: Vec<[f64; CHANNELS]>,
     /// Integrands at the nodes.
     node: Vec<[f64; CHANNELS]>,
+    /// Channels in use: 7 on an asymmetric section, 4 on a symmetric one (the x̄ moments are
+    /// then zero and not accumulated).
+    channels: usize,
     e_beam: f64,
     shear_modulus: f64,
     width: f64,
@@ -77,6 +80,7 @@ impl BeamTable {
             y,
             cum: Vec::new(),
             node: Vec::new(),
+            channels: CHANNELS,
             e_beam,
             shear_modulus,
             width,
@@ -96,6 +100,8 @@ impl BeamTable {
             "one flank distance per height"
         );
         let (y, y_ref, w) = (&self.y, self.y_ref, self.width);
+        self.channels = if drive == coast { 4 } else { CHANNELS };
+        let kn = self.channels;
         self.node.clear();
         self.node
             .extend((0..n).map(|i| integrands(y[i] - y_ref, drive[i], coast[i], w)));
@@ -106,7 +112,7 @@ impl BeamTable {
             let (prev, cur) = (node[i - 1], node[i]);
             let dy = y[i] - y[i - 1];
             let mut c = self.cum[i - 1];
-            for k in 0..CHANNELS {
+            for k in 0..kn {
                 c[k] += 0.5 * dy * (prev[k] + cur[k]);
             }
             self.cum[i] = c;
@@ -152,7 +158,7 @@ impl BeamTable {
         let fi = self.node[i];
         let fc = integrands(yp, xd, xc, self.width);
         let mut m = self.cum[i];
-        for k in 0..CHANNELS {
+        for k in 0..self.channels {
             m[k] += 0.5 * dy * (fi[k] + fc[k]);
         }
         // lever arm (Y_c − y) cos α1 − (X_p − x̄) sin α1 = B − y′ cos α1 + x̄ sin α1
