@@ -282,8 +282,8 @@ fn default_pair_against_iso_reference() {
 /// 20 mm, bore radius 17.5 mm, E 2.11·10¹¹ Pa, ν 0.3). ROSS takes the fillet half-angle θ_f of
 /// the Sainsot term with the gear addendum instead of the cutter addendum and drops the
 /// −X_c tan α_m term of its lever arm (docs/model.md §3.5); on the default pair those choices
-/// make ROSS's k_m 2.2–3.6 % higher (the peer comparison in the README), so agreement is asked
-/// within 5 %, ROSS above.
+/// put ROSS's k_m 2.2–3.6 % above gearwear's (the peer comparison in the README). Here
+/// gearwear gives 4.458·10⁸ N/m, 3.7 % above ROSS: agreement is asked within 5 %, either way.
 #[test]
 fn ross_doctest_pair_maximum_mesh_stiffness() {
     let mut s = gearwear_core::Scenario::default();
