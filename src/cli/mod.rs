@@ -919,6 +919,16 @@ fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
     }
 }
 
+/// Mean of `v` (0 for none).
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+/// Root mean square of `v` about zero (0 for none).
+fn rms_about_zero(v: &[f64]) -> f64 {
+    (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
+}
+
 fn simulate_json(r: &gearwear_core::SimulationReport) -> String {
     let cps: Vec<_> = r
         .states
@@ -929,6 +939,9 @@ fn simulate_json(r: &gearwear_core::SimulationReport) -> String {
                 "harmonics": { "gear_y": st.harmonics_gear_y, "pinion_y": st.harmonics_pinion_y, "unit": "m/s²" },
                 "rms": { "gear_y": st.rms_gear_y, "pinion_y": st.rms_pinion_y },
                 "contact_loss_fraction": st.signals.contact_loss_fraction,
+                "mesh_stiffness_mean_n_per_m": mean(&st.signals.k_mesh_n_per_m),
+                "friction_coefficient_mean": mean(&st.signals.mu),
+                "friction_force_rms_n": rms_about_zero(&st.signals.friction_force_n),
                 "sample_rate_hz": st.signals.sample_rate_hz,
                 "warnings": st.signals.warnings.iter().map(|w| w.message.clone()).collect::<Vec<_>>(),
             })

@@ -454,3 +454,30 @@ fn time_step_convergence_through_the_stiffness_jumps() {
     // step that is more than an order of magnitude more
     assert!(e1 < 0.05 * e_nosplit, "split {e1} vs not split {e_nosplit}");
 }
+
+/// The dynamic contact outputs: k_m(t) sums the pairs that carry load at that instant, and a
+/// pair counts as having lost contact only when it carries load in the quasi-static state at
+/// that position but none dynamically. Unworn at the default load nothing separates and k_m(t)
+/// averages to the beam TVMS (the record samples the mesh cycle almost uniformly); worn, the
+/// samples with a lost pair pull the mean below the unworn one.
+#[test]
+fn dynamic_mesh_stiffness_counts_the_loaded_pairs() {
+    let s = Scenario::default();
+    let r = gearwear_core::simulate_sweep(&s, &[0.0, 3e6], Some(0.2), None).unwrap();
+    let healthy = &r.states[0].signals;
+    let tvms = r.wear.checkpoints[0].geometric.summary.mean;
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    assert_eq!(healthy.contact_loss_fraction, 0.0);
+    let km0 = mean(&healthy.k_mesh_n_per_m);
+    assert!((km0 / tvms - 1.0).abs() < 0.01, "{km0:e} against {tvms:e}");
+    let worn = &r.states[1].signals;
+    for (k, f) in worn.k_mesh_n_per_m.iter().zip(&worn.pair_force_n) {
+        // no load, no stiffness
+        if f.iter().all(|&x| x <= 0.0) {
+            assert_eq!(*k, 0.0);
+        }
+    }
+    if worn.contact_loss_fraction > 0.0 {
+        assert!(mean(&worn.k_mesh_n_per_m) < km0);
+    }
+}

@@ -304,13 +304,19 @@ impl DynamicsRun {
                 r.k_mesh_n_per_m.push(mv.k_mesh);
                 r.speed_pinion.push(s[vel(PINION)]);
                 r.speed_gear.push(s[vel(GEAR)]);
-                let in_contact = if p.tables.constant_mesh_stiffness.is_some() {
-                    1
+                // contact lost: a pair that carries load in the quasi-static state at this
+                // position carries none at this instant
+                let lost_now = if p.tables.constant_mesh_stiffness.is_some() {
+                    mv.pair_force[0] <= 0.0
                 } else {
-                    own.pairs
+                    let last = pk.static_loaded.len().saturating_sub(1);
+                    (0..own.pairs).any(|k| {
+                        let theta = s[PINION] - own.origin + k as f64 * pk.period;
+                        let x = (theta * pk.inv_dtheta).round().max(0.0) as usize;
+                        pk.static_loaded[x.min(last)] && mv.pair_force[k] <= 0.0
+                    })
                 };
-                let loaded = mv.pair_force.iter().filter(|&&f| f > 0.0).count();
-                if loaded < in_contact {
+                if lost_now {
                     lost += 1;
                 }
                 power.input_w += mv.motor_torque * s[vel(MOTOR)];

@@ -30,7 +30,7 @@ pub struct DynamicsResult {
     pub friction_force_n: Vec<f64>,
     /// Load-weighted friction coefficient μ(t) [-].
     pub mu: Vec<f64>,
-    /// Mesh stiffness k_m(t) [N/m].
+    /// Mesh stiffness k_m(t): Σ k_j over the pairs carrying load at that instant [N/m].
     pub k_mesh_n_per_m: Vec<f64>,
     /// Pinion speed [rad/s].
     pub speed_pinion: Vec<f64>,
@@ -38,7 +38,9 @@ pub struct DynamicsResult {
     pub speed_gear: Vec<f64>,
     /// Mean powers over the kept record.
     pub power: PowerBalance,
-    /// Fraction of samples with fewer loaded pairs than pairs in geometric contact [-].
+    /// Fraction of samples where a pair that carries load in the quasi-static state at that
+    /// position carries none (dynamic loss of contact; a pair that wear keeps apart also
+    /// statically is not counted) [-].
     pub contact_loss_fraction: f64,
     /// Integration steps taken [-].
     pub steps: usize,

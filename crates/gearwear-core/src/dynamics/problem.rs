@@ -227,6 +227,9 @@ impl DynamicsProblem {
             inv_mass: self.mass.map(|m| 1.0 / m),
             load_torque: self.load_torque(),
             damping_per_stiffness: self.mesh_damping / t.mean_stiffness,
+            static_loaded: (0..t.stiffness.len())
+                .map(|i| t.static_force.get(i).is_none_or(|&f| f > 0.0))
+                .collect(),
             events: if t.constant_mesh_stiffness.is_some() {
                 Vec::new()
             } else {
@@ -283,7 +286,7 @@ impl DynamicsProblem {
             if delta > 0.0 {
                 sum_f = (k * delta + self.mesh_damping * ddelta).max(0.0);
             }
-            km = k;
+            km = if sum_f > 0.0 { k } else { 0.0 };
             m.pair_force[0] = sum_f;
             k_pair = 1;
         } else {
@@ -310,7 +313,10 @@ impl DynamicsProblem {
                     mom_g += f * (a[4] + w * (b[4] - a[4]));
                 }
                 if full {
-                    km += k;
+                    // k_m(t) over the pairs that carry load at this instant
+                    if f > 0.0 {
+                        km += k;
+                    }
                     mu_f += f * (a[5] + w * (b[5] - a[5]));
                     m.pair_force[k_pair] = f;
                 }

@@ -42,6 +42,9 @@ pub struct MeshTables {
     pub arm_pinion: Vec<f64>,
     /// Friction moment arm on the gear R2 = r_b2 t2 [m].
     pub arm_gear: Vec<f64>,
+    /// The pair's load in the quasi-static state F_j [N]: a pair that carries load there but
+    /// none dynamically has lost contact.
+    pub static_force: Vec<f64>,
     /// Mean mesh stiffness k̄_m [N/m].
     pub mean_stiffness: f64,
     /// Comparison mode: a constant mesh stiffness [N/m], no deviations, no friction.
@@ -91,6 +94,7 @@ impl MeshTables {
                 .collect(),
             arm_pinion: eng.iter().map(|c| c.radius_pinion_m).collect(),
             arm_gear: eng.iter().map(|c| c.radius_gear_m).collect(),
+            static_force: eng.iter().map(|c| c.force_n).collect(),
             mean_stiffness: mesh.summary.mean,
             constant_mesh_stiffness: None,
         }
@@ -150,6 +154,8 @@ pub struct PackedTables {
     pub(super) inv_mass: [f64; 2],
     pub(super) load_torque: f64,
     pub(super) damping_per_stiffness: f64,
+    /// Per node: the pair carries load in the quasi-static state.
+    pub(super) static_loaded: Vec<bool>,
     /// Mesh phases θ_p mod T [rad] in (0, T] where a pair enters (T) or leaves (ε T mod T)
     /// contact: the jumps of the mesh stiffness, where the integrator splits its step.
     pub(super) events: Vec<f64>,
