@@ -481,3 +481,40 @@ fn dynamic_mesh_stiffness_counts_the_loaded_pairs() {
         assert!(mean(&worn.k_mesh_n_per_m) < km0);
     }
 }
+
+/// The friction table over position × load: at each pair's quasi-static load it gives the
+/// quasi-static μ (to the interpolation error of a 9-level grid in √F), and it gives a pair
+/// that carries no load statically (a worn pair kept apart) the μ of the load it carries
+/// dynamically instead of 0.
+#[test]
+fn friction_table_follows_the_instantaneous_load() {
+    let s = Scenario::default();
+    let r = gearwear_core::wear_run(&s, &[0.0, 3e6]).unwrap();
+    for cp in &r.checkpoints {
+        let t = gearwear_core::dynamics::MeshTables::new(
+            &s,
+            &cp.geometric,
+            &cp.contact,
+            gearwear_core::dynamics::DynamicsProblem::friction_mode(&s),
+        );
+        let nl = t.load_levels;
+        assert_eq!(t.mu_by_load.len(), t.stiffness.len() * nl);
+        for (j, c) in cp.contact.engagement.iter().enumerate() {
+            let row = &t.mu_by_load[j * nl..(j + 1) * nl];
+            if c.force_n > 0.0 {
+                let u = (c.force_n / t.force_top).sqrt() * (nl - 1) as f64;
+                let l = (u as usize).min(nl - 2);
+                let w = u - l as f64;
+                let mu = row[l] + w * (row[l + 1] - row[l]);
+                assert!(
+                    (mu / t.mu[j] - 1.0).abs() < 0.03,
+                    "node {j}: {mu} vs {}",
+                    t.mu[j]
+                );
+            } else {
+                assert_eq!(t.mu[j], 0.0);
+                assert!(row[nl / 2] > 0.0, "node {j}: a loaded level has μ > 0");
+            }
+        }
+    }
+}

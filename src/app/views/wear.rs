@@ -242,7 +242,7 @@ fn outline_plot(
         .legend(Legend::default().position(Corner::LeftTop))
         .width(ui.available_width())
         .x_axis_label(format!(
-            "pinion tooth | gear tooth [mm]; loaded flank on the right; wear drawn × {factor:.0}"
+            "pinion | gear tooth [mm] · loaded flank right · wear × {factor:.0}"
         ))
         .y_axis_label("height above root circle [mm]")
         .label_formatter(|h| super::hover(h, "x", "mm", "y", 1.0, "mm"))

@@ -206,14 +206,14 @@ impl DynamicsProblem {
         let t = &self.tables;
         let nodes = (0..t.stiffness.len())
             .map(|i| {
-                let ml = t.mu[i] * t.lambda[i];
+                let l = t.lambda[i];
                 [
                     t.stiffness[i],
                     t.deviation[i],
-                    ml,
-                    ml * t.arm_pinion[i],
-                    ml * t.arm_gear[i],
-                    t.mu[i],
+                    l,
+                    l * t.arm_pinion[i],
+                    l * t.arm_gear[i],
+                    0.0,
                 ]
             })
             .collect();
@@ -227,6 +227,17 @@ impl DynamicsProblem {
             inv_mass: self.mass.map(|m| 1.0 / m),
             load_torque: self.load_torque(),
             damping_per_stiffness: self.mesh_damping / t.mean_stiffness,
+            mu_by_load: if t.mu_by_load.len() == t.stiffness.len() * t.load_levels {
+                t.mu_by_load.clone()
+            } else {
+                // tables without a load grid (e.g. written by hand): μ of each node at every level
+                t.mu.iter()
+                    .flat_map(|&m| std::iter::repeat_n(m, t.load_levels.max(2)))
+                    .collect()
+            },
+            load_levels: t.load_levels.max(2),
+            level_per_sqrt_force: (t.load_levels.max(2) - 1) as f64
+                / t.force_top.max(f64::MIN_POSITIVE).sqrt(),
             static_loaded: (0..t.stiffness.len())
                 .map(|i| t.static_force.get(i).is_none_or(|&f| f > 0.0))
                 .collect(),
@@ -307,17 +318,31 @@ impl DynamicsProblem {
                     0.0
                 };
                 if f > 0.0 {
+                    // μ at this node pair and the instantaneous load (bilinear in the node
+                    // and in √f, i.e. in the Hertz pressure)
+                    let nl = pk.load_levels;
+                    let u = (f.sqrt() * pk.level_per_sqrt_force).min((nl - 1) as f64);
+                    let l = (u as usize).min(nl - 2);
+                    let wl = u - l as f64;
+                    let (ra, rb) = (
+                        &pk.mu_by_load[i * nl + l..],
+                        &pk.mu_by_load[(i + 1) * nl + l..],
+                    );
+                    let ma = ra[0] + wl * (ra[1] - ra[0]);
+                    let mb = rb[0] + wl * (rb[1] - rb[0]);
+                    let mu = ma + w * (mb - ma);
+                    let fm = f * mu;
                     sum_f += f;
-                    sum_ff += f * (a[2] + w * (b[2] - a[2]));
-                    mom_p -= f * (a[3] + w * (b[3] - a[3]));
-                    mom_g += f * (a[4] + w * (b[4] - a[4]));
+                    sum_ff += fm * (a[2] + w * (b[2] - a[2]));
+                    mom_p -= fm * (a[3] + w * (b[3] - a[3]));
+                    mom_g += fm * (a[4] + w * (b[4] - a[4]));
+                    if full {
+                        // k_m(t) over the pairs that carry load at this instant
+                        km += k;
+                        mu_f += fm;
+                    }
                 }
                 if full {
-                    // k_m(t) over the pairs that carry load at this instant
-                    if f > 0.0 {
-                        km += k;
-                    }
-                    mu_f += f * (a[5] + w * (b[5] - a[5]));
                     m.pair_force[k_pair] = f;
                 }
                 k_pair += 1;

@@ -10,6 +10,12 @@ use crate::stiffness::MeshStiffness;
 /// Most pairs in contact at once that the model tracks (ε < 4).
 pub const MAX_PAIRS: usize = 4;
 
+/// Load levels of the friction table per node [-].
+pub const LOAD_LEVELS: usize = 9;
+
+/// Top of the friction table's load grid as a multiple of the total normal load [-].
+pub const LOAD_TOP: f64 = 3.0;
+
 /// Friction used in the dynamic model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FrictionMode {
@@ -34,8 +40,17 @@ pub struct MeshTables {
     pub stiffness: Vec<f64>,
     /// Profile deviation e_j [m].
     pub deviation: Vec<f64>,
-    /// Friction coefficient μ_j [-].
+    /// Friction coefficient μ_j at the quasi-static load of the pair [-] (for reports; the
+    /// time loop reads `mu_by_load`).
     pub mu: Vec<f64>,
+    /// Friction coefficient per node and load level, node-major: μ at node j and pair force
+    /// F_l = F_top (l / (L − 1))², l = 0..L (a uniform grid in √F, i.e. in the Hertz pressure)
+    /// [-]. The dynamics interpolate it bilinearly at the instantaneous pair force.
+    pub mu_by_load: Vec<f64>,
+    /// Load levels L per node [-].
+    pub load_levels: usize,
+    /// Top of the load grid F_top [N] (forces above it take the top level).
+    pub force_top: f64,
     /// Sliding direction λ_j = sign(U_p − U_g) [-].
     pub lambda: Vec<f64>,
     /// Friction moment arm on the pinion R1 = r_b1 t1 [m].
@@ -61,26 +76,37 @@ impl MeshTables {
         friction: FrictionMode,
     ) -> Self {
         let eng = &contact.engagement;
-        let mu = eng
-            .iter()
-            .map(|c| match friction {
-                FrictionMode::Off => 0.0,
-                FrictionMode::Constant(m) => m,
-                FrictionMode::Xu2007 => xu2007(
-                    &FrictionInput {
-                        slide_to_roll: c.slide_to_roll,
-                        hertz_pressure_pa: c.p_max_pa,
-                        entraining_speed: c.entraining_speed,
-                        viscosity_pa_s: s.lubricant.viscosity,
-                        radius_m: c.radius_pinion_m * c.radius_gear_m
-                            / (c.radius_pinion_m + c.radius_gear_m),
-                        roughness_m: s.lubricant.roughness_rms,
-                    },
-                    (s.lubricant.slide_to_roll_clamp > 0.0)
-                        .then_some(s.lubricant.slide_to_roll_clamp),
-                ),
-            })
-            .collect();
+        let width = s.gear.face_width;
+        let e_star =
+            crate::contact::effective_modulus(s.material.youngs_modulus, s.material.poisson_ratio);
+        let mu_at = |c: &crate::contact::PairContact, p_max: f64| match friction {
+            FrictionMode::Off => 0.0,
+            FrictionMode::Constant(m) => m,
+            FrictionMode::Xu2007 => xu2007(
+                &FrictionInput {
+                    slide_to_roll: c.slide_to_roll,
+                    hertz_pressure_pa: p_max,
+                    entraining_speed: c.entraining_speed,
+                    viscosity_pa_s: s.lubricant.viscosity,
+                    radius_m: c.radius_pinion_m * c.radius_gear_m
+                        / (c.radius_pinion_m + c.radius_gear_m),
+                    roughness_m: s.lubricant.roughness_rms,
+                },
+                (s.lubricant.slide_to_roll_clamp > 0.0).then_some(s.lubricant.slide_to_roll_clamp),
+            ),
+        };
+        let mu = eng.iter().map(|c| mu_at(c, c.p_max_pa)).collect();
+        let force_top = LOAD_TOP * contact.normal_force.max(f64::MIN_POSITIVE);
+        let mut mu_by_load = Vec::with_capacity(eng.len() * LOAD_LEVELS);
+        for c in eng {
+            let r_eq = c.radius_pinion_m * c.radius_gear_m / (c.radius_pinion_m + c.radius_gear_m);
+            for l in 0..LOAD_LEVELS {
+                let u = l as f64 / (LOAD_LEVELS - 1) as f64;
+                let (_, p) =
+                    crate::contact::hertz_line_contact(force_top * u * u, r_eq, width, e_star);
+                mu_by_load.push(mu_at(c, p));
+            }
+        }
         Self {
             dtheta: mesh.period_rad / mesh.k_n_per_m.len() as f64,
             period: mesh.period_rad,
@@ -88,6 +114,9 @@ impl MeshTables {
             stiffness: mesh.engagement.k_n_per_m.clone(),
             deviation: eng.iter().map(|c| c.deviation_m).collect(),
             mu,
+            mu_by_load,
+            load_levels: LOAD_LEVELS,
+            force_top,
             lambda: eng
                 .iter()
                 .map(|c| (c.rolling_speed_pinion - c.rolling_speed_gear).signum())
@@ -140,8 +169,9 @@ impl MeshTables {
     }
 }
 
-/// Per-pair tables packed for the time loop (rows [k, e, μλ, μλR1, μλR2, μ] per grid node,
-/// in N/m, m, -, m, m, -; node j at engagement angle j/inv_dtheta [rad]). Serialisable so
+/// Per-pair tables packed for the time loop (rows [k, e, λ, λR1, λR2, 0] per grid node, in
+/// N/m, m, -, m, m; node j at engagement angle j/inv_dtheta [rad]; the friction coefficient
+/// per node and load level in `mu_by_load`). Serialisable so
 /// another integrator can be given exactly the same system (`gearwear integrate --problem`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PackedTables {
@@ -156,6 +186,12 @@ pub struct PackedTables {
     pub(super) damping_per_stiffness: f64,
     /// Per node: the pair carries load in the quasi-static state.
     pub(super) static_loaded: Vec<bool>,
+    /// μ per node and load level, node-major ([`MeshTables::mu_by_load`]) [-].
+    pub(super) mu_by_load: Vec<f64>,
+    /// Load levels per node [-].
+    pub(super) load_levels: usize,
+    /// (L − 1)/√F_top: the load level of a pair force f is √f times this [N^-1/2].
+    pub(super) level_per_sqrt_force: f64,
     /// Mesh phases θ_p mod T [rad] in (0, T] where a pair enters (T) or leaves (ε T mod T)
     /// contact: the jumps of the mesh stiffness, where the integrator splits its step.
     pub(super) events: Vec<f64>,
