@@ -41,10 +41,10 @@
 //! band does not fold onto the mesh harmonics; the other outputs (angles, speeds, δ, forces, μ,
 //! k_m) are point samples.
 //!
-//! **Friction table**: μ_j is evaluated from the Xu 2007 regression at the quasi-static Hertz
-//! pressure of the pair at each engagement point (not at the instantaneous dynamic load), which
-//! keeps transcendental functions out of the time loop; with the dynamic load within a few
-//! percent of the static one, μ (≈ linear in P_h) changes by the same few percent.
+//! **Friction table**: μ is tabulated from the Xu 2007 regression over the engagement × 9 load
+//! levels (uniform in √F, i.e. in the Hertz pressure) and interpolated bilinearly at each
+//! pair's instantaneous force, which keeps transcendental functions out of the time loop
+//! (docs/model.md §6).
 
 use super::dof::{GEAR, GEAR_X, GEAR_Y, LOAD, MOTOR, PINION, PINION_X, PINION_Y, vel};
 use super::*;
