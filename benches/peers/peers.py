@@ -94,7 +94,6 @@ def make_rhs(p):
     ijm, ijp, ijg, ijl = pk["inv_inertia"]
     imp, img = pk["inv_mass"]
     tl = pk["load_torque"]
-    mu_by_load, nl, lps = pk["mu_by_load"], pk["load_levels"], pk["level_per_sqrt_force"]
     kc1, kc2 = p["coupling_stiffness_nm_per_rad"]
     cc1, cc2 = p["coupling_damping_nms_per_rad"]
     kp, kg = p["bearing_stiffness_n_per_m"]
@@ -120,18 +119,12 @@ def make_rhs(p):
             comp = delta - (a[1] + w * (b[1] - a[1]))
             f = max(k * (comp + cscale * ddelta), 0.0) if comp > 0.0 else 0.0
             if f > 0.0:
-                # mu at the node pair and the instantaneous load (bilinear in node and sqrt(f))
-                u = min(f ** 0.5 * lps, nl - 1.0)
-                lv = min(int(u), nl - 2)
-                wl = u - lv
-                ra, rb = mu_by_load[i * nl + lv:], mu_by_load[(i + 1) * nl + lv:]
-                ma = ra[0] + wl * (ra[1] - ra[0])
-                mb = rb[0] + wl * (rb[1] - rb[0])
-                fm = f * (ma + w * (mb - ma))
+                # mu*lambda at the instantaneous load: mu(F) = mu0 + mu1 F (rows [k, e, mu0 l, mu1 l, R1, R2, mu0, mu1])
+                fm = f * ((a[2] + w * (b[2] - a[2])) + f * (a[3] + w * (b[3] - a[3])))
                 sum_f += f
-                sum_ff += fm * (a[2] + w * (b[2] - a[2]))
-                mom_p -= fm * (a[3] + w * (b[3] - a[3]))
-                mom_g += fm * (a[4] + w * (b[4] - a[4]))
+                sum_ff += fm
+                mom_p -= fm * (a[4] + w * (b[4] - a[4]))
+                mom_g += fm * (a[5] + w * (b[5] - a[5]))
             k_pair += 1
             theta += period
         t_c1 = kc1 * (q0 - q1) + cc1 * (v0 - v1)

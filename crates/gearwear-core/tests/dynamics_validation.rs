@@ -482,14 +482,27 @@ fn dynamic_mesh_stiffness_counts_the_loaded_pairs() {
     }
 }
 
-/// The friction table over position × load: at each pair's quasi-static load it gives the
-/// quasi-static μ (to the interpolation error of a 9-level grid in √F), and it gives a pair
-/// that carries no load statically (a worn pair kept apart) the μ of the load it carries
-/// dynamically instead of 0.
+/// Friction at the instantaneous load: the table holds μ(F) ≈ μ₀ + μ₁F per node, through the
+/// Xu 2007 μ at the pair's quasi-static load and exact at half and one and a half times it (the
+/// secant). Against the regression evaluated directly (Hertz pressure, then Xu 2007) it is
+/// within 2 % at 0.75 and 1.25 times the load (μ grows about as √F, the Hertz pressure: the
+/// secant of √F over [½, 1½] is 1.0 % off at 1.25; Xu's exponential terms add a little); a
+/// pair that carries no load statically (a worn
+/// pair kept apart) gets the μ of the load it carries dynamically instead of 0.
 #[test]
-fn friction_table_follows_the_instantaneous_load() {
+fn friction_follows_the_instantaneous_load() {
+    use gearwear_core::contact::friction::{FrictionInput, xu2007};
+    use gearwear_core::contact::{effective_modulus, hertz_line_contact};
     let s = Scenario::default();
-    let r = gearwear_core::wear_run(&s, &[0.0, 3e6]).unwrap();
+    let mut r = gearwear_core::wear_run(&s, &[0.0, 3e6]).unwrap();
+    // the default wear keeps every pair loaded statically: unload the first pairs of the
+    // engagement by hand, as a deeper entry wear would
+    for c in r.checkpoints[1].contact.engagement.iter_mut().take(20) {
+        c.force_n = 0.0;
+        c.p_max_pa = 0.0;
+    }
+    let e_star = effective_modulus(s.material.youngs_modulus, s.material.poisson_ratio);
+    let (mut unloaded, mut worst) = (0, 0.0f64);
     for cp in &r.checkpoints {
         let t = gearwear_core::dynamics::MeshTables::new(
             &s,
@@ -497,24 +510,42 @@ fn friction_table_follows_the_instantaneous_load() {
             &cp.contact,
             gearwear_core::dynamics::DynamicsProblem::friction_mode(&s),
         );
-        let nl = t.load_levels;
-        assert_eq!(t.mu_by_load.len(), t.stiffness.len() * nl);
         for (j, c) in cp.contact.engagement.iter().enumerate() {
-            let row = &t.mu_by_load[j * nl..(j + 1) * nl];
+            let r_eq = c.radius_pinion_m * c.radius_gear_m / (c.radius_pinion_m + c.radius_gear_m);
+            let xu = |f: f64| {
+                let (_, p) = hertz_line_contact(f, r_eq, s.gear.face_width, e_star);
+                xu2007(
+                    &FrictionInput {
+                        slide_to_roll: c.slide_to_roll,
+                        hertz_pressure_pa: p,
+                        entraining_speed: c.entraining_speed,
+                        viscosity_pa_s: s.lubricant.viscosity,
+                        radius_m: r_eq,
+                        roughness_m: s.lubricant.roughness_rms,
+                    },
+                    None,
+                )
+            };
+            let table = |f: f64| t.mu_intercept[j] + t.mu_slope[j] * f;
             if c.force_n > 0.0 {
-                let u = (c.force_n / t.force_top).sqrt() * (nl - 1) as f64;
-                let l = (u as usize).min(nl - 2);
-                let w = u - l as f64;
-                let mu = row[l] + w * (row[l + 1] - row[l]);
-                assert!(
-                    (mu / t.mu[j] - 1.0).abs() < 0.03,
-                    "node {j}: {mu} vs {}",
-                    t.mu[j]
-                );
+                let f = c.force_n;
+                assert!((table(f) / t.mu[j] - 1.0).abs() < 1e-9, "node {j}");
+                for x in [0.75, 1.25] {
+                    let rel = (table(x * f) / xu(x * f) - 1.0).abs();
+                    worst = worst.max(rel);
+                    assert!(rel < 0.02, "node {j} at {x}×: {rel}");
+                }
             } else {
+                unloaded += 1;
                 assert_eq!(t.mu[j], 0.0);
-                assert!(row[nl / 2] > 0.0, "node {j}: a loaded level has μ > 0");
+                let f = 0.5 * cp.contact.normal_force;
+                assert!(
+                    table(f) > 0.0 && (table(f) / xu(f) - 1.0).abs() < 1e-9,
+                    "node {j}"
+                );
             }
         }
     }
+    assert_eq!(unloaded, 20);
+    eprintln!("statically unloaded engagement nodes: {unloaded}; worst error at ±25 %: {worst:.4}");
 }

@@ -41,10 +41,10 @@
 //! band does not fold onto the mesh harmonics; the other outputs (angles, speeds, δ, forces, μ,
 //! k_m) are point samples.
 //!
-//! **Friction table**: μ is tabulated from the Xu 2007 regression over the engagement × 9 load
-//! levels (uniform in √F, i.e. in the Hertz pressure) and interpolated bilinearly at each
-//! pair's instantaneous force, which keeps transcendental functions out of the time loop
-//! (docs/model.md §6).
+//! **Friction table**: μ from the Xu 2007 regression is linearised in the pair force at each
+//! node of the engagement, μ(F) ≈ μ₀ + μ₁F (through the quasi-static load, secant over ±50 %),
+//! and evaluated at each pair's instantaneous force, which keeps transcendental functions out
+//! of the time loop (docs/model.md §6).
 
 use super::dof::{GEAR, GEAR_X, GEAR_Y, LOAD, MOTOR, PINION, PINION_X, PINION_Y, vel};
 use super::*;
@@ -207,13 +207,19 @@ impl DynamicsProblem {
         let nodes = (0..t.stiffness.len())
             .map(|i| {
                 let l = t.lambda[i];
+                let (m0, m1) = match (t.mu_intercept.get(i), t.mu_slope.get(i)) {
+                    (Some(&a), Some(&b)) => (a, b),
+                    _ => (t.mu[i], 0.0),
+                };
                 [
                     t.stiffness[i],
                     t.deviation[i],
-                    l,
-                    l * t.arm_pinion[i],
-                    l * t.arm_gear[i],
-                    0.0,
+                    m0 * l,
+                    m1 * l,
+                    t.arm_pinion[i],
+                    t.arm_gear[i],
+                    m0,
+                    m1,
                 ]
             })
             .collect();
@@ -227,17 +233,6 @@ impl DynamicsProblem {
             inv_mass: self.mass.map(|m| 1.0 / m),
             load_torque: self.load_torque(),
             damping_per_stiffness: self.mesh_damping / t.mean_stiffness,
-            mu_by_load: if t.mu_by_load.len() == t.stiffness.len() * t.load_levels {
-                t.mu_by_load.clone()
-            } else {
-                // tables without a load grid (e.g. written by hand): μ of each node at every level
-                t.mu.iter()
-                    .flat_map(|&m| std::iter::repeat_n(m, t.load_levels.max(2)))
-                    .collect()
-            },
-            load_levels: t.load_levels.max(2),
-            level_per_sqrt_force: (t.load_levels.max(2) - 1) as f64
-                / t.force_top.max(f64::MIN_POSITIVE).sqrt(),
             static_loaded: (0..t.stiffness.len())
                 .map(|i| t.static_force.get(i).is_none_or(|&f| f > 0.0))
                 .collect(),
@@ -318,28 +313,17 @@ impl DynamicsProblem {
                     0.0
                 };
                 if f > 0.0 {
-                    // μ at this node pair and the instantaneous load (bilinear in the node
-                    // and in √f, i.e. in the Hertz pressure)
-                    let nl = pk.load_levels;
-                    let u = (f.sqrt() * pk.level_per_sqrt_force).min((nl - 1) as f64);
-                    let l = (u as usize).min(nl - 2);
-                    let wl = u - l as f64;
-                    let (ra, rb) = (
-                        &pk.mu_by_load[i * nl + l..],
-                        &pk.mu_by_load[(i + 1) * nl + l..],
-                    );
-                    let ma = ra[0] + wl * (ra[1] - ra[0]);
-                    let mb = rb[0] + wl * (rb[1] - rb[0]);
-                    let mu = ma + w * (mb - ma);
-                    let fm = f * mu;
+                    // μλ at the instantaneous load, μ(F) = μ₀ + μ₁F (docs/model.md §6)
+                    let ml = (a[2] + w * (b[2] - a[2])) + f * (a[3] + w * (b[3] - a[3]));
+                    let fm = f * ml;
                     sum_f += f;
-                    sum_ff += fm * (a[2] + w * (b[2] - a[2]));
-                    mom_p -= fm * (a[3] + w * (b[3] - a[3]));
-                    mom_g += fm * (a[4] + w * (b[4] - a[4]));
+                    sum_ff += fm;
+                    mom_p -= fm * (a[4] + w * (b[4] - a[4]));
+                    mom_g += fm * (a[5] + w * (b[5] - a[5]));
                     if full {
                         // k_m(t) over the pairs that carry load at this instant
                         km += k;
-                        mu_f += fm;
+                        mu_f += f * ((a[6] + w * (b[6] - a[6])) + f * (a[7] + w * (b[7] - a[7])));
                     }
                 }
                 if full {

@@ -10,12 +10,6 @@ use crate::stiffness::MeshStiffness;
 /// Most pairs in contact at once that the model tracks (ε < 4).
 pub const MAX_PAIRS: usize = 4;
 
-/// Load levels of the friction table per node [-].
-pub const LOAD_LEVELS: usize = 9;
-
-/// Top of the friction table's load grid as a multiple of the total normal load [-].
-pub const LOAD_TOP: f64 = 3.0;
-
 /// Friction used in the dynamic model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FrictionMode {
@@ -41,16 +35,16 @@ pub struct MeshTables {
     /// Profile deviation e_j [m].
     pub deviation: Vec<f64>,
     /// Friction coefficient μ_j at the quasi-static load of the pair [-] (for reports; the
-    /// time loop reads `mu_by_load`).
+    /// time loop evaluates `mu_intercept` + `mu_slope`·F at the instantaneous load).
     pub mu: Vec<f64>,
-    /// Friction coefficient per node and load level, node-major: μ at node j and pair force
-    /// F_l = F_top (l / (L − 1))², l = 0..L (a uniform grid in √F, i.e. in the Hertz pressure)
-    /// [-]. The dynamics interpolate it bilinearly at the instantaneous pair force.
-    pub mu_by_load: Vec<f64>,
-    /// Load levels L per node [-].
-    pub load_levels: usize,
-    /// Top of the load grid F_top [N] (forces above it take the top level).
-    pub force_top: f64,
+    /// μ linearised in the pair force at each node, μ(F) ≈ μ₀ + μ₁ F: the intercept μ₀ [-]
+    /// (see [`MeshTables::mu_slope`]).
+    pub mu_intercept: Vec<f64>,
+    /// The slope μ₁ [1/N]: the secant of the Xu 2007 μ between half and one and a half times
+    /// the pair's quasi-static load (half the total load for a pair that carries none
+    /// statically), through μ at that load. The dynamics evaluate it at the instantaneous
+    /// pair force.
+    pub mu_slope: Vec<f64>,
     /// Sliding direction λ_j = sign(U_p − U_g) [-].
     pub lambda: Vec<f64>,
     /// Friction moment arm on the pinion R1 = r_b1 t1 [m].
@@ -96,16 +90,29 @@ impl MeshTables {
             ),
         };
         let mu = eng.iter().map(|c| mu_at(c, c.p_max_pa)).collect();
-        let force_top = LOAD_TOP * contact.normal_force.max(f64::MIN_POSITIVE);
-        let mut mu_by_load = Vec::with_capacity(eng.len() * LOAD_LEVELS);
+        // μ(F) ≈ μ₀ + μ₁F through μ at the reference load F_s, slope the secant over
+        // [F_s/2, 3F_s/2]
+        let (mut mu_intercept, mut mu_slope) = (Vec::new(), Vec::new());
         for c in eng {
             let r_eq = c.radius_pinion_m * c.radius_gear_m / (c.radius_pinion_m + c.radius_gear_m);
-            for l in 0..LOAD_LEVELS {
-                let u = l as f64 / (LOAD_LEVELS - 1) as f64;
-                let (_, p) =
-                    crate::contact::hertz_line_contact(force_top * u * u, r_eq, width, e_star);
-                mu_by_load.push(mu_at(c, p));
-            }
+            let f_ref = if c.force_n > 0.0 {
+                c.force_n
+            } else {
+                0.5 * contact.normal_force
+            };
+            let mu_f = |f: f64| {
+                mu_at(
+                    c,
+                    crate::contact::hertz_line_contact(f, r_eq, width, e_star).1,
+                )
+            };
+            let slope = if f_ref > 0.0 {
+                (mu_f(1.5 * f_ref) - mu_f(0.5 * f_ref)) / f_ref
+            } else {
+                0.0
+            };
+            mu_intercept.push(mu_f(f_ref) - slope * f_ref);
+            mu_slope.push(slope);
         }
         Self {
             dtheta: mesh.period_rad / mesh.k_n_per_m.len() as f64,
@@ -114,9 +121,8 @@ impl MeshTables {
             stiffness: mesh.engagement.k_n_per_m.clone(),
             deviation: eng.iter().map(|c| c.deviation_m).collect(),
             mu,
-            mu_by_load,
-            load_levels: LOAD_LEVELS,
-            force_top,
+            mu_intercept,
+            mu_slope,
             lambda: eng
                 .iter()
                 .map(|c| (c.rolling_speed_pinion - c.rolling_speed_gear).signum())
@@ -169,13 +175,13 @@ impl MeshTables {
     }
 }
 
-/// Per-pair tables packed for the time loop (rows [k, e, λ, λR1, λR2, 0] per grid node, in
-/// N/m, m, -, m, m; node j at engagement angle j/inv_dtheta [rad]; the friction coefficient
-/// per node and load level in `mu_by_load`). Serialisable so
+/// Per-pair tables packed for the time loop (rows [k, e, μ₀λ, μ₁λ, R1, R2, μ₀, μ₁] per grid
+/// node, in N/m, m, -, 1/N, m, m, -, 1/N — one 64-byte row; node j at engagement angle
+/// j/inv_dtheta [rad]; μ(F) = μ₀ + μ₁F at the pair force F). Serialisable so
 /// another integrator can be given exactly the same system (`gearwear integrate --problem`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PackedTables {
-    pub(super) nodes: Vec<[f64; 6]>,
+    pub(super) nodes: Vec<[f64; 8]>,
     pub(super) inv_dtheta: f64,
     pub(super) period: f64,
     pub(super) inv_period: f64,
@@ -186,12 +192,6 @@ pub struct PackedTables {
     pub(super) damping_per_stiffness: f64,
     /// Per node: the pair carries load in the quasi-static state.
     pub(super) static_loaded: Vec<bool>,
-    /// μ per node and load level, node-major ([`MeshTables::mu_by_load`]) [-].
-    pub(super) mu_by_load: Vec<f64>,
-    /// Load levels per node [-].
-    pub(super) load_levels: usize,
-    /// (L − 1)/√F_top: the load level of a pair force f is √f times this [N^-1/2].
-    pub(super) level_per_sqrt_force: f64,
     /// Mesh phases θ_p mod T [rad] in (0, T] where a pair enters (T) or leaves (ε T mod T)
     /// contact: the jumps of the mesh stiffness, where the integrator splits its step.
     pub(super) events: Vec<f64>,
