@@ -514,3 +514,20 @@ fn a_long_run_asks_before_it_starts() {
     assert!(h.state().computed.job.is_some());
     assert!(h.state().computed.cost_prompt.is_none());
 }
+
+/// A valid value outside a slider's range (from a file or a link) is kept: drawing the side
+/// panel never clamps it to the slider.
+#[test]
+fn sliders_keep_valid_values_outside_their_range() {
+    let mut app = GearwearApp::default();
+    app.scenario.gear.teeth_gear = 200;
+    app.scenario.numerics.tvms_points = 4000;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    h.run_steps(3);
+    h.get_by_label("Numerics").click();
+    h.run_steps(3);
+    assert_eq!(h.state().scenario.gear.teeth_gear, 200);
+    assert_eq!(h.state().scenario.numerics.tvms_points, 4000);
+}

@@ -119,12 +119,15 @@ def make_rhs(p):
             comp = delta - (a[1] + w * (b[1] - a[1]))
             f = max(k * (comp + cscale * ddelta), 0.0) if comp > 0.0 else 0.0
             if f > 0.0:
-                # mu*lambda at the instantaneous load: mu(F) = mu0 + mu1 F (rows [k, e, mu0 l, mu1 l, R1, R2, mu0, mu1])
-                fm = f * ((a[2] + w * (b[2] - a[2])) + f * (a[3] + w * (b[3] - a[3])))
+                # mu at the instantaneous load: mu0 + mu1 F, F held in [Fs/2, 3Fs/2]
+                # (rows [k, e, l, l R1, l R2, mu0, mu1, Fs])
+                fs = a[7] + w * (b[7] - a[7])
+                fc = min(max(f, 0.5 * fs), 1.5 * fs)
+                fm = f * ((a[5] + w * (b[5] - a[5])) + fc * (a[6] + w * (b[6] - a[6])))
                 sum_f += f
-                sum_ff += fm
-                mom_p -= fm * (a[4] + w * (b[4] - a[4]))
-                mom_g += fm * (a[5] + w * (b[5] - a[5]))
+                sum_ff += fm * (a[2] + w * (b[2] - a[2]))
+                mom_p -= fm * (a[3] + w * (b[3] - a[3]))
+                mom_g += fm * (a[4] + w * (b[4] - a[4]))
             k_pair += 1
             theta += period
         t_c1 = kc1 * (q0 - q1) + cc1 * (v0 - v1)

@@ -108,7 +108,10 @@ fn field_control(ui: &mut Ui, s: &mut Scenario, f: &Field, problems: &[Problem])
         }
         Access::Count { get, set } => {
             let mut z = get(s);
-            let mut slider = Slider::new(&mut z, lo as u32..=hi as u32).text(label);
+            // never clamp: a valid value outside the slider's range (a file, a link) stays
+            let mut slider = Slider::new(&mut z, lo as u32..=hi as u32)
+                .text(label)
+                .clamping(egui::SliderClamping::Never);
             if f.scale == Scale::Log {
                 slider = slider.logarithmic(true);
             }

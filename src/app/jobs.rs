@@ -17,6 +17,8 @@ use std::sync::Arc;
 /// report arrives: the spectrum of ÿ_g of each state, 0–7 kHz in dB re 1 m/s².
 #[derive(Debug, Clone)]
 pub struct JobResult {
+    /// The scenario the sweep ran.
+    pub scenario: Scenario,
     /// The sweep: wear, dynamics of every checkpoint, modes.
     pub report: Arc<SimulationReport>,
     /// Per state: (frequency [Hz], level [dB re 1 m/s²]) of ÿ_g, Hann window, up to
@@ -57,6 +59,7 @@ pub use gearwear_core::pipeline::UNIT_STEPS as SLICE_STEPS;
 /// stage ends (the thread and the frame slices share it).
 #[derive(Debug)]
 struct Pipeline {
+    scenario: Scenario,
     sweep: Option<Sweep>,
     /// The finished report, while its spectra are computed.
     report: Option<SimulationReport>,
@@ -77,6 +80,7 @@ impl Pipeline {
             },
         )?;
         Ok(Self {
+            scenario: valid.scenario().clone(),
             sweep: Some(sweep),
             report: None,
             spectra: Vec::new(),
@@ -94,6 +98,7 @@ impl Pipeline {
                 return Ok(None);
             }
             return Ok(Some(JobResult {
+                scenario: self.scenario.clone(),
                 report: Arc::new(self.report.take().expect("present")),
                 spectra: std::mem::take(&mut self.spectra),
             }));
@@ -165,7 +170,7 @@ pub struct WearJob {
 enum Msg {
     Progress(Progress),
     Wear(WearResult),
-    Done(JobOutcome),
+    Done(Box<JobOutcome>),
 }
 
 impl std::fmt::Debug for WearJob {
@@ -221,7 +226,7 @@ impl WearJob {
                             Err(e) => break Err(e),
                         }
                     };
-                    let _ = tx.send(Msg::Done(outcome));
+                    let _ = tx.send(Msg::Done(Box::new(outcome)));
                     ctx.request_repaint();
                 })
                 .map_err(|e| GearwearError::Failed(format!("cannot start the wear thread: {e}")))?;
@@ -256,7 +261,7 @@ impl WearJob {
                 match self.rx.try_recv() {
                     Ok(Msg::Progress(p)) => self.progress = Some(p),
                     Ok(Msg::Wear(w)) => self.partial = Some(w),
-                    Ok(Msg::Done(o)) => return Some(o),
+                    Ok(Msg::Done(o)) => return Some(*o),
                     Err(std::sync::mpsc::TryRecvError::Empty) => return None,
                     Err(std::sync::mpsc::TryRecvError::Disconnected) => {
                         return Some(Err(GearwearError::Failed(
@@ -298,7 +303,7 @@ impl WearJob {
             match self.rx.recv() {
                 Ok(Msg::Progress(p)) => self.progress = Some(p),
                 Ok(Msg::Wear(w)) => self.partial = Some(w),
-                Ok(Msg::Done(o)) => return o,
+                Ok(Msg::Done(o)) => return *o,
                 Err(_) => {
                     return Err(GearwearError::Failed(
                         "the wear thread stopped unexpectedly".into(),

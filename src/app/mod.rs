@@ -110,8 +110,12 @@ pub struct Computed {
     pub wear: Option<WearResult>,
     /// Dynamics of the checkpoints of `wear`, with the modes and mesh frequency.
     pub dynamics: Option<jobs::JobResult>,
-    /// Scenario of `wear`.
+    /// The scenario last run, or decided not to be run (cancelled, failed, refused): no new
+    /// run starts until the scenario differs from it. The results' own scenarios are
+    /// `wear_of` and the dynamics' `scenario`.
     pub wear_key: Option<Scenario>,
+    /// The scenario `wear` was computed from.
+    pub wear_of: Option<Scenario>,
     /// Error of the last wear run.
     pub wear_error: Option<String>,
     /// Running wear job.
@@ -388,12 +392,14 @@ impl GearwearApp {
                 // the wear stage is shown as soon as it ends, before the dynamics
                 if let Some(w) = job.partial.take() {
                     c.wear = Some(w);
+                    c.wear_of = Some(job.key.clone());
                 }
                 if let Some(outcome) = outcome {
                     c.job = None;
                     match outcome {
                         Ok(r) => {
                             c.wear = Some(r.wear.clone());
+                            c.wear_of = Some(r.scenario.clone());
                             c.dynamics = Some(r);
                             c.wear_key = Some(self.scenario.clone());
                             c.wear_error = None;
@@ -505,6 +511,7 @@ impl GearwearApp {
             match outcome {
                 Ok(r) => {
                     self.computed.wear = Some(r.wear.clone());
+                    self.computed.wear_of = Some(r.scenario.clone());
                     self.computed.dynamics = Some(r);
                     self.computed.wear_error = None;
                 }
@@ -733,8 +740,14 @@ pub const ASK_ABOVE_S: f64 = 60.0;
 
 /// Cost of the app's sweep of `s` (its checkpoints at the scenario's time settings).
 pub fn run_cost(s: &Scenario) -> gearwear_core::pipeline::RunCost {
+    // the checkpoints as the sweep runs them (a zero horizon collapses them into one)
+    let n = gearwear_core::wear::checked_checkpoints(&jobs::app_checkpoints(
+        s.wear.horizon_revolutions,
+        jobs::APP_INTERVALS,
+    ))
+    .map_or(1, |v| v.len());
     gearwear_core::pipeline::RunCost::new(
-        jobs::APP_INTERVALS + 1,
+        n,
         &gearwear_core::pipeline::dynamics_options(s, None, None),
     )
 }

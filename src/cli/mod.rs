@@ -538,6 +538,8 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 seed,
                 ..RigSettings::default()
             };
+            // the recordings come in the sweep's order: sorted, each revolution count once
+            let revs = gearwear_core::wear::checked_checkpoints(&revs)?;
             let recs = gearwear_core::pipeline::rig_sweep(&s.validate()?, &revs, &rig)?;
             let mut text = String::new();
             for (rv, r) in revs.iter().zip(&recs) {

@@ -484,7 +484,8 @@ fn dynamic_mesh_stiffness_counts_the_loaded_pairs() {
 
 /// Friction at the instantaneous load: the table holds μ(F) ≈ μ₀ + μ₁F per node, through the
 /// Xu 2007 μ at the pair's quasi-static load and exact at half and one and a half times it (the
-/// secant). Against the regression evaluated directly (Hertz pressure, then Xu 2007) it is
+/// secant), held constant outside [½, 1½] times that load (no extrapolation: μ never turns
+/// negative). Against the regression evaluated directly (Hertz pressure, then Xu 2007) it is
 /// within 2 % at 0.75 and 1.25 times the load (μ grows about as √F, the Hertz pressure: the
 /// secant of √F over [½, 1½] is 1.0 % off at 1.25; Xu's exponential terms add a little); a
 /// pair that carries no load statically (a worn
@@ -526,7 +527,7 @@ fn friction_follows_the_instantaneous_load() {
                     None,
                 )
             };
-            let table = |f: f64| t.mu_intercept[j] + t.mu_slope[j] * f;
+            let table = |f: f64| t.mu_at(j, f);
             if c.force_n > 0.0 {
                 let f = c.force_n;
                 assert!((table(f) / t.mu[j] - 1.0).abs() < 1e-9, "node {j}");
@@ -535,6 +536,10 @@ fn friction_follows_the_instantaneous_load() {
                     worst = worst.max(rel);
                     assert!(rel < 0.02, "node {j} at {x}×: {rel}");
                 }
+                // outside the secant's interval μ is held, never extrapolated
+                assert_eq!(table(10.0 * f), table(1.5 * f));
+                assert_eq!(table(0.01 * f), table(0.5 * f));
+                assert!(table(10.0 * f) > 0.0 && table(0.0) > 0.0, "node {j}");
             } else {
                 unloaded += 1;
                 assert_eq!(t.mu[j], 0.0);

@@ -107,6 +107,22 @@ fn wear_through_the_tooth_is_an_error() {
     let none = FlankWear::none();
     let e = mesh_stiffness(&pair, &s.material, &wear, &none, &TvmsOptions::default()).unwrap_err();
     assert!(e.to_string().contains("pinion"), "{e}");
+    // at the tip, a depth that takes the loaded flank 1.5 half-thicknesses in leaves half the
+    // section when only that flank wears, and nothing when both do
+    use gearwear_core::scenario::WornFlanks;
+    let g = &pair.pinion;
+    let t = g.tip_roll();
+    let h = 1.5 * g.flank_point(t).0 * g.normal_angle(t).cos();
+    let tip = FlankWear {
+        roll: vec![t - 0.02, t - 0.01, t + 0.01],
+        depth_m: vec![0.0, h, h],
+    };
+    let opts = |flanks| TvmsOptions {
+        flanks,
+        ..TvmsOptions::default()
+    };
+    assert!(mesh_stiffness(&pair, &s.material, &tip, &none, &opts(WornFlanks::Loaded)).is_ok());
+    assert!(mesh_stiffness(&pair, &s.material, &tip, &none, &opts(WornFlanks::Both)).is_err());
 }
 
 /// Analytic limit: a straight cantilever strip reaching `a` from the centreline on the loaded

@@ -350,8 +350,8 @@ pub struct Results<'a> {
     pub wear: Option<&'a WearResult>,
     /// The dynamics of its checkpoints, with their spectra.
     pub dynamics: Option<&'a super::jobs::JobResult>,
-    /// The scenario of `wear` and `dynamics`.
-    pub wear_key: Option<&'a Scenario>,
+    /// The scenario of `wear` (that of `dynamics` is its own `scenario`).
+    pub wear_scenario: Option<&'a Scenario>,
     /// A sweep job is running (newer results are on their way).
     pub computing: bool,
     /// The checkpoint the scrubber selects (index).
@@ -365,7 +365,7 @@ impl<'a> Results<'a> {
             report: c.report.as_ref()?,
             wear: c.wear.as_ref(),
             dynamics: c.dynamics.as_ref(),
-            wear_key: c.wear_key.as_ref(),
+            wear_scenario: c.wear_of.as_ref(),
             computing: c.job.is_some(),
             checkpoint,
         })

@@ -335,9 +335,8 @@ fn work_for(res: &Results, cache: &TsaCache, o: &TsaOptions) -> TsaWork {
             if d.states.is_empty() {
                 return TsaWork::Nothing;
             }
-            let teeth = res
-                .wear_key
-                .map_or([19, 38], |s| [s.gear.teeth_pinion, s.gear.teeth_gear]);
+            // the pair the dynamics were computed for
+            let teeth = [d.scenario.gear.teeth_pinion, d.scenario.gear.teeth_gear];
             let shaft_teeth = match o.shaft {
                 Shaft::Pinion => teeth[0],
                 Shaft::Gear => teeth[1],
@@ -400,7 +399,7 @@ impl TsaView {
         let key = CacheKey {
             options: o.clone(),
             checkpoint: res.checkpoint,
-            scenario: res.wear_key.cloned(),
+            scenario: res.dynamics.map(|d| d.scenario.clone()),
             file: cache.file.as_ref().map(|f| f.bytes.clone()),
             dynamics: res.dynamics.map(|d| d.report.clone()),
         };
@@ -587,10 +586,13 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
     };
     let teeth = r.block_revolutions
         * match o.source {
-            TsaSource::Rig => res.wear_key.map_or(19, |s| match o.shaft {
-                Shaft::Pinion => s.gear.teeth_pinion as usize,
-                Shaft::Gear => s.gear.teeth_gear as usize,
-            }),
+            TsaSource::Rig => res
+                .dynamics
+                .map(|d| &d.scenario)
+                .map_or(19, |s| match o.shaft {
+                    Shaft::Pinion => s.gear.teeth_pinion as usize,
+                    Shaft::Gear => s.gear.teeth_gear as usize,
+                }),
             TsaSource::File => o.file_teeth as usize,
         };
     ui.label(

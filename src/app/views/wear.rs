@@ -110,7 +110,9 @@ fn draw(ui: &mut Ui, report: &StiffnessReport, res: &Results, view: &mut WearVie
                 .text("× depth"),
         )
         .on_hover_text("Exaggeration of the wear depth in the tooth outlines");
-        let flanks = res.wear_key.map_or(WornFlanks::Loaded, |s| s.wear.flanks);
+        let flanks = res
+            .wear_scenario
+            .map_or(WornFlanks::Loaded, |s| s.wear.flanks);
         outline_plot(ui, report, cp, (view.exaggeration, flanks), h);
         ui.horizontal_wrapped(|ui| {
             ui.selectable_value(&mut view.show_te, false, "Mesh stiffness");

@@ -207,19 +207,23 @@ impl DynamicsProblem {
         let nodes = (0..t.stiffness.len())
             .map(|i| {
                 let l = t.lambda[i];
-                let (m0, m1) = match (t.mu_intercept.get(i), t.mu_slope.get(i)) {
-                    (Some(&a), Some(&b)) => (a, b),
-                    _ => (t.mu[i], 0.0),
+                let (m0, m1, fs) = match (
+                    t.mu_intercept.get(i),
+                    t.mu_slope.get(i),
+                    t.mu_reference_force.get(i),
+                ) {
+                    (Some(&a), Some(&b), Some(&f)) => (a, b, f),
+                    _ => (t.mu[i], 0.0, 0.0),
                 };
                 [
                     t.stiffness[i],
                     t.deviation[i],
-                    m0 * l,
-                    m1 * l,
-                    t.arm_pinion[i],
-                    t.arm_gear[i],
+                    l,
+                    l * t.arm_pinion[i],
+                    l * t.arm_gear[i],
                     m0,
                     m1,
+                    fs,
                 ]
             })
             .collect();
@@ -313,17 +317,25 @@ impl DynamicsProblem {
                     0.0
                 };
                 if f > 0.0 {
-                    // μλ at the instantaneous load, μ(F) = μ₀ + μ₁F (docs/model.md §6)
-                    let ml = (a[2] + w * (b[2] - a[2])) + f * (a[3] + w * (b[3] - a[3]));
-                    let fm = f * ml;
+                    // μ at the instantaneous load, μ₀ + μ₁F with F held inside
+                    // [F_s/2, 3F_s/2] (MeshTables::mu_at, docs/model.md §6)
+                    let fs = a[7] + w * (b[7] - a[7]);
+                    let mut fc = f;
+                    if fc < 0.5 * fs {
+                        fc = 0.5 * fs;
+                    } else if fc > 1.5 * fs {
+                        fc = 1.5 * fs;
+                    }
+                    let mu = (a[5] + w * (b[5] - a[5])) + fc * (a[6] + w * (b[6] - a[6]));
+                    let fm = f * mu;
                     sum_f += f;
-                    sum_ff += fm;
-                    mom_p -= fm * (a[4] + w * (b[4] - a[4]));
-                    mom_g += fm * (a[5] + w * (b[5] - a[5]));
+                    sum_ff += fm * (a[2] + w * (b[2] - a[2]));
+                    mom_p -= fm * (a[3] + w * (b[3] - a[3]));
+                    mom_g += fm * (a[4] + w * (b[4] - a[4]));
                     if full {
                         // k_m(t) over the pairs that carry load at this instant
                         km += k;
-                        mu_f += f * ((a[6] + w * (b[6] - a[6])) + f * (a[7] + w * (b[7] - a[7])));
+                        mu_f += fm;
                     }
                 }
                 if full {

@@ -41,10 +41,12 @@ pub struct MeshTables {
     /// (see [`MeshTables::mu_slope`]).
     pub mu_intercept: Vec<f64>,
     /// The slope μ₁ [1/N]: the secant of the Xu 2007 μ between half and one and a half times
-    /// the pair's quasi-static load (half the total load for a pair that carries none
-    /// statically), through μ at that load. The dynamics evaluate it at the instantaneous
-    /// pair force.
+    /// the pair's reference load, through μ at that load. The dynamics evaluate it at the
+    /// instantaneous pair force held inside that interval ([`MeshTables::mu_at`]).
     pub mu_slope: Vec<f64>,
+    /// The reference load F_s of each node [N]: the pair's quasi-static load, or half the
+    /// total load for a pair that carries none statically.
+    pub mu_reference_force: Vec<f64>,
     /// Sliding direction λ_j = sign(U_p − U_g) [-].
     pub lambda: Vec<f64>,
     /// Friction moment arm on the pinion R1 = r_b1 t1 [m].
@@ -92,7 +94,8 @@ impl MeshTables {
         let mu = eng.iter().map(|c| mu_at(c, c.p_max_pa)).collect();
         // μ(F) ≈ μ₀ + μ₁F through μ at the reference load F_s, slope the secant over
         // [F_s/2, 3F_s/2]
-        let (mut mu_intercept, mut mu_slope) = (Vec::new(), Vec::new());
+        let (mut mu_intercept, mut mu_slope, mut mu_reference_force) =
+            (Vec::new(), Vec::new(), Vec::new());
         for c in eng {
             let r_eq = c.radius_pinion_m * c.radius_gear_m / (c.radius_pinion_m + c.radius_gear_m);
             let f_ref = if c.force_n > 0.0 {
@@ -113,6 +116,7 @@ impl MeshTables {
             };
             mu_intercept.push(mu_f(f_ref) - slope * f_ref);
             mu_slope.push(slope);
+            mu_reference_force.push(f_ref);
         }
         Self {
             dtheta: mesh.period_rad / mesh.k_n_per_m.len() as f64,
@@ -123,6 +127,7 @@ impl MeshTables {
             mu,
             mu_intercept,
             mu_slope,
+            mu_reference_force,
             lambda: eng
                 .iter()
                 .map(|c| (c.rolling_speed_pinion - c.rolling_speed_gear).signum())
@@ -133,6 +138,16 @@ impl MeshTables {
             mean_stiffness: mesh.summary.mean,
             constant_mesh_stiffness: None,
         }
+    }
+
+    /// μ at node `j` for a pair force `f` [N]: μ₀ + μ₁ f with f held inside [F_s/2, 3F_s/2]
+    /// (the secant's interval: no extrapolation, so μ stays between two values of the
+    /// regression and never turns negative) [-]. The time loop evaluates the same expression.
+    pub fn mu_at(&self, j: usize, f: f64) -> f64 {
+        let fs = self.mu_reference_force.get(j).copied().unwrap_or(0.0);
+        let fc = f.max(0.5 * fs).min(1.5 * fs);
+        self.mu_intercept.get(j).copied().unwrap_or(self.mu[j])
+            + self.mu_slope.get(j).copied().unwrap_or(0.0) * fc
     }
 
     /// A warning when the Xu 2007 regression is used at large slide-to-roll ratios (its fitted
@@ -175,9 +190,9 @@ impl MeshTables {
     }
 }
 
-/// Per-pair tables packed for the time loop (rows [k, e, μ₀λ, μ₁λ, R1, R2, μ₀, μ₁] per grid
-/// node, in N/m, m, -, 1/N, m, m, -, 1/N — one 64-byte row; node j at engagement angle
-/// j/inv_dtheta [rad]; μ(F) = μ₀ + μ₁F at the pair force F). Serialisable so
+/// Per-pair tables packed for the time loop (rows [k, e, λ, λR1, λR2, μ₀, μ₁, F_s] per grid
+/// node, in N/m, m, -, m, m, -, 1/N, N — one 64-byte row; node j at engagement angle
+/// j/inv_dtheta [rad]; μ(F) = μ₀ + μ₁F with F held inside [F_s/2, 3F_s/2]). Serialisable so
 /// another integrator can be given exactly the same system (`gearwear integrate --problem`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PackedTables {

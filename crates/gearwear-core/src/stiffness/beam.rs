@@ -158,7 +158,9 @@ impl BeamTable {
         let fi = self.node[i];
         let fc = integrands(yp, xd, xc, self.width);
         let mut m = self.cum[i];
-        for k in 0..self.channels {
+        // an asymmetric contact point on a symmetric table still adds its own x̄ moments
+        let kn = if xd != xc { CHANNELS } else { self.channels };
+        for k in 0..kn {
             m[k] += 0.5 * dy * (fi[k] + fc[k]);
         }
         // lever arm (Y_c − y) cos α1 − (X_p − x̄) sin α1 = B − y′ cos α1 + x̄ sin α1

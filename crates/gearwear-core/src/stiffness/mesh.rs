@@ -60,7 +60,7 @@ impl TvmsOptions {
 pub enum TvmsError {
     /// The wear depth removes the whole tooth thickness somewhere.
     #[error(
-        "the {which} tooth is worn through at roll parameter {roll:.4} (wear deeper than the half-thickness)"
+        "the {which} tooth is worn through at roll parameter {roll:.4} (the wear removes the whole tooth section there)"
     )]
     WornThrough {
         /// The worn member.
@@ -133,6 +133,18 @@ pub struct ToothModel {
     foundation: bool,
 }
 
+/// The first node where the wear removes the whole section: the loaded flank reaches the coast
+/// flank (X_d + X_c ≤ 0) when only it wears, the centreline (X_d ≤ 0) when both do.
+fn worn_through(drive: &[f64], unworn: &[f64], flanks: WornFlanks) -> Option<usize> {
+    drive.iter().zip(unworn).position(|(&xd, &x)| {
+        let thickness = match flanks {
+            WornFlanks::Loaded => xd + x,
+            WornFlanks::Both => xd,
+        };
+        thickness.is_nan() || thickness <= 0.0
+    })
+}
+
 /// A contact point on a tooth's flank whose geometry does not change with wear (the unworn
 /// involute point, its normal and its place in the slice table), computed once by
 /// [`ToothModel::flank_point`] and evaluated at any wear depth by
@@ -167,7 +179,7 @@ impl ToothModel {
         let g = e / (2.0 * (1.0 + nu));
         let mut half = Vec::new();
         slices.worn_into(wear, &mut half);
-        if let Some(i) = half.iter().position(|&x| x.is_nan() || x <= 0.0) {
+        if let Some(i) = worn_through(&half, &slices.unworn.half_thickness_m, opts.flanks) {
             return Err(TvmsError::WornThrough {
                 which,
                 roll: slices.unworn.roll[i],
@@ -206,7 +218,7 @@ impl ToothModel {
     pub fn rewear(&mut self, wear: &FlankWear) -> Result<(), TvmsError> {
         let mut half = std::mem::take(&mut self.half);
         self.slices.worn_into(wear, &mut half);
-        if let Some(i) = half.iter().position(|&x| x.is_nan() || x <= 0.0) {
+        if let Some(i) = worn_through(&half, &self.slices.unworn.half_thickness_m, self.flanks) {
             let roll = self.slices.unworn.roll[i];
             self.half = half;
             self.slices.worn_into(&self.wear, &mut self.half);
