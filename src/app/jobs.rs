@@ -1,7 +1,7 @@
 //! Background work of the app: the wear simulation, then the dynamic model at every wear
 //! checkpoint. Native: a worker thread that sends progress messages; web: the same steps
 //! advanced in time slices of each frame (a few milliseconds: wear steps, or slices of
-//! [`SLICE_STEPS`] integration steps of a checkpoint's dynamics). Either way the last result
+//! [`UNIT_STEPS`](gearwear_core::pipeline::UNIT_STEPS) integration steps of a checkpoint's dynamics). Either way the last result
 //! stays on screen until the new one is ready, and a job can be cancelled between any two
 //! slices.
 
@@ -50,10 +50,6 @@ fn gear_spectrum(r: &gearwear_core::dynamics::DynamicsResult) -> Vec<[f64; 2]> {
 
 /// Where a job is: the core's sweep progress.
 pub use gearwear_core::pipeline::SweepProgress as Progress;
-
-/// Integration steps of one unit of work (about 0.5 ms natively, 1 ms in the browser): the
-/// granularity of cancellation and of the web frame slices.
-pub use gearwear_core::pipeline::UNIT_STEPS as SLICE_STEPS;
 
 /// The core's resumable sweep plus the hand-over of its wear result as soon as the wear
 /// stage ends (the thread and the frame slices share it).
@@ -336,7 +332,7 @@ impl WearJob {
         self.progress
     }
 
-    /// Asks the job to stop; its thread ends within a wear step or [`SLICE_STEPS`]
+    /// Asks the job to stop; its thread ends within a wear step or [`UNIT_STEPS`](gearwear_core::pipeline::UNIT_STEPS)
     /// integration steps (each well under a millisecond); on the web the job simply is not
     /// advanced again.
     pub fn cancel(&mut self) {

@@ -9,6 +9,18 @@ use gearwear_core::wear::{WearError, WearSimulation};
 use gearwear_core::{GearwearError, ScenarioError, wear_run};
 use std::f64::consts::PI;
 
+/// The stiffness models of an unworn pinion and gear tooth of `pair`.
+fn unworn_teeth(s: &Scenario, pair: &GearPair, o: &TvmsOptions) -> (ToothModel, ToothModel) {
+    use gearwear_core::geometry::Member;
+    let none = FlankWear::none();
+    let w = pair.face_width;
+    let tooth = |g, m| ToothModel::new(g, &none, &s.material, w, o, m).unwrap();
+    (
+        tooth(&pair.pinion, Member::Pinion),
+        tooth(&pair.gear, Member::Gear),
+    )
+}
+
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
@@ -153,24 +165,7 @@ fn hand_calculation_of_one_pass() {
         // contact analysis
         let none = FlankWear::none();
         let o = TvmsOptions::from_scenario(&s);
-        let tp = ToothModel::new(
-            &pair.pinion,
-            &none,
-            &s.material,
-            w,
-            &o,
-            gearwear_core::geometry::Member::Pinion,
-        )
-        .unwrap();
-        let tg = ToothModel::new(
-            &pair.gear,
-            &none,
-            &s.material,
-            w,
-            &o,
-            gearwear_core::geometry::Member::Gear,
-        )
-        .unwrap();
+        let (tp, tg) = unworn_teeth(&s, &pair, &o);
         let op = OperatingPoint {
             normal_force: f,
             pinion_speed: w1,
@@ -263,26 +258,8 @@ fn tangent_and_effective_stiffness_ignore_a_uniform_deviation() {
     let s = Scenario::default();
     let pair = GearPair::new(&s.gear);
     let o = TvmsOptions::from_scenario(&s);
-    let w = pair.face_width;
     let none = FlankWear::none();
-    let tp = ToothModel::new(
-        &pair.pinion,
-        &none,
-        &s.material,
-        w,
-        &o,
-        gearwear_core::geometry::Member::Pinion,
-    )
-    .unwrap();
-    let tg = ToothModel::new(
-        &pair.gear,
-        &none,
-        &s.material,
-        w,
-        &o,
-        gearwear_core::geometry::Member::Gear,
-    )
-    .unwrap();
+    let (tp, tg) = unworn_teeth(&s, &pair, &o);
     let op = OperatingPoint {
         normal_force: 2100.0,
         pinion_speed: 157.0,

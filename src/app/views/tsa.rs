@@ -15,7 +15,7 @@ use gearwear_core::io::recording::{
 };
 use gearwear_core::pipeline::{RigTsaRun, TrendPoint};
 use gearwear_core::rig::{Fluctuation, RigSettings, Shaft};
-use gearwear_core::signal::report::{TsaReport, TsaSettings, analyse, noise_floor_vs_m};
+use gearwear_core::signal::report::{TsaReport, TsaSettings, analyse, report_noise_floor};
 use gearwear_core::signal::tsa::Interpolation;
 
 const COLOURS: [Color32; 3] = [
@@ -286,31 +286,26 @@ fn rig_settings(o: &TsaOptions) -> RigSettings {
     }
 }
 
-/// The settings with the samples per revolution the report used (the automatic choice
-/// depends on the record).
-fn same_ns(set: &TsaSettings, r: &TsaReport) -> TsaSettings {
+/// The TSA settings of the options for a shaft with `pulses_per_rev` tach pulses and `teeth`.
+fn tsa_settings(o: &TsaOptions, pulses_per_rev: usize, teeth: u32) -> TsaSettings {
     TsaSettings {
-        samples_per_rev: Some((r.samples_per_rev / r.block_revolutions.max(1)).max(4)),
-        ..set.clone()
+        pulses_per_rev,
+        teeth,
+        interpolation: o.interpolation,
+        max_revolutions: (o.max_revs > 0).then_some(o.max_revs),
+        block_revolutions: o.block.max(1),
+        samples_per_rev: (o.samples_per_rev > 0).then_some(o.samples_per_rev),
+        ..TsaSettings::default()
     }
 }
 
 /// The TSA of an opened recording with the noise floor of its average.
 fn analyse_file(f: &LoadedFile, o: &TsaOptions) -> TsaOutput {
-    let max_revs = (o.max_revs > 0).then_some(o.max_revs);
-    let set = TsaSettings {
-        pulses_per_rev: o.file_ppr,
-        teeth: o.file_teeth,
-        interpolation: o.interpolation,
-        max_revolutions: max_revs,
-        block_revolutions: o.block.max(1),
-        samples_per_rev: (o.samples_per_rev > 0).then_some(o.samples_per_rev),
-        ..TsaSettings::default()
-    };
+    let set = tsa_settings(o, o.file_ppr, o.file_teeth);
     let mut floor = Vec::new();
     let report = load_file(f, o).and_then(|rec| {
         let r = analyse(&rec, None, &set, None).map_err(|e| e.to_string())?;
-        floor = noise_floor_vs_m(&rec, &r.pulse_times, &same_ns(&set, &r)).unwrap_or_default();
+        floor = report_noise_floor(&rec, &r, &set).unwrap_or_default();
         Ok(r)
     });
     TsaOutput {
@@ -341,15 +336,7 @@ fn work_for(res: &Results, cache: &TsaCache, o: &TsaOptions) -> TsaWork {
                 Shaft::Pinion => teeth[0],
                 Shaft::Gear => teeth[1],
             };
-            let set = TsaSettings {
-                pulses_per_rev: o.ppr,
-                teeth: shaft_teeth,
-                interpolation: o.interpolation,
-                max_revolutions: (o.max_revs > 0).then_some(o.max_revs),
-                block_revolutions: o.block.max(1),
-                samples_per_rev: (o.samples_per_rev > 0).then_some(o.samples_per_rev),
-                ..TsaSettings::default()
-            };
+            let set = tsa_settings(o, o.ppr, shaft_teeth);
             TsaWork::Rig(Box::new(RigTsaRun::new(
                 d.report.clone(),
                 teeth,

@@ -237,11 +237,6 @@ impl ContactPlan {
         plan
     }
 
-    /// Engagement points per pair [-].
-    pub fn engagement_len(&self) -> usize {
-        self.base.len()
-    }
-
     /// An analysis to fill with [`ContactPlan::analyse_into`].
     pub fn empty(&self) -> ContactAnalysis {
         ContactAnalysis {

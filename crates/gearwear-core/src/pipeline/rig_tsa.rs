@@ -8,7 +8,7 @@ use std::sync::Arc;
 use super::{GearwearError, SimulationReport};
 use crate::rig::{RigSettings, record};
 use crate::signal::indicators::Na4Baseline;
-use crate::signal::report::{TsaReport, TsaSettings, analyse, noise_floor_vs_m};
+use crate::signal::report::{TsaReport, TsaSettings, analyse, report_noise_floor};
 
 /// One checkpoint of the TSA trend.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,14 +93,8 @@ impl RigTsaRun {
             .and_then(|rec| {
                 let r = analyse(&rec.recording, None, &self.tsa, Some(&mut self.baseline))?;
                 if i == self.selected {
-                    let same_ns = TsaSettings {
-                        samples_per_rev: Some(
-                            (r.samples_per_rev / r.block_revolutions.max(1)).max(4),
-                        ),
-                        ..self.tsa.clone()
-                    };
-                    self.out.floor = noise_floor_vs_m(&rec.recording, &r.pulse_times, &same_ns)
-                        .unwrap_or_default();
+                    self.out.floor =
+                        report_noise_floor(&rec.recording, &r, &self.tsa).unwrap_or_default();
                 }
                 Ok(r)
             });

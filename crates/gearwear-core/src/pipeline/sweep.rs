@@ -127,11 +127,6 @@ impl Sweep {
         self.cost
     }
 
-    /// The time settings of each state's dynamics.
-    pub fn dynamics_options(&self) -> &DynamicsOptions {
-        &self.opts
-    }
-
     /// The wear result, once the wear stage is done (before the dynamics).
     pub fn wear_result(&self) -> Option<&WearResult> {
         self.result.as_ref()
@@ -220,6 +215,15 @@ impl Sweep {
         Ok(self.report())
     }
 
+    /// Runs whatever is left as fast as the platform allows: [`Sweep::finish_parallel`]
+    /// natively, [`Sweep::finish`] in the browser (no threads there).
+    pub fn finish_fastest(self) -> Result<SimulationReport, GearwearError> {
+        #[cfg(not(target_arch = "wasm32"))]
+        return self.finish_parallel();
+        #[cfg(target_arch = "wasm32")]
+        return self.finish();
+    }
+
     /// Runs whatever is left with the states' dynamics in parallel on all cores (native).
     #[cfg(not(target_arch = "wasm32"))]
     pub fn finish_parallel(mut self) -> Result<SimulationReport, GearwearError> {
@@ -277,7 +281,7 @@ impl Sweep {
 }
 
 /// Wear checkpoints → dynamics → mesh-harmonic amplitudes (the chapter's Figure 8 chain):
-/// validates `s` once and runs a [`Sweep`] to its end, natively with the states in parallel.
+/// validates `s` once and runs a [`Sweep`] to its end ([`Sweep::finish_fastest`]).
 pub fn simulate_sweep(
     s: &crate::scenario::Scenario,
     revolutions: &[f64],
@@ -292,10 +296,7 @@ pub fn simulate_sweep(
             output_rate_hz: output_rate,
         },
     )?;
-    #[cfg(not(target_arch = "wasm32"))]
-    return sweep.finish_parallel();
-    #[cfg(target_arch = "wasm32")]
-    return sweep.finish();
+    sweep.finish_fastest()
 }
 
 /// Virtual-rig recordings of the wear checkpoints at `revolutions`: each checkpoint is
@@ -316,10 +317,7 @@ pub fn rig_sweep(
             output_rate_hz: Some(rate),
         },
     )?;
-    #[cfg(not(target_arch = "wasm32"))]
-    let report = sweep.finish_parallel()?;
-    #[cfg(target_arch = "wasm32")]
-    let report = sweep.finish()?;
+    let report = sweep.finish_fastest()?;
     let teeth = [v.pair().pinion.teeth, v.pair().gear.teeth];
     report
         .states

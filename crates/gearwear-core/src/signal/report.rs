@@ -276,6 +276,21 @@ pub fn analyse(
     })
 }
 
+/// [`noise_floor_vs_m`] of the recording a report was made from, at the report's own pulses and
+/// samples per revolution (the automatic choice of `settings` depends on the record, so the
+/// floor is measured on the same grid as the report's average).
+pub fn report_noise_floor(
+    rec: &Recording,
+    report: &TsaReport,
+    settings: &TsaSettings,
+) -> Result<Vec<(usize, f64)>, TsaError> {
+    let same_grid = TsaSettings {
+        samples_per_rev: Some((report.samples_per_rev / report.block_revolutions.max(1)).max(4)),
+        ..settings.clone()
+    };
+    noise_floor_vs_m(rec, &report.pulse_times, &same_grid)
+}
+
 /// Noise left in the average against M, for the teaching plot: for M = 1, 2, 4, … the averages
 /// of two disjoint blocks of M revolutions differ only by their asynchronous parts, so
 /// RMS(difference)/√2 estimates the noise in one M-average (σ/√M for white noise)
