@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh machine: installs the tools (scripts/setup.sh), then runs
 # format check, clippy (native and wasm, warnings denied), all cargo tests (core, CLI, egui_kittest
-# UI tests), the soak runs with bounded peak memory, the release web build and the
+# UI tests), the soak runs with bounded peak memory, the chapter's reproduction report
+# (assets/reproduction, files rewritten only when they change), the release web build and the
 # headless-Chromium test of that build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,6 +15,7 @@ step "clippy (native)";    cargo clippy --locked --workspace --all-targets -- -D
 step "clippy (wasm32)";    cargo clippy --locked --target wasm32-unknown-unknown --bin gearwear -- -D warnings
 step "cargo test";         cargo test --locked --workspace
 step "soak (release CLI)";  cargo build --locked --release && scripts/soak.sh target/release/gearwear
+step "the chapter reproduced (release CLI)"; target/release/gearwear reproduce --out assets/reproduction
 step "trunk build --release"; trunk build --release --locked
 ls -l dist/gearwear_bg.wasm
 step "browser test (headless Chromium)"; node tests/e2e/smoke.mjs dist target/screenshots target/release/gearwear

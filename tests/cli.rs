@@ -411,3 +411,15 @@ fn exit_codes_separate_bad_input_from_failed_runs() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("cannot read"), "{err}");
 }
+
+/// `reproduce` refuses a bad scenario (exit 2) and an unwritable folder (exit 1, naming it)
+/// before it computes anything.
+#[test]
+fn reproduce_refuses_bad_input_before_computing() {
+    let (code, _, err) = gearwear(&["reproduce", "--out", "target/x", "--set", "gear.module=-1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("gear.module"), "{err}");
+    let (code, _, err) = gearwear(&["reproduce", "--out", "/proc/gearwear-no"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("/proc/gearwear-no"), "{err}");
+}

@@ -2,6 +2,8 @@
 //!
 //! Exit codes: 0 success, 2 invalid input (message on stderr), 1 failed run.
 
+mod plot;
+mod reproduce;
 mod sweep;
 
 use std::io::Write;
@@ -71,6 +73,19 @@ pub enum Command {
         #[arg(long, value_delimiter = ',', default_value = "0,5e5,1e6,2e6,3e6")]
         revs: Vec<String>,
         /// Print one JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The chapter's chain measured claim by claim: writes DIR/report.md with one PNG figure
+    /// per figure of the chapter (files rewritten only when they change).
+    Reproduce {
+        /// Scenario selection and overrides.
+        #[command(flatten)]
+        input: ScenarioArgs,
+        /// Folder of the report.
+        #[arg(long)]
+        out: PathBuf,
+        /// Print the claims and files as JSON instead of a table.
         #[arg(long)]
         json: bool,
     },
@@ -362,6 +377,16 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 })
             })
         }
+        Command::Reproduce { input, out, json } => {
+            input.load().map_err(GearwearError::from).and_then(|s| {
+                let o = reproduce::run(&s, &out)?;
+                Ok(if json {
+                    serde_json::to_string_pretty(&o).unwrap_or_default() + "\n"
+                } else {
+                    reproduce_table(&o, &out)
+                })
+            })
+        }
         Command::Simulate {
             input,
             revs,
@@ -629,6 +654,27 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             e.exit_code()
         }
     }
+}
+
+/// `gearwear reproduce`: the claims and the files written.
+fn reproduce_table(o: &reproduce::Outcome, dir: &std::path::Path) -> String {
+    use gearwear_core::pipeline::reproduce::Verdict;
+    let mut t = String::new();
+    for c in &o.claims {
+        let v = match c.verdict {
+            Verdict::Agrees => "agrees",
+            Verdict::Differs => "differs",
+        };
+        t += &format!("({}) Fig. {:<7} {:<8} {}\n", c.id, c.figure, v, c.statement);
+    }
+    let changed = o.files.iter().filter(|f| f.changed).count();
+    t += &format!(
+        "{}: {} files, {} changed\n",
+        dir.join("report.md").display(),
+        o.files.len(),
+        changed
+    );
+    t
 }
 
 /// `gearwear fields`: the field table with the values of `s`.

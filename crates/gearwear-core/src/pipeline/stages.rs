@@ -175,6 +175,24 @@ impl StateRun {
         })
     }
 
+    /// A run of a problem built by the caller (e.g. with a mechanism switched off) for the
+    /// state at `revolutions` [pinion revolutions].
+    pub(crate) fn with_problem(
+        v: &ValidScenario,
+        problem: DynamicsProblem,
+        revolutions: f64,
+        opts: &DynamicsOptions,
+    ) -> Result<Self, GearwearError> {
+        let s0 = problem.equilibrium();
+        Ok(Self {
+            run: crate::dynamics::DynamicsRun::new(problem, opts, s0)?,
+            revolutions,
+            friction_warning: None,
+            samples_per_rev: v.scenario().numerics.samples_per_rev as usize,
+            teeth: v.pair().pinion.teeth,
+        })
+    }
+
     /// Integrates up to `max_steps` steps; `Ok(true)` once the run is complete.
     pub fn advance(&mut self, max_steps: usize) -> Result<bool, GearwearError> {
         Ok(self.run.advance(max_steps)?)
