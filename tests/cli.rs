@@ -423,3 +423,23 @@ fn reproduce_refuses_bad_input_before_computing() {
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("/proc/gearwear-no"), "{err}");
 }
+
+/// A relief above the addendum exits 2 naming the field and the limit; `tvms --json` gives
+/// the design relief for the load.
+#[test]
+fn relief_beyond_the_addendum_exits_2_and_the_design_relief_is_reported() {
+    let (code, _, err) = gearwear(&[
+        "tvms",
+        "--set",
+        "gear.module=0.0004",
+        "--set",
+        "modification.tip_relief_amount=0.0005",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("modification.tip_relief_amount") && err.contains("addendum"), "{err}");
+    let (code, out, err) = gearwear(&["tvms", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let c = v["design_tip_relief_m"].as_f64().unwrap();
+    assert!((5e-6..12e-6).contains(&c), "{c}");
+}

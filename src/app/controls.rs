@@ -46,6 +46,9 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
                 if group == Group::Gear {
                     show_problems(ui, &problems, "contact_ratio");
                 }
+                if group == Group::Modifications {
+                    design_relief(ui, &mut app.scenario);
+                }
                 let reset = ui.button(reset_label(group));
                 if reset
                     .on_hover_text("Back to the preset's values of this group")
@@ -70,6 +73,23 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
     }
 }
 
+/// The design tip relief for the current load (ISO 6336-1 c_γα), with a button that sets it.
+fn design_relief(ui: &mut Ui, s: &mut Scenario) {
+    let Ok(v) = s.validate() else {
+        return;
+    };
+    let c = v.design_tip_relief_m();
+    ui.horizontal(|ui| {
+        ui.label(format!("Design tip relief at this load: {:.2} µm", c * 1e6))
+            .on_hover_text(
+                "C_a = F_bt / (c_γα·b): the mesh deflection at the operating torque with the ISO 6336-1 mesh stiffness c_γα; a relief of about this amount flattens the loaded transmission error at this load (docs/model.md §16).",
+            );
+        if ui.button("Use").clicked() {
+            s.modification.tip_relief_amount = c;
+        }
+    });
+}
+
 fn reset_label(group: Group) -> &'static str {
     match group {
         Group::Gear => "Reset gear pair",
@@ -77,6 +97,7 @@ fn reset_label(group: Group) -> &'static str {
         Group::WearOperating => "Reset wear and operating point",
         Group::Lubricant => "Reset lubricant",
         Group::System => "Reset system",
+        Group::Modifications => "Reset modifications",
         Group::Numerics => "Reset numerics",
     }
 }

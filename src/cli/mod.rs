@@ -216,6 +216,11 @@ pub enum Command {
         /// Seed of the noise and random fluctuation.
         #[arg(long, default_value_t = 2009)]
         seed: u64,
+        /// Between bearing and sensor: `housing` (a generic housing, a general-purpose
+        /// accelerometer and the anti-alias filter; docs/model.md §10.1) or `none` (the
+        /// bearing acceleration itself, as earlier releases).
+        #[arg(long, default_value = "housing", value_parser = ["housing", "none"])]
+        transfer: String,
     },
     /// Print the full scenario as TOML (to copy and edit).
     Scenario {
@@ -530,6 +535,7 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             shaft,
             channel,
             seed,
+            transfer,
         } => input.load().map_err(GearwearError::from).and_then(|s| {
             let bad = GearwearError::Input;
             let revs = parse_revs(&revs)?;
@@ -561,7 +567,11 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 snr_db: snr_db.is_finite().then_some(snr_db),
                 tones: tone_list,
                 seed,
-                ..RigSettings::default()
+                ..if transfer == "none" {
+                    RigSettings::default().direct()
+                } else {
+                    RigSettings::default()
+                }
             };
             // the recordings come in the sweep's order: sorted, each revolution count once
             let revs = gearwear_core::wear::checked_checkpoints(&revs)?;
@@ -823,6 +833,10 @@ pub struct TsaArgs {
     /// Interpolation at the resampling instants.
     #[arg(long, default_value = "cubic", value_parser = ["linear", "cubic", "sinc"])]
     interpolation: String,
+    /// Band limit before resampling as a fraction of the sample rate (default 0.25; `none`
+    /// for none; docs/model.md §8.2).
+    #[arg(long, default_value = "0.25")]
+    band_limit: String,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -916,6 +930,14 @@ fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
             "linear" => Interpolation::Linear,
             "sinc" => Interpolation::Sinc,
             _ => Interpolation::Cubic,
+        },
+        band_limit: match a.band_limit.as_str() {
+            "none" => None,
+            v => Some(v.parse::<f64>().map_err(|_| {
+                bad(format!(
+                    "--band-limit {v}: give a fraction of the sample rate in (0, 0.5] or none"
+                ))
+            })?),
         },
         ..TsaSettings::default()
     };
@@ -1204,6 +1226,10 @@ fn tvms_json(s: &Scenario, r: &StiffnessReport) -> String {
             "c_gamma_alpha_n_per_m": r.iso.c_gamma_alpha_n_per_m,
             "unit": "N/(mm·µm)",
         },
+        "design_tip_relief_m": gearwear_core::stiffness::iso6336::design_relief_amount(
+            &r.iso,
+            s.operating.pinion_torque / r.pair.pinion.base_radius,
+        ),
         "warnings": r.warnings.iter().map(|w| w.message.clone()).collect::<Vec<_>>(),
     });
     let mut text = serde_json::to_string_pretty(&v).unwrap_or_default();

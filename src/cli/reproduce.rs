@@ -573,8 +573,9 @@ fn markdown(s: &Scenario, r: &Reproduction, alternatives: &[Alternative]) -> Str
             "fig-117-10.png",
             "TSA mesh harmonics of the virtual rig at four ages",
             "The rig records ÿ_g at 50 kHz with a 1-per-rev tach, a 1 % sinusoidal speed \
-             fluctuation and 30 dB SNR; TSA over the recording; black ticks: the model's \
-             noise-free harmonics.",
+             fluctuation and 30 dB SNR, with no transfer path (the bearing acceleration of \
+             Fig. 117.8); TSA over the recording; black ticks: the model's noise-free \
+             harmonics.",
         ),
     ];
     for (fig, file, title, caption) in sections {

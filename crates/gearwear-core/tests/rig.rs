@@ -71,7 +71,7 @@ fn rig_tsa_recovers_the_model_harmonics_under_speed_fluctuation() {
         snr_db: None,
         revolutions: 40.0,
         pulses_per_rev: 2,
-        ..RigSettings::default()
+        ..RigSettings::default().direct()
     };
     let rec = record(&st.signals, [z, s.gear.teeth_gear], &rig).unwrap();
     let r = analyse(&rec.recording, None, &tsa_settings(&s, z, 2), None).unwrap();
@@ -107,7 +107,7 @@ fn rig_on_the_gear_shaft() {
         snr_db: None,
         speed_fluctuation: 0.0,
         revolutions: 12.0,
-        ..RigSettings::default()
+        ..RigSettings::default().direct()
     };
     let rec = record(&st.signals, teeth, &rig).unwrap();
     assert_eq!(rec.shaft_teeth, teeth[1]);
@@ -146,7 +146,7 @@ fn noise_is_reproducible_and_averages_out() {
             frequency_hz: 1234.5,
             relative_amplitude: 0.3,
         }],
-        ..RigSettings::default()
+        ..RigSettings::default().direct()
     };
     let a = record(&st.signals, teeth, &rig).unwrap();
     let b = record(&st.signals, teeth, &rig).unwrap();
@@ -181,8 +181,16 @@ fn noise_is_reproducible_and_averages_out() {
     let r = analyse(&a.recording, None, &set, None).unwrap();
     let floor = noise_floor_vs_m(&a.recording, &r.pulse_times, &set).unwrap();
     assert!(floor.len() >= 5);
+    // white noise through the TSA's band limit b·f_s (flat to 0.8 b, raised-cosine taper to
+    // b): the variance kept is (0.8 b + (3/8)·0.2 b)/0.5 = 1.75 b of the noise's
+    let b = set.band_limit.unwrap_or(0.5);
+    let kept = if set.band_limit.is_some() {
+        1.75 * b
+    } else {
+        1.0
+    };
     for (m, v) in floor {
-        let expect = a.noise_sigma / (m as f64).sqrt();
+        let expect = a.noise_sigma * kept.sqrt() / (m as f64).sqrt();
         assert!((v / expect - 1.0).abs() < 0.25, "M = {m}: {v} vs {expect}");
     }
     // the harmonics survive 0 dB noise: 1× within 5 % after 33 revolutions
@@ -196,19 +204,19 @@ fn bad_rig_settings_are_errors() {
     for bad in [
         RigSettings {
             pulses_per_rev: 0,
-            ..RigSettings::default()
+            ..RigSettings::default().direct()
         },
         RigSettings {
             sample_rate_hz: f64::NAN,
-            ..RigSettings::default()
+            ..RigSettings::default().direct()
         },
         RigSettings {
             speed_fluctuation: 0.9,
-            ..RigSettings::default()
+            ..RigSettings::default().direct()
         },
         RigSettings {
             snr_db: Some(f64::INFINITY),
-            ..RigSettings::default()
+            ..RigSettings::default().direct()
         },
     ] {
         let e = record(&st.signals, teeth, &bad).unwrap_err();
@@ -228,7 +236,7 @@ fn rig_records_the_model_response() {
         speed_fluctuation: 0.0,
         snr_db: None,
         revolutions: 60.0,
-        ..RigSettings::default()
+        ..RigSettings::default().direct()
     };
     let recs = gearwear_core::pipeline::rig_sweep(&validate(&s).unwrap(), &[0.0], &rig).unwrap();
     let r = analyse(

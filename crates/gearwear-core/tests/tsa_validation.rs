@@ -236,3 +236,86 @@ fn block_averaging_keeps_the_other_shafts_orders() {
         two.mesh_harmonics
     );
 }
+
+/// A synthetic record at 20 kHz: mesh harmonics 1–3 of a 19-tooth shaft at 25 rev/s, a strong
+/// tooth-synchronous component at order 19·19 (9.0 kHz, 0.45 of the sample rate, where the
+/// interpolation at the resampling instants is poor), a localised fault (a Gaussian burst of
+/// the mesh period's width once per revolution when `fault`), white noise; the shaft speed
+/// fluctuates by ±`eps` at 1.3 Hz. Returns the recording and its pulse times.
+fn near_nyquist_record(eps: f64, fault: bool) -> (gearwear_core::signal::Recording, Vec<f64>) {
+    let fs = 20_000.0;
+    let f0 = 25.0;
+    let fmod = 1.3;
+    let amp = eps * f0 / fmod / TAU; // phase amplitude [rev] for ±eps speed
+    let phase = |t: f64| f0 * t + amp * (TAU * fmod * t).sin();
+    let n = (4.0 * fs) as usize;
+    let mut g = normal(99);
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let p = phase(i as f64 / fs);
+            let a = TAU * p;
+            let mut v = (19.0 * a).sin() + 0.6 * (38.0 * a).sin() + 0.3 * (57.0 * a).sin();
+            v += 20.0 * (361.0 * a).sin();
+            if fault {
+                let d = (p - p.floor() - 0.3) * 19.0; // distance in tooth periods
+                v += 3.0 * (-0.5 * (d / 0.15).powi(2)).exp();
+            }
+            v + 0.05 * g()
+        })
+        .collect();
+    // pulse times: phase = k (Newton on the known phase)
+    let revs = phase(n as f64 / fs).floor() as usize;
+    let pulses: Vec<f64> = (1..revs)
+        .map(|k| {
+            let mut t = k as f64 / f0;
+            for _ in 0..20 {
+                let d = f0 + amp * TAU * fmod * (TAU * fmod * t).cos();
+                t -= (phase(t) - k as f64) / d;
+            }
+            t
+        })
+        .collect();
+    (
+        gearwear_core::signal::Recording {
+            sample_rate: fs,
+            vibration: x,
+            tach: None,
+        },
+        pulses,
+    )
+}
+
+/// With the band limit before resampling (docs/model.md §8.2), FM4 of a healthy record does
+/// not depend on a 1 % speed fluctuation (within 25 %), and the indicators of a localised
+/// fault are unchanged by it (FM4 within 10 %; measured healthy 3.04 / 2.99, fault 33.2 /
+/// 33.2); without the band limit the near-Nyquist component's interpolation error dominates
+/// the difference signal (FM4 1.50, a sine's 1.5) and moves with the fluctuation (2.18).
+#[test]
+fn band_limit_keeps_indicators_independent_of_speed_fluctuation() {
+    use gearwear_core::signal::report::{TsaSettings, analyse};
+    let fm4 = |eps: f64, fault: bool, band: Option<f64>| {
+        let (rec, p) = near_nyquist_record(eps, fault);
+        let set = TsaSettings {
+            teeth: 19,
+            samples_per_rev: Some(1024),
+            band_limit: band,
+            ..TsaSettings::default()
+        };
+        analyse(&rec, Some(&p), &set, None)
+            .unwrap()
+            .indicators
+            .fm4
+            .unwrap()
+    };
+    let on = Some(0.25);
+    let (h0, h1) = (fm4(0.0, false, on), fm4(0.01, false, on));
+    assert!((h1 / h0 - 1.0).abs() < 0.25, "healthy FM4 {h0} vs {h1}");
+    let (f0, f1) = (fm4(0.0, true, on), fm4(0.01, true, on));
+    assert!((f1 / f0 - 1.0).abs() < 0.10, "fault FM4 {f0} vs {f1}");
+    assert!(f0 > 2.0 * h0, "the fault stands out: {f0} vs {h0}");
+    let (u0, u1) = (fm4(0.0, false, None), fm4(0.01, false, None));
+    assert!(
+        (u1 / u0 - 1.0).abs() > 0.25,
+        "without the band limit: {u0} vs {u1}"
+    );
+}

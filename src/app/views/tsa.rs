@@ -54,6 +54,11 @@ pub struct TsaOptions {
     pub ppr: usize,
     /// Rig: seed.
     pub seed: u64,
+    /// Rig: the default housing, accelerometer and anti-alias filter between the bearing and
+    /// the recording (off: the bearing acceleration itself).
+    pub housing: bool,
+    /// Band limit of the record before resampling (docs/model.md §8.2).
+    pub band_limit: bool,
     /// Interpolation at the resampling instants.
     pub interpolation: Interpolation,
     /// Revolutions averaged at most (0 = all) [-].
@@ -85,6 +90,8 @@ impl Default for TsaOptions {
             revolutions: 60.0,
             ppr: 1,
             seed: 2009,
+            housing: true,
+            band_limit: true,
             interpolation: Interpolation::Cubic,
             max_revs: 0,
             shaft: Shaft::Pinion,
@@ -282,7 +289,11 @@ fn rig_settings(o: &TsaOptions) -> RigSettings {
         snr_db: o.noise.then_some(o.snr_db),
         seed: o.seed,
         shaft: o.shaft,
-        ..RigSettings::default()
+        ..if o.housing {
+            RigSettings::default()
+        } else {
+            RigSettings::default().direct()
+        }
     }
 }
 
@@ -295,6 +306,11 @@ fn tsa_settings(o: &TsaOptions, pulses_per_rev: usize, teeth: u32) -> TsaSetting
         max_revolutions: (o.max_revs > 0).then_some(o.max_revs),
         block_revolutions: o.block.max(1),
         samples_per_rev: (o.samples_per_rev > 0).then_some(o.samples_per_rev),
+        band_limit: if o.band_limit {
+            TsaSettings::default().band_limit
+        } else {
+            None
+        },
         ..TsaSettings::default()
     }
 }
@@ -457,6 +473,8 @@ fn settings_ui(ui: &mut Ui, cache: &TsaCache, o: &mut TsaOptions) {
                     .speed(0.05)
                     .suffix(" Hz"),
             );
+            ui.checkbox(&mut o.housing, "housing")
+                .on_hover_text("A generic gearbox housing (modes at 2.2, 4.1, 7.3 kHz), a general-purpose accelerometer (28 kHz resonance, 10 kHz bandwidth) and the acquisition's anti-alias filter between the bearing and the recording (docs/model.md §10.1); off: the bearing acceleration itself");
             ui.checkbox(&mut o.noise, "noise");
             ui.add_enabled(
                 o.noise,
@@ -524,6 +542,8 @@ fn settings_ui(ui: &mut Ui, cache: &TsaCache, o: &mut TsaOptions) {
                     ui.selectable_value(&mut o.interpolation, i, format!("{i:?}"));
                 }
             });
+        ui.checkbox(&mut o.band_limit, "band limit")
+            .on_hover_text("Low-pass the record below 0.25 of its sample rate before resampling, so the interpolation error near Nyquist (not synchronous) stays out of the residual and difference signals (docs/model.md §8.2)");
         ui.add(
             egui::DragValue::new(&mut o.max_revs)
                 .range(0..=100_000)

@@ -33,7 +33,8 @@ pub struct ReproduceOptions {
     pub spectrum_max_hz: f64,
     /// Phase bins of one mesh period in the mesh-cycle curves [-] (default 120).
     pub cycle_bins: usize,
-    /// The virtual rig of Fig. 117.10 (default 50 kHz, 60 revolutions, ε = 1 %, 30 dB).
+    /// The virtual rig of Fig. 117.10 (default 50 kHz, 60 revolutions, ε = 1 %, 30 dB, no
+    /// transfer path: the bearing acceleration whose harmonics Fig. 117.8 shows).
     pub rig: RigSettings,
 }
 
@@ -47,7 +48,7 @@ impl Default for ReproduceOptions {
             rig: RigSettings {
                 speed_fluctuation: 0.01,
                 snr_db: Some(30.0),
-                ..RigSettings::default()
+                ..RigSettings::default().direct()
             },
         }
     }
@@ -266,8 +267,12 @@ fn switched_problem(
     match m {
         Mechanism::Both => problem_of(v, cp),
         Mechanism::StiffnessOnly => {
+            // the wear's share of e_j removed; a relief stays
+            let relief = crate::geometry::PairRelief::new(v.pair(), &s.modification);
             let mut t = MeshTables::new(s, &cp.geometric, &cp.contact, fm);
-            t.deviation.iter_mut().for_each(|e| *e = 0.0);
+            for (e, c) in t.deviation.iter_mut().zip(&cp.contact.engagement) {
+                *e = relief.at(c.roll_pinion, c.roll_gear);
+            }
             DynamicsProblem::new(s, v.pair(), t, cp0.contact.transmission_error_m[0])
         }
         Mechanism::ProfileOnly => {

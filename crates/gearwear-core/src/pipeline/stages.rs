@@ -50,6 +50,17 @@ impl ValidScenario {
         Ok(with_validation_warnings(self, sim.finish()))
     }
 
+    /// The tip relief proposed for the scenario's load, F_bt/(c_γα·b) with ISO 6336-1 c_γα
+    /// (docs/model.md §16) [m].
+    pub fn design_tip_relief_m(&self) -> f64 {
+        let (s, pair) = (self.scenario(), self.pair());
+        let iso = iso6336_stiffness(&Iso6336Input::from_pair(pair, &s.gear));
+        crate::stiffness::iso6336::design_relief_amount(
+            &iso,
+            s.operating.pinion_torque / pair.pinion.base_radius,
+        )
+    }
+
     /// The linearised problem of the unworn pair (for modes and checks).
     pub fn healthy_problem(&self) -> Result<DynamicsProblem, GearwearError> {
         let cp = WearSimulation::unworn_checkpoint(self.pair(), self.scenario())?;

@@ -56,6 +56,28 @@ impl Scenario {
             let (p, w) = pair.problems();
             problems.extend(p);
             warnings.extend(w);
+            let m = &self.modification;
+            let addendum = self.gear.addendum_coeff * self.gear.module;
+            if m.tip_relief_amount > addendum {
+                problems.push(crate::error::Problem::new(
+                    "modification.tip_relief_amount",
+                    m.tip_relief_amount,
+                    &format!(
+                        "at most the addendum h_a*·m = {} m",
+                        crate::scenario::fields::number(addendum)
+                    ),
+                ));
+            }
+            if m.root_relief_amount > addendum {
+                problems.push(crate::error::Problem::new(
+                    "modification.root_relief_amount",
+                    m.root_relief_amount,
+                    &format!(
+                        "at most the addendum h_a*·m = {} m",
+                        crate::scenario::fields::number(addendum)
+                    ),
+                ));
+            }
         }
         if problems.is_empty() {
             Ok(ValidScenario {

@@ -4,7 +4,9 @@
 //! 1. The simulated signal is taken as a function of the **pinion angle**: it is resampled at
 //!    N equal angle steps over the K whole pinion revolutions it spans
 //!    ([`crate::signal::spectrum::angle_resample`]) and extended periodically (the model's teeth
-//!    are identical, so the steady state repeats every pinion revolution).
+//!    are identical, so the steady state repeats every pinion revolution). A recording longer
+//!    than the simulated record repeats it: TSA over more revolutions than were simulated
+//!    adds no independent revolutions (simulate as long as the recording to avoid that).
 //! 2. The rig's pinion turns at Ω(t) = Ω₀ (1 + ε f(t)) with |f| ≤ 1: a sine at a set frequency
 //!    or slow random variation (a sum of eight sines of random frequency below a set bandwidth
 //!    and random phase, scaled to a peak of 1). The angle θ(t) = ∫Ω dt is integrated in closed
@@ -18,8 +20,13 @@
 //!    0 V low and `tach_high_v` high, duty 50 %, with linear edges of `tach_rise_s` (a real
 //!    sensor's finite slope, which also carries the edge position between samples).
 //!
+//! Between 1 and 2 the periodic table passes the transfer path, the sensor and the
+//! acquisition's anti-alias filter ([`super::transfer`], docs/model.md §10.1); the noise of 3
+//! is relative to that sensor signal.
+//!
 //! A fixed seed (ChaCha8, portable across platforms) makes every recording reproducible.
 
+use super::transfer::{Sensor, TransferPath};
 use crate::signal::Recording;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
@@ -98,6 +105,41 @@ pub struct RigSettings {
     pub tach_rise_s: f64,
     /// Seed of the random generator.
     pub seed: u64,
+    /// Structure between the bearing and the sensor (docs/model.md §10.1).
+    #[serde(default = "default_transfer")]
+    pub transfer: TransferPath,
+    /// The accelerometer.
+    #[serde(default = "default_sensor")]
+    pub sensor: Sensor,
+    /// Anti-alias filter of the acquisition (flat to 0.4 f_s, nothing above 0.5 f_s, at the
+    /// highest speed).
+    #[serde(default = "default_anti_alias")]
+    pub anti_alias: bool,
+}
+
+fn default_transfer() -> TransferPath {
+    TransferPath::generic_housing()
+}
+
+fn default_sensor() -> Sensor {
+    Sensor::GENERAL_PURPOSE
+}
+
+fn default_anti_alias() -> bool {
+    true
+}
+
+impl RigSettings {
+    /// The rig with no transfer path, an ideal sensor and no anti-alias filter: the sensor
+    /// sees the bearing acceleration itself (the rig of earlier releases).
+    pub fn direct(self) -> Self {
+        Self {
+            transfer: TransferPath::None,
+            sensor: Sensor::IDEAL,
+            anti_alias: false,
+            ..self
+        }
+    }
 }
 
 impl Default for RigSettings {
@@ -115,6 +157,9 @@ impl Default for RigSettings {
             tach_high_v: 5.0,
             tach_rise_s: 40e-6,
             seed: 2009,
+            transfer: default_transfer(),
+            sensor: default_sensor(),
+            anti_alias: default_anti_alias(),
         }
     }
 }
@@ -206,6 +251,42 @@ fn check(s: &RigSettings) -> Result<(), RigError> {
     }
     if !(s.tach_rise_s.is_finite() && s.tach_rise_s >= 0.0) {
         return Err(bad("tach rise time", s.tach_rise_s, "≥ 0 s"));
+    }
+    if let TransferPath::Modes(modes) = &s.transfer {
+        if modes.len() > 100 {
+            return Err(bad("structural modes", modes.len() as f64, "at most 100"));
+        }
+        for m in modes {
+            if !(m.frequency_hz.is_finite() && m.frequency_hz > 0.0 && m.frequency_hz <= 1e7) {
+                return Err(bad("mode frequency", m.frequency_hz, "in (0, 10 MHz]"));
+            }
+            if !(m.damping.is_finite() && m.damping > 0.0 && m.damping <= 1.0) {
+                return Err(bad("mode damping", m.damping, "in (0, 1]"));
+            }
+            if !(m.gain.is_finite() && m.gain.abs() <= 1e3) {
+                return Err(bad("mode gain", m.gain, "finite, |g| ≤ 1000"));
+            }
+        }
+    }
+    if let Some(f) = s.sensor.resonance_hz
+        && !(f.is_finite() && f > 0.0 && f <= 1e7)
+    {
+        return Err(bad("sensor resonance", f, "in (0, 10 MHz]"));
+    }
+    if !(s.sensor.resonance_damping.is_finite()
+        && s.sensor.resonance_damping > 0.0
+        && s.sensor.resonance_damping <= 1.0)
+    {
+        return Err(bad(
+            "sensor damping",
+            s.sensor.resonance_damping,
+            "in (0, 1]",
+        ));
+    }
+    if let Some(f) = s.sensor.bandwidth_hz
+        && !(f.is_finite() && f > 0.0 && f <= 1e7)
+    {
+        return Err(bad("sensor bandwidth", f, "in (0, 10 MHz]"));
     }
     Ok(())
 }
@@ -301,10 +382,22 @@ pub fn record(
     let per_rev = ((2.0 * sim_per_rev).max(64.0) as usize)
         .next_power_of_two()
         .min(1 << 16);
-    let (table, k_revs) = crate::signal::spectrum::angle_resample(&x[..n], &angle[..n], per_rev);
+    let (mut table, k_revs) =
+        crate::signal::spectrum::angle_resample(&x[..n], &angle[..n], per_rev);
     if k_revs == 0 {
         return Err(RigError::TooShort(span_revs));
     }
+    // transfer path, sensor and anti-alias filter, in the order domain at the mean speed
+    super::transfer::apply_in_order_domain(
+        &mut table,
+        k_revs,
+        omega0 / TAU,
+        &settings.transfer,
+        &settings.sensor,
+        settings
+            .anti_alias
+            .then_some((settings.sample_rate_hz, 1.0 + settings.speed_fluctuation)),
+    );
     let mean = table.iter().sum::<f64>() / table.len() as f64;
     let clean_rms = crate::signal::indicators::rms(&table);
 

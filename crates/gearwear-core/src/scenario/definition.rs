@@ -49,6 +49,73 @@ pub struct Scenario {
     pub system: SystemParams,
     /// Discretisation settings.
     pub numerics: NumericsParams,
+    /// Tooth modifications: tip and root relief (docs/model.md §16).
+    pub modification: ModificationParams,
+}
+
+/// Tip and root relief: material removed near the tip or the root of the loaded flank, as a
+/// profile deviation along the line of action added to e_j (docs/model.md §16).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ModificationParams {
+    /// Tip relief C_a: deviation at the tip along the line of action [m] (0: none).
+    pub tip_relief_amount: f64,
+    /// Root relief C_f: deviation at the start of the active profile [m] (0: none).
+    pub root_relief_amount: f64,
+    /// Which gears carry the relief.
+    pub relief_gears: ReliefGears,
+    /// How far along the profile the relief reaches.
+    pub relief_extent: ReliefExtent,
+    /// How the deviation grows from the start of the relief to the tip or root.
+    pub relief_shape: ReliefShape,
+}
+
+impl Default for ModificationParams {
+    fn default() -> Self {
+        Self {
+            tip_relief_amount: 0.0,
+            root_relief_amount: 0.0,
+            relief_gears: ReliefGears::Both,
+            relief_extent: ReliefExtent::Long,
+            relief_shape: ReliefShape::Linear,
+        }
+    }
+}
+
+/// Which gears carry the relief.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ReliefGears {
+    /// Pinion and gear alike (default).
+    #[default]
+    Both,
+    /// The pinion only.
+    Pinion,
+    /// The gear only.
+    Gear,
+}
+
+/// Extent of a relief along the line of action.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ReliefExtent {
+    /// From the point of single contact to the tip (or root): the whole double-contact zone
+    /// at that end (default).
+    #[default]
+    Long,
+    /// Half of that zone, next to the tip (or root).
+    Short,
+}
+
+/// Shape of a relief.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ReliefShape {
+    /// e = C (L/L_a) (default).
+    #[default]
+    Linear,
+    /// e = C (L/L_a)².
+    Parabolic,
 }
 
 /// Geometry of a standard rack-generated involute spur pair.
@@ -380,6 +447,7 @@ impl Default for Scenario {
             operating: OperatingParams::default(),
             system: SystemParams::default(),
             numerics: NumericsParams::default(),
+            modification: ModificationParams::default(),
         }
     }
 }

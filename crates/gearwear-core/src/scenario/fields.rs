@@ -5,7 +5,8 @@
 //! a parameter is one entry here (plus the struct field and its default).
 
 use super::definition::{
-    BeamModulus, DriveModel, FrictionModel, Scenario, WearPressure, WornFlanks,
+    BeamModulus, DriveModel, FrictionModel, ReliefExtent, ReliefGears, ReliefShape, Scenario,
+    WearPressure, WornFlanks,
 };
 use crate::error::Problem;
 
@@ -22,18 +23,21 @@ pub enum Group {
     Lubricant,
     /// Drive, inertias, couplings, bearings, mesh damping.
     System,
+    /// Tooth modifications (relief).
+    Modifications,
     /// Discretisation.
     Numerics,
 }
 
 impl Group {
     /// Every group, in panel order.
-    pub const ALL: [Group; 6] = [
+    pub const ALL: [Group; 7] = [
         Group::Gear,
         Group::Material,
         Group::WearOperating,
         Group::Lubricant,
         Group::System,
+        Group::Modifications,
         Group::Numerics,
     ];
 
@@ -45,6 +49,7 @@ impl Group {
             Group::WearOperating => "Wear and operating point",
             Group::Lubricant => "Lubricant and friction",
             Group::System => "System: drive, inertias, couplings, bearings",
+            Group::Modifications => "Modifications: tip and root relief",
             Group::Numerics => "Numerics",
         }
     }
@@ -1038,6 +1043,86 @@ pub static FIELDS: &[Field] = &[
         Log,
         "Angle samples per revolution for synchronous averages of the model's signals (the model's own mesh harmonics use order tracking and do not depend on it).",
         count!(numerics.samples_per_rev),
+    ),
+    // tooth modifications
+    f(
+        "modification.tip_relief_amount",
+        Modifications,
+        "Tip relief C_a",
+        "m",
+        ("µm", 1e6),
+        Valid::non_negative(1e-3),
+        (0.0, 40.0),
+        Linear,
+        "Material removed at the tip, measured along the line of action; it grows from zero at the start of the relief (see extent) to C_a at the tip and is added to the pair's profile deviation e_j in the contact, wear and dynamics. A usual amount is the mesh deflection at the design load, F_bt/(c_γα·b) (the design value is shown below). Must not exceed the addendum. 0: none.",
+        real!(modification.tip_relief_amount),
+    ),
+    f(
+        "modification.root_relief_amount",
+        Modifications,
+        "Root relief C_f",
+        "m",
+        ("µm", 1e6),
+        Valid::non_negative(1e-3),
+        (0.0, 40.0),
+        Linear,
+        "Material removed at the start of the active profile (near the root), along the line of action, growing from zero at the start of the relief to C_f. Must not exceed the addendum. 0: none.",
+        real!(modification.root_relief_amount),
+    ),
+    f(
+        "modification.relief_gears",
+        Modifications,
+        "Relieved gears",
+        "",
+        ("", 1.0),
+        Valid::closed(0.0, 2.0),
+        (0.0, 2.0),
+        Linear,
+        "Which gears carry the tip and root relief: both (default), the pinion only or the gear only.",
+        choice!(
+            modification.relief_gears,
+            ReliefGears,
+            [
+                (Both, "both", "both"),
+                (Pinion, "pinion", "pinion"),
+                (Gear, "gear", "gear")
+            ]
+        ),
+    ),
+    f(
+        "modification.relief_extent",
+        Modifications,
+        "Relief extent",
+        "",
+        ("", 1.0),
+        Valid::closed(0.0, 1.0),
+        (0.0, 1.0),
+        Linear,
+        "Long: the relief starts at the point of single contact next to the tip (or root) and spans that whole double-contact zone (default). Short: it spans the half of that zone next to the tip (or root).",
+        choice!(
+            modification.relief_extent,
+            ReliefExtent,
+            [(Long, "long", "long"), (Short, "short", "short")]
+        ),
+    ),
+    f(
+        "modification.relief_shape",
+        Modifications,
+        "Relief shape",
+        "",
+        ("", 1.0),
+        Valid::closed(0.0, 1.0),
+        (0.0, 1.0),
+        Linear,
+        "How the deviation grows from the start of the relief: linearly, e = C·(L/L_a) (default), or parabolically, e = C·(L/L_a)².",
+        choice!(
+            modification.relief_shape,
+            ReliefShape,
+            [
+                (Linear, "linear", "linear"),
+                (Parabolic, "parabolic", "parabolic")
+            ]
+        ),
     ),
 ];
 

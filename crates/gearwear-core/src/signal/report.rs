@@ -39,6 +39,17 @@ pub struct TsaSettings {
     /// counted per block (the mesh order is B·z, and the shaft orders and sidebands taken
     /// out by the decomposition are block orders).
     pub block_revolutions: usize,
+    /// Band limit applied to the record before angle resampling, as a fraction of its sample
+    /// rate: flat to 0.8 of it, a raised-cosine taper to it, nothing above (docs/model.md
+    /// §8.2); `None` for none. Interpolation at the resampling instants is accurate only well
+    /// below the Nyquist frequency, and its error is not synchronous, so content near Nyquist
+    /// would otherwise land in the residual and difference signals (default 0.25).
+    #[serde(default = "default_band_limit")]
+    pub band_limit: Option<f64>,
+}
+
+fn default_band_limit() -> Option<f64> {
+    Some(0.25)
 }
 
 impl Default for TsaSettings {
@@ -54,6 +65,7 @@ impl Default for TsaSettings {
             thresholds: None,
             overlay: 8,
             block_revolutions: 1,
+            band_limit: default_band_limit(),
         }
     }
 }
@@ -197,8 +209,23 @@ pub fn analyse(
             }
         }
     }
+    let limited;
+    let vibration: &[f64] = match settings.band_limit {
+        Some(frac) => {
+            if !(frac.is_finite() && frac > 0.0 && frac <= 0.5) {
+                return Err(TsaError::BadSetting {
+                    field: "band limit",
+                    value: frac,
+                    allowed: "in (0, 0.5] of the sample rate",
+                });
+            }
+            limited = band_limited(&rec.vibration, frac);
+            &limited
+        }
+        None => &rec.vibration,
+    };
     let r = synchronous_average(
-        &rec.vibration,
+        vibration,
         rec.sample_rate,
         p,
         ppr,
@@ -216,7 +243,7 @@ pub fn analyse(
         });
     }
     let overlay = resampled_revolutions(
-        &rec.vibration,
+        vibration,
         rec.sample_rate,
         p,
         ppr,
@@ -307,12 +334,18 @@ pub fn noise_floor_vs_m(
         .saturating_mul(block);
     let ppr = settings.pulses_per_rev.max(1).saturating_mul(block);
     let whole = pulses.len().saturating_sub(1) / ppr;
+    let x: std::borrow::Cow<[f64]> = match settings.band_limit {
+        Some(f) if f.is_finite() && f > 0.0 && f <= 0.5 => {
+            std::borrow::Cow::Owned(band_limited(&rec.vibration, f))
+        }
+        _ => std::borrow::Cow::Borrowed(&rec.vibration),
+    };
     let mut out = Vec::new();
     let mut m = 1;
     while 2 * m <= whole {
         let avg = |r| {
             average_of_revolutions(
-                &rec.vibration,
+                &x,
                 rec.sample_rate,
                 pulses,
                 ppr,
@@ -330,4 +363,32 @@ pub fn noise_floor_vs_m(
         m *= 2;
     }
     Ok(out)
+}
+
+/// `x` low-passed in the frequency domain: gain 1 up to 0.8·`frac`·f_s, a raised-cosine taper
+/// to `frac`·f_s, 0 above (docs/model.md §8.2). The record is treated as periodic (its ends
+/// meet through the filter's short response).
+pub fn band_limited(x: &[f64], frac: f64) -> Vec<f64> {
+    use rustfft::num_complex::Complex;
+    let n = x.len();
+    if n < 4 {
+        return x.to_vec();
+    }
+    let mut buf: Vec<Complex<f64>> = x.iter().map(|&v| Complex::new(v, 0.0)).collect();
+    crate::signal::fft::forward_in_place(&mut buf);
+    let (stop, pass) = (frac, 0.8 * frac);
+    for (i, c) in buf.iter_mut().enumerate() {
+        let k = if i <= n / 2 { i } else { n - i };
+        let f = k as f64 / n as f64; // fraction of the sample rate
+        let g = if f <= pass {
+            1.0
+        } else if f >= stop {
+            0.0
+        } else {
+            0.5 * (1.0 + (std::f64::consts::PI * (f - pass) / (stop - pass)).cos())
+        };
+        *c *= g;
+    }
+    crate::signal::fft::inverse(n).process(&mut buf);
+    buf.iter().map(|c| c.re / n as f64).collect()
 }

@@ -108,3 +108,10 @@ pub fn iso6336_stiffness(i: &Iso6336Input) -> Iso6336Stiffness {
         c_prime_n_per_m: c_prime * b_mm * 1e6,
     }
 }
+
+/// Tip relief proposed for a design load: the mesh deflection C_a = F_bt / (c_γα·b) at the
+/// transverse base force `normal_force_n` [N] (docs/model.md §16; Munro's rule that a relief
+/// of the loaded deflection flattens the transmission error at that load) [m].
+pub fn design_relief_amount(iso: &Iso6336Stiffness, normal_force_n: f64) -> f64 {
+    normal_force_n / iso.c_gamma_alpha_n_per_m
+}

@@ -297,6 +297,8 @@ pub struct WearSimulation {
     tooth_gear: ToothModel,
     /// What the contact analysis computes once.
     plan: ContactPlan,
+    /// Tip and root relief, a deviation added to the wear's (docs/model.md §16).
+    relief: crate::geometry::PairRelief,
     /// The contact analysis of the current step (buffers reused).
     contact: ContactAnalysis,
     /// Wear rates of the current step per flank point [m/rev] (buffers reused).
@@ -377,6 +379,7 @@ impl WearSimulation {
             tooth_pinion,
             tooth_gear,
             plan,
+            relief: crate::geometry::PairRelief::new(pair, &scenario.modification),
             contact,
             rate_pinion: vec![0.0; j_len],
             rate_gear: vec![0.0; j_len],
@@ -453,13 +456,13 @@ impl WearSimulation {
         let (dp, dg) = (&self.wear_pinion.depth_m, &self.wear_gear.depth_m);
         let depth_p = |j: usize, _: f64| dp[j];
         let depth_g = |j: usize, _: f64| dg[j_len - 1 - j];
-        let (wp, wg) = (&self.wear_pinion, &self.wear_gear);
+        let (wp, wg, relief) = (&self.wear_pinion, &self.wear_gear, &self.relief);
         self.plan.analyse_into(
             &self.tooth_pinion,
             &self.tooth_gear,
             depth_p,
             depth_g,
-            |t1, t2| wp.depth_at(t1) + wg.depth_at(t2),
+            |t1, t2| wp.depth_at(t1) + wg.depth_at(t2) + relief.at(t1, t2),
             &mut self.contact,
         );
         let target = self.targets[self.next];
