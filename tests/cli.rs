@@ -436,10 +436,39 @@ fn relief_beyond_the_addendum_exits_2_and_the_design_relief_is_reported() {
         "modification.tip_relief_amount=0.0005",
     ]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("modification.tip_relief_amount") && err.contains("addendum"), "{err}");
+    assert!(
+        err.contains("modification.tip_relief_amount") && err.contains("addendum"),
+        "{err}"
+    );
     let (code, out, err) = gearwear(&["tvms", "--json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let c = v["design_tip_relief_m"].as_f64().unwrap();
     assert!((5e-6..12e-6).contains(&c), "{c}");
+}
+
+/// A fault on a tooth the gear does not have, or a crack through the tooth, exits 2 naming
+/// the fault's field and the allowed range.
+#[test]
+fn bad_faults_exit_2_with_the_field() {
+    let dir = std::env::temp_dir().join(format!("gearwear-faults-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (_, base, _) = gearwear(&["scenario"]);
+    for (fault, field) in [
+        (
+            "gear = \"pinion\"\ntooth = 19\nkind = \"spall\"\nsize = 0.3",
+            "faults[0].tooth",
+        ),
+        (
+            "gear = \"gear\"\ntooth = 2\nkind = \"crack\"\nsize = 1.2",
+            "faults[0].size",
+        ),
+    ] {
+        let p = dir.join("f.toml");
+        std::fs::write(&p, format!("{base}\n[[faults]]\n{fault}\n")).unwrap();
+        let (code, _, err) = gearwear(&["tvms", "--scenario", p.to_str().unwrap()]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains(field), "{err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -48,6 +48,7 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
                 }
                 if group == Group::Modifications {
                     design_relief(ui, &mut app.scenario);
+                    faults_editor(ui, &mut app.scenario, &problems);
                 }
                 let reset = ui.button(reset_label(group));
                 if reset
@@ -56,6 +57,9 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
                 {
                     for f in FIELDS.iter().filter(|f| f.group == group) {
                         f.copy(&base, &mut app.scenario);
+                    }
+                    if group == Group::Modifications {
+                        app.scenario.faults.clone_from(&base.faults);
                     }
                 }
             });
@@ -88,6 +92,119 @@ fn design_relief(ui: &mut Ui, s: &mut Scenario) {
             s.modification.tip_relief_amount = c;
         }
     });
+}
+
+/// The list of single-tooth faults: gear, tooth, kind and size of each, with its messages;
+/// add and remove (docs/model.md §17).
+fn faults_editor(ui: &mut Ui, s: &mut Scenario, problems: &[Problem]) {
+    use gearwear_core::scenario::{Fault, FaultGear, FaultKind};
+    ui.separator();
+    ui.label("Faults of single teeth (dynamics, spectra, rig and TSA)")
+        .on_hover_text("Crack: depth as a share of the root half-thickness at an angle to the centre line; spall: share of the face width lost over part of the active flank; chip: share of the addendum missing; pitch: the tooth displaced along the line of action [µm]. Teeth count from 0; tooth 0 meets its mate in the first mesh cycle.");
+    let mut remove = None;
+    for (i, f) in s.faults.iter_mut().enumerate() {
+        ui.horizontal_wrapped(|ui| {
+            egui::ComboBox::from_id_salt(("fault_gear", i))
+                .selected_text(match f.gear {
+                    FaultGear::Pinion => "pinion",
+                    FaultGear::Gear => "gear",
+                })
+                .width(70.0)
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut f.gear, FaultGear::Pinion, "pinion");
+                    ui.selectable_value(&mut f.gear, FaultGear::Gear, "gear");
+                });
+            ui.add(
+                egui::DragValue::new(&mut f.tooth)
+                    .range(0..=399)
+                    .prefix("tooth "),
+            );
+            let before = f.kind;
+            egui::ComboBox::from_id_salt(("fault_kind", i))
+                .selected_text(format!("{:?}", f.kind).to_lowercase())
+                .width(70.0)
+                .show_ui(ui, |ui| {
+                    for k in [
+                        FaultKind::Crack,
+                        FaultKind::Spall,
+                        FaultKind::Chip,
+                        FaultKind::Pitch,
+                    ] {
+                        ui.selectable_value(&mut f.kind, k, format!("{k:?}").to_lowercase());
+                    }
+                });
+            if f.kind != before {
+                f.size = if f.kind == FaultKind::Pitch {
+                    10e-6
+                } else {
+                    0.25
+                };
+            }
+            match f.kind {
+                FaultKind::Pitch => {
+                    let mut um = f.size * 1e6;
+                    if ui
+                        .add(
+                            egui::DragValue::new(&mut um)
+                                .range(-1000.0..=1000.0)
+                                .suffix(" µm"),
+                        )
+                        .changed()
+                    {
+                        f.size = um * 1e-6;
+                    }
+                }
+                _ => {
+                    ui.add(
+                        egui::DragValue::new(&mut f.size)
+                            .range(0.0..=1.0)
+                            .speed(0.01)
+                            .prefix("size "),
+                    );
+                }
+            }
+            match f.kind {
+                FaultKind::Crack => {
+                    ui.add(
+                        egui::DragValue::new(&mut f.angle_deg)
+                            .range(1.0..=89.0)
+                            .suffix("°"),
+                    );
+                }
+                FaultKind::Spall => {
+                    ui.add(
+                        egui::DragValue::new(&mut f.from)
+                            .range(0.0..=1.0)
+                            .speed(0.01)
+                            .prefix("from "),
+                    );
+                    ui.add(
+                        egui::DragValue::new(&mut f.to)
+                            .range(0.0..=1.0)
+                            .speed(0.01)
+                            .prefix("to "),
+                    );
+                }
+                _ => {}
+            }
+            if ui
+                .small_button("✕")
+                .on_hover_text("Remove this fault")
+                .clicked()
+            {
+                remove = Some(i);
+            }
+        });
+        for key in ["tooth", "size", "angle_deg", "from"] {
+            show_problems(ui, problems, &format!("faults[{i}].{key}"));
+        }
+    }
+    if let Some(i) = remove {
+        s.faults.remove(i);
+    }
+    if s.faults.len() < 64 && ui.button("Add fault").clicked() {
+        s.faults.push(Fault::default());
+    }
 }
 
 fn reset_label(group: Group) -> &'static str {

@@ -250,6 +250,7 @@ impl DynamicsProblem {
                 }
                 e
             },
+            faults: super::tables::PackedFaults::new(t),
         }
     }
 
@@ -287,64 +288,20 @@ impl DynamicsProblem {
         let v = &s[DOF..];
         let delta = rbp * q[PINION] - rbg * q[GEAR] + q[PINION_Y] - q[GEAR_Y];
         let ddelta = rbp * v[PINION] - rbg * v[GEAR] + v[PINION_Y] - v[GEAR_Y];
-        let last = pk.nodes.len() - 1;
-        let cscale = pk.damping_per_stiffness;
-        let (mut sum_f, mut sum_ff, mut mom_p, mut mom_g, mut km, mut mu_f) =
-            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let mut k_pair = 0;
-        if let Some(k) = self.tables.constant_mesh_stiffness {
-            if delta > 0.0 {
-                sum_f = (k * delta + self.mesh_damping * ddelta).max(0.0);
-            }
-            km = if sum_f > 0.0 { k } else { 0.0 };
-            m.pair_force[0] = sum_f;
-            k_pair = 1;
-        } else {
-            let mut theta = q[PINION] - branch.origin;
-            while k_pair < branch.pairs {
-                // node below θ, clamped to the table (w < 0 or > 1 extrapolates the end
-                // interval; `as usize` saturates negative values at 0)
-                let x = theta * pk.inv_dtheta;
-                let i = (x as usize).min(last.saturating_sub(1));
-                let w = x - i as f64;
-                let (a, b) = (&pk.nodes[i], &pk.nodes[i + 1]);
-                let k = a[0] + w * (b[0] - a[0]);
-                let e = a[1] + w * (b[1] - a[1]);
-                let comp = delta - e;
-                let f = if comp > 0.0 {
-                    (k * (comp + cscale * ddelta)).max(0.0)
+        let (sum_f, sum_ff, mom_p, mom_g, km, mu_f, k_pair) =
+            if let Some(k) = self.tables.constant_mesh_stiffness {
+                let f = if delta > 0.0 {
+                    (k * delta + self.mesh_damping * ddelta).max(0.0)
                 } else {
                     0.0
                 };
-                if f > 0.0 {
-                    // μ at the instantaneous load, μ₀ + μ₁F with F held inside
-                    // [F_s/2, 3F_s/2] (MeshTables::mu_at, docs/model.md §6)
-                    let fs = a[7] + w * (b[7] - a[7]);
-                    let mut fc = f;
-                    if fc < 0.5 * fs {
-                        fc = 0.5 * fs;
-                    } else if fc > 1.5 * fs {
-                        fc = 1.5 * fs;
-                    }
-                    let mu = (a[5] + w * (b[5] - a[5])) + fc * (a[6] + w * (b[6] - a[6]));
-                    let fm = f * mu;
-                    sum_f += f;
-                    sum_ff += fm * (a[2] + w * (b[2] - a[2]));
-                    mom_p -= fm * (a[3] + w * (b[3] - a[3]));
-                    mom_g += fm * (a[4] + w * (b[4] - a[4]));
-                    if full {
-                        // k_m(t) over the pairs that carry load at this instant
-                        km += k;
-                        mu_f += fm;
-                    }
-                }
-                if full {
-                    m.pair_force[k_pair] = f;
-                }
-                k_pair += 1;
-                theta += pk.period;
-            }
-        }
+                m.pair_force[0] = f;
+                (f, 0.0, 0.0, 0.0, if f > 0.0 { k } else { 0.0 }, 0.0, 1)
+            } else if pk.faults.is_some() {
+                mesh_pairs::<true>(pk, branch, q[PINION], delta, ddelta, full, m)
+            } else {
+                mesh_pairs::<false>(pk, branch, q[PINION], delta, ddelta, full, m)
+            };
         if full {
             for p in m.pair_force.iter_mut().skip(k_pair) {
                 *p = 0.0;
@@ -398,6 +355,78 @@ impl DynamicsProblem {
             + cp * (v[PINION_X] * v[PINION_X] + v[PINION_Y] * v[PINION_Y])
             + cg * (v[GEAR_X] * v[GEAR_X] + v[GEAR_Y] * v[GEAR_Y]);
     }
+}
+
+/// The pairs of `branch` at pinion angle `theta_p`: (ΣF, ΣF_f, friction moments on pinion and
+/// gear, k_m over the loaded pairs, Σ μF, pairs) and, when `full`, each pair's force in `m`.
+/// `FAULTS` adds the single-tooth faults (docs/model.md §17); without, the check is compiled
+/// out of the time loop.
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn mesh_pairs<const FAULTS: bool>(
+    pk: &PackedTables,
+    branch: &Branch,
+    theta_p: f64,
+    delta: f64,
+    ddelta: f64,
+    full: bool,
+    m: &mut MeshValues,
+) -> (f64, f64, f64, f64, f64, f64, usize) {
+    let last = pk.nodes.len() - 1;
+    let cscale = pk.damping_per_stiffness;
+    let (mut sum_f, mut sum_ff, mut mom_p, mut mom_g, mut km, mut mu_f) =
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let mut k_pair = 0;
+    let mut theta = theta_p - branch.origin;
+    while k_pair < branch.pairs {
+        // node below θ, clamped to the table (w < 0 or > 1 extrapolates the end
+        // interval; `as usize` saturates negative values at 0)
+        let x = theta * pk.inv_dtheta;
+        let i = (x as usize).min(last.saturating_sub(1));
+        let w = x - i as f64;
+        let (a, b) = (&pk.nodes[i], &pk.nodes[i + 1]);
+        let mut k = a[0] + w * (b[0] - a[0]);
+        let mut e = a[1] + w * (b[1] - a[1]);
+        if FAULTS && let Some(fl) = &pk.faults {
+            // the pair entered in mesh cycle n: branch origin / T, minus j
+            let n = (branch.origin * pk.inv_period).round() as i64 - k_pair as i64;
+            fl.apply(n, i, w, &mut k, &mut e);
+        }
+        let comp = delta - e;
+        let f = if comp > 0.0 {
+            (k * (comp + cscale * ddelta)).max(0.0)
+        } else {
+            0.0
+        };
+        if f > 0.0 {
+            // μ at the instantaneous load, μ₀ + μ₁F with F held inside
+            // [F_s/2, 3F_s/2] (MeshTables::mu_at, docs/model.md §6)
+            let fs = a[7] + w * (b[7] - a[7]);
+            let mut fc = f;
+            if fc < 0.5 * fs {
+                fc = 0.5 * fs;
+            } else if fc > 1.5 * fs {
+                fc = 1.5 * fs;
+            }
+            let mu = (a[5] + w * (b[5] - a[5])) + fc * (a[6] + w * (b[6] - a[6]));
+            let fm = f * mu;
+            sum_f += f;
+            sum_ff += fm * (a[2] + w * (b[2] - a[2]));
+            mom_p -= fm * (a[3] + w * (b[3] - a[3]));
+            mom_g += fm * (a[4] + w * (b[4] - a[4]));
+            if full {
+                // k_m(t) over the pairs that carry load at this instant
+                km += k;
+                mu_f += fm;
+            }
+        }
+        if full {
+            m.pair_force[k_pair] = f;
+        }
+        k_pair += 1;
+        theta += pk.period;
+    }
+    (sum_f, sum_ff, mom_p, mom_g, km, mu_f, k_pair)
 }
 
 /// State [θ_m, θ_p, θ_g, θ_L, x_p, y_p, x_g, y_g, then their rates] (rad, m, rad/s, m/s),

@@ -60,6 +60,11 @@ pub struct MeshTables {
     pub mean_stiffness: f64,
     /// Comparison mode: a constant mesh stiffness [N/m], no deviations, no friction.
     pub constant_mesh_stiffness: Option<f64>,
+    /// Single-tooth faults on the same grid, and the tooth counts [pinion, gear] they are
+    /// counted against (docs/model.md §17); empty for identical teeth.
+    pub faults: Vec<crate::stiffness::faults::ToothFault>,
+    /// Teeth of pinion and gear [-] (for the faults' mesh cycles).
+    pub teeth: [u32; 2],
 }
 
 impl MeshTables {
@@ -137,6 +142,8 @@ impl MeshTables {
             static_force: eng.iter().map(|c| c.force_n).collect(),
             mean_stiffness: mesh.summary.mean,
             constant_mesh_stiffness: None,
+            faults: Vec::new(),
+            teeth: [0, 0],
         }
     }
 
@@ -180,6 +187,17 @@ impl MeshTables {
         })
     }
 
+    /// The tables with single-tooth faults of a pair with `teeth` = [pinion, gear].
+    pub fn with_faults(
+        mut self,
+        faults: Vec<crate::stiffness::faults::ToothFault>,
+        teeth: [u32; 2],
+    ) -> Self {
+        self.faults = faults;
+        self.teeth = teeth;
+        self
+    }
+
     /// Comparison mode: the mesh acts as one spring of constant stiffness `k_mesh` [N/m]
     /// (F = max(k δ + c_m δ̇, 0)), without deviations and without friction — the reference
     /// case with no parametric excitation.
@@ -210,4 +228,68 @@ pub struct PackedTables {
     /// Mesh phases θ_p mod T [rad] in (0, T] where a pair enters (T) or leaves (ε T mod T)
     /// contact: the jumps of the mesh stiffness, where the integrator splits its step.
     pub(super) events: Vec<f64>,
+    /// Single-tooth faults, if any (docs/model.md §17).
+    pub(super) faults: Option<PackedFaults>,
+}
+
+/// Single-tooth faults for the time loop: the pair of mesh cycle n has pinion tooth
+/// n mod z₁ and gear tooth n mod z₂; a faulty tooth's row holds (stiffness factor, added
+/// deviation [m]) per grid node.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PackedFaults {
+    pub(super) teeth: [i64; 2],
+    /// Per pinion tooth: its row, or `u32::MAX` for a healthy tooth.
+    pub(super) pinion: Vec<u32>,
+    /// Per gear tooth: its row, or `u32::MAX`.
+    pub(super) gear: Vec<u32>,
+    pub(super) rows: Vec<Vec<[f64; 2]>>,
+}
+
+impl PackedFaults {
+    /// Packs `t`'s faults (None without any).
+    pub(super) fn new(t: &MeshTables) -> Option<Self> {
+        if t.faults.is_empty() || t.teeth[0] == 0 || t.teeth[1] == 0 {
+            return None;
+        }
+        let mut out = Self {
+            teeth: [i64::from(t.teeth[0]), i64::from(t.teeth[1])],
+            pinion: vec![u32::MAX; t.teeth[0] as usize],
+            gear: vec![u32::MAX; t.teeth[1] as usize],
+            rows: Vec::new(),
+        };
+        for f in &t.faults {
+            let slot = match f.member {
+                crate::geometry::Member::Pinion => out.pinion.get_mut(f.tooth as usize),
+                crate::geometry::Member::Gear => out.gear.get_mut(f.tooth as usize),
+            };
+            if let Some(slot) = slot {
+                *slot = out.rows.len() as u32;
+                out.rows.push(
+                    f.stiffness_factor
+                        .iter()
+                        .zip(&f.deviation_m)
+                        .map(|(&k, &e)| [k, e])
+                        .collect(),
+                );
+            }
+        }
+        Some(out)
+    }
+
+    /// Applies the faults of the teeth in contact in mesh cycle `n` at grid node `i` with
+    /// weight `w` toward node i + 1 to the pair's stiffness `k` and deviation `e`.
+    #[inline(always)]
+    pub(super) fn apply(&self, n: i64, i: usize, w: f64, k: &mut f64, e: &mut f64) {
+        let tp = n.rem_euclid(self.teeth[0]) as usize;
+        let tg = n.rem_euclid(self.teeth[1]) as usize;
+        for r in [self.pinion[tp], self.gear[tg]] {
+            if r != u32::MAX {
+                let row = &self.rows[r as usize];
+                let last = row.len() - 1;
+                let (a, b) = (row[i.min(last)], row[(i + 1).min(last)]);
+                *k *= a[0] + w * (b[0] - a[0]);
+                *e += a[1] + w * (b[1] - a[1]);
+            }
+        }
+    }
 }

@@ -10,7 +10,7 @@
 //! (no wear deviations e_j), *profile only* keeps the worn deviations on the unworn beam
 //! stiffness.
 
-use super::stages::{StateRun, dynamics_options, problem_of};
+use super::stages::{StateRun, dynamics_options, problem_of, with_faults};
 use super::{GearwearError, SimulatedState, Sweep, SweepOptions, TrendPoint, ValidScenario};
 use crate::dynamics::modal::Mode;
 use crate::dynamics::{DynamicsProblem, DynamicsResult, MeshTables};
@@ -213,7 +213,7 @@ pub fn reproduce(v: &ValidScenario, o: &ReproduceOptions) -> Result<Reproduction
             .iter()
             .map(|&r| {
                 let i = at(r);
-                let problem = switched_problem(v, &cps[0], &cps[i], m);
+                let problem = switched_problem(v, &cps[0], &cps[i], m)?;
                 let mut run = StateRun::with_problem(v, problem, r, &opts)?;
                 while !run.advance(usize::MAX)? {}
                 Ok(StatePoint {
@@ -261,11 +261,11 @@ fn switched_problem(
     cp0: &WearCheckpoint,
     cp: &WearCheckpoint,
     m: Mechanism,
-) -> DynamicsProblem {
+) -> Result<DynamicsProblem, GearwearError> {
     let s = v.scenario();
     let fm = DynamicsProblem::friction_mode(s);
-    match m {
-        Mechanism::Both => problem_of(v, cp),
+    Ok(match m {
+        Mechanism::Both => problem_of(v, cp)?,
         Mechanism::StiffnessOnly => {
             // the wear's share of e_j removed; a relief stays
             let relief = crate::geometry::PairRelief::new(v.pair(), &s.modification);
@@ -273,13 +273,14 @@ fn switched_problem(
             for (e, c) in t.deviation.iter_mut().zip(&cp.contact.engagement) {
                 *e = relief.at(c.roll_pinion, c.roll_gear);
             }
+            let t = with_faults(v, t)?;
             DynamicsProblem::new(s, v.pair(), t, cp0.contact.transmission_error_m[0])
         }
         Mechanism::ProfileOnly => {
-            let t = MeshTables::new(s, &cp0.geometric, &cp.contact, fm);
+            let t = with_faults(v, MeshTables::new(s, &cp0.geometric, &cp.contact, fm))?;
             DynamicsProblem::new(s, v.pair(), t, cp.contact.transmission_error_m[0])
         }
-    }
+    })
 }
 
 /// The virtual rig and TSA at each age.

@@ -64,7 +64,7 @@ impl ValidScenario {
     /// The linearised problem of the unworn pair (for modes and checks).
     pub fn healthy_problem(&self) -> Result<DynamicsProblem, GearwearError> {
         let cp = WearSimulation::unworn_checkpoint(self.pair(), self.scenario())?;
-        Ok(problem_of(self, &cp))
+        problem_of(self, &cp)
     }
 }
 
@@ -79,8 +79,11 @@ pub(crate) fn with_validation_warnings(v: &ValidScenario, mut r: WearResult) -> 
     r
 }
 
-/// The dynamic problem of one worn state.
-pub(crate) fn problem_of(v: &ValidScenario, cp: &WearCheckpoint) -> DynamicsProblem {
+/// The dynamic problem of one worn state (with the scenario's single-tooth faults).
+pub(crate) fn problem_of(
+    v: &ValidScenario,
+    cp: &WearCheckpoint,
+) -> Result<DynamicsProblem, GearwearError> {
     let s = v.scenario();
     let tables = MeshTables::new(
         s,
@@ -88,7 +91,26 @@ pub(crate) fn problem_of(v: &ValidScenario, cp: &WearCheckpoint) -> DynamicsProb
         &cp.contact,
         DynamicsProblem::friction_mode(s),
     );
-    DynamicsProblem::new(s, v.pair(), tables, cp.contact.transmission_error_m[0])
+    Ok(DynamicsProblem::new(
+        s,
+        v.pair(),
+        with_faults(v, tables)?,
+        cp.contact.transmission_error_m[0],
+    ))
+}
+
+/// `tables` with the scenario's single-tooth faults on their grid (docs/model.md §17).
+pub(crate) fn with_faults(
+    v: &ValidScenario,
+    tables: MeshTables,
+) -> Result<MeshTables, GearwearError> {
+    let s = v.scenario();
+    if s.faults.is_empty() {
+        return Ok(tables);
+    }
+    let pair = v.pair();
+    let f = crate::stiffness::faults::fault_tables(pair, s, tables.stiffness.len(), tables.dtheta)?;
+    Ok(tables.with_faults(f, [pair.pinion.teeth, pair.gear.teeth]))
 }
 
 /// Validates `s` and computes its healthy stiffness report
@@ -175,7 +197,7 @@ impl StateRun {
         opts: &DynamicsOptions,
     ) -> Result<Self, GearwearError> {
         let (s, pair) = (v.scenario(), v.pair());
-        let problem = problem_of(v, cp);
+        let problem = problem_of(v, cp)?;
         let s0 = problem.equilibrium();
         Ok(Self {
             run: crate::dynamics::DynamicsRun::new(problem, opts, s0)?,

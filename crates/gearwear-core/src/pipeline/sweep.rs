@@ -189,7 +189,7 @@ impl Sweep {
     fn end_wear_stage(&mut self, r: WearResult) -> Result<(), GearwearError> {
         let r = with_validation_warnings(&self.valid, r);
         let healthy = match r.checkpoints.first() {
-            Some(cp) if cp.revolutions == 0.0 => problem_of(&self.valid, cp),
+            Some(cp) if cp.revolutions == 0.0 => problem_of(&self.valid, cp)?,
             _ => self.valid.healthy_problem()?,
         };
         self.modes = modes(&healthy);

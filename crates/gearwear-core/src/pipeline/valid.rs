@@ -79,6 +79,27 @@ impl Scenario {
                 ));
             }
         }
+        if problems.is_empty() && !self.faults.is_empty() {
+            // the response with faulty teeth repeats over the hunting period
+            let (z1, z2) = (self.gear.teeth_pinion, self.gear.teeth_gear);
+            let gcd = |mut a: u32, mut b: u32| {
+                while b != 0 {
+                    (a, b) = (b, a % b);
+                }
+                a
+            };
+            let hunting = z2 / gcd(z1, z2); // pinion revolutions
+            let revs = self.numerics.analysis_revolutions;
+            let whole = (revs / f64::from(hunting)).round() * f64::from(hunting);
+            if hunting > 1 && ((revs - whole).abs() > 1e-9 || whole == 0.0) {
+                warnings.push(crate::error::Warning {
+                    kind: "hunting_period",
+                    message: format!(
+                        "with single-tooth faults the response repeats every {hunting} pinion revolutions (the hunting period); numerics.analysis_revolutions = {revs} is not a whole number of them (harmonics and TSA blocks of {hunting} revolutions need one)"
+                    ),
+                });
+            }
+        }
         if problems.is_empty() {
             Ok(ValidScenario {
                 scenario: self.clone(),

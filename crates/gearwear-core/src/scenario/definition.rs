@@ -51,6 +51,133 @@ pub struct Scenario {
     pub numerics: NumericsParams,
     /// Tooth modifications: tip and root relief (docs/model.md §16).
     pub modification: ModificationParams,
+    /// Local faults and pitch errors of single teeth (docs/model.md §17).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<Fault>,
+}
+
+/// Which gear a fault is on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultGear {
+    /// The pinion (default).
+    #[default]
+    Pinion,
+    /// The gear.
+    Gear,
+}
+
+/// Kind of a single-tooth fault (docs/model.md §17).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultKind {
+    /// Root crack on the loaded side; `size` = depth q as a fraction of the root
+    /// half-thickness, at `angle_deg` to the centre line (default).
+    #[default]
+    Crack,
+    /// Spall: `size` = share of the face width lost between `from` and `to` (fractions of the
+    /// active flank, root to tip).
+    Spall,
+    /// Chipped tip: `size` = share of the addendum missing.
+    Chip,
+    /// Pitch error: the tooth displaced along the line of action by `size` [m] (positive: it
+    /// meets its mate later, as if material were missing).
+    Pitch,
+}
+
+/// One fault of one tooth.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Fault {
+    /// The gear the tooth belongs to.
+    pub gear: FaultGear,
+    /// Tooth number, 0-based (tooth 0 meets its mate in the first mesh cycle) [-].
+    pub tooth: u32,
+    /// Kind of fault.
+    pub kind: FaultKind,
+    /// Size (its meaning depends on the kind; see [`FaultKind`]) [-, or m for pitch].
+    pub size: f64,
+    /// Crack angle ν to the tooth centre line [deg] (default 45).
+    pub angle_deg: f64,
+    /// Spall: start on the active flank, 0 = start of the active profile, 1 = tip [-].
+    pub from: f64,
+    /// Spall: end on the active flank [-].
+    pub to: f64,
+}
+
+impl Default for Fault {
+    fn default() -> Self {
+        Self {
+            gear: FaultGear::Pinion,
+            tooth: 0,
+            kind: FaultKind::Crack,
+            size: 0.25,
+            angle_deg: 45.0,
+            from: 0.3,
+            to: 0.7,
+        }
+    }
+}
+
+impl Fault {
+    /// The problems of this fault (the `i`-th of the list) on a pair with `teeth` =
+    /// [pinion, gear].
+    pub fn problems(&self, i: usize, teeth: [u32; 2]) -> Vec<Problem> {
+        let mut p = Vec::new();
+        let key = |f: &str| format!("faults[{i}].{f}");
+        let z = match self.gear {
+            FaultGear::Pinion => teeth[0],
+            FaultGear::Gear => teeth[1],
+        };
+        if self.tooth >= z {
+            p.push(Problem::new(
+                &key("tooth"),
+                f64::from(self.tooth),
+                &format!("a tooth of that gear, 0 to {}", z.saturating_sub(1)),
+            ));
+        }
+        let (ok, allowed) = match self.kind {
+            FaultKind::Crack => (
+                self.size > 0.0 && self.size < 1.0,
+                "in (0, 1): a crack through the whole root half-thickness or deeper cuts the tooth",
+            ),
+            FaultKind::Spall => (
+                self.size > 0.0 && self.size <= 1.0,
+                "in (0, 1] of the face width",
+            ),
+            FaultKind::Chip => (
+                self.size > 0.0 && self.size < 1.0,
+                "in (0, 1) of the addendum",
+            ),
+            FaultKind::Pitch => (self.size.abs() <= 1e-3, "within ±1e-3 m"),
+        };
+        if !(self.size.is_finite() && ok) {
+            p.push(Problem::new(&key("size"), self.size, allowed));
+        }
+        if self.kind == FaultKind::Crack
+            && !(self.angle_deg.is_finite() && self.angle_deg > 0.0 && self.angle_deg < 90.0)
+        {
+            p.push(Problem::new(
+                &key("angle_deg"),
+                self.angle_deg,
+                "in (0, 90) deg",
+            ));
+        }
+        if self.kind == FaultKind::Spall
+            && !(self.from.is_finite()
+                && self.to.is_finite()
+                && 0.0 <= self.from
+                && self.from < self.to
+                && self.to <= 1.0)
+        {
+            p.push(Problem::new(
+                &key("from"),
+                self.from,
+                "0 ≤ from < to ≤ 1 (fractions of the active flank)",
+            ));
+        }
+        p
+    }
 }
 
 /// Tip and root relief: material removed near the tip or the root of the loaded flank, as a
@@ -448,6 +575,7 @@ impl Default for Scenario {
             system: SystemParams::default(),
             numerics: NumericsParams::default(),
             modification: ModificationParams::default(),
+            faults: Vec::new(),
         }
     }
 }
@@ -612,7 +740,21 @@ impl Scenario {
     /// `GearPair::problems` (geometry); this adds the range checks of every
     /// other field.
     pub fn problems(&self) -> Vec<Problem> {
-        super::fields::field_problems(self)
+        let mut p = super::fields::field_problems(self);
+        if p.iter().all(|x| !x.field.starts_with("gear.teeth")) {
+            let teeth = [self.gear.teeth_pinion, self.gear.teeth_gear];
+            for (i, f) in self.faults.iter().enumerate() {
+                p.extend(f.problems(i, teeth));
+            }
+        }
+        if self.faults.len() > 64 {
+            p.push(Problem::new(
+                "faults",
+                self.faults.len() as f64,
+                "at most 64 faults",
+            ));
+        }
+        p
     }
 }
 

@@ -237,6 +237,29 @@ impl ToothModel {
         Ok(())
     }
 
+    /// The same tooth with a straight root crack on the loaded side (docs/model.md §17; Tian
+    /// 2004, Chen & Shao 2011): of depth `q_fraction`·h_c at `angle_rad` ν to the centre line,
+    /// starting at the root section (the model's lowest slice, half-thickness h_c); above it
+    /// the loaded side of every slice reaches at most h_q = h_c − q sin ν from the centre line,
+    /// so the section's area, second moment and centroid are those of X_c + min(X_d, h_q).
+    /// Hertz and foundation terms are kept.
+    pub fn cracked(&self, q_fraction: f64, angle_rad: f64) -> Result<Self, TvmsError> {
+        let mut t = self.clone();
+        let hc = t.half.first().copied().unwrap_or(0.0);
+        let hq = hc * (1.0 - q_fraction * angle_rad.sin());
+        if !(hq.is_finite() && hq > -hc) {
+            return Err(TvmsError::WornThrough {
+                which: self.which,
+                roll: 0.0,
+            });
+        }
+        for x in &mut t.half {
+            *x = x.min(hq);
+        }
+        t.beam.rebuild(&t.half, &t.coast);
+        Ok(t)
+    }
+
     /// The flank wear of the last [`ToothModel::rewear`].
     pub fn wear(&self) -> &FlankWear {
         &self.wear

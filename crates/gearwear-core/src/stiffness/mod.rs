@@ -4,6 +4,7 @@
 
 pub mod beam;
 pub mod closed_form;
+pub mod faults;
 pub mod foundation;
 pub mod hertz;
 pub mod iso6336;

@@ -1,0 +1,217 @@
+//! Single-tooth faults as per-tooth changes of the pair stiffness and deviation over the
+//! engagement (docs/model.md §17): for every faulty tooth, a factor on the pair stiffness k_j
+//! and a deviation added to e_j at each engagement node of the mesh tables, applied by the
+//! dynamics to the mesh cycles in which that tooth is in contact.
+//!
+//! * **Crack** — the pair stiffness with the cracked tooth ([`ToothModel::cracked`]) over that
+//!   with the healthy one.
+//! * **Spall** — over the spalled part of the active flank the load-carrying width is
+//!   W(1 − s): the pair's stiffness (beam, foundation and Hertz, all proportional to the
+//!   width) scales by 1 − s there.
+//! * **Chip** — the tip above r_a − s·h_a*·m is missing: no contact while the tooth's contact
+//!   point lies above it.
+//! * **Pitch error** — a constant deviation e over the tooth's whole engagement.
+//!
+//! Faults enter the dynamics (and so the spectra, the rig and TSA); the quasi-static contact
+//! and the wear stay those of the healthy teeth.
+
+use super::mesh::{ToothModel, TvmsError, TvmsOptions};
+use crate::geometry::{FlankWear, GearPair, Member};
+use crate::scenario::{FaultGear, FaultKind, Scenario};
+
+/// The change one faulty tooth makes to its pair at each engagement node.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ToothFault {
+    /// The gear of the tooth.
+    pub member: Member,
+    /// Tooth number, 0-based [-].
+    pub tooth: u32,
+    /// Factor on the pair stiffness at each engagement node [-].
+    pub stiffness_factor: Vec<f64>,
+    /// Deviation added to e_j at each engagement node [m].
+    pub deviation_m: Vec<f64>,
+}
+
+/// The per-tooth tables of all faults of `s` on engagement nodes j·`dtheta`, j < `nodes`
+/// (several faults on one tooth combine: factors multiply, deviations add).
+pub fn fault_tables(
+    pair: &GearPair,
+    s: &Scenario,
+    nodes: usize,
+    dtheta: f64,
+) -> Result<Vec<ToothFault>, TvmsError> {
+    if s.faults.is_empty() {
+        return Ok(Vec::new());
+    }
+    let opts = TvmsOptions::from_scenario(s);
+    let none = FlankWear::none();
+    let w = pair.face_width;
+    let m = &s.material;
+    let tooth_p = ToothModel::new(&pair.pinion, &none, m, w, &opts, Member::Pinion)?;
+    let tooth_g = ToothModel::new(&pair.gear, &none, m, w, &opts, Member::Gear)?;
+    let kh = super::hertz_stiffness(m.youngs_modulus, m.poisson_ratio, w);
+    let rolls: Vec<(f64, f64)> = (0..nodes)
+        .map(|j| pair.rolls_at(j as f64 * dtheta))
+        .collect();
+    let pair_k = |p: &ToothModel, g: &ToothModel, (t1, t2): (f64, f64)| {
+        1.0 / (1.0 / kh + p.compliance(t1).total() + g.compliance(t2).total())
+    };
+    let mut out: Vec<ToothFault> = Vec::new();
+    for f in &s.faults {
+        let member = match f.gear {
+            FaultGear::Pinion => Member::Pinion,
+            FaultGear::Gear => Member::Gear,
+        };
+        let geo = match member {
+            Member::Pinion => &pair.pinion,
+            Member::Gear => &pair.gear,
+        };
+        // the faulty tooth's own roll at node j
+        let own = |j: usize| match member {
+            Member::Pinion => rolls[j].0,
+            Member::Gear => rolls[j].1,
+        };
+        let (factor, dev): (Vec<f64>, Vec<f64>) = match f.kind {
+            FaultKind::Crack => {
+                let nu = f.angle_deg.to_radians();
+                let (cp, cg) = match member {
+                    Member::Pinion => (tooth_p.cracked(f.size, nu)?, tooth_g.clone()),
+                    Member::Gear => (tooth_p.clone(), tooth_g.cracked(f.size, nu)?),
+                };
+                (0..nodes)
+                    .map(|j| {
+                        let r = rolls[j];
+                        (pair_k(&cp, &cg, r) / pair_k(&tooth_p, &tooth_g, r), 0.0)
+                    })
+                    .unzip()
+            }
+            FaultKind::Spall => {
+                // active flank of the tooth: from its lowest to its highest contact roll
+                let (lo, hi) = (0..nodes)
+                    .map(own)
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), t| {
+                        (a.min(t), b.max(t))
+                    });
+                let (a, b) = (lo + f.from * (hi - lo), lo + f.to * (hi - lo));
+                (0..nodes)
+                    .map(|j| {
+                        let t = own(j);
+                        (
+                            if (a..=b).contains(&t) {
+                                1.0 - f.size
+                            } else {
+                                1.0
+                            },
+                            0.0,
+                        )
+                    })
+                    .unzip()
+            }
+            FaultKind::Chip => {
+                let r_cut = geo.tip_radius - f.size * s.gear.addendum_coeff * geo.module;
+                (0..nodes)
+                    .map(|j| {
+                        let r = geo.base_radius * (1.0 + own(j).powi(2)).sqrt();
+                        (if r > r_cut { 0.0 } else { 1.0 }, 0.0)
+                    })
+                    .unzip()
+            }
+            FaultKind::Pitch => (vec![1.0; nodes], vec![f.size; nodes]),
+        };
+        match out
+            .iter_mut()
+            .find(|t| t.member == member && t.tooth == f.tooth)
+        {
+            Some(t) => {
+                for (a, b) in t.stiffness_factor.iter_mut().zip(&factor) {
+                    *a *= b;
+                }
+                for (a, b) in t.deviation_m.iter_mut().zip(&dev) {
+                    *a += b;
+                }
+            }
+            None => out.push(ToothFault {
+                member,
+                tooth: f.tooth,
+                stiffness_factor: factor,
+                deviation_m: dev,
+            }),
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Fault;
+
+    fn tables(f: Fault) -> (GearPair, Vec<ToothFault>) {
+        let mut s = Scenario::default();
+        s.faults.push(f);
+        let pair = GearPair::new(&s.gear);
+        let n = 400;
+        let dtheta = pair.mesh_period() / n as f64;
+        let nodes = (pair.contact_ratio * n as f64).ceil() as usize;
+        let t = fault_tables(&pair, &s, nodes, dtheta).unwrap();
+        (pair, t)
+    }
+
+    #[test]
+    fn spall_scales_the_stiffness_over_its_range_only() {
+        let (_, t) = tables(Fault {
+            kind: FaultKind::Spall,
+            size: 0.4,
+            from: 0.25,
+            to: 0.75,
+            ..Fault::default()
+        });
+        let f = &t[0].stiffness_factor;
+        let inside = f.iter().filter(|&&x| (x - 0.6).abs() < 1e-12).count();
+        let outside = f.iter().filter(|&&x| x == 1.0).count();
+        assert_eq!(inside + outside, f.len());
+        // about half of the engagement is spalled
+        let share = inside as f64 / f.len() as f64;
+        assert!((0.4..0.6).contains(&share), "{share}");
+    }
+
+    #[test]
+    fn chip_removes_the_contact_near_the_tip() {
+        let (_, t) = tables(Fault {
+            kind: FaultKind::Chip,
+            size: 0.3,
+            ..Fault::default()
+        });
+        let f = &t[0].stiffness_factor;
+        // the pinion's tip meets the gear at the end of the engagement
+        assert_eq!(*f.last().unwrap(), 0.0);
+        assert_eq!(f[0], 1.0);
+    }
+
+    #[test]
+    fn crack_softens_its_pair_and_grows_with_depth() {
+        let mean = |q: f64| {
+            let (_, t) = tables(Fault {
+                kind: FaultKind::Crack,
+                size: q,
+                ..Fault::default()
+            });
+            let f = &t[0].stiffness_factor;
+            assert!(f.iter().all(|&x| x > 0.0 && x <= 1.0 + 1e-12));
+            f.iter().sum::<f64>() / f.len() as f64
+        };
+        let (a, b, c) = (mean(0.2), mean(0.5), mean(0.8));
+        assert!(1.0 > a && a > b && b > c, "{a} {b} {c}");
+    }
+
+    #[test]
+    fn pitch_error_is_a_constant_deviation() {
+        let (_, t) = tables(Fault {
+            kind: FaultKind::Pitch,
+            size: 5e-6,
+            ..Fault::default()
+        });
+        assert!(t[0].deviation_m.iter().all(|&e| e == 5e-6));
+        assert!(t[0].stiffness_factor.iter().all(|&k| k == 1.0));
+    }
+}

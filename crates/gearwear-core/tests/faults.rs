@@ -1,0 +1,173 @@
+//! Single-tooth faults through the dynamics (docs/model.md §17): a cracked pinion tooth
+//! changes only the mesh cycles it is in contact in, the response repeats over the hunting
+//! period, the fault puts sidebands f_m ± f_shaft into the spectrum, and FM4 of the rig's
+//! recording grows with the crack.
+
+use gearwear_core::Scenario;
+use gearwear_core::pipeline::{SimulatedState, dynamics_options, simulate_state, validate};
+use gearwear_core::rig::{RigSettings, record};
+use gearwear_core::scenario::{Fault, FaultGear, FaultKind};
+use gearwear_core::signal::report::{TsaSettings, analyse};
+use gearwear_core::signal::spectrum::angle_resample;
+use gearwear_core::signal::tsa::order_spectrum;
+
+fn cracked(size: f64) -> Scenario {
+    let mut s = Scenario::default();
+    s.faults.push(Fault {
+        gear: FaultGear::Pinion,
+        tooth: 3,
+        kind: FaultKind::Crack,
+        size,
+        ..Fault::default()
+    });
+    s
+}
+
+fn state(s: &Scenario, fs: Option<f64>) -> SimulatedState {
+    let v = validate(s).unwrap();
+    let wear = v.wear_run(&[0.0]).unwrap();
+    simulate_state(&v, &wear.checkpoints[0], &dynamics_options(s, None, fs)).unwrap()
+}
+
+/// Mean dynamic mesh stiffness over the single-contact part of each mesh cycle n (θ_p from
+/// (n + ε − 1)T to (n + 1)T, where only the pair of cycle n carries load), by n mod z.
+fn single_zone_stiffness(st: &SimulatedState, z: u32, eps: f64) -> Vec<f64> {
+    let period = std::f64::consts::TAU / f64::from(z);
+    let s = &st.signals;
+    let (mut sum, mut cnt) = (vec![0.0; z as usize], vec![0usize; z as usize]);
+    for (th, k) in s.pinion_angle_rad.iter().zip(&s.k_mesh_n_per_m) {
+        let c = th / period;
+        let n = c.floor();
+        let phase = c - n;
+        // only the pair that entered at nT is in contact there
+        if phase > eps - 1.0 + 0.05 && phase < 0.95 {
+            let i = ((n as i64).rem_euclid(i64::from(z))) as usize;
+            sum[i] += k;
+            cnt[i] += 1;
+        }
+    }
+    sum.iter()
+        .zip(&cnt)
+        .map(|(s, &c)| s / c.max(1) as f64)
+        .collect()
+}
+
+/// The cracked tooth (pinion tooth 3, crack 0.5 of the root half-thickness) lowers the
+/// single-contact stiffness of its own pair only: in the single-contact zone of the cycles it
+/// meshes in, k_m falls by more than 2 % (measured 6.0 %), in every other cycle it stays within
+/// 0.1 % of the healthy pair's.
+#[test]
+fn a_crack_softens_only_the_cycles_of_its_tooth() {
+    let healthy = Scenario::default();
+    let pair = validate(&healthy).unwrap().pair().clone();
+    let (z, eps) = (pair.pinion.teeth, pair.contact_ratio);
+    let h = single_zone_stiffness(&state(&healthy, None), z, eps);
+    let c = single_zone_stiffness(&state(&cracked(0.5), None), z, eps);
+    for t in 0..z as usize {
+        let r = c[t] / h[t];
+        if t == 3 {
+            assert!(r < 0.98, "tooth 3: {r}");
+        } else {
+            assert!((r - 1.0).abs() < 1e-3, "tooth {t}: {r}");
+        }
+    }
+}
+
+/// With one faulty pinion tooth on the 19/19 pair the response repeats every pinion
+/// revolution (the hunting period, lcm(19, 19) mesh cycles), and the order spectra of its
+/// averages hold the shaft-order sidebands z ± 1 of the mesh order: in the DTE where the
+/// healthy pair has none (measured 6.6e-9 / 6.2e-9 m against 2e-15 m), in ÿ_g above the
+/// healthy pair's small non-mesh content (measured 0.029 / 0.025 against 0.012 / 0.004 m/s²).
+#[test]
+fn a_faulty_tooth_repeats_per_hunting_period_and_brings_sidebands() {
+    let per_rev = 16384; // above the 16 000 samples per revolution at 400 kHz: no folding
+    let tables =
+        |st: &SimulatedState, x: &[f64]| angle_resample(x, &st.signals.pinion_angle_rad, per_rev);
+    let avg = |t: &[f64], k: usize| -> Vec<f64> {
+        (0..per_rev)
+            .map(|j| (0..k).map(|r| t[r * per_rev + j]).sum::<f64>() / k as f64)
+            .collect()
+    };
+    // at the integration rate (no point-sampling alias of the DTE)
+    let (sh, sc) = (
+        state(&Scenario::default(), Some(400_000.0)),
+        state(&cracked(0.5), Some(400_000.0)),
+    );
+    // periodic over one revolution: revolution to revolution the faulty DTE differs from its
+    // average far less than the fault changes the average
+    let (dh, kh) = tables(&sh, &sh.signals.dte_m);
+    let (dc, kc) = tables(&sc, &sc.signals.dte_m);
+    let (mh, mc) = (avg(&dh, kh), avg(&dc, kc));
+    let fault: f64 = mh
+        .iter()
+        .zip(&mc)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    for r in 0..kc {
+        let d: f64 = (0..per_rev)
+            .map(|j| (dc[r * per_rev + j] - mc[j]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!(d < 0.1 * fault, "revolution {r}: {d} vs fault {fault}");
+    }
+    let (th, kh) = tables(&sh, &sh.signals.accel_gear_y);
+    let (tc, kc) = tables(&sc, &sc.signals.accel_gear_y);
+    let (ah, ac) = (avg(&th, kh), avg(&tc, kc));
+    let (oh, oc) = (order_spectrum(&ah), order_spectrum(&ac));
+    let (eh, ec) = (order_spectrum(&mh), order_spectrum(&mc));
+    for o in [18, 20] {
+        // the DTE of identical teeth has no shaft orders at all (round-off, ~1e-15 m)
+        assert!(
+            ec[o] > 1e3 * eh[o] && ec[o] > 1e-9,
+            "DTE order {o}: {} vs {}",
+            ec[o],
+            eh[o]
+        );
+        // ÿ_g: above the healthy pair's small non-mesh content (numerical, ~0.01 m/s²)
+        assert!(
+            oc[o] > 2.0 * oh[o],
+            "ÿ_g order {o}: faulty {} healthy {}",
+            oc[o],
+            oh[o]
+        );
+    }
+}
+
+/// FM4 of the rig's recording (direct rig, 50 kHz, 60 revolutions, 1 % speed fluctuation,
+/// 30 dB SNR) grows with the crack depth (measured 11.7, 25.0, 39.3, 41.5 for q = 0, 0.2, 0.5,
+/// 0.8 of the root half-thickness).
+#[test]
+fn fm4_grows_with_the_crack() {
+    let fm4 = |s: &Scenario| {
+        let st = state(s, Some(100_000.0));
+        let rig = RigSettings {
+            speed_fluctuation: 0.01,
+            snr_db: Some(30.0),
+            revolutions: 60.0,
+            sample_rate_hz: 50_000.0,
+            ..RigSettings::default().direct()
+        };
+        let rec = record(&st.signals, [19, 19], &rig).unwrap();
+        let set = TsaSettings {
+            teeth: 19,
+            ..TsaSettings::default()
+        };
+        analyse(&rec.recording, None, &set, None)
+            .unwrap()
+            .indicators
+            .fm4
+            .unwrap()
+    };
+    let f: Vec<f64> = [0.0, 0.2, 0.5, 0.8]
+        .iter()
+        .map(|&q| {
+            if q == 0.0 {
+                fm4(&Scenario::default())
+            } else {
+                fm4(&cracked(q))
+            }
+        })
+        .collect();
+    assert!(f.windows(2).all(|w| w[1] > w[0]), "FM4 {f:?}");
+}
