@@ -644,7 +644,7 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
             let plots = if trend { 2.0 } else { 1.0 };
             let hgt = ((ui.available_height() - 40.0 * plots) / plots).max(140.0);
             if trend {
-                trend_plot(ui, &cache.trend, hgt);
+                trend_plot(ui, &cache.trend, hgt, o.housing);
             }
             floor_plot(ui, &cache.floor, unit, hgt);
         });
@@ -757,8 +757,12 @@ fn indicator_table(ui: &mut Ui, r: &TsaReport) {
     );
 }
 
-fn trend_plot(ui: &mut Ui, trend: &[TrendPoint], hgt: f32) {
-    ui.label("TSA mesh harmonics (points) against the model's noise-free ones (dashed)");
+fn trend_plot(ui: &mut Ui, trend: &[TrendPoint], hgt: f32, housing: bool) {
+    ui.label(if housing {
+        "TSA mesh harmonics (points) against the model's noise-free ones through the housing and sensor (dashed)"
+    } else {
+        "TSA mesh harmonics (points) against the model's noise-free ones (dashed)"
+    });
     let max = trend.iter().map(|t| t.revolutions).fold(0.0, f64::max);
     let (div, axis, unit) = super::revolutions_axis(max);
     Plot::new("tsa_trend")

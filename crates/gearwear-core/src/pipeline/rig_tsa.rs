@@ -17,7 +17,8 @@ pub struct TrendPoint {
     pub revolutions: f64,
     /// Mesh harmonics 1×, 2×, 3× of the rig's recording after TSA [m/s²].
     pub tsa: [f64; 3],
-    /// The model's noise-free mesh harmonics 1×, 2×, 3× of ÿ_g [m/s²].
+    /// The model's noise-free mesh harmonics 1×, 2×, 3× of ÿ_g [m/s²], through the rig's
+    /// transfer path and sensor (|T·S| at h·f_m) when it has them.
     pub model: [f64; 3],
     /// NA4 against the running baseline of the earlier checkpoints (none for the first).
     pub na4: Option<f64>,
@@ -100,10 +101,25 @@ impl RigTsaRun {
             });
         if let Ok(r) = &out {
             let h = |v: &[f64]| [v[0], v[1], v[2]];
+            // the model's harmonics as the sensor sees them: through the rig's transfer path
+            // and sensor at h·f_m of the simulated mean speed
+            let z = f64::from(self.teeth[0]);
+            let (a, t) = (&st.signals.pinion_angle_rad, &st.signals.time_s);
+            let f_rev = match (a.first(), a.last(), t.first(), t.last()) {
+                (Some(a0), Some(a1), Some(t0), Some(t1)) if t1 > t0 => {
+                    (a1 - a0) / std::f64::consts::TAU / (t1 - t0)
+                }
+                _ => 0.0,
+            };
+            let mut model = h(&st.harmonics_gear_y);
+            for (k, m) in model.iter_mut().enumerate() {
+                let f = (k + 1) as f64 * z * f_rev;
+                *m *= (rig.transfer.response(f) * rig.sensor.response(f)).norm();
+            }
             self.out.trend.push(TrendPoint {
                 revolutions: st.revolutions,
                 tsa: h(&r.mesh_harmonics),
-                model: h(&st.harmonics_gear_y),
+                model,
                 na4: r.indicators.na4,
             });
         }
