@@ -72,6 +72,13 @@ pub enum Command {
         /// Pinion revolutions at which to record the worn state, comma separated.
         #[arg(long, value_delimiter = ',', default_value = "0,5e5,1e6,2e6,3e6")]
         revs: Vec<String>,
+        /// Wear life: run until the deepest point on either gear reaches this depth [m] and
+        /// report `life_revolutions` (the checkpoints of --revs below it on the way).
+        #[arg(long)]
+        until_depth: Option<f64>,
+        /// Longest run of --until-depth [pinion revolutions].
+        #[arg(long, default_value_t = 1e10)]
+        max_revs: f64,
         /// Print one JSON object instead of a table.
         #[arg(long)]
         json: bool,
@@ -371,7 +378,21 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 tvms_table(&s, &r)
             })
         }),
-        Command::Wear { input, revs, json } => {
+        Command::Wear {
+            input,
+            revs,
+            until_depth: Some(limit),
+            max_revs,
+            json,
+        } => input.load().map_err(GearwearError::from).and_then(|s| {
+            let revs = parse_revs(&revs)?;
+            let v = s.validate()?;
+            let life = v.wear_life(&revs, limit, max_revs)?;
+            Ok(life_output(&s, &life, json))
+        }),
+        Command::Wear {
+            input, revs, json, ..
+        } => {
             input.load().map_err(GearwearError::from).and_then(|s| {
                 let revs = parse_revs(&revs)?;
                 let r = gearwear_core::wear_run(&s, &revs)?;
@@ -1150,6 +1171,40 @@ fn wear_json(r: &gearwear_core::wear::WearResult) -> String {
     let mut text = serde_json::to_string_pretty(&v).unwrap_or_default();
     text.push('\n');
     text
+}
+
+/// `wear --until-depth`: the life and the checkpoints on the way.
+fn life_output(s: &Scenario, l: &gearwear_core::pipeline::WearLife, json: bool) -> String {
+    let hours = l.life_revolutions.map(|n| n / s.operating.speed_rpm / 60.0);
+    if json {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&wear_json(&l.wear)).unwrap_or_default();
+        v["limit_depth_m"] = json!(l.limit_m);
+        v["life_revolutions"] = json!(l.life_revolutions);
+        v["life_hours"] = json!(hours);
+        v["operating_speed_rpm"] = json!(s.operating.speed_rpm);
+        v["worn_through_at_revolutions"] = json!(l.worn_through_at.as_ref().map(|w| w.0));
+        v["worn_through"] = json!(l.worn_through_at.as_ref().map(|w| w.1.clone()));
+        let mut t = serde_json::to_string_pretty(&v).unwrap_or_default();
+        t.push('\n');
+        t
+    } else {
+        let mut t = wear_table(s, &l.wear);
+        t += &match (l.life_revolutions, &l.worn_through_at) {
+            (Some(n), _) => format!(
+                "life to {:.2} µm: {n:.4e} pinion revolutions ({:.1} h at {} rpm)\n",
+                l.limit_m * 1e6,
+                hours.unwrap_or(0.0),
+                s.operating.speed_rpm
+            ),
+            (None, Some((n, why))) => format!("worn through at {n:.4e} revolutions: {why}\n"),
+            (None, None) => format!(
+                "the depth limit {:.2} µm is not reached within the revolution limit\n",
+                l.limit_m * 1e6
+            ),
+        };
+        t
+    }
 }
 
 fn wear_table(s: &Scenario, r: &gearwear_core::wear::WearResult) -> String {

@@ -61,11 +61,95 @@ impl ValidScenario {
         )
     }
 
+    /// Wear life (docs/model.md §18): runs the wear until the deepest point on either gear
+    /// reaches `limit_m` [m], recording the checkpoints at `revolutions` on the way, for at
+    /// most `max_revolutions` [pinion revolutions]. The life is interpolated linearly inside
+    /// the step that crosses the limit (steps add at most `wear.max_depth_step`). A tooth worn
+    /// through ends the run with the revolutions at which it happened.
+    pub fn wear_life(
+        &self,
+        revolutions: &[f64],
+        limit_m: f64,
+        max_revolutions: f64,
+    ) -> Result<WearLife, GearwearError> {
+        let pair = self.pair();
+        let half =
+            |g: &crate::geometry::GearGeometry| g.flank_point(g.roll_at_radius(g.pitch_radius)).0;
+        let tooth = half(&pair.pinion).min(half(&pair.gear));
+        if !(limit_m.is_finite() && limit_m > 0.0 && limit_m < tooth) {
+            return Err(GearwearError::Input(format!(
+                "depth limit {limit_m:e} m: must be in (0, {tooth:.4e}) m, below the thinner tooth's half-thickness at the pitch circle"
+            )));
+        }
+        if !(max_revolutions.is_finite() && max_revolutions > 0.0 && max_revolutions <= 1e12) {
+            return Err(GearwearError::Input(format!(
+                "revolution limit {max_revolutions:e}: must be in (0, 1e12]"
+            )));
+        }
+        let mut targets: Vec<f64> = revolutions
+            .iter()
+            .copied()
+            .filter(|&r| r < max_revolutions)
+            .collect();
+        targets.push(max_revolutions);
+        let mut sim = WearSimulation::new(pair, self.scenario(), &targets)?;
+        let mut life = None;
+        let mut worn_through_at = None;
+        loop {
+            let (n0, d0) = (sim.revolutions(), sim.max_depth_m());
+            match sim.step() {
+                Ok(done) => {
+                    let (n1, d1) = (sim.revolutions(), sim.max_depth_m());
+                    if d1 >= limit_m {
+                        let f = if d1 > d0 {
+                            (limit_m - d0) / (d1 - d0)
+                        } else {
+                            1.0
+                        };
+                        life = Some(n0 + f * (n1 - n0));
+                        break;
+                    }
+                    if done {
+                        break;
+                    }
+                }
+                Err(crate::wear::WearError::Tvms(
+                    e @ crate::stiffness::TvmsError::WornThrough { .. },
+                )) => {
+                    worn_through_at = Some((n0, e.to_string()));
+                    break;
+                }
+                Err(e) => return Err(e.into()),
+            }
+        }
+        let wear = with_validation_warnings(self, sim.finish());
+        Ok(WearLife {
+            limit_m,
+            life_revolutions: life,
+            worn_through_at,
+            wear,
+        })
+    }
+
     /// The linearised problem of the unworn pair (for modes and checks).
     pub fn healthy_problem(&self) -> Result<DynamicsProblem, GearwearError> {
         let cp = WearSimulation::unworn_checkpoint(self.pair(), self.scenario())?;
         problem_of(self, &cp)
     }
+}
+
+/// What [`ValidScenario::wear_life`] finds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WearLife {
+    /// The depth limit [m].
+    pub limit_m: f64,
+    /// Pinion revolutions at which the deepest point reached the limit; `None` when it did
+    /// not within the revolution limit (or a tooth wore through first) [-].
+    pub life_revolutions: Option<f64>,
+    /// Revolutions at which a tooth wore through, with the message, if it did [-].
+    pub worn_through_at: Option<(f64, String)>,
+    /// The checkpoints recorded on the way.
+    pub wear: WearResult,
 }
 
 /// The wear result with the validation warnings and those of the unworn stiffness first.

@@ -350,6 +350,33 @@ pub struct WearParams {
     pub max_revolution_step: f64,
     /// Which flanks the wear removes material from (docs/model.md §3.7).
     pub flanks: WornFlanks,
+    /// Load spectrum of the wear (docs/model.md §18): blocks applied in proportion in every
+    /// wear step; empty for the operating point alone.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub duty_cycle: Vec<DutyBlock>,
+}
+
+/// One block of a duty cycle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DutyBlock {
+    /// Pinion torque [N·m].
+    pub pinion_torque: f64,
+    /// Pinion speed [rpm] (the quasi-static wear depends on it only through the sliding
+    /// speeds' ratio, which it does not change; kept for the record and dynamic models).
+    pub speed_rpm: f64,
+    /// Share of the revolutions [-]; the shares add to 1.
+    pub fraction: f64,
+}
+
+impl Default for DutyBlock {
+    fn default() -> Self {
+        Self {
+            pinion_torque: 60.0,
+            speed_rpm: 1500.0,
+            fraction: 1.0,
+        }
+    }
 }
 
 /// Which flanks of a tooth wear (docs/model.md §3.7).
@@ -505,6 +532,7 @@ impl Default for WearParams {
             max_depth_step: 0.5e-6,
             max_revolution_step: 5e4,
             flanks: WornFlanks::Loaded,
+            duty_cycle: Vec::new(),
         }
     }
 }
@@ -746,6 +774,42 @@ impl Scenario {
             for (i, f) in self.faults.iter().enumerate() {
                 p.extend(f.problems(i, teeth));
             }
+        }
+        let d = &self.wear.duty_cycle;
+        for (i, b) in d.iter().enumerate() {
+            let key = |f: &str| format!("wear.duty_cycle[{i}].{f}");
+            if !(b.pinion_torque.is_finite() && b.pinion_torque > 0.0 && b.pinion_torque <= 1e7) {
+                p.push(Problem::new(
+                    &key("pinion_torque"),
+                    b.pinion_torque,
+                    "in (0, 1e7] N·m",
+                ));
+            }
+            if !(b.speed_rpm.is_finite() && b.speed_rpm > 0.0 && b.speed_rpm <= 1e6) {
+                p.push(Problem::new(
+                    &key("speed_rpm"),
+                    b.speed_rpm,
+                    "in (0, 1e6] rpm",
+                ));
+            }
+            if !(b.fraction.is_finite() && b.fraction > 0.0 && b.fraction <= 1.0) {
+                p.push(Problem::new(&key("fraction"), b.fraction, "in (0, 1]"));
+            }
+        }
+        let total: f64 = d.iter().map(|b| b.fraction).sum();
+        if !d.is_empty() && (total - 1.0).abs() > 1e-6 {
+            p.push(Problem::new(
+                "wear.duty_cycle",
+                total,
+                "fractions adding to 1 (within 1e-6)",
+            ));
+        }
+        if d.len() > 32 {
+            p.push(Problem::new(
+                "wear.duty_cycle",
+                d.len() as f64,
+                "at most 32 blocks",
+            ));
         }
         if self.faults.len() > 64 {
             p.push(Problem::new(

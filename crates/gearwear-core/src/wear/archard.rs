@@ -299,6 +299,9 @@ pub struct WearSimulation {
     plan: ContactPlan,
     /// Tip and root relief, a deviation added to the wear's (docs/model.md §16).
     relief: crate::geometry::PairRelief,
+    /// Duty-cycle blocks: the contact plan at each block's load, its analysis buffer and
+    /// its share of the revolutions (empty: the operating point alone; docs/model.md §18).
+    blocks: Vec<(ContactPlan, ContactAnalysis, f64)>,
     /// The contact analysis of the current step (buffers reused).
     contact: ContactAnalysis,
     /// Wear rates of the current step per flank point [m/rev] (buffers reused).
@@ -360,6 +363,21 @@ impl WearSimulation {
         let tooth_gear = ToothModel::new(&pair.gear, &none, m, w, &opts.tvms, Member::Gear)?;
         let plan = ContactPlan::new(pair, m, &tooth_pinion, &tooth_gear, &op, opts.tvms.points);
         let contact = plan.empty();
+        let blocks = scenario
+            .wear
+            .duty_cycle
+            .iter()
+            .map(|b| {
+                let op = OperatingPoint {
+                    normal_force: b.pinion_torque / pair.pinion.base_radius,
+                    pinion_speed: b.speed_rpm * std::f64::consts::TAU / 60.0,
+                };
+                let p =
+                    ContactPlan::new(pair, m, &tooth_pinion, &tooth_gear, &op, opts.tvms.points);
+                let a = p.empty();
+                (p, a, b.fraction)
+            })
+            .collect();
         Ok(Self {
             pair: pair.clone(),
             material: scenario.material.clone(),
@@ -380,6 +398,7 @@ impl WearSimulation {
             tooth_gear,
             plan,
             relief: crate::geometry::PairRelief::new(pair, &scenario.modification),
+            blocks,
             contact,
             rate_pinion: vec![0.0; j_len],
             rate_gear: vec![0.0; j_len],
@@ -435,6 +454,20 @@ impl WearSimulation {
             checkpoints: self.checkpoints,
             warnings: self.warnings,
         }
+    }
+
+    /// The largest wear depth on either gear so far [m].
+    pub fn max_depth_m(&self) -> f64 {
+        self.wear_pinion
+            .depth_m
+            .iter()
+            .chain(&self.wear_gear.depth_m)
+            .fold(0.0, |m, &d| m.max(d))
+    }
+
+    /// Pinion revolutions reached [-].
+    pub fn revolutions(&self) -> f64 {
+        self.revolutions
     }
 
     /// Advances one adaptive step (recording any checkpoint reached). Returns true when done.
@@ -507,11 +540,36 @@ impl WearSimulation {
         let gear_passes = f64::from(self.pair.pinion.teeth) / f64::from(self.pair.gear.teeth);
         let mut max_rate: f64 = 0.0;
         let (rate_p, rate_g) = (&mut self.rate_pinion, &mut self.rate_gear);
-        for (j, c) in self.contact.engagement.iter().enumerate() {
-            let p = pf * c.p_max_pa;
-            rate_p[j] = k * p * c.sliding_pinion_m;
-            rate_g[j_len - 1 - j] = gear_passes * k * p * c.sliding_gear_m;
-            max_rate = max_rate.max(rate_p[j]).max(rate_g[j_len - 1 - j]);
+        if self.blocks.is_empty() {
+            for (j, c) in self.contact.engagement.iter().enumerate() {
+                let p = pf * c.p_max_pa;
+                rate_p[j] = k * p * c.sliding_pinion_m;
+                rate_g[j_len - 1 - j] = gear_passes * k * p * c.sliding_gear_m;
+            }
+        } else {
+            // every block in proportion of its revolutions (docs/model.md §18)
+            rate_p.iter_mut().for_each(|r| *r = 0.0);
+            rate_g.iter_mut().for_each(|r| *r = 0.0);
+            let (dp, dg) = (&self.wear_pinion.depth_m, &self.wear_gear.depth_m);
+            let (wp, wg, relief) = (&self.wear_pinion, &self.wear_gear, &self.relief);
+            for (plan, contact, share) in &mut self.blocks {
+                plan.analyse_into(
+                    &self.tooth_pinion,
+                    &self.tooth_gear,
+                    |j: usize, _: f64| dp[j],
+                    |j: usize, _: f64| dg[j_len - 1 - j],
+                    |t1, t2| wp.depth_at(t1) + wg.depth_at(t2) + relief.at(t1, t2),
+                    contact,
+                );
+                for (j, c) in contact.engagement.iter().enumerate() {
+                    let p = pf * c.p_max_pa;
+                    rate_p[j] += *share * k * p * c.sliding_pinion_m;
+                    rate_g[j_len - 1 - j] += *share * gear_passes * k * p * c.sliding_gear_m;
+                }
+            }
+        }
+        for j in 0..j_len {
+            max_rate = max_rate.max(rate_p[j]).max(rate_g[j]);
         }
         let remaining = target - self.revolutions;
         let mut dn = remaining.min(self.opts.max_revolution_step);
