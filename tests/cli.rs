@@ -472,3 +472,19 @@ fn bad_faults_exit_2_with_the_field() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `map` refuses a reversed or empty speed range (exit 2) and gives points and resonances.
+#[test]
+fn map_range_and_output() {
+    for bad in ["500:100:10", "100:500:0", "100:500", "a:b:c"] {
+        let (code, _, err) = gearwear(&["map", "--speeds", bad, "--json"]);
+        assert_eq!(code, 2, "{bad}: {err}");
+        assert!(err.contains("--speeds"), "{err}");
+    }
+    let (code, out, err) = gearwear(&["map", "--speeds", "4000:5000:500", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["points"].as_array().unwrap().len(), 3);
+    assert!(v["points"][0]["dynamic_factor"].as_f64().unwrap() > 1.0);
+    assert!(v["natural_frequencies"].as_array().unwrap().len() >= 5);
+}

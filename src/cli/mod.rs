@@ -83,6 +83,26 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Operating map: dynamic factor, RMS DTE, mesh harmonics and contact loss over speeds
+    /// (and torques), with the resonance speeds where h·f_m meets a natural frequency that
+    /// moves the mesh; points on all cores.
+    Map {
+        /// Scenario selection and overrides.
+        #[command(flatten)]
+        input: ScenarioArgs,
+        /// Pinion speeds FROM:TO:STEP [rpm], e.g. 300:7000:200.
+        #[arg(long)]
+        speeds: String,
+        /// Pinion torques [N·m], comma separated (default: the scenario's).
+        #[arg(long, value_delimiter = ',')]
+        torques: Vec<f64>,
+        /// Wear state of the map [pinion revolutions].
+        #[arg(long, default_value_t = 0.0)]
+        revs: f64,
+        /// Print one JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// The chapter's chain measured claim by claim: writes DIR/report.md with one PNG figure
     /// per figure of the chapter (files rewritten only when they change).
     Reproduce {
@@ -403,6 +423,36 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 })
             })
         }
+        Command::Map {
+            input,
+            speeds,
+            torques,
+            revs,
+            json,
+        } => input.load().map_err(GearwearError::from).and_then(|s| {
+            let speeds_rpm = parse_range(&speeds)?;
+            let v = s.validate()?;
+            let o = gearwear_core::pipeline::map::MapOptions {
+                speeds_rpm,
+                torques,
+                revolutions: revs,
+                ..Default::default()
+            };
+            let total = o.speeds_rpm.len() * o.torques.len().max(1);
+            let bar = indicatif::ProgressBar::new(total as u64);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("map {bar:40} {pos}/{len} points {elapsed}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            let m = gearwear_core::pipeline::map::operating_map_parallel(&v, &o, || bar.inc(1));
+            bar.finish_and_clear();
+            let m = m?;
+            Ok(if json {
+                serde_json::to_string_pretty(&m).unwrap_or_default() + "\n"
+            } else {
+                map_table(&m)
+            })
+        }),
         Command::Reproduce { input, out, json } => {
             input.load().map_err(GearwearError::from).and_then(|s| {
                 let o = reproduce::run(&s, &out)?;
@@ -685,6 +735,73 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             e.exit_code()
         }
     }
+}
+
+/// `FROM:TO:STEP` as the list of values (TO included when the steps land on it).
+fn parse_range(text: &str) -> Result<Vec<f64>, GearwearError> {
+    let bad = || {
+        GearwearError::Input(format!(
+            "--speeds {text}: give FROM:TO:STEP with 0 < FROM ≤ TO and STEP > 0, at most 10 000 values"
+        ))
+    };
+    let parts: Vec<f64> = text
+        .split(':')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| bad())?;
+    let [from, to, step] = parts[..] else {
+        return Err(bad());
+    };
+    if !(from.is_finite()
+        && to.is_finite()
+        && step.is_finite()
+        && from > 0.0
+        && to >= from
+        && step > 0.0)
+    {
+        return Err(bad());
+    }
+    let n = ((to - from) / step + 1e-9).floor() as usize + 1;
+    if n > 10_000 {
+        return Err(bad());
+    }
+    Ok((0..n).map(|i| from + i as f64 * step).collect())
+}
+
+/// `gearwear map` as a table.
+fn map_table(m: &gearwear_core::pipeline::map::OperatingMap) -> String {
+    use std::fmt::Write as _;
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "{:>10} {:>10} {:>8} {:>12} {:>9} {:>9} {:>9} {:>8}",
+        "rpm", "T_p [N·m]", "K_v", "DTE rms [µm]", "1× [m/s²]", "2×", "3×", "loss"
+    );
+    for p in &m.points {
+        let _ = writeln!(
+            t,
+            "{:>10.1} {:>10.1} {:>8.3} {:>12.4} {:>9.3} {:>9.3} {:>9.3} {:>8.3}",
+            p.speed_rpm,
+            p.pinion_torque,
+            p.dynamic_factor,
+            p.dte_rms_m * 1e6,
+            p.harmonics_gear_y[0],
+            p.harmonics_gear_y[1],
+            p.harmonics_gear_y[2],
+            p.contact_loss_fraction
+        );
+    }
+    for r in &m.resonances {
+        let _ = writeln!(
+            t,
+            "resonance: {}× f_m = {:.0} Hz at {:.0} rpm (mesh participation {:.0} %)",
+            r.harmonic,
+            r.natural_frequency_hz,
+            r.speed_rpm,
+            100.0 * r.mesh_participation
+        );
+    }
+    t
 }
 
 /// `gearwear reproduce`: the claims and the files written.

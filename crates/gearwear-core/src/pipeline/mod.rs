@@ -5,6 +5,7 @@
 
 mod cost;
 mod error;
+pub mod map;
 pub mod reproduce;
 mod rig_tsa;
 mod stages;
