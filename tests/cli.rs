@@ -488,3 +488,21 @@ fn map_range_and_output() {
     assert!(v["points"][0]["dynamic_factor"].as_f64().unwrap() > 1.0);
     assert!(v["natural_frequencies"].as_array().unwrap().len() >= 5);
 }
+
+/// `tsa` without a tach column and without `--nominal-rpm` exits 2 saying what to give.
+#[test]
+fn tsa_without_tach_asks_for_the_nominal_speed() {
+    let (code, _, err) = gearwear(&[
+        "tsa",
+        "--input",
+        "tests/data/rig_sample.csv",
+        "--time-col",
+        "0",
+        "--vib-col",
+        "1",
+        "--teeth",
+        "19",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--nominal-rpm"), "{err}");
+}

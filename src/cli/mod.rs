@@ -952,6 +952,10 @@ pub struct TsaArgs {
     /// File of tach pulse times [s], one per line (instead of a tach channel).
     #[arg(long)]
     pulses: Option<PathBuf>,
+    /// No tach: the nominal speed of the averaged shaft [rpm]; the shaft angle is estimated
+    /// from the phase of its strongest mesh harmonic (docs/model.md §8.3).
+    #[arg(long)]
+    nominal_rpm: Option<f64>,
     /// Tach pulses per revolution of the averaged shaft (PHM 2009: 10).
     #[arg(long)]
     ppr: Option<usize>,
@@ -1054,12 +1058,41 @@ fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
         }
         None => None,
     };
+    // without a tach: pulses, one a tooth, from the phase of a mesh harmonic
+    let tacholess = rec.tach.is_none() && pulse_list.is_none();
+    let pulse_list = match (tacholess, a.nominal_rpm) {
+        (true, Some(rpm)) => Some(
+            gearwear_core::signal::tacholess::tacholess_pulses(
+                &rec.vibration,
+                rec.sample_rate,
+                &gearwear_core::signal::tacholess::TachoLess {
+                    nominal_rev_s: rpm / 60.0,
+                    teeth: a.teeth,
+                    harmonic: None,
+                    iterations: 2,
+                    pulses_per_rev: a.teeth as usize,
+                },
+            )
+            .map_err(|e| bad(format!("{}: {e}", input.display())))?,
+        ),
+        (true, None) => {
+            return Err(bad(format!(
+                "{}: no tach column and no pulse file: give --tach-col, --pulses, or --nominal-rpm for the tacholess estimate",
+                input.display()
+            )));
+        }
+        _ => pulse_list,
+    };
     let settings = TsaSettings {
-        pulses_per_rev: a.ppr.unwrap_or(if a.format == "phm09" {
-            PHM09_PULSES_PER_REV
+        pulses_per_rev: if tacholess {
+            a.teeth as usize
         } else {
-            1
-        }),
+            a.ppr.unwrap_or(if a.format == "phm09" {
+                PHM09_PULSES_PER_REV
+            } else {
+                1
+            })
+        },
         teeth: a.teeth,
         samples_per_rev: a.samples_per_rev,
         max_revolutions: a.max_revs,

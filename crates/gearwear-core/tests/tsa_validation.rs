@@ -319,3 +319,83 @@ fn band_limit_keeps_indicators_independent_of_speed_fluctuation() {
         "without the band limit: {u0} vs {u1}"
     );
 }
+
+/// A record of mesh harmonics 1–3 (1, 0.4, 0.2) of a 19-tooth shaft at 25 rev/s whose speed
+/// fluctuates by ±`eps` at 1.3 Hz, with white noise, at 20 kHz, and its true pulse times.
+fn fluctuating_mesh(eps: f64) -> (Vec<f64>, Vec<f64>) {
+    let fs = 20_000.0;
+    let f0 = 25.0;
+    let fmod = 1.3;
+    let amp = eps * f0 / fmod / TAU;
+    let phase = |t: f64| f0 * t + amp * (TAU * fmod * t).sin();
+    let n = (8.0 * fs) as usize;
+    let mut g = normal(7);
+    let x = (0..n)
+        .map(|i| {
+            let a = TAU * phase(i as f64 / fs);
+            (19.0 * a).sin() + 0.4 * (38.0 * a).sin() + 0.2 * (57.0 * a).sin() + 0.1 * g()
+        })
+        .collect();
+    let revs = phase(n as f64 / fs).floor() as usize;
+    let pulses = (1..revs)
+        .map(|k| {
+            let mut t = k as f64 / f0;
+            for _ in 0..30 {
+                t -= (phase(t) - k as f64) / (f0 + amp * TAU * fmod * (TAU * fmod * t).cos());
+            }
+            t
+        })
+        .collect();
+    (x, pulses)
+}
+
+/// Without a tach (docs/model.md §8.3): the shaft angle from the phase of the strongest mesh
+/// harmonic recovers the ±4 % case: with a pulse a tooth the TSA's mesh orders 19, 38, 57 are
+/// within 3 % of 1, 0.4, 0.2 (better than a true once-per-revolution tach, whose linear phase
+/// between pulses smears 3× by 5 %), while an average at the nominal speed smears them; a speed
+/// swinging ±60 % (the harmonic leaves its band of ±z·f₀/2, i.e. beyond ±45 % for 1×) is
+/// refused with a message.
+#[test]
+fn tacholess_tsa_recovers_the_mesh_orders_and_refuses_a_sweep() {
+    use gearwear_core::signal::tacholess::{TachoLess, tacholess_pulses};
+    let fs = 20_000.0;
+    let (x, truth) = fluctuating_mesh(0.04);
+    let set = TachoLess {
+        nominal_rev_s: 25.0,
+        teeth: 19,
+        harmonic: None,
+        iterations: 2,
+        pulses_per_rev: 19,
+    };
+    let p = tacholess_pulses(&x, fs, &set).unwrap();
+    assert!(
+        p.len() / 19 + 3 >= truth.len(),
+        "{} pulses vs {} revolutions",
+        p.len(),
+        truth.len()
+    );
+    let avg = |pulses: &[f64], ppr: usize| {
+        synchronous_average(&x, fs, pulses, ppr, 1024, None, Interpolation::Cubic)
+            .unwrap()
+            .average
+    };
+    let est = avg(&p, 19);
+    // with a once-per-revolution tach the linear phase between pulses smears 3× by 5 %
+    let tach = avg(&truth, 1);
+    assert!(order_amplitude(&tach, 57) < 0.97 * 0.2);
+    for (o, want) in [(19, 1.0), (38, 0.4), (57, 0.2)] {
+        let a = order_amplitude(&est, o);
+        assert!((a / want - 1.0).abs() < 0.03, "order {o}: {a} vs {want}");
+    }
+    let nominal: Vec<f64> = (1..195).map(|k| k as f64 / 25.0).collect();
+    assert!(
+        order_amplitude(&avg(&nominal, 1), 57) < 0.5 * 0.2,
+        "nominal speed smears 3×"
+    );
+    let (sweep, _) = fluctuating_mesh(0.6);
+    let e = tacholess_pulses(&sweep, fs, &set)
+        .map(|p| p.len())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("speed varies too much"), "{e}");
+}

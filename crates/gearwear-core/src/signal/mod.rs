@@ -6,6 +6,7 @@ pub mod indicators;
 mod recording;
 pub mod report;
 pub mod spectrum;
+pub mod tacholess;
 pub mod tsa;
 
 pub use recording::Recording;
