@@ -506,3 +506,32 @@ fn tsa_without_tach_asks_for_the_nominal_speed() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--nominal-rpm"), "{err}");
 }
+
+/// `diagnose` refuses ages that do not increase and a bad age, naming the recording.
+#[test]
+fn diagnose_refuses_bad_ages() {
+    let rec = "tests/data/rig_sample.csv";
+    let common = [
+        "--time-col",
+        "0",
+        "--vib-col",
+        "1",
+        "--tach-col",
+        "2",
+        "--teeth",
+        "19",
+    ];
+    let mut args = vec!["diagnose", "--record"];
+    let a = format!("{rec}@2e6");
+    let b = format!("{rec}@1e6");
+    args.extend([a.as_str(), "--record", b.as_str()]);
+    args.extend(common);
+    let (code, _, err) = gearwear(&args);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("not older"), "{err}");
+    let mut args = vec!["diagnose", "--record", "tests/data/rig_sample.csv@soon"];
+    args.extend(common);
+    let (code, _, err) = gearwear(&args);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("soon"), "{err}");
+}

@@ -103,6 +103,27 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Wear state and life from recordings: each `--record FILE@AGE` is TSA-processed as
+    /// `tsa` does, and the wear coefficient is fitted to their 1×–3× against the model's trend
+    /// (docs/model.md §20). AGE in pinion revolutions, or hours with an `h` suffix (at the
+    /// scenario's speed).
+    Diagnose {
+        /// Scenario of the pair (its wear coefficient is the fit's starting scale).
+        #[command(flatten)]
+        input: ScenarioArgs,
+        /// A recording and its age, e.g. `rec-1.csv@1e6` or `rec-1.csv@120h`; repeatable.
+        #[arg(long = "record", required = true)]
+        records: Vec<String>,
+        /// Fit a gain per harmonic (data behind an unknown transfer path).
+        #[arg(long)]
+        unknown_gain: bool,
+        /// Depth limit of the life [m] (default 20 µm, an assumption).
+        #[arg(long, default_value_t = 20e-6)]
+        limit_depth: f64,
+        /// Layout and TSA settings of the recordings (as for `tsa`).
+        #[command(flatten)]
+        tsa: TsaArgs,
+    },
     /// The chapter's chain measured claim by claim: writes DIR/report.md with one PNG figure
     /// per figure of the chapter (files rewritten only when they change).
     Reproduce {
@@ -453,6 +474,16 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 map_table(&m)
             })
         }),
+        Command::Diagnose {
+            input,
+            records,
+            unknown_gain,
+            limit_depth,
+            tsa,
+        } => input
+            .load()
+            .map_err(GearwearError::from)
+            .and_then(|s| run_diagnose(&s, &records, unknown_gain, limit_depth, &tsa)),
         Command::Reproduce { input, out, json } => {
             input.load().map_err(GearwearError::from).and_then(|s| {
                 let o = reproduce::run(&s, &out)?;
@@ -926,9 +957,9 @@ fn integrate(
 /// Arguments of `gearwear tsa`.
 #[derive(Debug, Args)]
 pub struct TsaArgs {
-    /// Recording file.
+    /// Recording file (`tsa`; `diagnose` takes `--record FILE@AGE` instead).
     #[arg(long)]
-    input: PathBuf,
+    input: Option<PathBuf>,
     /// File format: csv (delimited text), phm09 (PHM 2009 gearbox, 3 columns, 66.67 kHz,
     /// 10 pulses/rev), wav.
     #[arg(long, default_value = "csv", value_parser = ["csv", "phm09", "wav"])]
@@ -985,6 +1016,27 @@ pub struct TsaArgs {
 }
 
 fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
+    let input = a
+        .input
+        .clone()
+        .ok_or_else(|| GearwearError::Input("tsa: give the recording with --input FILE".into()))?;
+    let (_, r, _) = tsa_report(a, &input)?;
+    tsa_output(a, &r)
+}
+
+/// Reads `input` with the layout of `a` and runs the TSA chain on it: the recording, its
+/// report and the settings used.
+fn tsa_report(
+    a: &TsaArgs,
+    input: &std::path::Path,
+) -> Result<
+    (
+        gearwear_core::signal::Recording,
+        gearwear_core::signal::report::TsaReport,
+        gearwear_core::signal::report::TsaSettings,
+    ),
+    GearwearError,
+> {
     use gearwear_core::io::recording::{
         CsvLayout, PHM09_PULSES_PER_REV, Phm09Channel, read_csv, read_csv_header, read_phm09,
         read_wav,
@@ -992,7 +1044,6 @@ fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
     use gearwear_core::signal::report::{TsaSettings, analyse};
     use gearwear_core::signal::tsa::Interpolation;
     let bad = GearwearError::Input;
-    let input = &a.input;
     let open = || {
         std::fs::File::open(input)
             .map_err(|e| GearwearError::io(IoAction::Read, input.display(), &e))
@@ -1114,6 +1165,104 @@ fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
     };
     let r = analyse(&rec, pulse_list.as_deref(), &settings, None)
         .map_err(|e| bad(format!("{}: {e}", input.display())))?;
+    Ok((rec, r, settings))
+}
+
+/// `gearwear diagnose`: TSA of every recording, the model trend once, the fit.
+fn run_diagnose(
+    s: &Scenario,
+    records: &[String],
+    unknown_gain: bool,
+    limit_depth: f64,
+    a: &TsaArgs,
+) -> Result<String, GearwearError> {
+    use gearwear_core::pipeline::diagnose::{
+        DiagnoseOptions, ModelTrend, Observation, fit_wear, harmonic_sigma,
+    };
+    use gearwear_core::signal::report::report_noise_floor;
+    let v = s.validate()?;
+    let mut obs = Vec::new();
+    let mut speeds = Vec::new();
+    for r in records {
+        let (file, age) = r.rsplit_once('@').ok_or_else(|| {
+            GearwearError::Input(format!(
+                "--record {r}: give FILE@AGE (revolutions, or hours with h)"
+            ))
+        })?;
+        let revs = match age.strip_suffix('h') {
+            Some(h) => h
+                .trim()
+                .parse::<f64>()
+                .map(|h| h * 60.0 * s.operating.speed_rpm),
+            None => age.trim().parse::<f64>(),
+        }
+        .ok()
+        .filter(|n| n.is_finite() && *n >= 0.0)
+        .ok_or_else(|| {
+            GearwearError::Input(format!(
+                "--record {r}: the age `{age}` is not a number of revolutions or hours"
+            ))
+        })?;
+        let path = std::path::Path::new(file);
+        let (rec, rep, set) = tsa_report(a, path)?;
+        let floor = report_noise_floor(&rec, &rep, &set)
+            .map_err(|e| GearwearError::Input(format!("{file}: {e}")))?;
+        if rep.revolutions_averaged < 4 {
+            return Err(GearwearError::Input(format!(
+                "{file}: only {} revolutions: a recording needs at least 4",
+                rep.revolutions_averaged
+            )));
+        }
+        speeds.push((file.to_string(), rep.speed_rpm.mean));
+        obs.push(Observation {
+            revolutions: revs,
+            harmonics: [
+                rep.mesh_harmonics[0],
+                rep.mesh_harmonics[1],
+                rep.mesh_harmonics[2],
+            ],
+            sigma: harmonic_sigma(&rep, &floor),
+        });
+    }
+    // one shaft speed for all recordings
+    if let Some((f0, n0)) = speeds.first()
+        && let Some((f, n)) = speeds.iter().find(|(_, n)| (n / n0 - 1.0).abs() > 0.05)
+    {
+        return Err(GearwearError::Input(format!(
+            "{f}: mean speed {n:.1} rpm differs by more than 5 % from {f0} ({n0:.1} rpm): the recordings must come from one operating speed"
+        )));
+    }
+    if let Some(i) = obs
+        .windows(2)
+        .position(|w| w[1].revolutions <= w[0].revolutions)
+    {
+        return Err(GearwearError::Input(format!(
+            "--record {}: not older than the recording before it (ages must increase)",
+            records[i + 1]
+        )));
+    }
+    let last = obs.iter().map(|o| o.revolutions).fold(0.0, f64::max);
+    let o = DiagnoseOptions {
+        unknown_gain,
+        limit_depth_m: limit_depth,
+        ..DiagnoseOptions::default()
+    };
+    // the trend to 4× the last age at the scenario's k₀ covers k up to 4 k₀
+    let trend = ModelTrend::new(&v, (4.0 * last).max(1e5), o.trend_points)?;
+    let d = fit_wear(&trend, &obs, &o)?;
+    let hours = d.life_revolutions.map(|n| n / 60.0 / s.operating.speed_rpm);
+    let mut out = serde_json::to_value(&d).unwrap_or_default();
+    out["life_hours"] = json!(hours);
+    out["recordings"] = json!(records);
+    out["observations"] = json!(obs);
+    Ok(serde_json::to_string_pretty(&out).unwrap_or_default() + "\n")
+}
+
+/// `gearwear tsa`'s output of report `r`.
+fn tsa_output(
+    a: &TsaArgs,
+    r: &gearwear_core::signal::report::TsaReport,
+) -> Result<String, GearwearError> {
     let warnings: Vec<String> = r.warnings.iter().map(|w| w.message.clone()).collect();
     if a.json {
         let v = json!({
@@ -1134,7 +1283,10 @@ fn run_tsa(a: &TsaArgs) -> Result<String, GearwearError> {
         use std::fmt::Write as _;
         let mut t = format!(
             "TSA of {}: {} revolutions × {} samples, speed {:.1} rpm (min {:.1}, max {:.1})\nmesh harmonics 1x {:.5} 2x {:.5} 3x {:.5}\n",
-            input.display(),
+            a.input
+                .as_deref()
+                .unwrap_or(std::path::Path::new("-"))
+                .display(),
             r.revolutions_averaged,
             r.samples_per_rev,
             r.speed_rpm.mean,

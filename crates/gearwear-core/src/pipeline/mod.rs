@@ -4,6 +4,7 @@
 //! thread and the browser's frame slices all advance.
 
 mod cost;
+pub mod diagnose;
 mod error;
 pub mod map;
 pub mod reproduce;
