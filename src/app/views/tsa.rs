@@ -631,7 +631,7 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
         .size_range(240.0..=width * 0.8)
         .show(ui, |ui| {
             let hgt = ((ui.available_height() - 50.0) / 2.0).max(120.0);
-            overlay_plot(ui, r, unit, hgt);
+            overlay_plot(ui, r, teeth, unit, hgt);
             order_plot(ui, r, teeth, unit, hgt);
         });
     egui::CentralPanel::default().show(ui, |ui| {
@@ -651,11 +651,12 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
     });
 }
 
-fn overlay_plot(ui: &mut Ui, r: &TsaReport, unit: &str, hgt: f32) {
+fn overlay_plot(ui: &mut Ui, r: &TsaReport, z: usize, unit: &str, hgt: f32) {
     ui.label(format!(
-        "First {} resampled revolutions (grey) and their average over M = {} (blue)",
+        "First {} resampled revolutions (grey), their average over M = {} (blue), tooth boundaries every {:.1}° (dotted)",
         r.overlay.len(),
-        r.revolutions_averaged
+        r.revolutions_averaged,
+        360.0 / z.max(1) as f64
     ));
     let n = r.samples_per_rev as f64;
     let pts = |v: &[f64]| {
@@ -683,6 +684,15 @@ fn overlay_plot(ui: &mut Ui, r: &TsaReport, unit: &str, hgt: f32) {
                     Line::new("revolutions", pts(rev))
                         .color(Color32::from_gray(150).gamma_multiply(0.5))
                         .width(0.8),
+                );
+            }
+            // tooth boundaries of the averaged shaft (per block: z is the block's mesh order)
+            for k in 0..z.min(400) {
+                p.vline(
+                    VLine::new("tooth boundaries", 360.0 * k as f64 / z as f64)
+                        .color(Color32::from_gray(120).gamma_multiply(0.6))
+                        .style(LineStyle::dotted_dense())
+                        .width(0.7),
                 );
             }
             p.line(
@@ -752,7 +762,7 @@ fn indicator_table(ui: &mut Ui, r: &TsaReport) {
             }
         });
     ui.label(
-        RichText::new("FM4, M6A, M8A: moments of the difference signal; NA4: residual against the running baseline of the earlier checkpoints; definitions in docs/model.md §8.1")
+        RichText::new("FM4, M6A, M8A: moments of the difference signal; NA4: residual against the running baseline of the earlier checkpoints; definitions in docs/model.md §8.1. Healthy (Gaussian) reference: kurtosis, FM4, NA4 ≈ 3, M6A ≈ 15, M8A ≈ 105.")
             .small(),
     );
 }
