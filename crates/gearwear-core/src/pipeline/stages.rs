@@ -45,6 +45,10 @@ impl ValidScenario {
     /// Runs the wear simulation and records the worn states at `revolutions` (pinion
     /// revolutions). Validation warnings come first in the result's warnings.
     pub fn wear_run(&self, revolutions: &[f64]) -> Result<WearResult, GearwearError> {
+        if self.scenario().wear.load_model == crate::scenario::WearLoadModel::Dynamic {
+            let every = self.scenario().wear.dynamic_update_steps as usize;
+            return Ok(self.wear_run_dynamic(revolutions, every)?.0);
+        }
         let mut sim = WearSimulation::new(self.pair(), self.scenario(), revolutions)?;
         while !sim.step()? {}
         Ok(with_validation_warnings(self, sim.finish()))
@@ -59,6 +63,42 @@ impl ValidScenario {
             &iso,
             s.operating.pinion_torque / pair.pinion.base_radius,
         )
+    }
+
+    /// Dynamic-load wear (docs/model.md §18; Ding & Kahraman 2007): the Archard update takes
+    /// each flank point's pressure from the dynamic pair force at its passage — the mean over
+    /// a steady record (the scenario's transient, then two revolutions at the integration
+    /// rate) binned by engagement position — simulated before the first step and again every
+    /// `update_every` wear steps on the worn state of the step before, and reused in between.
+    /// Returns the result and the number of dynamic updates.
+    pub fn wear_run_dynamic(
+        &self,
+        revolutions: &[f64],
+        update_every: usize,
+    ) -> Result<(WearResult, usize), GearwearError> {
+        let (pair, s) = (self.pair(), self.scenario());
+        let mut sim = WearSimulation::new(pair, s, revolutions)?;
+        let nodes = sim.engagement_nodes();
+        let cp0 = WearSimulation::unworn_checkpoint(pair, s)?;
+        sim.set_load_override(Some(dynamic_pair_forces(self, &cp0, nodes)?));
+        let mut updates = 1;
+        let mut since = 0;
+        loop {
+            if since >= update_every.max(1) {
+                let cp = sim.snapshot();
+                sim.set_load_override(Some(dynamic_pair_forces(self, &cp, nodes)?));
+                updates += 1;
+                since = 0;
+            }
+            let done = sim.step()?;
+            since += 1;
+            if done {
+                break;
+            }
+        }
+        let mut r = sim.finish();
+        r.warnings.push(dynamic_wear_note(updates));
+        Ok((with_validation_warnings(self, r), updates))
     }
 
     /// Wear life (docs/model.md §18): runs the wear until the deepest point on either gear
@@ -136,6 +176,62 @@ impl ValidScenario {
         let cp = WearSimulation::unworn_checkpoint(self.pair(), self.scenario())?;
         problem_of(self, &cp)
     }
+}
+
+/// The note a dynamic-load wear run leaves with its result.
+pub(crate) fn dynamic_wear_note(updates: usize) -> Warning {
+    Warning {
+        kind: "dynamic_wear",
+        message: format!(
+            "dynamic-load wear: the dynamic pair forces were simulated {updates} times (wear.dynamic_update_steps apart)"
+        ),
+    }
+}
+
+/// Mean dynamic pair force at each of `nodes` engagement positions of worn state `cp` over
+/// a steady record (see [`ValidScenario::wear_run_dynamic`]) [N]; positions no sample fell
+/// on take their neighbours' mean.
+pub fn dynamic_pair_forces(
+    v: &ValidScenario,
+    cp: &WearCheckpoint,
+    nodes: usize,
+) -> Result<Vec<f64>, GearwearError> {
+    let s = v.scenario();
+    let rev_s = 60.0 / s.operating.speed_rpm;
+    let rate = 1.0 / s.numerics.time_step;
+    let opts = dynamics_options(s, Some(2.0 * rev_s), Some(rate));
+    let st = simulate_state(v, cp, &opts)?;
+    let sig = &st.signals;
+    let period = v.pair().mesh_period();
+    let dtheta = period / f64::from(s.numerics.tvms_points.max(2));
+    let (mut sum, mut cnt) = (vec![0.0; nodes], vec![0usize; nodes]);
+    for (th, f) in sig.pinion_angle_rad.iter().zip(&sig.pair_force_n) {
+        let phase = th.rem_euclid(period);
+        for (k, &fk) in f.iter().enumerate() {
+            let j = ((phase + k as f64 * period) / dtheta).floor() as usize;
+            if j < nodes {
+                sum[j] += fk;
+                cnt[j] += 1;
+            }
+        }
+    }
+    let mut out: Vec<Option<f64>> = sum
+        .iter()
+        .zip(&cnt)
+        .map(|(s, &c)| (c > 0).then(|| s / c as f64))
+        .collect();
+    // fill gaps from the nearest filled neighbours
+    for j in 0..nodes {
+        if out[j].is_none() {
+            let prev = (0..j).rev().find_map(|i| out[i]);
+            let next = (j + 1..nodes).find_map(|i| out[i]);
+            out[j] = match (prev, next) {
+                (Some(a), Some(b)) => Some(0.5 * (a + b)),
+                (a, b) => a.or(b),
+            };
+        }
+    }
+    Ok(out.into_iter().map(|f| f.unwrap_or(0.0)).collect())
 }
 
 /// What [`ValidScenario::wear_life`] finds.

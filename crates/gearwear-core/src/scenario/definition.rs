@@ -350,10 +350,27 @@ pub struct WearParams {
     pub max_revolution_step: f64,
     /// Which flanks the wear removes material from (docs/model.md §3.7).
     pub flanks: WornFlanks,
+    /// Loads of the Archard update: the quasi-static share (default) or the dynamic pair
+    /// forces (docs/model.md §18).
+    pub load_model: WearLoadModel,
+    /// Dynamic-load wear: wear steps between two simulations of the dynamic loads [-].
+    pub dynamic_update_steps: u32,
     /// Load spectrum of the wear (docs/model.md §18): blocks applied in proportion in every
     /// wear step; empty for the operating point alone.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub duty_cycle: Vec<DutyBlock>,
+}
+
+/// Loads of the Archard update (docs/model.md §18).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum WearLoadModel {
+    /// The quasi-static load share of the contact analysis (default).
+    #[default]
+    QuasiStatic,
+    /// The dynamic pair force at each flank point's passage, from a steady record simulated
+    /// before the first step and every `wear.dynamic_update_steps` steps (Ding & Kahraman 2007).
+    Dynamic,
 }
 
 /// One block of a duty cycle.
@@ -532,6 +549,8 @@ impl Default for WearParams {
             max_depth_step: 0.5e-6,
             max_revolution_step: 5e4,
             flanks: WornFlanks::Loaded,
+            load_model: WearLoadModel::QuasiStatic,
+            dynamic_update_steps: 10,
             duty_cycle: Vec::new(),
         }
     }

@@ -6,7 +6,7 @@
 
 use super::definition::{
     BeamModulus, DriveModel, FrictionModel, ReliefExtent, ReliefGears, ReliefShape, Scenario,
-    WearPressure, WornFlanks,
+    WearLoadModel, WearPressure, WornFlanks,
 };
 use crate::error::Problem;
 
@@ -611,6 +611,37 @@ pub static FIELDS: &[Field] = &[
             WornFlanks,
             [(Loaded, "loaded", "loaded flank"), (Both, "both", "both")]
         ),
+    ),
+    f(
+        "wear.load_model",
+        WearOperating,
+        "Wear loads",
+        "",
+        ("", 1.0),
+        Valid::closed(0.0, 1.0),
+        (0.0, 1.0),
+        Linear,
+        "Loads of the Archard update: the quasi-static share of the contact analysis (default), or the dynamic pair force at each flank point's passage, simulated every few wear steps (Ding & Kahraman 2007; matters near resonances and with contact loss).",
+        choice!(
+            wear.load_model,
+            WearLoadModel,
+            [
+                (QuasiStatic, "quasi_static", "quasi-static"),
+                (Dynamic, "dynamic", "dynamic")
+            ]
+        ),
+    ),
+    f(
+        "wear.dynamic_update_steps",
+        WearOperating,
+        "Dynamic load update",
+        "",
+        ("steps", 1.0),
+        Valid::closed(1.0, 1000.0),
+        (1.0, 100.0),
+        Log,
+        "Dynamic-load wear: wear steps between two simulations of the dynamic pair forces (each a steady record of two revolutions after the transient).",
+        count!(wear.dynamic_update_steps),
     ),
     f(
         "wear.max_depth_step",

@@ -302,6 +302,9 @@ pub struct WearSimulation {
     /// Duty-cycle blocks: the contact plan at each block's load, its analysis buffer and
     /// its share of the revolutions (empty: the operating point alone; docs/model.md §18).
     blocks: Vec<(ContactPlan, ContactAnalysis, f64)>,
+    /// Pair force per engagement node to use in the Archard rate instead of the quasi-static
+    /// share (dynamic-load wear, set by the pipeline; docs/model.md §18) [N].
+    load_override: Option<Vec<f64>>,
     /// The contact analysis of the current step (buffers reused).
     contact: ContactAnalysis,
     /// Wear rates of the current step per flank point [m/rev] (buffers reused).
@@ -399,6 +402,7 @@ impl WearSimulation {
             plan,
             relief: crate::geometry::PairRelief::new(pair, &scenario.modification),
             blocks,
+            load_override: None,
             contact,
             rate_pinion: vec![0.0; j_len],
             rate_gear: vec![0.0; j_len],
@@ -456,6 +460,50 @@ impl WearSimulation {
         }
     }
 
+    /// The present worn state as a checkpoint (beam stiffness of the worn teeth and the
+    /// quasi-static contact of the last step; call after at least one [`WearSimulation::step`]).
+    pub fn snapshot(&self) -> WearCheckpoint {
+        let geometric = mesh_stiffness_of(
+            &self.pair,
+            &self.material,
+            &self.tooth_pinion,
+            &self.tooth_gear,
+            &self.opts.tvms,
+        );
+        let contact = self.contact.clone();
+        let loaded = LoadedSummary::new(&contact);
+        WearCheckpoint {
+            revolutions: self.revolutions,
+            steps: self.steps,
+            pinion: FlankDepth::new(
+                self.wear_pinion.roll.clone(),
+                self.wear_pinion.depth_m.clone(),
+                self.pair.pinion.base_radius,
+            ),
+            gear: FlankDepth::new(
+                self.wear_gear.roll.clone(),
+                self.wear_gear.depth_m.clone(),
+                self.pair.gear.base_radius,
+            ),
+            geometric,
+            contact,
+            loaded,
+        }
+    }
+
+    /// Uses `forces` [N], one per engagement node of the contact grid, as the pair loads of
+    /// the Archard rate from now on (dynamic-load wear; `None`: the quasi-static share).
+    /// Hertz pressure and half-width follow from each force; the sliding speeds are the
+    /// contact's own. Ignored under a duty cycle.
+    pub fn set_load_override(&mut self, forces: Option<Vec<f64>>) {
+        self.load_override = forces.filter(|f| f.len() == self.wear_pinion.depth_m.len());
+    }
+
+    /// Engagement nodes of the contact grid [-].
+    pub fn engagement_nodes(&self) -> usize {
+        self.wear_pinion.depth_m.len()
+    }
+
     /// The largest wear depth on either gear so far [m].
     pub fn max_depth_m(&self) -> f64 {
         self.wear_pinion
@@ -500,32 +548,8 @@ impl WearSimulation {
         );
         let target = self.targets[self.next];
         if self.revolutions >= target {
-            let geometric = mesh_stiffness_of(
-                &self.pair,
-                &self.material,
-                &self.tooth_pinion,
-                &self.tooth_gear,
-                &self.opts.tvms,
-            );
-            let contact = self.contact.clone();
-            let loaded = LoadedSummary::new(&contact);
-            let cp = WearCheckpoint {
-                revolutions: target,
-                steps: self.steps,
-                pinion: FlankDepth::new(
-                    self.wear_pinion.roll.clone(),
-                    self.wear_pinion.depth_m.clone(),
-                    self.pair.pinion.base_radius,
-                ),
-                gear: FlankDepth::new(
-                    self.wear_gear.roll.clone(),
-                    self.wear_gear.depth_m.clone(),
-                    self.pair.gear.base_radius,
-                ),
-                geometric,
-                contact,
-                loaded,
-            };
+            let mut cp = self.snapshot();
+            cp.revolutions = target;
             self.check_depth(&cp);
             self.checkpoints.push(cp);
             self.next += 1;
@@ -540,7 +564,23 @@ impl WearSimulation {
         let gear_passes = f64::from(self.pair.pinion.teeth) / f64::from(self.pair.gear.teeth);
         let mut max_rate: f64 = 0.0;
         let (rate_p, rate_g) = (&mut self.rate_pinion, &mut self.rate_gear);
-        if self.blocks.is_empty() {
+        if let (true, Some(forces)) = (self.blocks.is_empty(), &self.load_override) {
+            // dynamic-load wear: Hertz from the given pair force at each node
+            let e_star = crate::contact::effective_modulus(
+                self.material.youngs_modulus,
+                self.material.poisson_ratio,
+            );
+            let w = self.pair.face_width;
+            for (j, c) in self.contact.engagement.iter().enumerate() {
+                let r_eq =
+                    c.radius_pinion_m * c.radius_gear_m / (c.radius_pinion_m + c.radius_gear_m);
+                let (a, p_max) = crate::contact::hertz_line_contact(forces[j], r_eq, w, e_star);
+                let slip = (c.rolling_speed_pinion - c.rolling_speed_gear).abs();
+                let p = pf * p_max;
+                rate_p[j] = k * p * 2.0 * a * slip / c.rolling_speed_pinion;
+                rate_g[j_len - 1 - j] = gear_passes * k * p * 2.0 * a * slip / c.rolling_speed_gear;
+            }
+        } else if self.blocks.is_empty() {
             for (j, c) in self.contact.engagement.iter().enumerate() {
                 let p = pf * c.p_max_pa;
                 rate_p[j] = k * p * c.sliding_pinion_m;
