@@ -181,14 +181,13 @@ fn noise_is_reproducible_and_averages_out() {
     let r = analyse(&a.recording, None, &set, None).unwrap();
     let floor = noise_floor_vs_m(&a.recording, &r.pulse_times, &set).unwrap();
     assert!(floor.len() >= 5);
-    // white noise through the TSA's band limit b·f_s (flat to 0.8 b, raised-cosine taper to
-    // b): the variance kept is (0.8 b + (3/8)·0.2 b)/0.5 = 1.75 b of the noise's
-    let b = set.band_limit.unwrap_or(0.5);
-    let kept = if set.band_limit.is_some() {
-        1.75 * b
-    } else {
-        1.0
-    };
+    // white noise through the TSA's band-limit FIR keeps Σ h_i² of its variance
+    let kept = set.band_limit.map_or(1.0, |b| {
+        gearwear_core::signal::report::band_limit_taps(b)
+            .iter()
+            .map(|h| h * h)
+            .sum::<f64>()
+    });
     for (m, v) in floor {
         let expect = a.noise_sigma * kept.sqrt() / (m as f64).sqrt();
         assert!((v / expect - 1.0).abs() < 0.25, "M = {m}: {v} vs {expect}");

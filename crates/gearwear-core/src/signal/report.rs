@@ -40,8 +40,8 @@ pub struct TsaSettings {
     /// out by the decomposition are block orders).
     pub block_revolutions: usize,
     /// Band limit applied to the record before angle resampling, as a fraction of its sample
-    /// rate: flat to 0.8 of it, a raised-cosine taper to it, nothing above (docs/model.md
-    /// §8.2); `None` for none. Interpolation at the resampling instants is accurate only well
+    /// rate: a 255-tap windowed-sinc FIR flat to about 0.8 of it and more than 70 dB down
+    /// from it (docs/model.md §8.2); `None` for none. Interpolation at the resampling instants is accurate only well
     /// below the Nyquist frequency, and its error is not synchronous, so content near Nyquist
     /// would otherwise land in the residual and difference signals (default 0.25).
     #[serde(default = "default_band_limit")]
@@ -365,30 +365,138 @@ pub fn noise_floor_vs_m(
     Ok(out)
 }
 
-/// `x` low-passed in the frequency domain: gain 1 up to 0.8·`frac`·f_s, a raised-cosine taper
-/// to `frac`·f_s, 0 above (docs/model.md §8.2). The record is treated as periodic (its ends
-/// meet through the filter's short response).
+/// Taps of the band limit's FIR: a Blackman-windowed sinc of 255 taps, cut off at 0.9·`frac`
+/// of the sample rate, unit gain at DC (docs/model.md §8.2): flat to about 0.8·`frac`, more than
+/// 70 dB down from `frac`.
+pub fn band_limit_taps(frac: f64) -> Vec<f64> {
+    let n = 255usize;
+    let m = (n - 1) as f64 / 2.0;
+    let fc = 0.9 * frac;
+    let mut h: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = i as f64 - m;
+            let sinc = if t == 0.0 {
+                2.0 * fc
+            } else {
+                (std::f64::consts::TAU * fc * t).sin() / (std::f64::consts::PI * t)
+            };
+            let a = std::f64::consts::TAU * i as f64 / (n - 1) as f64;
+            sinc * (0.42 - 0.5 * a.cos() + 0.08 * (2.0 * a).cos())
+        })
+        .collect();
+    let sum: f64 = h.iter().sum();
+    h.iter_mut().for_each(|v| *v /= sum);
+    h
+}
+
+/// `x` low-passed by the band limit's FIR ([`band_limit_taps`]), zero-phase (the delay of the
+/// symmetric filter removed), by overlap-save FFT convolution in blocks (docs/model.md §8.2).
+/// The record's ends are extended by their edge values.
 pub fn band_limited(x: &[f64], frac: f64) -> Vec<f64> {
     use rustfft::num_complex::Complex;
     let n = x.len();
+    let h = band_limit_taps(frac);
+    let l = h.len();
     if n < 4 {
         return x.to_vec();
     }
-    let mut buf: Vec<Complex<f64>> = x.iter().map(|&v| Complex::new(v, 0.0)).collect();
-    crate::signal::fft::forward_in_place(&mut buf);
-    let (stop, pass) = (frac, 0.8 * frac);
-    for (i, c) in buf.iter_mut().enumerate() {
-        let k = if i <= n / 2 { i } else { n - i };
-        let f = k as f64 / n as f64; // fraction of the sample rate
-        let g = if f <= pass {
-            1.0
-        } else if f >= stop {
-            0.0
-        } else {
-            0.5 * (1.0 + (std::f64::consts::PI * (f - pass) / (stop - pass)).cos())
-        };
-        *c *= g;
+    let half = (l - 1) / 2;
+    let block = 16_384usize;
+    let step = block - (l - 1);
+    let fft = crate::signal::fft::forward(block);
+    let ifft = crate::signal::fft::inverse(block);
+    let mut hf: Vec<Complex<f64>> = (0..block)
+        .map(|i| Complex::new(if i < l { h[i] } else { 0.0 }, 0.0))
+        .collect();
+    fft.process(&mut hf);
+    // input extended by `half` edge values on both sides; output sample k is the FIR centred
+    // on x[k]
+    let at = |i: isize| -> f64 {
+        let j = i - half as isize;
+        x[j.clamp(0, n as isize - 1) as usize]
+    };
+    let total = n + 2 * half; // extended length
+    let mut out = Vec::with_capacity(n);
+    let mut buf = vec![Complex::new(0.0, 0.0); block];
+    let mut start: isize = -((l - 1) as isize); // first block begins l-1 before 0 (saved part)
+    while out.len() < n {
+        for (i, c) in buf.iter_mut().enumerate() {
+            let k = start + i as isize;
+            *c = Complex::new(
+                if k >= 0 && (k as usize) < total {
+                    at(k)
+                } else {
+                    0.0
+                },
+                0.0,
+            );
+        }
+        fft.process(&mut buf);
+        for (c, hh) in buf.iter_mut().zip(&hf) {
+            *c *= hh;
+        }
+        ifft.process(&mut buf);
+        // valid outputs: indices l-1..block, i.e. full-overlap convolution ending at start+i
+        for c in &buf[l - 1..] {
+            // y_ext[e] for e = start + i; the FIR centred on x[e - 2·half + half]
+            out.push(c.re / block as f64);
+            if out.len() == n + l - 1 {
+                break;
+            }
+        }
+        start += step as isize;
     }
-    crate::signal::fft::inverse(n).process(&mut buf);
-    buf.iter().map(|c| c.re / n as f64).collect()
+    // y_ext index e (from start of the extended input) holds the filter ending at e, i.e.
+    // centred on extended index e - half, which is x[e - 2·half]; the first pushed value is
+    // e = 0
+    out.drain(..2 * half);
+    out.truncate(n);
+    out
+}
+
+#[cfg(test)]
+mod band_limit_tests {
+    use super::*;
+
+    #[test]
+    fn overlap_save_equals_direct_convolution() {
+        let n = 40_000;
+        let x: Vec<f64> = (0..n)
+            .map(|i| ((i * 7919) % 1013) as f64 / 1013.0 - 0.5 + (i as f64 * 0.37).sin())
+            .collect();
+        let h = band_limit_taps(0.25);
+        let half = (h.len() - 1) / 2;
+        let y = band_limited(&x, 0.25);
+        assert_eq!(y.len(), n);
+        for k in [0usize, 1, 100, 16_000, 16_383, 16_384, 39_999] {
+            let direct: f64 = h
+                .iter()
+                .enumerate()
+                .map(|(i, hi)| {
+                    let j = (k as isize + i as isize - half as isize).clamp(0, n as isize - 1);
+                    hi * x[j as usize]
+                })
+                .sum();
+            assert!(
+                (y[k] - direct).abs() < 1e-9,
+                "k = {k}: {} vs {direct}",
+                y[k]
+            );
+        }
+    }
+
+    #[test]
+    fn passes_below_and_stops_above_the_limit() {
+        let n = 50_000;
+        let tone = |f: f64| -> Vec<f64> {
+            (0..n)
+                .map(|i| (std::f64::consts::TAU * f * i as f64).cos())
+                .collect()
+        };
+        let amp = |y: &[f64]| y[5_000..45_000].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let pass = amp(&band_limited(&tone(0.15), 0.25));
+        let stop = amp(&band_limited(&tone(0.26), 0.25));
+        assert!((pass - 1.0).abs() < 1e-3, "{pass}");
+        assert!(stop < 3e-4, "{stop}");
+    }
 }
