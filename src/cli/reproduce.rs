@@ -33,7 +33,7 @@ pub struct Outcome {
 
 /// Documented parameter choices under which the verdicts are measured again: (key, value,
 /// why this choice).
-const ALTERNATIVES: [(&str, &str, &str); 7] = [
+const ALTERNATIVES: [(&str, &str, &str); 9] = [
     ("operating.pinion_torque", "30", "half the load"),
     ("operating.pinion_torque", "120", "twice the load"),
     ("operating.speed_rpm", "1000", "lower speed"),
@@ -52,6 +52,16 @@ const ALTERNATIVES: [(&str, &str, &str); 7] = [
         "wear.flanks",
         "both",
         "both flanks worn (the first round's model)",
+    ),
+    (
+        "modification.tip_relief_amount",
+        "8.25e-6",
+        "the design tip relief F_bt/(c_γα·b) on both gears",
+    ),
+    (
+        "wear.load_model",
+        "dynamic",
+        "dynamic-load wear (pressure from the dynamic pair forces)",
     ),
 ];
 
@@ -663,6 +673,37 @@ fn markdown(s: &Scenario, r: &Reproduction, alternatives: &[Alternative]) -> Str
             }
         }
     }
+    // claims that differ by default but hold under some documented choice
+    let mut holds = Vec::new();
+    for (ci, c) in r.claims.iter().enumerate() {
+        if c.verdict == Verdict::Agrees {
+            continue;
+        }
+        let with: Vec<String> = alternatives
+            .iter()
+            .filter(|a| {
+                a.verdicts
+                    .as_ref()
+                    .is_ok_and(|v| v.get(ci) == Some(&Verdict::Agrees))
+            })
+            .map(|a| format!("`{}`", a.change))
+            .collect();
+        if !with.is_empty() {
+            holds.push(format!("({}) holds with {}", c.id, with.join(", ")));
+        }
+    }
+    let _ = writeln!(
+        t,
+        "\n{}",
+        if holds.is_empty() {
+            "No claim that differs by default holds under any of these choices.".to_string()
+        } else {
+            format!(
+                "Claims that differ by default but hold under a choice: {}; the other differing claims differ under every choice.",
+                holds.join("; ")
+            )
+        }
+    );
     let _ = writeln!(
         t,
         "\n## Numbers behind the trends\n\n| revolutions | 1× | 2× | 3× [m/s²] | mean k_m [N/m] | \
