@@ -46,6 +46,24 @@ pub fn register_font() -> Result<(), String> {
     .clone()
 }
 
+/// The legend of a chart's labelled series at `pos`, in the report's one style.
+fn draw_legend<'a, CT>(
+    chart: &mut ChartContext<'a, BitMapBackend<'a>, CT>,
+    pos: SeriesLabelPosition,
+) -> Result<(), String>
+where
+    CT: plotters::coord::CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 16))
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .position(pos)
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
 /// Renders a figure of `w` × `h` pixels drawn by `draw` into PNG bytes.
 pub fn render(
     w: u32,
@@ -205,14 +223,7 @@ pub fn line_panel_at(
         }
     }
     if labelled {
-        chart
-            .configure_series_labels()
-            .label_font((FONT, 16))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(160, 160, 160))
-            .position(legend)
-            .draw()
-            .map_err(err)?;
+        draw_legend(&mut chart, legend)?;
     }
     Ok(())
 }
@@ -292,14 +303,7 @@ pub fn spectrum_panel(
             )
             .map_err(err)?;
     }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 16))
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()
-        .map_err(err)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
 
@@ -392,14 +396,7 @@ pub fn bar_panel(
             }
         }
     }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 16))
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()
-        .map_err(err)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
 

@@ -76,26 +76,15 @@ impl ValidScenario {
         revolutions: &[f64],
         update_every: usize,
     ) -> Result<(WearResult, usize), GearwearError> {
-        let (pair, s) = (self.pair(), self.scenario());
-        let mut sim = WearSimulation::new(pair, s, revolutions)?;
-        let nodes = sim.engagement_nodes();
-        let cp0 = WearSimulation::unworn_checkpoint(pair, s)?;
-        sim.set_load_override(Some(dynamic_pair_forces(self, &cp0, nodes)?));
-        let mut updates = 1;
-        let mut since = 0;
+        let mut sim = WearSimulation::new(self.pair(), self.scenario(), revolutions)?;
+        let mut loads = DynamicLoads::new(update_every);
         loop {
-            if since >= update_every.max(1) {
-                let cp = sim.snapshot();
-                sim.set_load_override(Some(dynamic_pair_forces(self, &cp, nodes)?));
-                updates += 1;
-                since = 0;
-            }
-            let done = sim.step()?;
-            since += 1;
-            if done {
+            loads.before_step(self, &mut sim)?;
+            if sim.step()? {
                 break;
             }
         }
+        let updates = loads.updates;
         let mut r = sim.finish();
         r.warnings.push(dynamic_wear_note(updates));
         Ok((with_validation_warnings(self, r), updates))
@@ -175,6 +164,48 @@ impl ValidScenario {
     pub fn healthy_problem(&self) -> Result<DynamicsProblem, GearwearError> {
         let cp = WearSimulation::unworn_checkpoint(self.pair(), self.scenario())?;
         problem_of(self, &cp)
+    }
+}
+
+/// The schedule of dynamic-load wear (docs/model.md §18): before the first wear step and then
+/// every `every` steps, the dynamic pair forces of the present worn state (the unworn one the
+/// first time) become the loads of the Archard update.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct DynamicLoads {
+    every: usize,
+    since: usize,
+    /// Updates so far [-].
+    pub(crate) updates: usize,
+}
+
+impl DynamicLoads {
+    /// A schedule updating every `every` wear steps (at least 1).
+    pub(crate) fn new(every: usize) -> Self {
+        Self {
+            every: every.max(1),
+            since: usize::MAX,
+            updates: 0,
+        }
+    }
+
+    /// Call before each [`WearSimulation::step`] of `sim`.
+    pub(crate) fn before_step(
+        &mut self,
+        v: &ValidScenario,
+        sim: &mut WearSimulation,
+    ) -> Result<(), GearwearError> {
+        if self.since >= self.every {
+            let cp = if self.updates == 0 {
+                WearSimulation::unworn_checkpoint(v.pair(), v.scenario())?
+            } else {
+                sim.snapshot()
+            };
+            sim.set_load_override(Some(dynamic_pair_forces(v, &cp, sim.engagement_nodes())?));
+            self.since = 0;
+            self.updates += 1;
+        }
+        self.since += 1;
+        Ok(())
     }
 }
 

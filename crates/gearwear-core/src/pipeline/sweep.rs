@@ -92,8 +92,8 @@ pub struct Sweep {
     states: Vec<SimulatedState>,
     current: Option<StateRun>,
     modes: Vec<Mode>,
-    /// Dynamic-load wear: wear steps since the last update of the dynamic loads, and updates.
-    dynamic: Option<(usize, usize)>,
+    /// Dynamic-load wear's schedule, when the scenario asks for it.
+    dynamic: Option<super::stages::DynamicLoads>,
 }
 
 impl Sweep {
@@ -122,7 +122,11 @@ impl Sweep {
             current: None,
             modes: Vec::new(),
             dynamic: (v.scenario().wear.load_model == crate::scenario::WearLoadModel::Dynamic)
-                .then_some((usize::MAX, 0)),
+                .then(|| {
+                    super::stages::DynamicLoads::new(
+                        v.scenario().wear.dynamic_update_steps as usize,
+                    )
+                }),
         })
     }
 
@@ -161,30 +165,15 @@ impl Sweep {
     /// One unit of work; true when the sweep is done.
     fn unit(&mut self) -> Result<bool, GearwearError> {
         if let Some(sim) = &mut self.wear {
-            if let Some((since, updates)) = &mut self.dynamic {
-                let every = self.valid.scenario().wear.dynamic_update_steps.max(1) as usize;
-                if *since >= every {
-                    let cp = if *updates == 0 {
-                        WearSimulation::unworn_checkpoint(self.valid.pair(), self.valid.scenario())?
-                    } else {
-                        sim.snapshot()
-                    };
-                    let f = super::stages::dynamic_pair_forces(
-                        &self.valid,
-                        &cp,
-                        sim.engagement_nodes(),
-                    )?;
-                    sim.set_load_override(Some(f));
-                    *since = 0;
-                    *updates += 1;
-                }
-                *since += 1;
+            if let Some(loads) = &mut self.dynamic {
+                loads.before_step(&self.valid, sim)?;
             }
             if sim.step()? {
                 let sim = self.wear.take().expect("present");
                 let mut r = sim.finish();
-                if let Some((_, updates)) = self.dynamic {
-                    r.warnings.push(super::stages::dynamic_wear_note(updates));
+                if let Some(loads) = self.dynamic {
+                    r.warnings
+                        .push(super::stages::dynamic_wear_note(loads.updates));
                 }
                 self.end_wear_stage(r)?;
             }
