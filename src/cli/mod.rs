@@ -959,6 +959,7 @@ fn integrate(
         duration,
         transient: 0.0,
         split_at_events: s.numerics.split_steps_at_contact,
+        mesh_locked_step: s.numerics.mesh_locked_step,
     };
     let mut times = Vec::new();
     let mut r = None;
@@ -1049,9 +1050,14 @@ pub struct TsaArgs {
     /// counted per block.
     #[arg(long, default_value_t = 1)]
     block_revs: usize,
-    /// Interpolation at the resampling instants.
-    #[arg(long, default_value = "cubic", value_parser = ["linear", "cubic", "sinc"])]
+    /// Interpolation at the resampling instants (sinc: Lanczos-8, near-exact below the band
+    /// limit; cubic: Catmull–Rom, faster, a few per cent low near 0.25 of the sample rate).
+    #[arg(long, default_value = "sinc", value_parser = ["linear", "cubic", "sinc"])]
     interpolation: String,
+    /// Shaft phase between tach pulses: the cubic through four pulses, or linear in time (the
+    /// classical TSA; docs/model.md §8.2).
+    #[arg(long, default_value = "cubic", value_parser = ["cubic", "linear"])]
+    pulse_phase: String,
     /// Band limit before resampling as a fraction of the sample rate (default 0.25; `none`
     /// for none; docs/model.md §8.2).
     #[arg(long, default_value = "0.25")]
@@ -1088,7 +1094,7 @@ fn tsa_report(
         read_wav,
     };
     use gearwear_core::signal::report::{TsaSettings, analyse};
-    use gearwear_core::signal::tsa::Interpolation;
+    use gearwear_core::signal::tsa::{Interpolation, PulsePhase};
     let bad = GearwearError::Input;
     let open = || {
         std::fs::File::open(input)
@@ -1190,8 +1196,12 @@ fn tsa_report(
         block_revolutions: a.block_revs,
         interpolation: match a.interpolation.as_str() {
             "linear" => Interpolation::Linear,
-            "sinc" => Interpolation::Sinc,
-            _ => Interpolation::Cubic,
+            "cubic" => Interpolation::Cubic,
+            _ => Interpolation::Sinc,
+        },
+        pulse_phase: match a.pulse_phase.as_str() {
+            "linear" => PulsePhase::Linear,
+            _ => PulsePhase::Cubic,
         },
         band_limit: match a.band_limit.as_str() {
             "none" => None,

@@ -17,6 +17,7 @@ fn dynamics(c: &mut Criterion) {
     });
     let no_split = DynamicsOptions {
         split_at_events: false,
+        mesh_locked_step: false,
         ..o
     };
     c.bench_function("dynamics_1s_without_step_split", |b| {

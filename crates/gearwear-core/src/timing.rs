@@ -122,19 +122,24 @@ pub fn core_timings(repeats: usize) -> Result<Vec<StageTiming>, GearwearError> {
         })?,
     );
     let rec = synthetic_recording(60.0);
-    let set = TsaSettings {
-        teeth: 19,
-        interpolation: Interpolation::Cubic,
-        ..TsaSettings::default()
-    };
-    push(
-        "tsa_3M_samples_cubic",
-        median_ms(repeats, || {
-            analyse(&rec, None, &set, None)
-                .map(|_| ())
-                .map_err(|e| GearwearError::Input(e.to_string()))
-        })?,
-    );
+    for (name, interpolation) in [
+        ("tsa_3M_samples_cubic", Interpolation::Cubic),
+        ("tsa_3M_samples_sinc", Interpolation::Sinc),
+    ] {
+        let set = TsaSettings {
+            teeth: 19,
+            interpolation,
+            ..TsaSettings::default()
+        };
+        push(
+            name,
+            median_ms(repeats, || {
+                analyse(&rec, None, &set, None)
+                    .map(|_| ())
+                    .map_err(|e| GearwearError::Input(e.to_string()))
+            })?,
+        );
+    }
     Ok(out)
 }
 
@@ -147,6 +152,7 @@ pub fn one_second(s: &Scenario) -> DynamicsOptions {
         duration: 1.0,
         transient: 0.0,
         split_at_events: s.numerics.split_steps_at_contact,
+        mesh_locked_step: s.numerics.mesh_locked_step,
     }
 }
 

@@ -39,6 +39,7 @@ fn quasi_static_limit() {
         duration: 2.0,
         transient: 0.2,
         split_at_events: true,
+        mesh_locked_step: false,
     };
     // constant stiffness
     let k = p.tables.mean_stiffness;
@@ -94,6 +95,7 @@ fn free_vibration_matches_the_modes() {
         duration: 1.0,
         transient: 0.0,
         split_at_events: true,
+        mesh_locked_step: false,
     };
     let r = simulate_from(&p, &o, s0).unwrap();
     assert_eq!(r.contact_loss_fraction, 0.0);
@@ -142,6 +144,7 @@ fn mesh_harmonics_need_the_tvms() {
         duration: 0.4,
         transient: 0.2,
         split_at_events: true,
+        mesh_locked_step: false,
     };
     let z = s.gear.teeth_pinion;
     let tv = simulate(&p, &o).unwrap();
@@ -186,6 +189,7 @@ fn integrator_order_is_four() {
             duration: 4e-3,
             transient: 0.0,
             split_at_events: true,
+            mesh_locked_step: false,
         };
         let r = simulate_from(&p, &o, s0).unwrap();
         *r.dte_m.last().unwrap()
@@ -209,6 +213,7 @@ fn power_balance() {
         duration: 4.0 * rev,
         transient: 4.0 * rev,
         split_at_events: true,
+        mesh_locked_step: false,
     };
     let r = simulate(&p, &o).unwrap();
     let b = r.power;
@@ -265,6 +270,7 @@ fn divergence_is_an_error_not_a_nan_plot() {
         duration: 0.05,
         transient: 0.0,
         split_at_events: true,
+        mesh_locked_step: false,
     };
     match simulate(&p, &o) {
         Err(DynamicsError::Diverged { .. }) => {}
@@ -297,6 +303,7 @@ fn prescribed_motor_speed_drive_runs_and_modes_drop_the_motor() {
         duration: 0.05,
         transient: 0.0,
         split_at_events: true,
+        mesh_locked_step: false,
     };
     let r = simulate(&p, &o).unwrap();
     assert!(r.dte_m.iter().all(|v| v.is_finite()));
@@ -365,6 +372,7 @@ fn resumable_run_matches_one_call() {
         duration: 0.004,
         transient: 0.001,
         split_at_events: true,
+        mesh_locked_step: false,
     };
     let whole = simulate(&p, &o).unwrap();
     assert!(whole.time_s.len() > 50);
@@ -396,6 +404,7 @@ fn resumable_run_rejects_bad_settings() {
         duration: 0.004,
         transient: 0.0,
         split_at_events: true,
+        mesh_locked_step: false,
     };
     let e = DynamicsRun::new(p.clone(), &o, p.equilibrium()).unwrap_err();
     assert!(e.to_string().contains("numerics.time_step"), "{e}");
@@ -420,6 +429,7 @@ fn time_step_convergence_through_the_stiffness_jumps() {
                 duration: 0.01,
                 transient: 0.0,
                 split_at_events: split,
+                mesh_locked_step: false,
             },
         )
         .unwrap()
@@ -553,4 +563,41 @@ fn friction_follows_the_instantaneous_load() {
     }
     assert_eq!(unloaded, 20);
     eprintln!("statically unloaded engagement nodes: {unloaded}; worst error at ±25 %: {worst:.4}");
+}
+
+/// The step locked to the mesh (`numerics.mesh_locked_step`, the default; docs/model.md §7):
+/// on the design-relieved default pair with Xu's friction — whose proportional regulator lets
+/// the mean speed droop by the friction losses, so that 2.5 µs is not a whole fraction of the
+/// mesh period — the steps a mesh cycle become a whole number, and with an output sample every
+/// step the record holds a whole number of samples per revolution and repeats mesh cycle by
+/// mesh cycle to within 10⁻⁵ of its RMS (the teeth are identical; measured < 10⁻⁶). With the
+/// lock off the samples per revolution are not whole: the step grid slides through the mesh.
+#[test]
+fn locked_step_makes_the_response_mesh_periodic() {
+    use gearwear_core::pipeline::dynamics_options;
+    use gearwear_core::signal::spectrum::whole_samples_per_rev;
+    let mut s = Scenario::default();
+    s.modification.tip_relief_amount = s.validate().unwrap().design_tip_relief_m();
+    let p = problem(&s);
+    let run = |lock: bool| {
+        let mut o = dynamics_options(&s, Some(0.12), Some(1.0 / s.numerics.time_step));
+        o.mesh_locked_step = lock;
+        simulate(&p, &o).unwrap()
+    };
+    let r = run(true);
+    let (per_rev, revs) = whole_samples_per_rev(&r.pinion_angle_rad).expect("whole samples");
+    assert!(
+        revs >= 2 && per_rev.is_multiple_of(19),
+        "{per_rev} × {revs}"
+    );
+    let lag = per_rev / 19;
+    let x = &r.accel_gear_y;
+    let rms = |v: &mut dyn Iterator<Item = f64>| {
+        let (n, s2) = v.fold((0usize, 0.0), |(n, s2), a| (n + 1, s2 + a * a));
+        (s2 / n as f64).sqrt()
+    };
+    let total = rms(&mut x.iter().copied());
+    let diff = rms(&mut (0..x.len() - lag).map(|i| x[i + lag] - x[i]));
+    assert!(diff < 1e-5 * total, "{diff} of {total}");
+    assert!(whole_samples_per_rev(&run(false).pinion_angle_rad).is_none());
 }

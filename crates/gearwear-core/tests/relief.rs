@@ -121,60 +121,53 @@ fn housing_and_sensor_scale_the_harmonics_by_their_response() {
     }
 }
 
-/// On the virtual rig (50 kHz, 60 revolutions, 30 dB SNR) the healthy pair with a design
-/// relief behind the default housing and sensor gives an FM4 that does not depend on a 1 %
-/// speed fluctuation (within 25 %; measured 5.20 and 5.08), and far below the bare pair on
-/// the direct rig (measured 26 with 1 % fluctuation).
+/// Healthy indicators on the virtual rig (50 kHz, 60 revolutions, 30 dB SNR, TSA defaults):
+/// the pair with a design relief behind the default housing and sensor gives FM4 and NA4 near
+/// 3 — the kurtosis of Gaussian noise, what a healthy gear gives (analytic reference); the
+/// averaged noise of 2048 correlated samples a revolution spreads it by a few tenths — with
+/// and without a 1 % speed fluctuation (within 25 % of each other; measured FM4 3.23 / 2.90,
+/// NA4 3.00 / 3.06). What the model itself puts into the difference signal, measured on the
+/// noise-free record, stays below a fifth of the averaged noise σ/√M (measured 0.013 m/s²
+/// against 0.21 m/s²): the simulated response is tooth-periodic to well below the noise.
 #[test]
-fn healthy_fm4_with_relief_and_housing_is_stable_under_speed_fluctuation() {
+fn healthy_indicators_near_3_with_relief_and_housing() {
     let mut s = Scenario::default();
     let v0 = validate(&s).unwrap();
     s.modification.tip_relief_amount = v0.design_tip_relief_m();
     let v = validate(&s).unwrap();
-    let fm4 = |v: &gearwear_core::pipeline::ValidScenario, rig: &RigSettings| {
-        let rec = &rig_sweep(v, &[0.0], rig).unwrap()[0];
-        let set = TsaSettings {
-            teeth: 19,
-            ..TsaSettings::default()
-        };
-        analyse(&rec.recording, None, &set, None)
-            .unwrap()
-            .indicators
-            .fm4
-            .unwrap()
+    let set = TsaSettings {
+        teeth: 19,
+        ..TsaSettings::default()
     };
+    let record = |rig: &RigSettings| rig_sweep(&v, &[0.0], rig).unwrap().remove(0);
     let base = RigSettings {
         snr_db: Some(30.0),
         revolutions: 60.0,
         ..RigSettings::default()
     };
-    let still = fm4(
-        &v,
-        &RigSettings {
-            speed_fluctuation: 0.0,
+    let mut fm4 = Vec::new();
+    let mut floor = 0.0;
+    for eps in [0.0, 0.01] {
+        let rec = record(&RigSettings {
+            speed_fluctuation: eps,
             ..base.clone()
-        },
-    );
-    let moving = fm4(
-        &v,
-        &RigSettings {
-            speed_fluctuation: 0.01,
-            ..base.clone()
-        },
-    );
-    assert!(
-        (moving / still - 1.0).abs() < 0.25,
-        "FM4 {still} vs {moving}"
-    );
-    let bare = fm4(
-        &v0,
-        &RigSettings {
-            speed_fluctuation: 0.01,
-            ..base.direct()
-        },
-    );
-    assert!(
-        moving < 0.5 * bare,
-        "FM4 with relief and housing {moving}, bare {bare}"
-    );
+        });
+        let r = analyse(&rec.recording, None, &set, None).unwrap();
+        let (f, n) = (r.indicators.fm4.unwrap(), r.indicators.na4.unwrap());
+        eprintln!("relief, housing, fluctuation {eps}: FM4 {f:.2}, NA4 {n:.2}");
+        assert!((2.5..3.6).contains(&f), "FM4 {f} at fluctuation {eps}");
+        assert!((2.5..3.6).contains(&n), "NA4 {n} at fluctuation {eps}");
+        fm4.push(f);
+        floor = rec.noise_sigma / (r.revolutions_averaged as f64).sqrt();
+    }
+    assert!((fm4[1] / fm4[0] - 1.0).abs() < 0.25, "FM4 {fm4:?}");
+    let clean = record(&RigSettings {
+        speed_fluctuation: 0.01,
+        snr_db: None,
+        ..base.clone()
+    });
+    let r = analyse(&clean.recording, None, &set, None).unwrap();
+    let d = gearwear_core::signal::indicators::rms(&r.parts.difference);
+    eprintln!("noise-free difference signal {d:.4} m/s², averaged noise {floor:.4} m/s²");
+    assert!(d < 0.2 * floor, "difference {d} vs noise {floor}");
 }

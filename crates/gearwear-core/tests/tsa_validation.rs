@@ -2,7 +2,9 @@
 //! answers.
 
 use gearwear_core::signal::indicators::{crest_factor, kurtosis, rms};
-use gearwear_core::signal::tsa::{Interpolation, pulse_times, synchronous_average};
+use gearwear_core::signal::tsa::{
+    Interpolation, PulsePhase, Resampling, pulse_times, synchronous_average,
+};
 use rand_chacha::ChaCha8Rng;
 use rand_core::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
@@ -27,8 +29,16 @@ fn noise_falls_as_one_over_sqrt_m() {
     let x: Vec<f64> = (0..revs * ns + 10).map(|_| g()).collect();
     let pulses: Vec<f64> = (0..=revs).map(|k| k as f64 / rev_hz).collect();
     for m in [4usize, 16, 64] {
-        let r =
-            synchronous_average(&x, fs, &pulses, 1, ns, Some(m), Interpolation::Linear).unwrap();
+        let r = synchronous_average(
+            &x,
+            fs,
+            &pulses,
+            1,
+            ns,
+            Some(m),
+            Resampling::with(Interpolation::Linear),
+        )
+        .unwrap();
         assert_eq!(r.revolutions, m);
         let ratio = rms(&r.average) * (m as f64).sqrt();
         assert!((ratio - 1.0).abs() < 0.15, "M = {m}: {ratio}");
@@ -72,17 +82,77 @@ fn tach_driven_average_survives_speed_fluctuation() {
         pulses.push(t);
     }
     let ns = 1024;
-    let r = synchronous_average(&x, fs, &pulses, 1, ns, None, Interpolation::Cubic).unwrap();
+    let r = synchronous_average(
+        &x,
+        fs,
+        &pulses,
+        1,
+        ns,
+        None,
+        Resampling::with(Interpolation::Cubic),
+    )
+    .unwrap();
     let a = order_amplitude(&r.average, z);
     assert!((a - 1.0).abs() < 0.02, "tach-driven: {a}");
     let nominal: Vec<f64> = (0..190).map(|k| k as f64 / f0).collect();
-    let rn = synchronous_average(&x, fs, &nominal, 1, ns, None, Interpolation::Cubic).unwrap();
+    let rn = synchronous_average(
+        &x,
+        fs,
+        &nominal,
+        1,
+        ns,
+        None,
+        Resampling::with(Interpolation::Cubic),
+    )
+    .unwrap();
     let an = order_amplitude(&rn.average, z);
     assert!(
         an < 0.5,
         "nominal-speed average should smear the mesh order: {an}"
     );
     assert!(a - an > 0.5);
+}
+
+/// A high order under a speed that changes within each revolution (1 % at 1 Hz on a 25 Hz
+/// shaft, 50 kHz, once-per-revolution tach at the exact instants): with the phase cubic
+/// through four pulses the average recovers order 380 within 0.5 % (the cubic's phase error,
+/// ≈ (9/16)·h⁴·φ⁗/24 ≈ 4·10⁻⁷ revolutions, costs ≈ 0.01 %); with the phase linear between pulses
+/// (late or early by up to Ω̇T²/8 ≈ 3·10⁻⁴ revolutions, 0.7 rad at order 380) it loses more
+/// than 5 %. Analytic reference: the order's amplitude is 1.
+#[test]
+fn cubic_pulse_phase_keeps_high_orders_under_speed_change() {
+    let fs = 50_000.0;
+    let f0 = 25.0;
+    let fm = 1.0;
+    let eps = 0.01 * f0 / (TAU * fm); // phase amplitude [rev] for a ±1 % speed
+    let phase = |t: f64| f0 * t - eps * (TAU * fm * t).cos(); // revolutions
+    let order = 380.0;
+    let n = (2.5 * fs) as usize;
+    let x: Vec<f64> = (0..n)
+        .map(|i| (TAU * order * phase(i as f64 / fs)).sin())
+        .collect();
+    let mut pulses = Vec::new();
+    let mut t = 0.0;
+    for k in 0..60 {
+        let target = phase(0.0) + k as f64;
+        for _ in 0..30 {
+            let d = f0 + eps * TAU * fm * (TAU * fm * t).sin();
+            t -= (phase(t) - target) / d;
+        }
+        pulses.push(t);
+    }
+    let amp = |pulse_phase: PulsePhase| {
+        let how = Resampling {
+            interpolation: Interpolation::Sinc,
+            pulse_phase,
+        };
+        let r = synchronous_average(&x, fs, &pulses, 1, 4096, None, how).unwrap();
+        order_amplitude(&r.average, 380)
+    };
+    let (cubic, linear) = (amp(PulsePhase::Cubic), amp(PulsePhase::Linear));
+    eprintln!("order 380 under 1 % speed change: cubic phase {cubic}, linear {linear}");
+    assert!((cubic - 1.0).abs() < 0.005, "cubic phase: {cubic}");
+    assert!(linear < 0.95, "linear phase: {linear}");
 }
 
 /// A tach square wave with ragged (two-sample ramp) edges, noise and 3 pulses per revolution:
@@ -147,11 +217,40 @@ fn indicators_of_signals_with_known_answers() {
 fn bad_settings_are_errors() {
     let x = vec![0.0; 100];
     assert!(
-        synchronous_average(&x, 100.0, &[0.1, 0.5], 0, 64, None, Interpolation::Linear).is_err()
+        synchronous_average(
+            &x,
+            100.0,
+            &[0.1, 0.5],
+            0,
+            64,
+            None,
+            Resampling::with(Interpolation::Linear)
+        )
+        .is_err()
     );
-    assert!(synchronous_average(&x, 100.0, &[0.1], 1, 64, None, Interpolation::Linear).is_err());
     assert!(
-        synchronous_average(&x, -1.0, &[0.1, 0.5], 1, 64, None, Interpolation::Linear).is_err()
+        synchronous_average(
+            &x,
+            100.0,
+            &[0.1],
+            1,
+            64,
+            None,
+            Resampling::with(Interpolation::Linear)
+        )
+        .is_err()
+    );
+    assert!(
+        synchronous_average(
+            &x,
+            -1.0,
+            &[0.1, 0.5],
+            1,
+            64,
+            None,
+            Resampling::with(Interpolation::Linear)
+        )
+        .is_err()
     );
     assert!(
         synchronous_average(
@@ -161,7 +260,7 @@ fn bad_settings_are_errors() {
             1,
             64,
             None,
-            Interpolation::Linear
+            Resampling::with(Interpolation::Linear)
         )
         .is_err()
     );
@@ -374,15 +473,23 @@ fn tacholess_tsa_recovers_the_mesh_orders_and_refuses_a_sweep() {
         p.len(),
         truth.len()
     );
-    let avg = |pulses: &[f64], ppr: usize| {
-        synchronous_average(&x, fs, pulses, ppr, 1024, None, Interpolation::Cubic)
+    let avg_with = |pulses: &[f64], ppr: usize, phase: PulsePhase| {
+        let how = Resampling {
+            interpolation: Interpolation::Cubic,
+            pulse_phase: phase,
+        };
+        synchronous_average(&x, fs, pulses, ppr, 1024, None, how)
             .unwrap()
             .average
     };
+    let avg = |pulses: &[f64], ppr: usize| avg_with(pulses, ppr, PulsePhase::Cubic);
     let est = avg(&p, 19);
-    // with a once-per-revolution tach the linear phase between pulses smears 3× by 5 %
-    let tach = avg(&truth, 1);
+    // with a once-per-revolution tach the linear phase between pulses smears 3× by 5 %; the
+    // cubic through four pulses keeps it within 3 %
+    let tach = avg_with(&truth, 1, PulsePhase::Linear);
     assert!(order_amplitude(&tach, 57) < 0.97 * 0.2);
+    let tach = avg(&truth, 1);
+    assert!((order_amplitude(&tach, 57) / 0.2 - 1.0).abs() < 0.03);
     for (o, want) in [(19, 1.0), (38, 0.4), (57, 0.2)] {
         let a = order_amplitude(&est, o);
         assert!((a / want - 1.0).abs() < 0.03, "order {o}: {a} vs {want}");

@@ -16,7 +16,7 @@ use gearwear_core::io::recording::{
 use gearwear_core::pipeline::{RigTsaRun, TrendPoint};
 use gearwear_core::rig::{Fluctuation, RigSettings, Shaft};
 use gearwear_core::signal::report::{TsaReport, TsaSettings, analyse, report_noise_floor};
-use gearwear_core::signal::tsa::Interpolation;
+use gearwear_core::signal::tsa::{Interpolation, PulsePhase};
 
 const COLOURS: [Color32; 3] = [
     Color32::from_rgb(0x3a, 0x8e, 0xe6),
@@ -61,6 +61,8 @@ pub struct TsaOptions {
     pub band_limit: bool,
     /// Interpolation at the resampling instants.
     pub interpolation: Interpolation,
+    /// Shaft phase between tach pulses.
+    pub pulse_phase: PulsePhase,
     /// Revolutions averaged at most (0 = all) [-].
     pub max_revs: usize,
     /// Rig: shaft with the tach, whose revolutions are averaged.
@@ -97,7 +99,8 @@ impl Default for TsaOptions {
             seed: 2009,
             housing: true,
             band_limit: true,
-            interpolation: Interpolation::Cubic,
+            interpolation: Interpolation::Sinc,
+            pulse_phase: PulsePhase::Cubic,
             max_revs: 0,
             shaft: Shaft::Pinion,
             block: 1,
@@ -351,6 +354,7 @@ pub(super) fn tsa_settings(o: &TsaOptions, pulses_per_rev: usize, teeth: u32) ->
         pulses_per_rev,
         teeth,
         interpolation: o.interpolation,
+        pulse_phase: o.pulse_phase,
         max_revolutions: (o.max_revs > 0).then_some(o.max_revs),
         block_revolutions: o.block.max(1),
         samples_per_rev: (o.samples_per_rev > 0).then_some(o.samples_per_rev),
@@ -598,7 +602,20 @@ fn settings_ui(ui: &mut Ui, cache: &TsaCache, o: &mut TsaOptions) {
                 ] {
                     ui.selectable_value(&mut o.interpolation, i, format!("{i:?}"));
                 }
-            });
+            })
+            .response
+            .on_hover_text("Sinc (Lanczos-8): near-exact below the band limit. Cubic (Catmull–Rom): faster, a few per cent low near 0.25 of the sample rate, and its error is not synchronous");
+        egui::ComboBox::from_label("phase between pulses")
+            .selected_text(match o.pulse_phase {
+                PulsePhase::Cubic => "cubic",
+                PulsePhase::Linear => "linear",
+            })
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut o.pulse_phase, PulsePhase::Cubic, "cubic");
+                ui.selectable_value(&mut o.pulse_phase, PulsePhase::Linear, "linear");
+            })
+            .response
+            .on_hover_text("Shaft phase between tach pulses: the cubic through four pulses (default), or linear in time — the classical TSA, which under a speed that changes within a revolution misplaces the high orders (docs/model.md §8.2)");
         ui.checkbox(&mut o.band_limit, "band limit")
             .on_hover_text("Low-pass the record below 0.25 of its sample rate before resampling, so the interpolation error near Nyquist (not synchronous) stays out of the residual and difference signals (docs/model.md §8.2)");
         ui.add(

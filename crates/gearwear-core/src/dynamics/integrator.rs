@@ -95,9 +95,10 @@ pub struct DynamicsRun {
     every: usize,
     total: usize,
     total_ext: usize,
+    /// FIR on the step velocities giving the output accelerations, times Δt [-].
     taps: Vec<f64>,
     half: usize,
-    /// Four mirrored rings of 2L step accelerations.
+    /// Four mirrored rings of 2L step velocities.
     ring: Vec<Vec<f64>>,
     limit_speed: f64,
     tl: f64,
@@ -106,6 +107,14 @@ pub struct DynamicsRun {
     lost: usize,
     done: bool,
     split_at_events: bool,
+    /// Lock Δt to the mesh at the end of the transient ([`DynamicsOptions::mesh_locked_step`]).
+    mesh_locked_step: bool,
+    /// Pinion angle at the start of the running speed measurement [rad].
+    lock_mark: f64,
+    /// Steps a mesh cycle once locked (0 before) [-].
+    lock_steps: usize,
+    /// Step at which the second, refining speed measurement starts (after the first lock) [-].
+    lock_refine_from: usize,
     r: DynamicsResult,
 }
 
@@ -196,11 +205,26 @@ impl DynamicsRun {
             });
         }
         let total = n_transient + n_keep;
-        // anti-alias FIR on the accelerations (core::decimation), centred on each output step:
-        // the ring holds the last 2H+1 step accelerations; the filtered value of output step c
-        // is formed H steps later, so the run goes H steps past the last output.
-        let taps = antialias_taps(every);
-        let half = (taps.len() - 1) / 2;
+        // output accelerations: the anti-alias FIR (core::decimation) applied to the
+        // fourth-order central difference of the step velocities,
+        // a_n = [8(v_{n+1} − v_{n−1}) − (v_{n+2} − v_{n−2})]/(12Δt), both folded into one FIR
+        // of 2H + 5 taps on the velocities, centred on each output step. A point sample of the
+        // acceleration would put each stiffness jump (a jump of the mesh force, so of the
+        // acceleration) on the step grid, a timing error of up to half a step that does not
+        // repeat from tooth to tooth unless the grid is locked to the mesh, and then adds up
+        // coherently; the velocities are continuous and carry each jump at the split-step
+        // instant it happened. The ring holds the last 2H + 5 step velocities; the filtered
+        // value of output step c is formed H + 2 steps later, so the run goes H + 2 steps past
+        // the last output.
+        let aa = antialias_taps(every);
+        let half = (aa.len() - 1) / 2 + 2;
+        let stencil = [1.0 / 12.0, -8.0 / 12.0, 0.0, 8.0 / 12.0, -1.0 / 12.0];
+        let mut taps = vec![0.0f64; aa.len() + 4];
+        for (i, a) in aa.iter().enumerate() {
+            for (j, d) in stencil.iter().enumerate() {
+                taps[i + j] += a * d;
+            }
+        }
         // four channels, each a mirrored ring of 2L (every value written at i and i + L) so
         // the L most recent values are always one contiguous slice
         let ring = vec![vec![0.0f64; 2 * taps.len()]; 4];
@@ -224,6 +248,10 @@ impl DynamicsRun {
             lost: 0,
             done: false,
             split_at_events: o.split_at_events,
+            mesh_locked_step: o.mesh_locked_step,
+            lock_mark: 0.0,
+            lock_steps: 0,
+            lock_refine_from: usize::MAX,
             r,
         })
     }
@@ -259,7 +287,7 @@ impl DynamicsRun {
         let r = &mut self.r;
         let ring = &mut self.ring;
         let taps = &self.taps;
-        let (dt, every, half, n_transient, total, total_ext) = (
+        let (mut dt, every, half, n_transient, total, total_ext) = (
             self.dt,
             self.every,
             self.half,
@@ -282,25 +310,74 @@ impl DynamicsRun {
         let limit_speed = self.limit_speed;
         let end = self.step.saturating_add(max_steps.max(1));
         let mut step = self.step;
+        let lock = self.mesh_locked_step;
+        let (mut lock_mark, mut lock_steps, mut lock_refine_from) =
+            (self.lock_mark, self.lock_steps, self.lock_refine_from);
+        // the step locked to the mesh in two stages inside the transient: the mean speed over
+        // its second quarter sets the steps a mesh cycle and Δt; the speed over whole mesh
+        // cycles of its second half, on the locked grid, refines Δt (the friction losses, so
+        // the speed, depend slightly on where the grid falls in the mesh cycle)
+        let (q1, q2) = (n_transient / 4, n_transient / 2);
         while step < end {
+            if lock {
+                if n_transient >= 8 {
+                    if step == q1 {
+                        lock_mark = s[PINION];
+                    }
+                    if step == q2 {
+                        let w = (s[PINION] - lock_mark) / ((q2 - q1) as f64 * dt);
+                        if let Some((m, locked)) = mesh_locked_step(dt, pk.period, w) {
+                            dt = locked;
+                            lock_steps = m;
+                            let whole = (n_transient - q2) / m;
+                            if whole >= 1 {
+                                lock_refine_from = n_transient - whole * m;
+                            }
+                        }
+                    }
+                    if step == lock_refine_from {
+                        lock_mark = s[PINION];
+                    }
+                    if step == n_transient && lock_refine_from < n_transient {
+                        let w = (s[PINION] - lock_mark)
+                            / ((n_transient - lock_refine_from) as f64 * dt);
+                        let refined = pk.period / (w * lock_steps as f64);
+                        if refined.is_finite() && (refined / dt - 1.0).abs() < 1e-3 {
+                            dt = refined;
+                        }
+                    }
+                } else if step == n_transient
+                    && let Some((m, locked)) = mesh_locked_step(dt, pk.period, s[vel(PINION)])
+                {
+                    dt = locked;
+                    lock_steps = m;
+                }
+                if step == n_transient {
+                    r.sample_rate_hz = 1.0 / (every as f64 * dt);
+                }
+            }
             let own = Branch::at(pk, s[PINION]);
             p.rhs_on(pk, &s, &mut k1, &mut mv, false, &own);
-            let acc = [
-                k1[vel(PINION_X)],
-                k1[vel(PINION_Y)],
-                k1[vel(GEAR_X)],
-                k1[vel(GEAR_Y)],
-            ];
+            if step <= total && step >= n_transient {
+                r.mesh_force_max_n = r.mesh_force_max_n.max(mv.mesh_force);
+            }
+            let channels = [PINION_X, PINION_Y, GEAR_X, GEAR_Y];
             if step == 0 {
-                // history before the start: the first value
-                for (r, a) in ring.iter_mut().zip(acc) {
-                    r.iter_mut().for_each(|v| *v = a);
+                // history before the start: the first velocity, extended back at the first
+                // acceleration (so the filtered acceleration starts at it)
+                for (r, &c) in ring.iter_mut().zip(&channels) {
+                    for back in 1..ring_len {
+                        let v = s[vel(c)] - back as f64 * dt * k1[vel(c)];
+                        let slot = ring_len - back;
+                        r[slot] = v;
+                        r[slot + ring_len] = v;
+                    }
                 }
             }
             let slot = step % ring_len;
-            for (r, a) in ring.iter_mut().zip(acc) {
-                r[slot] = a;
-                r[slot + ring_len] = a;
+            for (r, &c) in ring.iter_mut().zip(&channels) {
+                r[slot] = s[vel(c)];
+                r[slot + ring_len] = s[vel(c)];
             }
             if step <= total && step >= n_transient && (step - n_transient).is_multiple_of(every) {
                 let mut ds = [0.0; 2 * DOF];
@@ -346,7 +423,7 @@ impl DynamicsRun {
                     let start = (step + 1) % ring_len;
                     let mut f = [0.0f64; 4];
                     for (q, r) in ring.iter().enumerate() {
-                        f[q] = dot(taps, &r[start..start + ring_len]);
+                        f[q] = dot(taps, &r[start..start + ring_len]) / dt;
                     }
                     r.accel_pinion_x.push(f[0]);
                     r.accel_pinion_y.push(f[1]);
@@ -440,6 +517,9 @@ impl DynamicsRun {
         }
         self.step = step;
         self.s = s;
+        self.dt = dt;
+        (self.lock_mark, self.lock_steps, self.lock_refine_from) =
+            (lock_mark, lock_steps, lock_refine_from);
         (self.lost, self.n_power, self.power) = (lost, n_power, power);
         Ok(self.done)
     }
@@ -462,6 +542,23 @@ impl DynamicsRun {
         r.steps = self.total;
         r
     }
+}
+
+/// The step nearest `dt` [s] that makes one mesh cycle (`period` [rad] of pinion angle at
+/// `mean_speed` [rad/s]) a whole number m of steps: (m, Δt′ = T/(ω̄ m)), m = round(T/(ω̄ Δt));
+/// `None` when the speed is not positive or Δt′ would differ from Δt by more than 1 % (fewer
+/// than 50 steps a mesh cycle), where the step is kept as given. Only the integration grid is
+/// locked, not the output samples: with a whole number N of output samples a mesh cycle, the
+/// anti-alias filter's residue of mesh harmonic N − h would fold exactly onto harmonic h and
+/// add up coherently (measured on the default pair at 20 kHz output: 1× 3.5 % high).
+pub(crate) fn mesh_locked_step(dt: f64, period: f64, mean_speed: f64) -> Option<(usize, f64)> {
+    let t_mesh = period / mean_speed;
+    if !(t_mesh.is_finite() && t_mesh > 0.0) {
+        return None;
+    }
+    let m = (t_mesh / dt).round().max(1.0);
+    let locked = t_mesh / m;
+    ((locked / dt - 1.0).abs() <= 0.01).then_some((m as usize, locked))
 }
 
 /// One classical RK4 step of size `h` from `s` (in place), given k1 = f(s), with every stage

@@ -24,6 +24,9 @@ pub struct DynamicsResult {
     pub dte_m: Vec<f64>,
     /// Total mesh force [N].
     pub mesh_force_n: Vec<f64>,
+    /// Largest total mesh force at any integration step of the kept record, not only at the
+    /// output samples (the dynamic factor's peak) [N].
+    pub mesh_force_max_n: f64,
     /// Per-pair mesh forces [N].
     pub pair_force_n: Vec<[f64; MAX_PAIRS]>,
     /// Total friction force [N].

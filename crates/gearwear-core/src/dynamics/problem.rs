@@ -66,6 +66,12 @@ pub struct DynamicsOptions {
     /// Split a step where a pair enters or leaves contact (default true; see
     /// [`DynamicsRun::advance`]).
     pub split_at_events: bool,
+    /// Lock the step to the mesh (default true; see [`DynamicsRun::advance`]): at the end of
+    /// the transient Δt is changed (by at most half a step a mesh cycle, ≤ 0.06 % at the
+    /// defaults) so that a mesh cycle at the measured mean pinion speed is a whole number of
+    /// steps. Every tooth then meets the same step grid, and the integration error repeats
+    /// with the mesh instead of sliding through it (docs/model.md §7, Integrator).
+    pub mesh_locked_step: bool,
 }
 
 impl Default for DynamicsOptions {
@@ -79,6 +85,7 @@ impl Default for DynamicsOptions {
             duration: n.analysis_revolutions * rev_s,
             transient: n.transient_revolutions * rev_s,
             split_at_events: n.split_steps_at_contact,
+            mesh_locked_step: n.mesh_locked_step,
         }
     }
 }
@@ -334,11 +341,11 @@ impl DynamicsProblem {
         ds[vel(PINION_Y)] = (-sum_f - cp * v[PINION_Y] - kp * q[PINION_Y]) * imp;
         ds[vel(GEAR_X)] = (sum_ff - cg * v[GEAR_X] - kg * q[GEAR_X]) * img;
         ds[vel(GEAR_Y)] = (sum_f - cg * v[GEAR_Y] - kg * q[GEAR_Y]) * img;
+        m.mesh_force = sum_f;
         if !full {
             return;
         }
         m.delta = delta;
-        m.mesh_force = sum_f;
         m.friction_force = sum_ff;
         m.mu_eff = if sum_f > 0.0 { mu_f / sum_f } else { 0.0 };
         m.k_mesh = km;

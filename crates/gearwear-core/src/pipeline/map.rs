@@ -314,7 +314,7 @@ fn point_of(v: &ValidScenario, st: &SimulatedState) -> MapPoint {
     let s = v.scenario();
     let sig = &st.signals;
     let f_static = s.operating.pinion_torque / v.pair().pinion.base_radius;
-    let f_max = sig.mesh_force_n.iter().fold(0.0f64, |m, &f| m.max(f));
+    let f_max = sig.mesh_force_max_n;
     let n = sig.dte_m.len().max(1) as f64;
     let mean = sig.dte_m.iter().sum::<f64>() / n;
     let rms = (sig.dte_m.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / n).sqrt();

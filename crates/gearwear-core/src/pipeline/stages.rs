@@ -473,6 +473,7 @@ pub fn dynamics_options(
         duration: duration.unwrap_or(s.numerics.analysis_revolutions * rev_s),
         transient: s.numerics.transient_revolutions * rev_s,
         split_at_events: s.numerics.split_steps_at_contact,
+        mesh_locked_step: s.numerics.mesh_locked_step,
     }
 }
 

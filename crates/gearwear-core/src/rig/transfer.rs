@@ -170,24 +170,28 @@ pub fn anti_alias(f_hz: f64, fs_hz: f64) -> f64 {
 }
 
 /// Applies the chain to a table periodic over `revs` pinion revolutions whose fundamental
-/// (one revolution) is at `f_rev_hz`; `fs_hz` is the acquisition rate and `max_speed` the
-/// largest speed as a multiple of the mean (anti-alias edge moved down by it), or `None` for
-/// no anti-alias filter.
+/// (one revolution) is at `f_rev_hz`; `aa` is the acquisition rate [Hz] and the largest speed
+/// as a multiple of the mean (anti-alias edge moved down by it), or `None` for no anti-alias
+/// filter. The result has `out_len` points over the same revolutions (at least the table's):
+/// the filtered spectrum zero-padded, i.e. the band-limited interpolation of the table.
 pub fn apply_in_order_domain(
-    table: &mut [f64],
+    table: &[f64],
     revs: usize,
+    out_len: usize,
     f_rev_hz: f64,
     path: &TransferPath,
     sensor: &Sensor,
     aa: Option<(f64, f64)>,
-) {
+) -> Vec<f64> {
     let n = table.len();
     if n < 2 || revs == 0 {
-        return;
+        return table.to_vec();
     }
+    let m = out_len.max(n);
     let mut buf: Vec<Complex<f64>> = table.iter().map(|&v| Complex::new(v, 0.0)).collect();
     crate::signal::fft::forward_in_place(&mut buf);
-    for (i, c) in buf.iter_mut().enumerate() {
+    let mut out = vec![Complex::new(0.0, 0.0); m];
+    for (i, c) in buf.iter().enumerate() {
         // bin i is order i/revs of the pinion (mirrored above n/2)
         let (k, mirrored) = if i <= n / 2 {
             (i, false)
@@ -199,12 +203,19 @@ pub fn apply_in_order_domain(
         if let Some((fs, top)) = aa {
             h *= anti_alias(f * top, fs);
         }
-        *c *= if mirrored { h.conj() } else { h };
+        let v = c * if mirrored { h.conj() } else { h };
+        // the Nyquist bin of an even table is split between the two ends of the longer one
+        if n.is_multiple_of(2) && i == n / 2 && m > n {
+            out[i] += 0.5 * v;
+            out[m - i] += 0.5 * v;
+        } else if mirrored {
+            out[m - (n - i)] = v;
+        } else {
+            out[i] = v;
+        }
     }
-    crate::signal::fft::inverse(n).process(&mut buf);
-    for (t, c) in table.iter_mut().zip(&buf) {
-        *t = c.re / n as f64;
-    }
+    crate::signal::fft::inverse(m).process(&mut out);
+    out.iter().map(|c| c.re / n as f64).collect()
 }
 
 #[cfg(test)]
@@ -252,7 +263,7 @@ mod tests {
         // 4 revolutions of 256 points, order 19 at 25 Hz shaft speed: 475 Hz
         let (revs, per) = (4usize, 256usize);
         let n = revs * per;
-        let mut t: Vec<f64> = (0..n)
+        let t: Vec<f64> = (0..n)
             .map(|i| (TAU * 19.0 * i as f64 / per as f64).cos())
             .collect();
         let p = TransferPath::Modes(vec![StructuralMode {
@@ -260,16 +271,18 @@ mod tests {
             damping: 0.1,
             gain: 1.0,
         }]);
-        apply_in_order_domain(&mut t, revs, 25.0, &p, &Sensor::IDEAL, None);
         let h = p.response(475.0);
-        let expect: Vec<f64> = (0..n)
-            .map(|i| h.norm() * (TAU * 19.0 * i as f64 / per as f64 + h.arg()).cos())
-            .collect();
-        let err = t
-            .iter()
-            .zip(&expect)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        assert!(err < 1e-9, "{err}");
+        for m in [n, 3 * n] {
+            let out = apply_in_order_domain(&t, revs, m, 25.0, &p, &Sensor::IDEAL, None);
+            assert_eq!(out.len(), m);
+            let err = (0..m)
+                .map(|i| {
+                    let want =
+                        h.norm() * (TAU * 19.0 * (i * n) as f64 / (m * per) as f64 + h.arg()).cos();
+                    (out[i] - want).abs()
+                })
+                .fold(0.0, f64::max);
+            assert!(err < 1e-9, "{m}: {err}");
+        }
     }
 }

@@ -410,20 +410,33 @@ pub fn record(
         return Err(RigError::TooShort(span_revs));
     }
     let omega0 = TAU * span_revs / span_t; // mean pinion speed [rad/s]
-    // angle-domain table: ≥ 2 points per simulated sample, a power of two per revolution
-    let sim_per_rev = signals.sample_rate_hz * TAU / omega0;
-    let per_rev = ((2.0 * sim_per_rev).max(64.0) as usize)
-        .next_power_of_two()
-        .min(1 << 16);
-    let (mut table, k_revs) =
-        crate::signal::spectrum::angle_resample(&x[..n], &angle[..n], per_rev);
+    // angle-domain table: the simulated samples themselves when a revolution is a whole
+    // number of them (a mesh-locked run, whose first sample is on the first mark); otherwise
+    // ≥ 2 points per simulated sample, a power of two per revolution, by interpolation
+    let (table, k_revs, per_rev_in) =
+        match crate::signal::spectrum::whole_samples_per_rev(&angle[..n]) {
+            Some((per, revs)) => (x[..per * revs].to_vec(), revs, per),
+            None => {
+                let sim_per_rev = signals.sample_rate_hz * TAU / omega0;
+                let per_rev = ((2.0 * sim_per_rev).max(64.0) as usize)
+                    .next_power_of_two()
+                    .min(1 << 16);
+                let (t, k) = crate::signal::spectrum::angle_resample(&x[..n], &angle[..n], per_rev);
+                (t, k, per_rev)
+            }
+        };
     if k_revs == 0 {
         return Err(RigError::TooShort(span_revs));
     }
-    // transfer path, sensor and anti-alias filter, in the order domain at the mean speed
-    super::transfer::apply_in_order_domain(
-        &mut table,
+    // transfer path, sensor and anti-alias filter, in the order domain at the mean speed; the
+    // filtered table comes back band-limited at ≥ 8 points per rig sample (zero-padded
+    // spectrum), so the cubic read-out between its points below adds no error of its own
+    let rig_per_rev = settings.sample_rate_hz * TAU / omega0;
+    let per_rev = per_rev_in.max(((8.0 * rig_per_rev).ceil() as usize).min(1 << 17));
+    let table = super::transfer::apply_in_order_domain(
+        &table,
         k_revs,
+        per_rev * k_revs,
         omega0 / TAU,
         &settings.transfer,
         &settings.sensor,

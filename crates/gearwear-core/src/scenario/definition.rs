@@ -567,6 +567,10 @@ pub struct NumericsParams {
     /// stiffness jump falls on a sub-step boundary (RK4 keeps its order; off: the jump is
     /// taken inside the step and the time-step error becomes first order).
     pub split_steps_at_contact: bool,
+    /// Change the step at the end of the transient so that a mesh cycle at the measured mean
+    /// pinion speed is a whole number of steps (at most half a step a mesh cycle): every
+    /// tooth meets the same step grid and the integration error repeats with the mesh.
+    pub mesh_locked_step: bool,
 }
 
 /// Mass [kg] and polar inertia [kg·m²] of a solid steel ring r_int..r_p of width W (annulus).
@@ -682,6 +686,7 @@ impl Default for NumericsParams {
             analysis_revolutions: 20.0,
             samples_per_rev: 1024,
             split_steps_at_contact: true,
+            mesh_locked_step: true,
         }
     }
 }

@@ -1029,6 +1029,21 @@ pub static FIELDS: &[Field] = &[
         },
     ),
     f(
+        "numerics.mesh_locked_step",
+        Numerics,
+        "Lock the step to the mesh",
+        "",
+        ("", 1.0),
+        Valid::closed(0.0, 1.0),
+        (0.0, 1.0),
+        Linear,
+        "At the end of the transient change the step (by at most half a step a mesh cycle) so that a mesh cycle at the measured mean speed is a whole number of steps: every tooth meets the same step grid, so the integration error repeats with the mesh and stays out of the TSA's difference signal (off: it slides through the mesh and looks like a fault).",
+        Access::Flag {
+            get: |s| s.numerics.mesh_locked_step,
+            set: |s, v| s.numerics.mesh_locked_step = v,
+        },
+    ),
+    f(
         "numerics.output_rate",
         Numerics,
         "Output rate",

@@ -7,9 +7,9 @@ use crate::error::Warning;
 use crate::signal::Recording;
 use crate::signal::indicators::{Indicators, Na4Baseline};
 use crate::signal::tsa::{
-    DecomposeSettings, Decomposition, Interpolation, TsaError, average_of_revolutions, decompose,
-    mesh_harmonics, order_spectrum, pulse_times, resampled_revolutions, speed_from_pulses,
-    synchronous_average,
+    DecomposeSettings, Decomposition, Interpolation, PulsePhase, Resampling, TsaError,
+    average_of_revolutions, decompose, mesh_harmonics, order_spectrum, pulse_times,
+    resampled_revolutions, speed_from_pulses, synchronous_average,
 };
 
 /// Settings of the TSA chain.
@@ -46,10 +46,25 @@ pub struct TsaSettings {
     /// would otherwise land in the residual and difference signals (default 0.25).
     #[serde(default = "default_band_limit")]
     pub band_limit: Option<f64>,
+    /// Shaft phase between tach pulses: the cubic through four pulses (default) or linear, the
+    /// classical TSA, which under a speed that changes within a revolution misplaces the high
+    /// orders (docs/model.md §8.2).
+    #[serde(default)]
+    pub pulse_phase: PulsePhase,
 }
 
 fn default_band_limit() -> Option<f64> {
     Some(0.25)
+}
+
+impl TsaSettings {
+    /// The interpolation and the phase between pulses.
+    pub fn resampling(&self) -> Resampling {
+        Resampling {
+            interpolation: self.interpolation,
+            pulse_phase: self.pulse_phase,
+        }
+    }
 }
 
 impl Default for TsaSettings {
@@ -59,12 +74,13 @@ impl Default for TsaSettings {
             teeth: 19,
             samples_per_rev: None,
             max_revolutions: None,
-            interpolation: Interpolation::Cubic,
+            interpolation: Interpolation::Sinc,
             shaft_orders: 2,
             sideband_orders: 1,
             thresholds: None,
             overlay: 8,
             block_revolutions: 1,
+            pulse_phase: PulsePhase::Cubic,
             band_limit: default_band_limit(),
         }
     }
@@ -231,7 +247,7 @@ pub fn analyse(
         ppr,
         ns,
         settings.max_revolutions,
-        settings.interpolation,
+        settings.resampling(),
     )?;
     if r.revolutions < 10 {
         warnings.push(Warning {
@@ -249,7 +265,7 @@ pub fn analyse(
         ppr,
         ns,
         settings.overlay,
-        settings.interpolation,
+        settings.resampling(),
     )?;
     let orders = order_spectrum(&r.average);
     let harmonics = mesh_harmonics(&orders, z, 3);
@@ -351,7 +367,7 @@ pub fn noise_floor_vs_m(
                 ppr,
                 ns,
                 r,
-                settings.interpolation,
+                settings.resampling(),
             )
         };
         let (a, b) = (avg(0..m)?, avg(m..2 * m)?);
@@ -400,7 +416,7 @@ pub fn harmonic_noise(
             ppr,
             ns,
             r,
-            settings.interpolation,
+            settings.resampling(),
         )
     };
     let (a, b) = (avg(0..m)?, avg(m..2 * m)?);

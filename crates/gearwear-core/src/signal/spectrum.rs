@@ -129,6 +129,29 @@ pub fn angle_resample(x: &[f64], angle: &[f64], per_rev: usize) -> (Vec<f64>, us
     (out, revs)
 }
 
+/// The whole number of samples per revolution of `angle` [rad] when every once-per-revolution
+/// crossing a₀ + 2πk falls within 10⁻³ of a sample of k times it (a run whose step is locked to
+/// the mesh with a whole number of output samples per mesh cycle,
+/// [`crate::dynamics::DynamicsOptions::mesh_locked_step`]), with the whole revolutions M;
+/// `None` otherwise or with fewer than one revolution.
+pub fn whole_samples_per_rev(angle: &[f64]) -> Option<(usize, usize)> {
+    if angle.len() < 4 {
+        return None;
+    }
+    let marks = revolution_marks(angle);
+    let revs = marks.len() - 1;
+    if revs == 0 {
+        return None;
+    }
+    let per = ((marks[revs] - marks[0]) / revs as f64).round();
+    let ok = per >= 2.0
+        && marks
+            .iter()
+            .enumerate()
+            .all(|(k, &m)| (m - marks[0] - k as f64 * per).abs() < 1e-3);
+    ok.then_some((per as usize, revs))
+}
+
 /// Fractional sample index of each whole-revolution crossing a₀ + 2πk of `angle`, k = 0..=M.
 fn revolution_marks(angle: &[f64]) -> Vec<f64> {
     let n = angle.len();
