@@ -601,3 +601,25 @@ fn locked_step_makes_the_response_mesh_periodic() {
     assert!(diff < 1e-5 * total, "{diff} of {total}");
     assert!(whole_samples_per_rev(&run(false).pinion_angle_rad).is_none());
 }
+
+/// Convergence study of the output accelerations: the mesh harmonics 1×–3× of ÿ_g of the
+/// default pair (Xu friction, 20 kHz output) at Δt and Δt/4 agree within 0.1 % (measured
+/// 3·10⁻⁵). The accelerations are formed from the step velocities, which carry each stiffness
+/// jump at its split-step instant; point samples of the acceleration put every jump on the
+/// step grid and made 1× depend on Δt by 3 % (0.657 against 0.678 m/s²).
+#[test]
+fn output_accelerations_converge_with_the_step() {
+    use gearwear_core::pipeline::dynamics_options;
+    let s = Scenario::default();
+    let p = problem(&s);
+    let harmonics = |dt: f64| {
+        let mut o = dynamics_options(&s, None, None);
+        o.time_step = dt;
+        let r = simulate(&p, &o).unwrap();
+        mesh_harmonics(&r.accel_gear_y, &r.pinion_angle_rad, 19, 1024, 3)
+    };
+    let (a, b) = (harmonics(2.5e-6), harmonics(6.25e-7));
+    for h in 0..3 {
+        assert!(rel(a[h], b[h]) < 1e-3, "{}×: {} vs {}", h + 1, a[h], b[h]);
+    }
+}

@@ -134,9 +134,11 @@ fn a_faulty_tooth_repeats_per_hunting_period_and_brings_sidebands() {
     }
 }
 
-/// FM4 of the rig's recording (direct rig, 50 kHz, 60 revolutions, 1 % speed fluctuation,
-/// 30 dB SNR) grows with the crack depth (measured 11.7, 25.0, 39.3, 41.5 for q = 0, 0.2, 0.5,
-/// 0.8 of the root half-thickness).
+/// FM4 of the rig's recording (default housing and sensor, 50 kHz, 60 revolutions, 1 % speed
+/// fluctuation, 30 dB SNR) is near 3 for the healthy pair (the Gaussian value) and grows with
+/// the crack depth, to more than three times that at a crack of 0.2 of the root half-thickness
+/// (measured 3.32, 28.6, 31.6, 31.8 for q = 0, 0.2, 0.5, 0.8: one tooth's impulse a revolution,
+/// whose kurtosis saturates).
 #[test]
 fn fm4_grows_with_the_crack() {
     let fm4 = |s: &Scenario| {
@@ -146,7 +148,7 @@ fn fm4_grows_with_the_crack() {
             snr_db: Some(30.0),
             revolutions: 60.0,
             sample_rate_hz: 50_000.0,
-            ..RigSettings::default().direct()
+            ..RigSettings::default()
         };
         let rec = record(&st.signals, [19, 19], &rig).unwrap();
         let set = TsaSettings {
@@ -169,5 +171,8 @@ fn fm4_grows_with_the_crack() {
             }
         })
         .collect();
+    eprintln!("FM4 against crack depth 0, 0.2, 0.5, 0.8: {f:?}");
+    assert!((2.5..3.6).contains(&f[0]), "healthy FM4 {}", f[0]);
+    assert!(f[1] > 3.0 * f[0], "FM4 {f:?}");
     assert!(f.windows(2).all(|w| w[1] > w[0]), "FM4 {f:?}");
 }

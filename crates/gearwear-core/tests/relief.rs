@@ -125,10 +125,10 @@ fn housing_and_sensor_scale_the_harmonics_by_their_response() {
 /// the pair with a design relief behind the default housing and sensor gives FM4 and NA4 near
 /// 3 — the kurtosis of Gaussian noise, what a healthy gear gives (analytic reference); the
 /// averaged noise of 2048 correlated samples a revolution spreads it by a few tenths — with
-/// and without a 1 % speed fluctuation (within 25 % of each other; measured FM4 3.23 / 2.90,
-/// NA4 3.00 / 3.06). What the model itself puts into the difference signal, measured on the
-/// noise-free record, stays below a fifth of the averaged noise σ/√M (measured 0.013 m/s²
-/// against 0.21 m/s²): the simulated response is tooth-periodic to well below the noise.
+/// and without a 1 % speed fluctuation (within 25 % of each other; measured FM4 3.25 / 2.83,
+/// NA4 3.05 / 2.98). What the model itself puts into the difference signal, measured on the
+/// noise-free record, stays below a fifth of the averaged noise σ/√M (measured 0.029 m/s²
+/// against 0.22 m/s²): the simulated response is tooth-periodic to well below the noise.
 #[test]
 fn healthy_indicators_near_3_with_relief_and_housing() {
     let mut s = Scenario::default();

@@ -66,11 +66,11 @@ pub struct DynamicsOptions {
     /// Split a step where a pair enters or leaves contact (default true; see
     /// [`DynamicsRun::advance`]).
     pub split_at_events: bool,
-    /// Lock the step to the mesh (default true; see [`DynamicsRun::advance`]): at the end of
-    /// the transient Δt is changed (by at most half a step a mesh cycle, ≤ 0.06 % at the
-    /// defaults) so that a mesh cycle at the measured mean pinion speed is a whole number of
-    /// steps. Every tooth then meets the same step grid, and the integration error repeats
-    /// with the mesh instead of sliding through it (docs/model.md §7, Integrator).
+    /// Lock the step to the mesh (default false; see [`DynamicsRun::advance`]): inside the
+    /// transient Δt is changed (by at most half a step a mesh cycle, ≤ 0.06 % at the defaults)
+    /// so that a mesh cycle at the measured mean pinion speed is a whole number of steps.
+    /// Every tooth then meets the same step grid, and the integration error repeats with the
+    /// mesh instead of sliding through it (docs/model.md §7, Integrator).
     pub mesh_locked_step: bool,
 }
 

@@ -567,9 +567,12 @@ pub struct NumericsParams {
     /// stiffness jump falls on a sub-step boundary (RK4 keeps its order; off: the jump is
     /// taken inside the step and the time-step error becomes first order).
     pub split_steps_at_contact: bool,
-    /// Change the step at the end of the transient so that a mesh cycle at the measured mean
-    /// pinion speed is a whole number of steps (at most half a step a mesh cycle): every
-    /// tooth meets the same step grid and the integration error repeats with the mesh.
+    /// Change the step inside the transient so that a mesh cycle at the measured mean pinion
+    /// speed is a whole number of steps (at most half a step a mesh cycle): every tooth meets
+    /// the same step grid and the integration error repeats with the mesh (default off: it
+    /// halves the model's non-periodic residue in a TSA, which is already far below the noise
+    /// of a 30 dB record, and makes the anti-alias filter's residue fold coherently onto the
+    /// mesh harmonics, ≈ 1 % of 1× at the default 20 kHz output; docs/model.md §7).
     pub mesh_locked_step: bool,
 }
 
@@ -686,7 +689,7 @@ impl Default for NumericsParams {
             analysis_revolutions: 20.0,
             samples_per_rev: 1024,
             split_steps_at_contact: true,
-            mesh_locked_step: true,
+            mesh_locked_step: false,
         }
     }
 }

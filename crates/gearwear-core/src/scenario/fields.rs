@@ -1037,7 +1037,7 @@ pub static FIELDS: &[Field] = &[
         Valid::closed(0.0, 1.0),
         (0.0, 1.0),
         Linear,
-        "At the end of the transient change the step (by at most half a step a mesh cycle) so that a mesh cycle at the measured mean speed is a whole number of steps: every tooth meets the same step grid, so the integration error repeats with the mesh and stays out of the TSA's difference signal (off: it slides through the mesh and looks like a fault).",
+        "Inside the transient change the step (by at most half a step a mesh cycle) so that a mesh cycle at the measured mean speed is a whole number of steps: every tooth meets the same step grid and the integration error repeats with the mesh. Default off: the error that slides through the mesh is already far below a 30 dB record's noise in a TSA, and the lock makes the output filter's residue fold coherently onto the mesh harmonics (about 1 % of 1× at 20 kHz output).",
         Access::Flag {
             get: |s| s.numerics.mesh_locked_step,
             set: |s, v| s.numerics.mesh_locked_step = v,
