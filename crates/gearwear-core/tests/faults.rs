@@ -8,7 +8,7 @@ use gearwear_core::pipeline::{SimulatedState, dynamics_options, simulate_state, 
 use gearwear_core::rig::{RigSettings, record};
 use gearwear_core::scenario::{Fault, FaultGear, FaultKind};
 use gearwear_core::signal::report::{TsaSettings, analyse};
-use gearwear_core::signal::spectrum::angle_resample;
+use gearwear_core::signal::spectrum::{angle_resample, mesh_harmonics};
 use gearwear_core::signal::tsa::order_spectrum;
 
 fn cracked(size: f64) -> Scenario {
@@ -77,7 +77,8 @@ fn a_crack_softens_only_the_cycles_of_its_tooth() {
 /// revolution (the hunting period, lcm(19, 19) mesh cycles), and the order spectra of its
 /// averages hold the shaft-order sidebands z ± 1 of the mesh order: in the DTE where the
 /// healthy pair has none (measured 6.6e-9 / 6.2e-9 m against 2e-15 m), in ÿ_g above the
-/// healthy pair's small non-mesh content (measured 0.029 / 0.025 against 0.012 / 0.004 m/s²).
+/// healthy pair's small non-mesh content (measured 0.0021 / 0.0026 against 0.0002 m/s²: the
+/// crack's compliance shows in the deflection far more than in the force).
 #[test]
 fn a_faulty_tooth_repeats_per_hunting_period_and_brings_sidebands() {
     let per_rev = 16384; // above the 16 000 samples per revolution at 400 kHz: no folding
@@ -111,10 +112,20 @@ fn a_faulty_tooth_repeats_per_hunting_period_and_brings_sidebands() {
             .sqrt();
         assert!(d < 0.1 * fault, "revolution {r}: {d} vs fault {fault}");
     }
-    let (th, kh) = tables(&sh, &sh.signals.accel_gear_y);
-    let (tc, kc) = tables(&sc, &sc.signals.accel_gear_y);
-    let (ah, ac) = (avg(&th, kh), avg(&tc, kc));
-    let (oh, oc) = (order_spectrum(&ah), order_spectrum(&ac));
+    // shaft orders of ÿ_g by order tracking over the samples themselves (no interpolation:
+    // the record's content near its Nyquist frequency would leak into the orders); order o is
+    // entry o − 1 of the "mesh harmonics" of a one-tooth shaft
+    let orders = |st: &SimulatedState| {
+        let h = mesh_harmonics(
+            &st.signals.accel_gear_y,
+            &st.signals.pinion_angle_rad,
+            1,
+            per_rev,
+            21,
+        );
+        std::iter::once(0.0).chain(h).collect::<Vec<f64>>()
+    };
+    let (oh, oc) = (orders(&sh), orders(&sc));
     let (eh, ec) = (order_spectrum(&mh), order_spectrum(&mc));
     for o in [18, 20] {
         // the DTE of identical teeth has no shaft orders at all (round-off, ~1e-15 m)
@@ -124,7 +135,7 @@ fn a_faulty_tooth_repeats_per_hunting_period_and_brings_sidebands() {
             ec[o],
             eh[o]
         );
-        // ÿ_g: above the healthy pair's small non-mesh content (numerical, ~0.01 m/s²)
+        // ÿ_g: above the healthy pair's small non-mesh content (numerical, ~2e-4 m/s²)
         assert!(
             oc[o] > 2.0 * oh[o],
             "ÿ_g order {o}: faulty {} healthy {}",

@@ -5,7 +5,7 @@
 //!   non-DC bins); dB re 1 unit with [`to_db`].
 //! * [`mesh_harmonics`]: leakage-free amplitudes of the mesh harmonics by **angle-synchronous
 //!   resampling**: the signal is resampled at N_s equal steps of the pinion angle over a whole
-//!   number M of pinion revolutions (six-point Lagrange interpolation in time, angle inverted by
+//!   number M of pinion revolutions (Lanczos-8 interpolation in time, angle inverted by
 //!   linear interpolation of the monotonic angle samples); the h-th mesh harmonic is then order
 //!   h·z_p, exactly bin h·z_p·M of the M·N_s-point DFT, amplitude 2|X|/(M N_s). Speed
 //!   fluctuation does not smear it, and no window is needed.
@@ -76,31 +76,6 @@ pub fn to_db(a: f64, reference: f64) -> f64 {
     20.0 * (a / reference).max(1e-15).log10()
 }
 
-/// Six-point Lagrange (quintic) interpolation of uniform samples `y` at fractional index u.
-/// Amplitude error for a sine with ≥ 8 samples per period: < 0.1 % (0.02 % at 10 samples).
-pub(crate) fn lagrange6(y: &[f64], u: f64) -> f64 {
-    let n = y.len();
-    if n < 6 {
-        let i = (u.floor().max(0.0) as usize).min(n - 2);
-        let t = u - i as f64;
-        return y[i] + t * (y[i + 1] - y[i]);
-    }
-    let i = (u.floor() as isize).clamp(2, n as isize - 4) as usize;
-    let t = u - i as f64; // in [-2, 3] at the ends, [0, 1) inside
-    let nodes = [-2.0, -1.0, 0.0, 1.0, 2.0, 3.0];
-    let mut sum = 0.0;
-    for (a, &xa) in nodes.iter().enumerate() {
-        let mut w = 1.0;
-        for (b, &xb) in nodes.iter().enumerate() {
-            if a != b {
-                w *= (t - xb) / (xa - xb);
-            }
-        }
-        sum += w * y[i + a - 2];
-    }
-    sum
-}
-
 /// Resamples `x` (uniform in time) at `per_rev` equal steps of the shaft angle `angle` [rad]
 /// (monotonic increasing, same length) over as many whole revolutions as fit; returns the
 /// resampled signal and the number of revolutions M.
@@ -123,7 +98,11 @@ pub fn angle_resample(x: &[f64], angle: &[f64], per_rev: usize) -> (Vec<f64>, us
         let (u0, u1) = (marks[k], marks[k + 1]);
         for jj in 0..per_rev {
             let u = u0 + (u1 - u0) * jj as f64 / per_rev as f64;
-            out.push(lagrange6(&x[..n], u));
+            out.push(super::tsa::sample_at(
+                &x[..n],
+                u,
+                super::tsa::Interpolation::Sinc,
+            ));
         }
     }
     (out, revs)

@@ -102,7 +102,8 @@ pub struct TsaResult {
     pub mean_speed_rev_s: f64,
 }
 
-fn sample_at(x: &[f64], u: f64, how: Interpolation) -> f64 {
+/// The value of uniform samples `x` at fractional index `u` (clamped to the record) [unit of x].
+pub(crate) fn sample_at(x: &[f64], u: f64, how: Interpolation) -> f64 {
     let n = x.len();
     // truncation is the floor for u ≥ 0 (and cheaper than f64::floor without SSE4.1)
     let i = (u.max(0.0) as usize).min(n - 2);
