@@ -213,7 +213,8 @@ pub struct MapRun {
     wear: MapWear,
     continuation: bool,
     spectrum_max_hz: Option<f64>,
-    current: Option<StateRun>,
+    /// The point being integrated, with its scenario validated once when it starts.
+    current: Option<(ValidScenario, StateRun)>,
     last: Option<EndState>,
     points: Vec<MapPoint>,
     spectra: Vec<MapSpectrum>,
@@ -257,9 +258,9 @@ impl MapRun {
         let Some(&rpm) = self.speeds.get(i) else {
             return Ok(true);
         };
-        let s = self.scenario_at(rpm);
-        let v = s.validate()?;
-        let Some(run) = self.current.as_mut() else {
+        let Some((_, run)) = self.current.as_mut() else {
+            let s = self.scenario_at(rpm);
+            let v = s.validate()?;
             let cp = match &self.wear {
                 MapWear::Fixed(cp) => (**cp).clone(),
                 MapWear::At(revs) => v.wear_run(&[*revs])?.checkpoints.pop().ok_or_else(|| {
@@ -271,23 +272,19 @@ impl MapRun {
             } else {
                 None
             };
-            self.current = Some(StateRun::continuing(
-                &v,
-                &cp,
-                &dynamics_options(&s, None, None),
-                from,
-            )?);
+            let run = StateRun::continuing(&v, &cp, &dynamics_options(&s, None, None), from)?;
+            self.current = Some((v, run));
             return Ok(false);
         };
         if !run.advance(max_steps)? {
             return Ok(false);
         }
-        let run = self.current.take().expect("present");
+        let (v, run) = self.current.take().expect("present");
         self.last = Some(run.end_state());
         let st = run.finish();
         self.points.push(point_of(&v, &st));
         if let Some(fmax) = self.spectrum_max_hz {
-            self.spectra.push(spectrum_of(&s, &st, fmax));
+            self.spectra.push(spectrum_of(v.scenario(), &st, fmax));
         }
         Ok(self.points.len() == self.speeds.len())
     }
@@ -299,7 +296,10 @@ impl MapRun {
 
     /// Fraction of the run done [-] (0 to 1).
     pub fn fraction_done(&self) -> f64 {
-        let part = self.current.as_ref().map_or(0.0, StateRun::fraction_done);
+        let part = self
+            .current
+            .as_ref()
+            .map_or(0.0, |(_, run)| run.fraction_done());
         (self.points.len() as f64 + part) / self.speeds.len().max(1) as f64
     }
 
