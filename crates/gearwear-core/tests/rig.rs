@@ -298,3 +298,40 @@ fn a_tabulated_frf_reproduces_the_modal_housing() {
     let err = (x.iter().zip(y).map(|(p, q)| (p - q).powi(2)).sum::<f64>() / x.len() as f64).sqrt();
     assert!(err < 5e-3 * rms, "difference {err} vs RMS {rms}");
 }
+
+/// The app's rig over the checkpoints of a wear sweep (`RigTsaRun`: each state at its own
+/// 20 kHz output, 30 dB SNR, default housing, 1 % fluctuation) keeps the first checkpoint's
+/// noise in every later one, as one sensor would: the uniformly worn pair's NA4 at 3·10⁶
+/// revolutions stays near the Gaussian 3 (below 4; measured 3.01), where a noise set from each
+/// record's own RMS — which grows with wear — raised the residual against the earlier
+/// checkpoints' baseline (the app's 11 checkpoints: NA4 6.5 at 3·10⁶).
+#[test]
+fn rig_series_keeps_one_noise_level() {
+    use gearwear_core::pipeline::{RigTsaRun, Sweep, SweepOptions};
+    let s = Scenario::default();
+    let v = validate(&s).unwrap();
+    let report = Sweep::new(
+        &v,
+        &SweepOptions {
+            revolutions: vec![0.0, 1e6, 2e6, 3e6],
+            duration_s: None,
+            output_rate_hz: None,
+        },
+    )
+    .unwrap()
+    .finish_fastest()
+    .unwrap();
+    let rig = RigSettings {
+        snr_db: Some(30.0),
+        speed_fluctuation: 0.01,
+        ..RigSettings::default()
+    };
+    let set = TsaSettings {
+        teeth: 19,
+        ..TsaSettings::default()
+    };
+    let out = RigTsaRun::new(std::sync::Arc::new(report), [19, 19], rig, set, 3).finish();
+    let na4 = out.trend.last().and_then(|p| p.na4).unwrap();
+    eprintln!("NA4 at 3e6 revolutions: {na4:.2}");
+    assert!(na4 < 4.0, "NA4 {na4}");
+}

@@ -50,7 +50,9 @@ pub struct RigTsaRun {
 
 impl RigTsaRun {
     /// Prepares the run over `report`'s states of a pair with `teeth` (pinion, gear). The rig
-    /// records each state at its own output rate (`rig.sample_rate_hz` is replaced);
+    /// records each state at its own output rate (`rig.sample_rate_hz` is replaced), with the
+    /// noise of the first state's SNR in every state (one sensor's noise, not growing with the
+    /// worn pair's vibration);
     /// `selected` is the checkpoint whose report and noise floor are kept (clamped to the
     /// last).
     pub fn new(
@@ -92,6 +94,11 @@ impl RigTsaRun {
         let out = record(&st.signals, self.teeth, &rig)
             .map_err(GearwearError::from)
             .and_then(|rec| {
+                // one sensor: the later checkpoints keep the first one's noise level (the SNR
+                // holds for the first; a record's RMS grows with wear, the noise does not)
+                if self.rig.noise_sigma.is_none() && self.rig.snr_db.is_some() {
+                    self.rig.noise_sigma = Some(rec.noise_sigma);
+                }
                 let r = analyse(&rec.recording, None, &self.tsa, Some(&mut self.baseline))?;
                 if i == self.selected {
                     self.out.floor =

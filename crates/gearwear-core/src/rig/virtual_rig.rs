@@ -97,6 +97,11 @@ pub struct RigSettings {
     pub fluctuation: Fluctuation,
     /// Signal-to-noise ratio [dB]; `None` for no noise.
     pub snr_db: Option<f64>,
+    /// Noise standard deviation [unit of the channel, m/s²], in place of the SNR when given (a
+    /// series of recordings with one sensor's noise: [`crate::pipeline::RigTsaRun`] sets it
+    /// from the first); `None`: from the SNR.
+    #[serde(default)]
+    pub noise_sigma: Option<f64>,
     /// Interfering tones.
     pub tones: Vec<Tone>,
     /// Tach high level [V].
@@ -159,6 +164,7 @@ impl Default for RigSettings {
             speed_fluctuation: 0.02,
             fluctuation: Fluctuation::Sine { frequency_hz: 1.0 },
             snr_db: Some(10.0),
+            noise_sigma: None,
             tones: vec![],
             tach_high_v: 5.0,
             tach_rise_s: 40e-6,
@@ -243,6 +249,11 @@ fn check(s: &RigSettings) -> Result<(), RigError> {
         && !(snr.is_finite() && (-40.0..=200.0).contains(&snr))
     {
         return Err(bad("SNR", snr, "in [−40, 200] dB"));
+    }
+    if let Some(sigma) = s.noise_sigma
+        && !(sigma.is_finite() && sigma >= 0.0)
+    {
+        return Err(bad("noise σ", sigma, "finite and ≥ 0"));
     }
     for t in &s.tones {
         if !(t.frequency_hz.is_finite() && t.frequency_hz >= 0.0) {
@@ -474,9 +485,11 @@ pub fn record(
             (TAU * t.frequency_hz, t.relative_amplitude * clean_rms, ph)
         })
         .collect();
-    let sigma = settings
-        .snr_db
-        .map_or(0.0, |snr| clean_rms / 10f64.powf(snr / 20.0));
+    let sigma = settings.noise_sigma.unwrap_or_else(|| {
+        settings
+            .snr_db
+            .map_or(0.0, |snr| clean_rms / 10f64.powf(snr / 20.0))
+    });
     let normal =
         Normal::new(0.0, sigma.max(f64::MIN_POSITIVE)).map_err(|_| bad("SNR", sigma, "finite"))?;
     let ppr = settings.pulses_per_rev as f64;
