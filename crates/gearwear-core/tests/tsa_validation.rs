@@ -216,54 +216,19 @@ fn indicators_of_signals_with_known_answers() {
 #[test]
 fn bad_settings_are_errors() {
     let x = vec![0.0; 100];
-    assert!(
-        synchronous_average(
-            &x,
-            100.0,
-            &[0.1, 0.5],
-            0,
-            64,
-            None,
-            Resampling::with(Interpolation::Linear)
-        )
-        .is_err()
-    );
-    assert!(
-        synchronous_average(
-            &x,
-            100.0,
-            &[0.1],
-            1,
-            64,
-            None,
-            Resampling::with(Interpolation::Linear)
-        )
-        .is_err()
-    );
-    assert!(
-        synchronous_average(
-            &x,
-            -1.0,
-            &[0.1, 0.5],
-            1,
-            64,
-            None,
-            Resampling::with(Interpolation::Linear)
-        )
-        .is_err()
-    );
-    assert!(
-        synchronous_average(
-            &x,
-            100.0,
-            &[0.5, 0.1, 0.7],
-            1,
-            64,
-            None,
-            Resampling::with(Interpolation::Linear)
-        )
-        .is_err()
-    );
+    let linear = Resampling::with(Interpolation::Linear);
+    // (sample rate, pulses, pulses per revolution): no ppr, one pulse, negative rate, unsorted
+    for (fs, pulses, ppr) in [
+        (100.0, &[0.1, 0.5][..], 0),
+        (100.0, &[0.1][..], 1),
+        (-1.0, &[0.1, 0.5][..], 1),
+        (100.0, &[0.5, 0.1, 0.7][..], 1),
+    ] {
+        assert!(
+            synchronous_average(&x, fs, pulses, ppr, 64, None, linear).is_err(),
+            "fs {fs}, pulses {pulses:?}, ppr {ppr}"
+        );
+    }
 }
 
 /// Blocks of two revolutions: a component at shaft order ½ (a gear with twice the teeth on
