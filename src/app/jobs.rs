@@ -488,3 +488,132 @@ impl<W: Step> Drop for Task<W> {
             .store(true, std::sync::atomic::Ordering::Relaxed);
     }
 }
+
+/// Where a [`Keyed`] task stands for a set of inputs.
+#[derive(Debug)]
+pub enum KeyedPoll<T> {
+    /// The task for these inputs finished: its output (the inputs now count as shown).
+    Ready(T),
+    /// The task for these inputs is still running.
+    Running,
+    /// The results shown are for these inputs: nothing to do.
+    Current,
+    /// Neither: a task for these inputs is to be started (one for other inputs was dropped,
+    /// i.e. cancelled).
+    Stale,
+}
+
+/// A background [`Task`] keyed by its inputs, for a view whose results derive from them: the
+/// inputs of the results shown, and the task computing those of newer inputs. The four views
+/// with background work (TSA, operating map, wear life, diagnosis) share it.
+pub struct Keyed<K, W: Step> {
+    shown: Option<K>,
+    job: Option<(K, Task<W>)>,
+}
+
+impl<K, W: Step> Default for Keyed<K, W> {
+    fn default() -> Self {
+        Self {
+            shown: None,
+            job: None,
+        }
+    }
+}
+
+impl<K, W: Step> std::fmt::Debug for Keyed<K, W> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Keyed")
+            .field("computing", &self.job.is_some())
+            .finish_non_exhaustive()
+    }
+}
+
+impl<K: PartialEq, W: Step> Keyed<K, W> {
+    /// Brings the task up to `key`: polls the task computing it (advancing it for about
+    /// `budget_ms` on the web), drops one computing other inputs.
+    pub fn poll(&mut self, key: &K, ctx: &egui::Context, budget_ms: f64) -> KeyedPoll<W::Output> {
+        if let Some((k, task)) = &mut self.job {
+            if k == key {
+                return match task.poll(ctx, budget_ms) {
+                    Some(out) => {
+                        let (k, _) = self.job.take().expect("present");
+                        self.shown = Some(k);
+                        KeyedPoll::Ready(out)
+                    }
+                    None => KeyedPoll::Running,
+                };
+            }
+            self.job = None;
+        }
+        if self.shown.as_ref() == Some(key) {
+            KeyedPoll::Current
+        } else {
+            KeyedPoll::Stale
+        }
+    }
+
+    /// Starts `work` for `key` on a task called `name`; if it cannot start, `key` counts as
+    /// shown (so it is not tried every frame) and the error is handed back.
+    pub fn start(
+        &mut self,
+        name: &str,
+        key: K,
+        work: W,
+        ctx: &egui::Context,
+    ) -> Result<(), GearwearError> {
+        match Task::start(name, work, ctx) {
+            Ok(task) => {
+                self.job = Some((key, task));
+                Ok(())
+            }
+            Err(e) => {
+                self.shown = Some(key);
+                Err(e)
+            }
+        }
+    }
+
+    /// True while a task runs.
+    pub fn is_computing(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// Fraction of the running task's work done [-], if one runs.
+    pub fn progress(&self) -> Option<f32> {
+        self.job.as_ref().map(|(_, t)| t.progress())
+    }
+
+    /// Cancels the running task; its inputs count as shown (nothing restarts until they
+    /// change).
+    pub fn cancel(&mut self) {
+        if let Some((k, _)) = self.job.take() {
+            self.shown = Some(k);
+        }
+    }
+
+    /// Marks results set without a task (e.g. the message why none could start) as those of
+    /// `key`.
+    pub fn show(&mut self, key: K) {
+        self.job = None;
+        self.shown = Some(key);
+    }
+
+    /// Forgets which inputs the results shown are for (the next poll is [`KeyedPoll::Stale`]).
+    pub fn forget(&mut self) {
+        self.shown = None;
+    }
+
+    /// The inputs of the results shown.
+    pub fn shown(&self) -> Option<&K> {
+        self.shown.as_ref()
+    }
+
+    /// Blocks until the running task is done and hands its output over (tests; native only).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn wait(&mut self) -> Option<W::Output> {
+        let (k, mut task) = self.job.take()?;
+        let out = task.wait()?;
+        self.shown = Some(k);
+        Some(out)
+    }
+}

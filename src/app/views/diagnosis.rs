@@ -10,7 +10,7 @@ use egui::{Color32, RichText, Ui};
 use egui_plot::{Corner, Line, LineStyle, Plot, PlotPoints, Points};
 use serde::{Deserialize, Serialize};
 
-use super::super::jobs::{Step, Task};
+use super::super::jobs::{Keyed, KeyedPoll, Step};
 use super::Results;
 use super::tsa::{LoadedFile, TsaOptions, analyse_recording, rig_settings, tsa_settings};
 use gearwear_core::Scenario;
@@ -425,8 +425,8 @@ impl PartialEq for Key {
 /// The view's derived state (not persisted).
 #[derive(Debug, Default)]
 pub struct DiagnosisCache {
-    key: Option<Key>,
-    job: Option<(Key, Task<DiagnosisWork>)>,
+    /// The inputs of the results shown and the task computing newer ones.
+    jobs: Keyed<Key, DiagnosisWork>,
     /// The recordings opened for the view, with their ages.
     pub files: Vec<Entry>,
     /// The last results.
@@ -447,16 +447,13 @@ impl std::fmt::Debug for DiagnosisWork {
 impl DiagnosisCache {
     /// True while the task runs.
     pub fn is_computing(&self) -> bool {
-        self.job.is_some()
+        self.jobs.is_computing()
     }
 
     /// Blocks until the running task is done and takes its results (tests; native only).
     #[cfg(not(target_arch = "wasm32"))]
     pub fn wait(&mut self) {
-        if let Some((key, mut task)) = self.job.take()
-            && let Some(out) = task.wait()
-        {
-            self.key = Some(key);
+        if let Some(out) = self.jobs.wait() {
             self.out = out;
         }
     }
@@ -542,35 +539,33 @@ impl DiagnosisView {
                 DiagnosisSource::Rig => Vec::new(),
             },
         };
-        if let Some((k, task)) = &mut c.job {
-            if *k == key {
-                if let Some(out) = task.poll(ctx, 8.0) {
-                    let (k, _) = c.job.take().expect("present");
-                    c.key = Some(k);
-                    c.out = out;
-                }
+        match c.jobs.poll(&key, ctx, 8.0) {
+            KeyedPoll::Ready(out) => {
+                c.out = out;
                 return;
             }
-            c.job = None;
-        }
-        if c.key.as_ref() == Some(&key) {
-            return;
+            KeyedPoll::Running | KeyedPoll::Current => return,
+            KeyedPoll::Stale => {}
         }
         let files = match self.settings.source {
             DiagnosisSource::Files => c.files.clone(),
             DiagnosisSource::Rig => Vec::new(),
         };
-        let started = DiagnosisWork::new(scenario, &self.settings, tsa, files)
-            .and_then(|w| Task::start("gearwear-diagnosis", w, ctx).map_err(|e| e.to_string()));
-        match started {
-            Ok(task) => c.job = Some((key, task)),
+        let started = match DiagnosisWork::new(scenario, &self.settings, tsa, files) {
+            Ok(w) => c
+                .jobs
+                .start("gearwear-diagnosis", key, w, ctx)
+                .map_err(|e| e.to_string()),
             Err(e) => {
-                c.key = Some(key);
-                c.out = DiagnosisOutput {
-                    diagnosis: Some(Err(e)),
-                    ..DiagnosisOutput::default()
-                };
+                c.jobs.show(key);
+                Err(e)
             }
+        };
+        if let Err(e) = started {
+            c.out = DiagnosisOutput {
+                diagnosis: Some(Err(e)),
+                ..DiagnosisOutput::default()
+            };
         }
     }
 
@@ -671,8 +666,7 @@ fn settings_ui(ui: &mut Ui, o: &mut DiagnosisSettings, c: &mut DiagnosisCache) {
         {
             o.limit_depth_m = um * 1e-6;
         }
-        if let Some((_, task)) = &c.job {
-            let p = task.progress();
+        if let Some(p) = c.jobs.progress() {
             ui.add(
                 egui::ProgressBar::new(p)
                     .text(format!("TSA, model trend and fit: {:.0} %", 100.0 * p))

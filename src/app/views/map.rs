@@ -9,7 +9,7 @@ use egui::{Color32, RichText, Ui};
 use egui_plot::{Corner, Line, LineStyle, Plot, PlotImage, PlotPoint, PlotPoints, Points, VLine};
 use serde::{Deserialize, Serialize};
 
-use super::super::jobs::{Step, Task};
+use super::super::jobs::{Keyed, KeyedPoll, Step};
 use super::Results;
 use gearwear_core::Scenario;
 use gearwear_core::pipeline::map::{MapOptions, MapSweep, MapWear, OperatingMap, OperatingMapRun};
@@ -246,8 +246,8 @@ fn estimate_s(s: &Scenario, speeds: &[f64], sweep: MapSweep) -> f64 {
 /// The view's derived state (not persisted).
 #[derive(Debug, Default)]
 pub struct MapCache {
-    key: Option<MapKey>,
-    job: Option<(MapKey, Task<MapWork>)>,
+    /// The inputs of the map shown and the task computing a newer one.
+    jobs: Keyed<MapKey, MapWork>,
     /// The last map (kept while a new one is computed or the settings are invalid).
     pub map: Option<OperatingMap>,
     /// The checkpoint revolutions and estimated time of the map shown.
@@ -265,20 +265,18 @@ pub struct MapCache {
 impl MapCache {
     /// True while a task computes a map.
     pub fn is_computing(&self) -> bool {
-        self.job.is_some()
+        self.jobs.is_computing()
     }
 
     /// Blocks until the running task is done and takes its map (tests; native only).
     #[cfg(not(target_arch = "wasm32"))]
     pub fn wait(&mut self, ctx: &egui::Context) {
-        if let Some((key, mut task)) = self.job.take()
-            && let Some(out) = task.wait()
-        {
-            self.take(ctx, key, out);
+        if let Some(out) = self.jobs.wait() {
+            self.take(ctx, out);
         }
     }
 
-    fn take(&mut self, ctx: &egui::Context, key: MapKey, out: Result<OperatingMap, String>) {
+    fn take(&mut self, ctx: &egui::Context, out: Result<OperatingMap, String>) {
         match out {
             Ok(m) => {
                 self.waterfall = waterfall(ctx, &m);
@@ -287,7 +285,6 @@ impl MapCache {
             }
             Err(e) => self.error = Some(e),
         }
-        self.key = Some(key);
     }
 }
 
@@ -338,18 +335,10 @@ impl MapView {
             checkpoint: res.checkpoint,
         };
         let cache = &mut self.cache;
-        if let Some((k, task)) = &mut cache.job {
-            if *k == key {
-                if let Some(out) = task.poll(ctx, 8.0) {
-                    let (k, _) = cache.job.take().expect("present");
-                    cache.take(ctx, k, out);
-                }
-                return;
-            }
-            cache.job = None;
-        }
-        if cache.key.as_ref() == Some(&key) {
-            return;
+        match cache.jobs.poll(&key, ctx, 8.0) {
+            KeyedPoll::Ready(out) => return cache.take(ctx, out),
+            KeyedPoll::Running | KeyedPoll::Current => return,
+            KeyedPoll::Stale => {}
         }
         let speeds = match self.settings.speeds() {
             Ok(s) => s,
@@ -380,9 +369,11 @@ impl MapView {
                     .map_err(|e| e.to_string())
             });
         cache.shown = Some((cp.revolutions, est));
-        match Task::start("gearwear-map", MapWork(Some(run)), ctx) {
-            Ok(task) => cache.job = Some((key, task)),
-            Err(e) => cache.take(ctx, key, Err(e.to_string())),
+        if let Err(e) = cache
+            .jobs
+            .start("gearwear-map", key, MapWork(Some(run)), ctx)
+        {
+            cache.take(ctx, Err(e.to_string()));
         }
     }
 
@@ -494,17 +485,14 @@ fn settings_ui(ui: &mut Ui, o: &mut MapSettings, cache: &mut MapCache, res: &Res
             .on_hover_text("Mesh harmonics drawn in the Campbell diagram and the waterfall");
     });
     ui.horizontal_wrapped(|ui| {
-        if let Some((task_key, task)) = &cache.job {
-            let _ = task_key;
-            let p = task.progress();
+        if let Some(p) = cache.jobs.progress() {
             ui.add(
                 egui::ProgressBar::new(p)
                     .text(format!("computing the map: {:.0} %", 100.0 * p))
                     .desired_width(280.0),
             );
             if ui.button("Cancel").clicked() {
-                let (k, _) = cache.job.take().expect("present");
-                cache.key = Some(k);
+                cache.jobs.cancel();
                 cache.error = Some("map cancelled; change a setting to compute again".into());
             }
         } else if let Some(est) = cache.waiting {

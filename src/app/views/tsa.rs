@@ -8,7 +8,7 @@ use egui::{Color32, RichText, Ui};
 use egui_plot::{Corner, Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine};
 use serde::{Deserialize, Serialize};
 
-use super::super::jobs::{Step, Task};
+use super::super::jobs::{Keyed, KeyedPoll, Step};
 use super::Results;
 use gearwear_core::io::recording::{
     CsvLayout, PHM09_PULSES_PER_REV, Phm09Channel, Recording, read_csv, read_phm09, read_wav,
@@ -206,10 +206,8 @@ impl Step for TsaWork {
 /// Results of the TSA view for one set of inputs (not persisted).
 #[derive(Debug, Default)]
 pub struct TsaCache {
-    /// Inputs of the results shown.
-    key: Option<CacheKey>,
-    /// The task computing the results of newer inputs.
-    job: Option<(CacheKey, Task<TsaWork>)>,
+    /// The inputs of the results shown and the task computing those of newer inputs.
+    jobs: Keyed<CacheKey, TsaWork>,
     /// Report of the selected record, or the message why there is none.
     pub report: Option<Result<TsaReport, String>>,
     /// Noise floor of the average against M.
@@ -236,7 +234,7 @@ impl TsaCache {
                     bytes: std::sync::Arc::new(bytes),
                 });
                 self.file_error = None;
-                self.key = None;
+                self.jobs.forget();
             }
             Err(e) => self.file_error = Some(format!("cannot read {name}: {e}")),
         }
@@ -245,21 +243,18 @@ impl TsaCache {
 
     /// True while a task computes results for newer inputs.
     pub fn is_computing(&self) -> bool {
-        self.job.is_some()
+        self.jobs.is_computing()
     }
 
     /// Blocks until the running task is done and takes its results (tests; native only).
     #[cfg(not(target_arch = "wasm32"))]
     pub fn wait(&mut self) {
-        if let Some((key, mut task)) = self.job.take()
-            && let Some(out) = task.wait()
-        {
-            self.take(key, out);
+        if let Some(out) = self.jobs.wait() {
+            self.take(out);
         }
     }
 
-    fn take(&mut self, key: CacheKey, out: TsaOutput) {
-        self.key = Some(key);
+    fn take(&mut self, out: TsaOutput) {
         self.report = out.report;
         self.floor = out.floor;
         self.trend = out.trend;
@@ -456,32 +451,17 @@ impl TsaView {
             file: cache.file.as_ref().map(|f| f.bytes.clone()),
             dynamics: res.dynamics.map(|d| d.report.clone()),
         };
-        if let Some((k, task)) = &mut cache.job {
-            if *k == key {
-                if let Some(out) = task.poll(ctx, 8.0) {
-                    let (k, _) = cache.job.take().expect("present");
-                    cache.take(k, out);
-                }
-                return;
-            }
-            // inputs moved on: drop (cancel) the outdated task
-            cache.job = None;
-        }
-        if cache.key.as_ref() == Some(&key) {
-            return;
+        match cache.jobs.poll(&key, ctx, 8.0) {
+            KeyedPoll::Ready(out) => return cache.take(out),
+            KeyedPoll::Running | KeyedPoll::Current => return,
+            KeyedPoll::Stale => {}
         }
         let work = work_for(res, cache, o);
-        match Task::start("gearwear-tsa", work, ctx) {
-            Ok(task) => cache.job = Some((key, task)),
-            Err(e) => {
-                cache.take(
-                    key,
-                    TsaOutput {
-                        report: Some(Err(e.to_string())),
-                        ..TsaOutput::default()
-                    },
-                );
-            }
+        if let Err(e) = cache.jobs.start("gearwear-tsa", key, work, ctx) {
+            cache.take(TsaOutput {
+                report: Some(Err(e.to_string())),
+                ..TsaOutput::default()
+            });
         }
     }
 

@@ -7,7 +7,7 @@ use egui_plot::{Corner, Legend, Line, LineStyle, Plot, PlotPoints, Span, VLine};
 
 use serde::{Deserialize, Serialize};
 
-use super::super::jobs::{Step, Task};
+use super::super::jobs::{Keyed, KeyedPoll, Step};
 use super::Results;
 use gearwear_core::StiffnessReport;
 use gearwear_core::geometry::GearGeometry;
@@ -161,8 +161,8 @@ struct LifeKey {
 /// The wear view's derived state.
 #[derive(Debug, Default)]
 pub struct LifeCache {
-    key: Option<LifeKey>,
-    job: Option<(LifeKey, Task<LifeWork>)>,
+    /// The inputs of the life shown and the task computing a newer one.
+    jobs: Keyed<LifeKey, LifeWork>,
     /// The life to the limit of the scenario's load model, or why there is none.
     pub life: Option<Result<WearLife, String>>,
     /// The other load model's run, when compared.
@@ -174,16 +174,13 @@ pub struct LifeCache {
 impl LifeCache {
     /// True while the task runs.
     pub fn is_computing(&self) -> bool {
-        self.job.is_some()
+        self.jobs.is_computing()
     }
 
     /// Blocks until the running task is done and takes its results (tests; native only).
     #[cfg(not(target_arch = "wasm32"))]
     pub fn wait(&mut self) {
-        if let Some((key, mut task)) = self.job.take()
-            && let Some(out) = task.wait()
-        {
-            self.key = Some(key);
+        if let Some(out) = self.jobs.wait() {
             self.life = out.life;
             self.other = out.other;
         }
@@ -206,20 +203,14 @@ impl WearView {
             compare: self.compare,
         };
         let c = &mut self.cache;
-        if let Some((k, task)) = &mut c.job {
-            if *k == key {
-                if let Some(out) = task.poll(ctx, 8.0) {
-                    let (k, _) = c.job.take().expect("present");
-                    c.key = Some(k);
-                    c.life = out.life;
-                    c.other = out.other;
-                }
+        match c.jobs.poll(&key, ctx, 8.0) {
+            KeyedPoll::Ready(out) => {
+                c.life = out.life;
+                c.other = out.other;
                 return;
             }
-            c.job = None;
-        }
-        if c.key.as_ref() == Some(&key) {
-            return;
+            KeyedPoll::Running | KeyedPoll::Current => return,
+            KeyedPoll::Stale => {}
         }
         let horizon = s.wear.horizon_revolutions;
         let cps = super::super::jobs::app_checkpoints(horizon, super::super::jobs::APP_INTERVALS);
@@ -240,12 +231,8 @@ impl WearView {
             runs,
             out: Vec::new(),
         };
-        match Task::start("gearwear-life", work, ctx) {
-            Ok(task) => c.job = Some((key, task)),
-            Err(e) => {
-                c.key = Some(key);
-                c.life = Some(Err(e.to_string()));
-            }
+        if let Err(e) = c.jobs.start("gearwear-life", key, work, ctx) {
+            c.life = Some(Err(e.to_string()));
         }
     }
 
