@@ -98,8 +98,8 @@ pub struct RigSettings {
     /// Signal-to-noise ratio [dB]; `None` for no noise.
     pub snr_db: Option<f64>,
     /// Noise standard deviation [unit of the channel, m/s²], in place of the SNR when given (a
-    /// series of recordings with one sensor's noise: [`crate::pipeline::RigTsaRun`] sets it
-    /// from the first); `None`: from the SNR.
+    /// series of recordings with one sensor's noise: the pipeline's rig-and-TSA run over a wear
+    /// sweep sets it from the first); `None`: from the SNR.
     #[serde(default)]
     pub noise_sigma: Option<f64>,
     /// Interfering tones.
