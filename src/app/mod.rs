@@ -114,6 +114,8 @@ pub struct Computed {
     key: Option<Scenario>,
     /// Last result of a valid scenario (kept while the current one is invalid).
     pub report: Option<StiffnessReport>,
+    /// The Geometry view's outlines of `report` (built with it).
+    pub profile: views::ProfileDrawing,
     /// Name of the scenario of `report`.
     pub report_scenario: String,
     /// Validation problems of the current scenario.
@@ -232,6 +234,7 @@ impl GearwearApp {
         if app.computed.report.is_none() {
             let fallback = Scenario::default();
             if let Ok(r) = stiffness_report(&fallback) {
+                app.computed.profile = views::ProfileDrawing::of(&r);
                 app.computed.report = Some(r);
                 app.computed.report_scenario = format!("{} (fallback)", fallback.name);
             }
@@ -387,6 +390,7 @@ impl GearwearApp {
         self.computed.key = Some(self.scenario.clone());
         match stiffness_report(&self.scenario) {
             Ok(r) => {
+                self.computed.profile = views::ProfileDrawing::of(&r);
                 self.computed.report = Some(r);
                 self.computed.report_scenario = self.scenario.name.clone();
                 self.computed.problems.clear();

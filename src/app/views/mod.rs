@@ -9,6 +9,7 @@ pub(super) mod tvms;
 pub(super) mod wear;
 
 pub use dynamics::Channel;
+pub use profile::ProfileDrawing;
 
 use egui::{RichText, Ui};
 
@@ -358,6 +359,8 @@ pub(super) fn central(ui: &mut Ui, c: &mut Computed, view: &mut ViewOptions) {
 pub struct Results<'a> {
     /// Geometry, healthy stiffness and ISO reference of the last valid scenario.
     pub report: &'a StiffnessReport,
+    /// The Geometry view's outlines of `report`.
+    pub profile: &'a ProfileDrawing,
     /// The last finished wear run.
     pub wear: Option<&'a WearResult>,
     /// The dynamics of its checkpoints, with their spectra.
@@ -375,6 +378,7 @@ impl<'a> Results<'a> {
     pub fn of(c: &'a Computed, checkpoint: usize) -> Option<Self> {
         Some(Self {
             report: c.report.as_ref()?,
+            profile: &c.profile,
             wear: c.wear.as_ref(),
             dynamics: c.dynamics.as_ref(),
             wear_scenario: c.wear_of.as_ref(),

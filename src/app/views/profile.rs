@@ -5,7 +5,90 @@ use egui_plot::{Line, LineStyle, Plot, PlotPoints, Points};
 
 use gearwear_core::StiffnessReport;
 
-pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, size: egui::Vec2) {
+/// The outlines the Geometry view draws, in metres: built once with the stiffness report (the
+/// app keeps it beside the report), not in `ui` every frame.
+#[derive(Debug, Clone, Default)]
+pub struct ProfileDrawing {
+    /// The whole pinion, tooth 0 on +y through the pitch point.
+    pinion: Vec<[f64; 2]>,
+    /// The whole gear above it, a tooth space facing the pinion's tooth 0.
+    gear: Vec<[f64; 2]>,
+    /// The relief on the teeth next to the pitch point, exaggerated: (legend, outline).
+    relief_lines: Vec<(String, Vec<[f64; 2]>)>,
+    /// The faulty teeth: (legend, outline).
+    fault_lines: Vec<(String, Vec<[f64; 2]>)>,
+}
+
+impl ProfileDrawing {
+    /// The outlines of `r`'s pair, relief and faulty teeth.
+    pub fn of(r: &StiffnessReport) -> Self {
+        let pair = &r.pair;
+        let a = pair.centre_distance;
+        let pinion = pair.pinion.gear_outline(24, [0.0, 0.0], 0.0);
+        let gear_rotation = gear_rotation(r);
+        let gear = pair.gear.gear_outline(24, [0.0, a], gear_rotation);
+        // the relief drawn on the teeth next to the pitch point, exaggerated to a fifth of a
+        // module
+        let mut relief_lines = Vec::new();
+        if !r.relief.is_none() {
+            for (g, rel, centre, rot) in [
+                (&pair.pinion, &r.relief.pinion, [0.0, 0.0], 0.0),
+                (&pair.gear, &r.relief.gear, [0.0, a], gear_rotation),
+            ] {
+                let depth = rel.as_flank_depth(g, 80);
+                let max = depth.depth_m.iter().fold(0.0f64, |m, &d| m.max(d));
+                if max <= 0.0 {
+                    continue;
+                }
+                let factor = (0.2 * g.module / max).round().max(1.0);
+                let z = g.teeth;
+                for k in [z - 1, 0, 1] {
+                    relief_lines.push((
+                        format!("relief × {factor:.0}"),
+                        g.placed_tooth(
+                            40,
+                            Some((&depth, factor, gearwear_core::scenario::WornFlanks::Both)),
+                            centre,
+                            rot,
+                            k,
+                        ),
+                    ));
+                }
+            }
+        }
+        let fault_lines = r
+            .faulty_teeth
+            .iter()
+            .map(|&(member, k, kind)| {
+                let (g, centre, rot, name) = match member {
+                    gearwear_core::geometry::Member::Pinion => {
+                        (&pair.pinion, [0.0, 0.0], 0.0, "pinion")
+                    }
+                    gearwear_core::geometry::Member::Gear => {
+                        (&pair.gear, [0.0, a], gear_rotation, "gear")
+                    }
+                };
+                (
+                    format!("{kind}: {name} tooth {k}"),
+                    g.placed_tooth(40, None, centre, rot, k),
+                )
+            })
+            .collect();
+        Self {
+            pinion,
+            gear,
+            relief_lines,
+            fault_lines,
+        }
+    }
+}
+
+/// The gear's rotation in the drawing: a tooth space facing the pinion's tooth 0 [rad].
+fn gear_rotation(r: &StiffnessReport) -> f64 {
+    std::f64::consts::PI + std::f64::consts::PI / f64::from(r.pair.gear.teeth)
+}
+
+pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, d: &ProfileDrawing, size: egui::Vec2) {
     ui.horizontal_wrapped(|ui| {
         ui.label("Teeth at the pitch point:");
         ui.colored_label(Color32::from_rgb(0x3a, 0x8e, 0xe6), "pinion");
@@ -24,61 +107,8 @@ pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, size: egui::Vec2) {
     let pair = &r.pair;
     let a = pair.centre_distance;
     let mm = |p: [f64; 2]| [p[0] * 1e3, p[1] * 1e3];
-    // Pinion at the origin with tooth 0 on +y (through the pitch point); gear above it,
-    // turned so a tooth space faces the pinion tooth.
-    let pin = pair.pinion.gear_outline(24, [0.0, 0.0], 0.0);
-    let z2 = f64::from(pair.gear.teeth);
-    let gear_rotation = std::f64::consts::PI + std::f64::consts::PI / z2;
-    let gear = pair.gear.gear_outline(24, [0.0, a], gear_rotation);
-    // the relief drawn on the teeth next to the pitch point, exaggerated to a fifth of a module
-    let relief_lines: Vec<(String, Vec<[f64; 2]>)> = if r.relief.is_none() {
-        Vec::new()
-    } else {
-        let mut out = Vec::new();
-        for (g, rel, centre, rot) in [
-            (&pair.pinion, &r.relief.pinion, [0.0, 0.0], 0.0),
-            (&pair.gear, &r.relief.gear, [0.0, a], gear_rotation),
-        ] {
-            let depth = rel.as_flank_depth(g, 80);
-            let max = depth.depth_m.iter().fold(0.0f64, |m, &d| m.max(d));
-            if max <= 0.0 {
-                continue;
-            }
-            let factor = (0.2 * g.module / max).round().max(1.0);
-            let z = g.teeth;
-            for k in [z - 1, 0, 1] {
-                out.push((
-                    format!("relief × {factor:.0}"),
-                    g.placed_tooth(
-                        40,
-                        Some((&depth, factor, gearwear_core::scenario::WornFlanks::Both)),
-                        centre,
-                        rot,
-                        k,
-                    ),
-                ));
-            }
-        }
-        out
-    };
-    let fault_lines: Vec<(String, Vec<[f64; 2]>)> = r
-        .faulty_teeth
-        .iter()
-        .map(|&(member, k, kind)| {
-            let (g, centre, rot, name) = match member {
-                gearwear_core::geometry::Member::Pinion => {
-                    (&pair.pinion, [0.0, 0.0], 0.0, "pinion")
-                }
-                gearwear_core::geometry::Member::Gear => {
-                    (&pair.gear, [0.0, a], gear_rotation, "gear")
-                }
-            };
-            (
-                format!("{kind}: {name} tooth {k}"),
-                g.placed_tooth(40, None, centre, rot, k),
-            )
-        })
-        .collect();
+    let (pin, gear, relief_lines, fault_lines) =
+        (&d.pinion, &d.gear, &d.relief_lines, &d.fault_lines);
     // Line of action through the pitch point, tangent to both base circles.
     let a0 = pair.working_pressure_angle;
     let rp1 = pair.pinion.working_pitch_radius;
@@ -136,7 +166,7 @@ pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, size: egui::Vec2) {
                 .color(gear_colour)
                 .width(1.5),
             );
-            for (name, pts) in &relief_lines {
+            for (name, pts) in relief_lines {
                 p.line(
                     Line::new(
                         name.clone(),
@@ -147,7 +177,7 @@ pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, size: egui::Vec2) {
                     .width(1.2),
                 );
             }
-            for (name, pts) in &fault_lines {
+            for (name, pts) in fault_lines {
                 p.line(
                     Line::new(
                         name.clone(),

@@ -56,7 +56,7 @@ impl StiffnessView {
             .size_range(180.0..=width * 0.7)
             .show(ui, |ui| {
                 let size = ui.available_size();
-                super::profile::ui(ui, report, size);
+                super::profile::ui(ui, report, res.profile, size);
                 ui.add_space(6.0);
                 egui::ScrollArea::vertical().show(ui, |ui| super::profile::table(ui, report));
             });
