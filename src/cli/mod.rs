@@ -955,11 +955,8 @@ fn integrate(
     let (_, p) = gearwear_core::pipeline::healthy_problem(s)?;
     let o = DynamicsOptions {
         time_step: time_step.unwrap_or(s.numerics.time_step),
-        output_rate: fs,
-        duration,
         transient: 0.0,
-        split_at_events: s.numerics.split_steps_at_contact,
-        mesh_locked_step: s.numerics.mesh_locked_step,
+        ..DynamicsOptions::of(s, Some(duration), Some(fs))
     };
     let mut times = Vec::new();
     let mut r = None;

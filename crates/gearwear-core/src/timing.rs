@@ -147,12 +147,8 @@ pub fn core_timings(repeats: usize) -> Result<Vec<StageTiming>, GearwearError> {
 /// page): the scenario's numerics, 1 s of simulated time [s] from equilibrium, no transient.
 pub fn one_second(s: &Scenario) -> DynamicsOptions {
     DynamicsOptions {
-        time_step: s.numerics.time_step,
-        output_rate: s.numerics.output_rate,
-        duration: 1.0,
         transient: 0.0,
-        split_at_events: s.numerics.split_steps_at_contact,
-        mesh_locked_step: s.numerics.mesh_locked_step,
+        ..DynamicsOptions::of(s, Some(1.0), None)
     }
 }
 

@@ -76,21 +76,27 @@ pub struct DynamicsOptions {
 
 impl Default for DynamicsOptions {
     fn default() -> Self {
-        let s = Scenario::default();
+        Self::of(&Scenario::default(), None, None)
+    }
+}
+
+impl DynamicsOptions {
+    /// The run settings of `s`'s numerics: its step, step splitting and lock, the transient of
+    /// `numerics.transient_revolutions` at the operating speed, and the kept duration [s] and
+    /// output rate [Hz] given, or `numerics.analysis_revolutions` and `numerics.output_rate`.
+    pub fn of(s: &Scenario, duration: Option<f64>, output_rate: Option<f64>) -> Self {
         let n = &s.numerics;
         let rev_s = 60.0 / s.operating.speed_rpm;
         Self {
             time_step: n.time_step,
-            output_rate: n.output_rate,
-            duration: n.analysis_revolutions * rev_s,
+            output_rate: output_rate.unwrap_or(n.output_rate),
+            duration: duration.unwrap_or(n.analysis_revolutions * rev_s),
             transient: n.transient_revolutions * rev_s,
             split_at_events: n.split_steps_at_contact,
             mesh_locked_step: n.mesh_locked_step,
         }
     }
-}
 
-impl DynamicsOptions {
     /// Integration steps of one run, (transient + duration) / Δt [-].
     pub fn integration_steps(&self) -> f64 {
         (self.transient + self.duration) / self.time_step

@@ -466,15 +466,7 @@ pub fn dynamics_options(
     duration: Option<f64>,
     output_rate: Option<f64>,
 ) -> DynamicsOptions {
-    let rev_s = 60.0 / s.operating.speed_rpm;
-    DynamicsOptions {
-        time_step: s.numerics.time_step,
-        output_rate: output_rate.unwrap_or(s.numerics.output_rate),
-        duration: duration.unwrap_or(s.numerics.analysis_revolutions * rev_s),
-        transient: s.numerics.transient_revolutions * rev_s,
-        split_at_events: s.numerics.split_steps_at_contact,
-        mesh_locked_step: s.numerics.mesh_locked_step,
-    }
+    DynamicsOptions::of(s, duration, output_rate)
 }
 
 /// Simulates one worn state (a [`StateRun`] advanced to its end).
