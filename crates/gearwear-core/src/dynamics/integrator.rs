@@ -107,14 +107,8 @@ pub struct DynamicsRun {
     lost: usize,
     done: bool,
     split_at_events: bool,
-    /// Lock Δt to the mesh at the end of the transient ([`DynamicsOptions::mesh_locked_step`]).
-    mesh_locked_step: bool,
-    /// Pinion angle at the start of the running speed measurement [rad].
-    lock_mark: f64,
-    /// Steps a mesh cycle once locked (0 before) [-].
-    lock_steps: usize,
-    /// Step at which the second, refining speed measurement starts (after the first lock) [-].
-    lock_refine_from: usize,
+    /// The lock of Δt to the mesh, when asked for ([`DynamicsOptions::mesh_locked_step`]).
+    lock: Option<MeshLock>,
     r: DynamicsResult,
 }
 
@@ -248,10 +242,11 @@ impl DynamicsRun {
             lost: 0,
             done: false,
             split_at_events: o.split_at_events,
-            mesh_locked_step: o.mesh_locked_step,
-            lock_mark: 0.0,
-            lock_steps: 0,
-            lock_refine_from: usize::MAX,
+            lock: o.mesh_locked_step.then_some(MeshLock {
+                mark: 0.0,
+                steps: 0,
+                refine_from: usize::MAX,
+            }),
             r,
         })
     }
@@ -310,48 +305,10 @@ impl DynamicsRun {
         let limit_speed = self.limit_speed;
         let end = self.step.saturating_add(max_steps.max(1));
         let mut step = self.step;
-        let lock = self.mesh_locked_step;
-        let (mut lock_mark, mut lock_steps, mut lock_refine_from) =
-            (self.lock_mark, self.lock_steps, self.lock_refine_from);
-        // the step locked to the mesh in two stages inside the transient: the mean speed over
-        // its second quarter sets the steps a mesh cycle and Δt; the speed over whole mesh
-        // cycles of its second half, on the locked grid, refines Δt (the friction losses, so
-        // the speed, depend slightly on where the grid falls in the mesh cycle)
-        let (q1, q2) = (n_transient / 4, n_transient / 2);
+        let mut lock = self.lock;
         while step < end {
-            if lock {
-                if n_transient >= 8 {
-                    if step == q1 {
-                        lock_mark = s[PINION];
-                    }
-                    if step == q2 {
-                        let w = (s[PINION] - lock_mark) / ((q2 - q1) as f64 * dt);
-                        if let Some((m, locked)) = mesh_locked_step(dt, pk.period, w) {
-                            dt = locked;
-                            lock_steps = m;
-                            let whole = (n_transient - q2) / m;
-                            if whole >= 1 {
-                                lock_refine_from = n_transient - whole * m;
-                            }
-                        }
-                    }
-                    if step == lock_refine_from {
-                        lock_mark = s[PINION];
-                    }
-                    if step == n_transient && lock_refine_from < n_transient {
-                        let w = (s[PINION] - lock_mark)
-                            / ((n_transient - lock_refine_from) as f64 * dt);
-                        let refined = pk.period / (w * lock_steps as f64);
-                        if refined.is_finite() && (refined / dt - 1.0).abs() < 1e-3 {
-                            dt = refined;
-                        }
-                    }
-                } else if step == n_transient
-                    && let Some((m, locked)) = mesh_locked_step(dt, pk.period, s[vel(PINION)])
-                {
-                    dt = locked;
-                    lock_steps = m;
-                }
+            if let Some(l) = &mut lock {
+                dt = l.step_at(step, n_transient, s[PINION], s[vel(PINION)], dt, pk.period);
                 if step == n_transient {
                     r.sample_rate_hz = 1.0 / (every as f64 * dt);
                 }
@@ -361,11 +318,10 @@ impl DynamicsRun {
             if step <= total && step >= n_transient {
                 r.mesh_force_max_n = r.mesh_force_max_n.max(mv.mesh_force);
             }
-            let channels = [PINION_X, PINION_Y, GEAR_X, GEAR_Y];
             if step == 0 {
                 // history before the start: the first velocity, extended back at the first
                 // acceleration (so the filtered acceleration starts at it)
-                for (r, &c) in ring.iter_mut().zip(&channels) {
+                for (r, &c) in ring.iter_mut().zip(&OUTPUT_CHANNELS) {
                     for back in 1..ring_len {
                         let v = s[vel(c)] - back as f64 * dt * k1[vel(c)];
                         let slot = ring_len - back;
@@ -375,7 +331,7 @@ impl DynamicsRun {
                 }
             }
             let slot = step % ring_len;
-            for (r, &c) in ring.iter_mut().zip(&channels) {
+            for (r, &c) in ring.iter_mut().zip(&OUTPUT_CHANNELS) {
                 r[slot] = s[vel(c)];
                 r[slot + ring_len] = s[vel(c)];
             }
@@ -518,8 +474,7 @@ impl DynamicsRun {
         self.step = step;
         self.s = s;
         self.dt = dt;
-        (self.lock_mark, self.lock_steps, self.lock_refine_from) =
-            (lock_mark, lock_steps, lock_refine_from);
+        self.lock = lock;
         (self.lost, self.n_power, self.power) = (lost, n_power, power);
         Ok(self.done)
     }
@@ -541,6 +496,76 @@ impl DynamicsRun {
         r.contact_loss_fraction = self.lost as f64 / r.time_s.len().max(1) as f64;
         r.steps = self.total;
         r
+    }
+}
+
+/// The degrees of freedom whose accelerations are output, in the order of the rings.
+const OUTPUT_CHANNELS: [usize; 4] = [PINION_X, PINION_Y, GEAR_X, GEAR_Y];
+
+/// The lock of the step to the mesh in two stages inside the transient (docs/model.md §7):
+/// the mean pinion speed over the transient's second quarter sets the steps a mesh cycle and
+/// Δt; the speed over whole mesh cycles of its second half, on the locked grid, refines Δt
+/// (the friction losses, so the speed, depend slightly on where the grid falls in the mesh
+/// cycle). A transient under 8 steps locks at its end on the present speed.
+#[derive(Debug, Clone, Copy)]
+struct MeshLock {
+    /// Pinion angle at the start of the running speed measurement [rad].
+    mark: f64,
+    /// Steps a mesh cycle once locked (0 before) [-].
+    steps: usize,
+    /// Step at which the second, refining speed measurement starts (after the first lock) [-].
+    refine_from: usize,
+}
+
+impl MeshLock {
+    /// The step [s] to take from `step` on: `dt` unless the lock changes it there, given the
+    /// pinion angle `theta` [rad] and speed `omega` [rad/s] before the step, the transient's
+    /// `n_transient` steps and the mesh `period` [rad].
+    fn step_at(
+        &mut self,
+        step: usize,
+        n_transient: usize,
+        theta: f64,
+        omega: f64,
+        dt: f64,
+        period: f64,
+    ) -> f64 {
+        if n_transient < 8 {
+            if step == n_transient
+                && let Some((m, locked)) = mesh_locked_step(dt, period, omega)
+            {
+                self.steps = m;
+                return locked;
+            }
+            return dt;
+        }
+        let (q1, q2) = (n_transient / 4, n_transient / 2);
+        let mut dt = dt;
+        if step == q1 {
+            self.mark = theta;
+        }
+        if step == q2 {
+            let w = (theta - self.mark) / ((q2 - q1) as f64 * dt);
+            if let Some((m, locked)) = mesh_locked_step(dt, period, w) {
+                dt = locked;
+                self.steps = m;
+                let whole = (n_transient - q2) / m;
+                if whole >= 1 {
+                    self.refine_from = n_transient - whole * m;
+                }
+            }
+        }
+        if step == self.refine_from {
+            self.mark = theta;
+        }
+        if step == n_transient && self.refine_from < n_transient {
+            let w = (theta - self.mark) / ((n_transient - self.refine_from) as f64 * dt);
+            let refined = period / (w * self.steps as f64);
+            if refined.is_finite() && (refined / dt - 1.0).abs() < 1e-3 {
+                dt = refined;
+            }
+        }
+        dt
     }
 }
 
