@@ -603,11 +603,6 @@ impl<K: PartialEq, W: Step> Keyed<K, W> {
         self.shown = None;
     }
 
-    /// The inputs of the results shown.
-    pub fn shown(&self) -> Option<&K> {
-        self.shown.as_ref()
-    }
-
     /// Blocks until the running task is done and hands its output over (tests; native only).
     #[cfg(not(target_arch = "wasm32"))]
     pub fn wait(&mut self) -> Option<W::Output> {

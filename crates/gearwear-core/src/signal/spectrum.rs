@@ -3,12 +3,13 @@
 //! * [`amplitude_spectrum`]: one-sided amplitude spectrum with a Hann or flat-top window,
 //!   scaled so a sine of amplitude A at a bin centre reads A (divide by Σw, double the
 //!   non-DC bins); dB re 1 unit with [`to_db`].
-//! * [`mesh_harmonics`]: leakage-free amplitudes of the mesh harmonics by **angle-synchronous
-//!   resampling**: the signal is resampled at N_s equal steps of the pinion angle over a whole
-//!   number M of pinion revolutions (Lanczos-8 interpolation in time, angle inverted by
-//!   linear interpolation of the monotonic angle samples); the h-th mesh harmonic is then order
-//!   h·z_p, exactly bin h·z_p·M of the M·N_s-point DFT, amplitude 2|X|/(M N_s). Speed
-//!   fluctuation does not smear it, and no window is needed.
+//! * [`mesh_harmonics`]: leakage-free amplitudes of the mesh harmonics by **order tracking**
+//!   against once-per-revolution marks of the pinion angle, as a sum over the samples
+//!   themselves (no interpolation of the signal); speed fluctuation does not smear them, and no
+//!   window is needed.
+//! * [`angle_resample`]: the signal at N equal steps of the pinion angle over its whole
+//!   revolutions (linear phase between the marks, Lanczos-8 interpolation in time), for the
+//!   virtual rig's angle table.
 
 use rustfft::num_complex::Complex;
 
@@ -110,8 +111,8 @@ pub fn angle_resample(x: &[f64], angle: &[f64], per_rev: usize) -> (Vec<f64>, us
 
 /// The whole number of samples per revolution of `angle` [rad] when every once-per-revolution
 /// crossing a₀ + 2πk falls within 10⁻³ of a sample of k times it (a run whose step is locked to
-/// the mesh with a whole number of output samples per mesh cycle,
-/// [`crate::dynamics::DynamicsOptions::mesh_locked_step`]), with the whole revolutions M;
+/// the mesh, [`crate::dynamics::DynamicsOptions::mesh_locked_step`], with an output sample
+/// every step), with the whole revolutions M;
 /// `None` otherwise or with fewer than one revolution.
 pub fn whole_samples_per_rev(angle: &[f64]) -> Option<(usize, usize)> {
     if angle.len() < 4 {
