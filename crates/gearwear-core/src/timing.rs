@@ -49,6 +49,7 @@ pub fn synthetic_recording(seconds: f64) -> Recording {
         tach.push(if ph.fract() < 0.5 { 5.0 } else { 0.0 });
     }
     Recording {
+        start_time: 0.0,
         sample_rate: fs,
         vibration: vib,
         tach: Some(tach),

@@ -33,6 +33,7 @@ fn orders(n: usize, parts: &[(usize, f64, f64)]) -> Vec<f64> {
 fn settings() -> DecomposeSettings {
     DecomposeSettings {
         mesh_order: Z,
+        other_mesh_order: None,
         shaft_orders: 2,
         sideband_orders: 1,
     }

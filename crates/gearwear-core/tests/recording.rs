@@ -153,6 +153,7 @@ mod formats {
     #[test]
     fn wav_round_trip_float_and_int16() {
         let rec = Recording {
+            start_time: 0.0,
             sample_rate: 8000.0,
             vibration: (0..1000).map(|i| (i as f64 * 0.05).sin() * 0.8).collect(),
             tach: Some(
@@ -199,6 +200,7 @@ mod formats {
         write_wav(
             &mut buf,
             &Recording {
+                start_time: 0.0,
                 sample_rate: 100.0,
                 vibration: vec![0.0; 10],
                 tach: None,
@@ -221,6 +223,7 @@ mod formats {
     #[test]
     fn csv_writer_round_trip() {
         let rec = Recording {
+            start_time: 0.0,
             sample_rate: 500.0,
             vibration: vec![1.5, -2.25, 3.0],
             tach: Some(vec![0.0, 5.0, 0.0]),

@@ -235,6 +235,7 @@ proptest! {
     ) {
         use gearwear_core::signal::report::{TsaSettings, analyse, noise_floor_vs_m};
         let rec = gearwear_core::io::recording::Recording {
+            start_time: 0.0,
             sample_rate: fs,
             tach: tach.then(|| x.iter().map(|v| if *v > 0.0 { 5.0 } else { 0.0 }).collect()),
             vibration: x,

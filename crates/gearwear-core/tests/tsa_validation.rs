@@ -250,6 +250,7 @@ fn block_averaging_keeps_the_other_shafts_orders() {
         .collect();
     let pulses: Vec<f64> = (0..=40).map(|k| k as f64 / rev_hz).collect();
     let rec = Recording {
+        start_time: 0.0,
         sample_rate: fs,
         vibration: x,
         tach: None,
@@ -341,6 +342,7 @@ fn near_nyquist_record(eps: f64, fault: bool) -> (gearwear_core::signal::Recordi
         .collect();
     (
         gearwear_core::signal::Recording {
+            start_time: 0.0,
             sample_rate: fs,
             vibration: x,
             tach: None,
@@ -413,31 +415,33 @@ fn fluctuating_mesh(eps: f64) -> (Vec<f64>, Vec<f64>) {
     (x, pulses)
 }
 
-/// Without a tach (docs/model.md §8.3): the shaft angle from the phase of the strongest mesh
-/// harmonic recovers the ±4 % case: with a pulse a tooth the TSA's mesh orders 19, 38, 57 are
-/// within 3 % of 1, 0.4, 0.2 (better than a true once-per-revolution tach, whose linear phase
-/// between pulses smears 3× by 5 %), while an average at the nominal speed smears them; a speed
-/// swinging ±60 % (the harmonic leaves its band of ±z·f₀/2, i.e. beyond ±45 % for 1×) is
-/// refused with a message.
+/// Without a tach (docs/model.md §8.3): the shaft angle from the phase of a mesh line in a
+/// narrow band, seeded by the speed ridge, recovers the ±4 % case: with a pulse a tooth the
+/// TSA's mesh orders 19, 38, 57 are within 1 % of 1, 0.4, 0.2 (the analytic amplitudes; a true
+/// once-per-revolution tach with the cubic phase is within 3 %), while an average at the
+/// nominal speed smears them; the estimate's mean speed is within 0.1 % of the truth; a speed
+/// swinging ±60 % is refused with a message.
 #[test]
 fn tacholess_tsa_recovers_the_mesh_orders_and_refuses_a_sweep() {
     use gearwear_core::signal::tacholess::{TachoLess, tacholess_pulses};
     let fs = 20_000.0;
     let (x, truth) = fluctuating_mesh(0.04);
-    let set = TachoLess {
-        nominal_rev_s: 25.0,
-        teeth: 19,
-        harmonic: None,
-        iterations: 2,
-        pulses_per_rev: 19,
-    };
-    let p = tacholess_pulses(&x, fs, &set).unwrap();
+    let set = TachoLess::at_nominal(1500.0, 19);
+    let e = tacholess_pulses(&x, fs, &set).unwrap();
+    let p = &e.pulses;
     assert!(
-        p.len() / 19 + 3 >= truth.len(),
+        p.len() / 19 + 12 >= truth.len(),
         "{} pulses vs {} revolutions",
         p.len(),
         truth.len()
     );
+    let true_mean = (truth.len() - 1) as f64 / (truth[truth.len() - 1] - truth[0]) * 60.0;
+    assert!(
+        (e.mean_rpm / true_mean - 1.0).abs() < 1e-3,
+        "{} vs {true_mean}",
+        e.mean_rpm
+    );
+    assert!(e.max_rpm > 1.03 * 1500.0 && e.min_rpm < 0.97 * 1500.0, "{e:?}");
     let avg_with = |pulses: &[f64], ppr: usize, phase: PulsePhase| {
         let how = Resampling {
             interpolation: Interpolation::Cubic,
@@ -448,7 +452,7 @@ fn tacholess_tsa_recovers_the_mesh_orders_and_refuses_a_sweep() {
             .average
     };
     let avg = |pulses: &[f64], ppr: usize| avg_with(pulses, ppr, PulsePhase::Cubic);
-    let est = avg(&p, 19);
+    let est = avg(p, 19);
     // with a once-per-revolution tach the linear phase between pulses smears 3× by 5 %; the
     // cubic through four pulses keeps it within 3 %
     let tach = avg_with(&truth, 1, PulsePhase::Linear);
@@ -457,7 +461,7 @@ fn tacholess_tsa_recovers_the_mesh_orders_and_refuses_a_sweep() {
     assert!((order_amplitude(&tach, 57) / 0.2 - 1.0).abs() < 0.03);
     for (o, want) in [(19, 1.0), (38, 0.4), (57, 0.2)] {
         let a = order_amplitude(&est, o);
-        assert!((a / want - 1.0).abs() < 0.03, "order {o}: {a} vs {want}");
+        assert!((a / want - 1.0).abs() < 0.01, "order {o}: {a} vs {want}");
     }
     let nominal: Vec<f64> = (1..195).map(|k| k as f64 / 25.0).collect();
     assert!(
@@ -466,8 +470,94 @@ fn tacholess_tsa_recovers_the_mesh_orders_and_refuses_a_sweep() {
     );
     let (sweep, _) = fluctuating_mesh(0.6);
     let e = tacholess_pulses(&sweep, fs, &set)
-        .map(|p| p.len())
+        .map(|p| p.pulses.len())
         .unwrap_err()
         .to_string();
-    assert!(e.contains("speed varies too much"), "{e}");
+    // the line is spread over ±60 %: no steady line stands out, or the ridge hits its range
+    assert!(
+        e.contains("speed may vary too much") || e.contains("speed varies too much"),
+        "{e}"
+    );
+}
+
+/// Without a mesh line the tacholess estimate refuses (white noise only: "no mesh line near
+/// the nominal speed"), and a nominal speed 10 % off the truth (outside the ±3 % searched) is
+/// refused rather than averaged at the wrong speed; a nominal 2 % off still finds the speed.
+#[test]
+fn tacholess_refuses_noise_and_a_wrong_nominal() {
+    use gearwear_core::signal::tacholess::{TachoLess, tacholess_pulses};
+    let fs = 20_000.0;
+    let mut g = normal(11);
+    let noise: Vec<f64> = (0..160_000).map(|_| g()).collect();
+    let e = tacholess_pulses(&noise, fs, &TachoLess::at_nominal(1500.0, 19))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no mesh line near the nominal"), "{e}");
+    let (x, _) = fluctuating_mesh(0.0);
+    let off = tacholess_pulses(&x, fs, &TachoLess::at_nominal(1650.0, 19));
+    assert!(off.is_err(), "{off:?}");
+    let near = tacholess_pulses(&x, fs, &TachoLess::at_nominal(1530.0, 19)).unwrap();
+    assert!((near.mean_rpm / 1500.0 - 1.0).abs() < 1e-4, "{}", near.mean_rpm);
+}
+
+/// A two-stage record (32:80) whose first mesh harmonic carries sidebands of the intermediate
+/// shaft (±0.4 input orders, 0.8 of the carrier, asynchronous to the input shaft) over a slow
+/// speed wander and noise: the TSA must give the mesh harmonics' own amplitudes (1, 0.8, 0.6:
+/// the analytic reference; the sidebands average out). The automatic band (narrowed below
+/// the sidebands) recovers 1×–3× within 1 %; a ±0.5-order band, which holds them, lets their
+/// phase modulation into the angle: 1× looks coherent but 2× and 3× come out low.
+#[test]
+fn tacholess_band_excludes_another_shafts_sidebands() {
+    use gearwear_core::signal::tacholess::{TachoLess, tacholess_pulses};
+    let fs = 20_000.0;
+    let f1 = 25.0;
+    let (eps, fw) = (2e-4, 0.2);
+    let phase = |t: f64| f1 * t - eps * f1 / (TAU * fw) * (TAU * fw * t).cos();
+    let n = (10.0 * fs) as usize;
+    let mut g = normal(5);
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let th = TAU * phase(i as f64 / fs);
+            (32.0 * th).cos()
+                + 0.8 * (64.0 * th + 0.4).cos()
+                + 0.6 * (96.0 * th + 1.1).cos()
+                + 0.8 * (31.6 * th + 0.3).cos()
+                + 0.8 * (32.4 * th + 1.9).cos()
+                + 0.3 * g()
+        })
+        .collect();
+    let train: gearwear_core::signal::train::GearTrain = "32:80".parse().unwrap();
+    let amps = |band: Option<f64>, harmonic: Option<u32>| {
+        let mut t = TachoLess::for_train(1500.0, train.clone(), 0, 0);
+        t.band_orders = band;
+        t.harmonic = harmonic;
+        let e = tacholess_pulses(&x, fs, &t).unwrap();
+        let how = Resampling {
+            interpolation: Interpolation::Sinc,
+            pulse_phase: PulsePhase::Cubic,
+        };
+        let avg = synchronous_average(&x, fs, &e.pulses, 32, 1024, None, how)
+            .unwrap()
+            .average;
+        (
+            [32, 64, 96].map(|o| order_amplitude(&avg, o)),
+            e.band_orders,
+        )
+    };
+    // on 1× the automatic band is narrowed below the sidebands; left to itself the estimate
+    // follows the isolated 2× (its band the full ±0.5 orders)
+    let (auto, band) = amps(None, Some(1));
+    assert!(band < 0.4, "automatic band {band} holds the sidebands");
+    let (free, free_band) = amps(None, None);
+    assert!((free_band - 0.5).abs() < 1e-9, "{free_band}");
+    for r in [auto, free] {
+        for (a, want) in r.iter().zip([1.0, 0.8, 0.6]) {
+            assert!((a / want - 1.0).abs() < 0.01, "automatic: {r:?}");
+        }
+    }
+    let (wide, _) = amps(Some(0.5), Some(1));
+    assert!(
+        wide[1] < 0.97 * 0.8 || wide[2] < 0.97 * 0.6,
+        "±0.5 orders: {wide:?}"
+    );
 }

@@ -195,6 +195,11 @@ pub fn read_csv<R: Read>(input: R, layout: &CsvLayout) -> Result<Recording, Reco
             "give a time column or a sample rate".into(),
         ));
     }
+    if layout.time_col.is_some() && layout.sample_rate.is_some() {
+        return Err(RecordingError::Settings(
+            "give a time column or a sample rate, not both: the time column sets the sample rate".into(),
+        ));
+    }
     if let Some(fs) = layout.sample_rate
         && !(fs.is_finite() && fs > 0.0)
     {
@@ -316,6 +321,7 @@ pub fn read_csv<R: Read>(input: R, layout: &CsvLayout) -> Result<Recording, Reco
         Some(fs) => fs,
         None => (times.len() - 1) as f64 / (times[times.len() - 1] - times[0]),
     };
+    rec.start_time = times.first().copied().unwrap_or(0.0);
     Ok(rec)
 }
 
@@ -373,6 +379,7 @@ pub fn read_wav<R: Read>(
     // the header's frame count is only a hint (a damaged header may claim billions)
     let frames = (rd.duration() as usize).min(1 << 22);
     let mut rec = Recording {
+        start_time: 0.0,
         sample_rate: spec.sample_rate as f64,
         vibration: Vec::with_capacity(frames),
         tach: tach_channel.map(|_| Vec::with_capacity(frames)),
@@ -432,7 +439,7 @@ pub fn write_csv<W: Write>(out: W, rec: &Recording) -> std::io::Result<()> {
         None => writeln!(w, "time_s,vibration")?,
     }
     for (i, v) in rec.vibration.iter().enumerate() {
-        let t = i as f64 / rec.sample_rate;
+        let t = rec.start_time + i as f64 / rec.sample_rate;
         match &rec.tach {
             Some(k) => writeln!(w, "{t},{v},{}", k[i])?,
             None => writeln!(w, "{t},{v}")?,

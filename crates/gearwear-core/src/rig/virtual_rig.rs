@@ -525,6 +525,7 @@ pub fn record(
     }
     Ok(RigRecording {
         recording: Recording {
+            start_time: 0.0,
             sample_rate: fs,
             vibration: vib,
             tach: Some(tach),

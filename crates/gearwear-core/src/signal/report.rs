@@ -46,6 +46,17 @@ pub struct TsaSettings {
     /// would otherwise land in the residual and difference signals (default 0.25).
     #[serde(default = "default_band_limit")]
     pub band_limit: Option<f64>,
+    /// Raise the band limit above `band_limit` where its passband would cut a mesh harmonic
+    /// the report uses (3× the highest mesh order and its sidebands at the fastest revolution):
+    /// to the least fraction (at most 0.5) that passes it within 0.1 % (default true; an
+    /// explicit limit from the user is kept as given, with a warning when it cuts).
+    #[serde(default = "default_true")]
+    pub band_limit_raise: bool,
+    /// A second whole mesh order of the averaged shaft (the other gear of a train's
+    /// intermediate shaft) [-]: its harmonics are taken out of the residual and difference
+    /// signals as the first mesh's are, and the band limit passes its 3rd harmonic too.
+    #[serde(default)]
+    pub other_mesh_order: Option<u32>,
     /// Shaft phase between tach pulses: the cubic through four pulses (default) or linear, the
     /// classical TSA, which under a speed that changes within a revolution misplaces the high
     /// orders (docs/model.md §8.2).
@@ -55,6 +66,10 @@ pub struct TsaSettings {
 
 fn default_band_limit() -> Option<f64> {
     Some(0.25)
+}
+
+fn default_true() -> bool {
+    true
 }
 
 impl TsaSettings {
@@ -82,6 +97,8 @@ impl Default for TsaSettings {
             block_revolutions: 1,
             pulse_phase: PulsePhase::Cubic,
             band_limit: default_band_limit(),
+            band_limit_raise: true,
+            other_mesh_order: None,
         }
     }
 }
@@ -135,6 +152,9 @@ pub struct TsaReport {
     pub speed_rpm: SpeedStats,
     /// Speed of each revolution: (time [s], speed [rpm]).
     pub speed_trace: Vec<(f64, f64)>,
+    /// Band limit applied before resampling, as a fraction of the sample rate (after any
+    /// raise); `None` for none [-].
+    pub band_limit: Option<f64>,
     /// Notes and validity warnings.
     pub warnings: Vec<Warning>,
 }
@@ -225,7 +245,20 @@ pub fn analyse(
             }
         }
     }
+    // the highest order the report reads: 3× the highest mesh order and its sidebands, at the
+    // fastest averaged period; the band limit must pass it (docs/model.md §8.2)
+    let z_top = settings
+        .other_mesh_order
+        .map_or(z, |o| z.max(o as usize * block));
+    let top_order = (3 * z_top + settings.sideband_orders * block) as f64;
+    let fastest = p
+        .windows(ppr + 1)
+        .step_by(ppr.max(1))
+        .map(|w| 1.0 / (w[ppr] - w[0]))
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::max); // periods per second
     let limited;
+    let mut applied = None;
     let vibration: &[f64] = match settings.band_limit {
         Some(frac) => {
             if !(frac.is_finite() && frac > 0.0 && frac <= 0.5) {
@@ -235,7 +268,42 @@ pub fn analyse(
                     allowed: "in (0, 0.5] of the sample rate",
                 });
             }
-            limited = band_limited(&rec.vibration, frac);
+            let mut used = frac;
+            let top_rel = top_order * fastest / rec.sample_rate;
+            if settings.band_limit_raise && (1.0 - band_limit_gain(frac, top_rel)).abs() > 1e-3 {
+                used = raised_band_limit(frac, top_rel);
+            }
+            for (label, order) in [(z, 1), (z, 2), (z, 3)]
+                .into_iter()
+                .map(|(zz, h)| (format!("{h}×"), h * zz))
+                .chain(
+                    settings
+                        .other_mesh_order
+                        .into_iter()
+                        .flat_map(|o| (1..=3).map(move |h| (format!("{h}× of mesh order {o}"), h * o as usize * block))),
+                )
+            {
+                let f = order as f64 * fastest;
+                let g = band_limit_gain(used, f / rec.sample_rate);
+                if (1.0 - g).abs() > 0.005 {
+                    warnings.push(Warning {
+                        kind: "band_limit_cuts",
+                        message: format!(
+                            "the band limit at {:.3} of the sample rate passes the {label} mesh harmonic ({:.0} Hz) at {:.1} % of its amplitude: that harmonic and the indicators built on it are low ({})",
+                            used,
+                            f,
+                            100.0 * g,
+                            if used >= 0.5 {
+                                "it lies too close to the Nyquist frequency: record at a higher sample rate"
+                            } else {
+                                "raise --band-limit or leave it to its default"
+                            }
+                        ),
+                    });
+                }
+            }
+            applied = Some(used);
+            limited = band_limited(&rec.vibration, used);
             &limited
         }
         None => &rec.vibration,
@@ -273,6 +341,7 @@ pub fn analyse(
         &r.average,
         &DecomposeSettings {
             mesh_order: z,
+            other_mesh_order: settings.other_mesh_order.map(|o| o as usize * block),
             shaft_orders: settings.shaft_orders,
             sideband_orders: settings.sideband_orders,
         },
@@ -315,6 +384,7 @@ pub fn analyse(
             max,
         },
         speed_trace: trace,
+        band_limit: applied,
         warnings,
     })
 }
@@ -460,6 +530,40 @@ pub fn band_limit_taps(frac: f64) -> Vec<f64> {
     let sum: f64 = h.iter().sum();
     h.iter_mut().for_each(|v| *v /= sum);
     h
+}
+
+/// Gain of the band limit's FIR ([`band_limit_taps`] of `frac`) at frequency `f_rel`, a
+/// fraction of the sample rate: Σ h_k cos(2π f (k − m)) of the symmetric taps [-].
+pub fn band_limit_gain(frac: f64, f_rel: f64) -> f64 {
+    let h = band_limit_taps(frac);
+    let m = (h.len() - 1) as f64 / 2.0;
+    h.iter()
+        .enumerate()
+        .map(|(k, v)| v * (std::f64::consts::TAU * f_rel * (k as f64 - m)).cos())
+        .sum()
+}
+
+/// The least band limit in [`frac`, 0.5] whose FIR passes `f_rel` (a fraction of the sample
+/// rate) within 0.1 %, by bisection (the gain there rises with the limit) [-]; 0.5 when none
+/// does.
+pub fn raised_band_limit(frac: f64, f_rel: f64) -> f64 {
+    let ok = |b: f64| (1.0 - band_limit_gain(b, f_rel)).abs() <= 1e-3;
+    if ok(frac) {
+        return frac;
+    }
+    if !ok(0.5) {
+        return 0.5;
+    }
+    let (mut lo, mut hi) = (frac, 0.5);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if ok(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
 }
 
 /// `x` low-passed by the band limit's FIR ([`band_limit_taps`]), zero-phase (the delay of the

@@ -538,6 +538,9 @@ pub fn order_spectrum(average: &[f64]) -> Vec<f64> {
 pub struct DecomposeSettings {
     /// Mesh order z (teeth on the averaged shaft) [-].
     pub mesh_order: usize,
+    /// A second mesh order of the averaged shaft (its other gear in a train), treated as the
+    /// first [-].
+    pub other_mesh_order: Option<usize>,
     /// Shaft orders 1..=S removed from the residual [-].
     pub shaft_orders: usize,
     /// Sidebands h·z ± 1..=B about every mesh harmonic removed from the difference signal [-].
@@ -578,17 +581,25 @@ pub fn decompose(average: &[f64], settings: &DecomposeSettings) -> Result<Decomp
     {
         *c = 1;
     }
-    let mut h = z;
-    while h <= half {
-        class[h] = 1;
-        for b in 1..=settings.sideband_orders {
-            for k in [h.checked_sub(b), Some(h + b)].into_iter().flatten() {
-                if k <= half && class[k] == 0 {
-                    class[k] = 2;
+    for zz in std::iter::once(z).chain(settings.other_mesh_order.filter(|&o| o > 0)) {
+        let mut h = zz;
+        while h <= half {
+            class[h] = 1;
+            h += zz;
+        }
+    }
+    for zz in std::iter::once(z).chain(settings.other_mesh_order.filter(|&o| o > 0)) {
+        let mut h = zz;
+        while h <= half {
+            for b in 1..=settings.sideband_orders {
+                for k in [h.checked_sub(b), Some(h + b)].into_iter().flatten() {
+                    if k <= half && class[k] == 0 {
+                        class[k] = 2;
+                    }
                 }
             }
+            h += zz;
         }
-        h += z;
     }
     let mut spec: Vec<Complex<f64>> = average.iter().map(|&v| Complex::new(v, 0.0)).collect();
     super::fft::forward_in_place(&mut spec);

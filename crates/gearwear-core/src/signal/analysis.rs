@@ -1,0 +1,319 @@
+//! One analysis of a recorded vibration, the same for the CLI's `tsa` and `diagnose` and the
+//! app's TSA and Diagnosis views (docs/model.md §8.4): the recording's gear train and the shaft
+//! to average, the shaft angle from a tach channel, a pulse file or the tacholess estimate,
+//! the checks that the angle agrees with the kinematics, then the TSA chain
+//! ([`super::report::analyse`]), and every shaft's speed and every mesh's frequency and order.
+//!
+//! Time convention: pulse times given with a record are on the record's own clock — the
+//! values of its time column, or seconds from its first sample when it has none
+//! ([`super::Recording::start_time`]).
+
+use super::Recording;
+use super::indicators::{Na4Baseline, rms};
+use super::report::{TsaReport, TsaSettings, analyse};
+use super::tacholess::{TachoEstimate, TachoLess, tacholess_pulses};
+use super::train::GearTrain;
+use super::tsa::TsaError;
+
+/// Where the shaft angle comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AngleSource<'a> {
+    /// The recording's tach waveform, `per_rev` pulses a revolution of the averaged shaft.
+    Tach {
+        /// Pulses per revolution [-].
+        per_rev: usize,
+    },
+    /// Pulse times [s] on the record's clock, `per_rev` a revolution of the averaged shaft.
+    Pulses {
+        /// Pulse times [s].
+        times: &'a [f64],
+        /// Pulses per revolution [-].
+        per_rev: usize,
+    },
+    /// No tach: the phase of a mesh line at the nominal speed (docs/model.md §8.3).
+    TachoLess,
+}
+
+/// Overrides of the tacholess estimate (each `None` for automatic).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TachoOptions {
+    /// 0-based stage whose line is followed.
+    pub mesh: Option<usize>,
+    /// Harmonic followed [-].
+    pub harmonic: Option<u32>,
+    /// Half-width of the band in orders of the averaged shaft [-].
+    pub band_orders: Option<f64>,
+    /// Relative range searched around the nominal speed (default 0.03) [-].
+    pub search: f64,
+}
+
+impl Default for TachoOptions {
+    fn default() -> Self {
+        Self {
+            mesh: None,
+            harmonic: None,
+            band_orders: None,
+            search: 0.03,
+        }
+    }
+}
+
+/// What a recording is and how to average it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct AnalysisSettings {
+    /// The recorded gear train.
+    pub train: GearTrain,
+    /// 0-based shaft averaged [-].
+    pub shaft: usize,
+    /// 0-based shaft whose nominal speed is given [-].
+    pub speed_shaft: usize,
+    /// Nominal speed of `speed_shaft` [rpm]: needed without a tach, checked against the
+    /// measured speed with one.
+    pub nominal_rpm: Option<f64>,
+    /// Tacholess overrides.
+    pub tacho: TachoOptions,
+    /// The TSA chain's settings; `teeth`, `pulses_per_rev` and `other_mesh_order` are set from
+    /// the train and the angle source.
+    pub tsa: TsaSettings,
+}
+
+impl AnalysisSettings {
+    /// One gear of `teeth` on the averaged shaft, the TSA defaults.
+    pub fn gear(teeth: u32) -> Self {
+        Self {
+            train: GearTrain::gear(teeth),
+            shaft: 0,
+            speed_shaft: 0,
+            nominal_rpm: None,
+            tacho: TachoOptions::default(),
+            tsa: TsaSettings {
+                teeth,
+                ..TsaSettings::default()
+            },
+        }
+    }
+}
+
+/// A shaft of the train.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ShaftLine {
+    /// Name (input, intermediate, output, shaft N).
+    pub name: String,
+    /// Mean speed [rpm].
+    pub speed_rpm: f64,
+    /// Speed over the input shaft's [-].
+    pub ratio: f64,
+    /// Its order seen from the averaged shaft [-].
+    pub order: f64,
+    /// True for the averaged shaft.
+    pub averaged: bool,
+}
+
+/// A mesh of the train.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MeshLine {
+    /// 1-based stage number.
+    pub stage: usize,
+    /// Driver teeth [-].
+    pub driver_teeth: u32,
+    /// Driven teeth [-] (`None`: not described).
+    pub driven_teeth: Option<u32>,
+    /// Mesh frequency at the mean speed [Hz].
+    pub frequency_hz: f64,
+    /// Mesh order on the averaged shaft [-].
+    pub order: f64,
+    /// Whether the average keeps it (the averaged shaft carries one of its gears).
+    pub synchronous: bool,
+    /// Its harmonics 1×–3× in the average [unit of the signal]; `None` when not synchronous.
+    pub harmonics: Option<[f64; 3]>,
+}
+
+/// Everything an analysis found.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RecordingAnalysis {
+    /// The TSA report of the averaged shaft.
+    pub tsa: TsaReport,
+    /// The TSA settings used (teeth, pulses per revolution and other mesh from the train).
+    pub settings: TsaSettings,
+    /// Every shaft with its speed.
+    pub shafts: Vec<ShaftLine>,
+    /// Every mesh with its frequency, order and (when synchronous) harmonics.
+    pub meshes: Vec<MeshLine>,
+    /// The tacholess estimate and its quality, when there was no tach.
+    pub tacho: Option<TachoEstimate>,
+    /// RMS of the difference signal [unit of the signal].
+    pub difference_rms: f64,
+}
+
+/// Analyses `rec` as `s` says, the shaft angle from `source` (see the module docs); `baseline`
+/// carries NA4's running baseline across a series of records.
+pub fn analyse_recording(
+    rec: &Recording,
+    source: AngleSource<'_>,
+    s: &AnalysisSettings,
+    baseline: Option<&mut Na4Baseline>,
+) -> Result<RecordingAnalysis, TsaError> {
+    let train = &s.train;
+    train.check().map_err(TsaError::NoTach)?;
+    let n_shafts = train.shafts();
+    for (what, i) in [("averaged shaft", s.shaft), ("speed shaft", s.speed_shaft)] {
+        if i >= n_shafts {
+            return Err(TsaError::NoTach(format!(
+                "{what} {}: the train {train} has {n_shafts} shaft{}",
+                i + 1,
+                if n_shafts == 1 { "" } else { "s" }
+            )));
+        }
+    }
+    if let Some(n) = s.nominal_rpm
+        && !(n.is_finite() && n > 0.0)
+    {
+        return Err(TsaError::BadSetting {
+            field: "nominal speed",
+            value: n,
+            allowed: "> 0 rpm",
+        });
+    }
+    let orders = train.synchronous_orders(s.shaft);
+    let z = orders[0];
+    let mut settings = TsaSettings {
+        teeth: z,
+        other_mesh_order: orders.get(1).copied(),
+        ..s.tsa.clone()
+    };
+    let mut tacho = None;
+    let shifted: Vec<f64>;
+    let pulses: Option<&[f64]> = match source {
+        AngleSource::Tach { per_rev } => {
+            if rec.tach.is_none() {
+                return Err(TsaError::NoTach(
+                    "the recording has no tach channel: give pulse times, or a nominal speed for the tacholess estimate".into(),
+                ));
+            }
+            settings.pulses_per_rev = per_rev;
+            None
+        }
+        AngleSource::Pulses { times, per_rev } => {
+            let t_end = rec.start_time + (rec.vibration.len().max(1) - 1) as f64 / rec.sample_rate;
+            let inside = times
+                .iter()
+                .filter(|&&t| t >= rec.start_time && t <= t_end)
+                .count();
+            if inside < 2 && !times.is_empty() {
+                return Err(TsaError::NoTach(format!(
+                    "{} of {} pulse times fall inside the record ({:.6} to {:.6} s on its clock; pulses {:.6} to {:.6} s): pulse times are on the record's clock — its time column, or seconds from the first sample without one",
+                    inside,
+                    times.len(),
+                    rec.start_time,
+                    t_end,
+                    times[0],
+                    times[times.len() - 1]
+                )));
+            }
+            shifted = times.iter().map(|t| t - rec.start_time).collect();
+            settings.pulses_per_rev = per_rev;
+            Some(&shifted)
+        }
+        AngleSource::TachoLess => {
+            let nominal = s.nominal_rpm.ok_or_else(|| {
+                TsaError::NoTach(
+                    "no tach: give the nominal speed of a shaft for the tacholess estimate"
+                        .into(),
+                )
+            })?;
+            let mut t = TachoLess::for_train(nominal, train.clone(), s.speed_shaft, s.shaft);
+            t.mesh = s.tacho.mesh;
+            t.harmonic = s.tacho.harmonic;
+            t.band_orders = s.tacho.band_orders;
+            t.search = s.tacho.search;
+            let e = tacholess_pulses(&rec.vibration, rec.sample_rate, &t)?;
+            settings.pulses_per_rev = e.pulses_per_rev;
+            shifted = e.pulses.clone();
+            tacho = Some(e);
+            Some(&shifted)
+        }
+    };
+    let r = train.ratios();
+    // the pulses must agree with the kinematics before anything is averaged
+    let speed_check = |avg_rpm: f64| -> Result<(), TsaError> {
+        let mesh_hz = f64::from(z) * avg_rpm / 60.0;
+        if mesh_hz >= 0.5 * rec.sample_rate {
+            return Err(TsaError::NoTach(format!(
+                "the pulses give the averaged shaft {avg_rpm:.1} rpm with {} pulses a revolution, which puts its mesh (order {z}) at {mesh_hz:.0} Hz, above the Nyquist frequency {:.0} Hz: check the pulses per revolution",
+                settings.pulses_per_rev,
+                0.5 * rec.sample_rate
+            )));
+        }
+        if let Some(nominal) = s.nominal_rpm
+            && tacho.is_none()
+        {
+            let given = avg_rpm / r[s.shaft] * r[s.speed_shaft];
+            if (given / nominal - 1.0).abs() > 0.1 {
+                return Err(TsaError::NoTach(format!(
+                    "the pulses give the {} shaft {given:.1} rpm ({} pulses a revolution) but its nominal speed is {nominal:.1} rpm: check the pulses per revolution (a ratio of {:.2}) or the nominal speed",
+                    train.shaft_name(s.speed_shaft),
+                    settings.pulses_per_rev,
+                    given / nominal
+                )));
+            }
+        }
+        Ok(())
+    };
+    if let Some(p) = pulses {
+        let ppr = settings.pulses_per_rev.max(1);
+        let spans: Vec<f64> = p.windows(ppr + 1).map(|w| w[ppr] - w[0]).collect();
+        if !spans.is_empty() {
+            let mut sorted = spans.clone();
+            let m = sorted.len() / 2;
+            sorted.select_nth_unstable_by(m, f64::total_cmp);
+            if sorted[m] > 0.0 {
+                speed_check(60.0 / sorted[m])?;
+            }
+        }
+    }
+    let tsa = analyse(rec, pulses, &settings, baseline)?;
+    if pulses.is_none() {
+        speed_check(tsa.speed_rpm.mean)?;
+    }
+    let avg_rpm = tsa.speed_rpm.mean;
+    let f1 = avg_rpm / 60.0 / r[s.shaft];
+    let shafts = (0..n_shafts)
+        .map(|i| ShaftLine {
+            name: train.shaft_name(i),
+            speed_rpm: f1 * r[i] * 60.0,
+            ratio: r[i],
+            order: r[i] / r[s.shaft],
+            averaged: i == s.shaft,
+        })
+        .collect();
+    let block = settings.block_revolutions.max(1);
+    let meshes = train
+        .meshes_on(s.shaft)
+        .into_iter()
+        .map(|m| {
+            let st = train.stages[m.stage];
+            let harmonics = m.synchronous.then(|| {
+                let o = m.order.round() as usize * block;
+                [1, 2, 3].map(|h| tsa.orders.get(h * o).copied().unwrap_or(0.0))
+            });
+            MeshLine {
+                stage: m.stage + 1,
+                driver_teeth: st.driver_teeth,
+                driven_teeth: st.driven_teeth,
+                frequency_hz: f64::from(st.driver_teeth) * r[m.stage] * f1,
+                order: m.order,
+                synchronous: m.synchronous,
+                harmonics,
+            }
+        })
+        .collect();
+    let difference_rms = rms(&tsa.parts.difference);
+    Ok(RecordingAnalysis {
+        tsa,
+        settings,
+        shafts,
+        meshes,
+        tacho,
+        difference_rms,
+    })
+}
