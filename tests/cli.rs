@@ -679,3 +679,253 @@ fn rig_reads_an_frf_file_or_says_what_is_wrong() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A synthetic record of a 19-tooth shaft at 25 rev/s (mesh harmonics 1, 0.4, 0.2 at 20 kHz,
+/// a little noise), written as `time_s,vibration` with the time column starting at `t0` [s],
+/// and its once-per-revolution pulse times on that clock. Returns (record, pulses) paths.
+fn synthetic_record(
+    name: &str,
+    t0: f64,
+    per_rev: usize,
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    use std::fmt::Write as _;
+    let dir = std::env::temp_dir().join(format!("gearwear-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fs = 20_000.0;
+    let mut csv = String::from("time_s,vibration\n");
+    let mut state = 99u64;
+    for i in 0..(4.0 * fs) as usize {
+        let t = i as f64 / fs;
+        let a = TAU * 25.0 * t;
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let r = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+        let v = (19.0 * a).sin() + 0.4 * (38.0 * a).sin() + 0.2 * (57.0 * a).sin() + 0.05 * r;
+        let _ = writeln!(csv, "{},{v}", t0 + t);
+    }
+    let mut pulses = String::new();
+    for k in 1..(100 * per_rev) {
+        let _ = writeln!(pulses, "{}", t0 + k as f64 / (25.0 * per_rev as f64));
+    }
+    let (r, p) = (dir.join("rec.csv"), dir.join("pulses.txt"));
+    std::fs::write(&r, csv).unwrap();
+    std::fs::write(&p, pulses).unwrap();
+    (r, p)
+}
+
+fn tsa_json(args: &[&str]) -> serde_json::Value {
+    let mut a = vec!["tsa"];
+    a.extend(args);
+    a.push("--json");
+    let (code, out, err) = gearwear(&a);
+    assert_eq!(code, 0, "{err}");
+    serde_json::from_str(&out).unwrap()
+}
+
+/// Contradictory inputs are refused, and one time convention holds: `--fs` beside a time
+/// column exits 2; pulse times are on the record's clock, so a record whose time column starts
+/// at 5 s with pulses on that clock gives the same average as one starting at 0, while pulses
+/// from 0 against it exit 2 saying so; pulses of 19 a revolution read as 1 a revolution put the
+/// mesh where the record has no line (a warning), and against a nominal speed they exit 2
+/// naming both.
+#[test]
+fn tsa_refuses_contradictory_inputs_and_keeps_one_clock() {
+    let (r0, p0) = synthetic_record("zero", 0.0, 1);
+    let (r5, p5) = synthetic_record("five", 5.0, 1);
+    let (r0s, p0s) = (r0.to_str().unwrap(), p0.to_str().unwrap());
+    let (r5s, p5s) = (r5.to_str().unwrap(), p5.to_str().unwrap());
+    let (code, _, err) = gearwear(&[
+        "tsa",
+        "--input",
+        r0s,
+        "--time-col",
+        "0",
+        "--fs",
+        "20000",
+        "--teeth",
+        "19",
+        "--pulses",
+        p0s,
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--fs") && err.contains("--time-col"), "{err}");
+    let common = ["--time-col", "0", "--vib-col", "1", "--teeth", "19"];
+    let a = |rec: &str, p: &str| {
+        let mut v = vec!["--input", rec, "--pulses", p];
+        v.extend(common);
+        tsa_json(&v)
+    };
+    let (v0, v5) = (a(r0s, p0s), a(r5s, p5s));
+    let h = |v: &serde_json::Value| v["mesh_harmonics"][0].as_f64().unwrap();
+    assert!((h(&v0) - 1.0).abs() < 0.01, "{v0}");
+    assert!(
+        (h(&v5) / h(&v0) - 1.0).abs() < 1e-6,
+        "{} vs {}",
+        h(&v5),
+        h(&v0)
+    );
+    assert_eq!(v0["revolutions_averaged"], v5["revolutions_averaged"]);
+    let (code, _, err) = gearwear(&[
+        "tsa",
+        "--input",
+        r5s,
+        "--pulses",
+        p0s,
+        "--time-col",
+        "0",
+        "--teeth",
+        "19",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("record's clock"), "{err}");
+    // 19 pulses a revolution read with the default --ppr 1
+    let (r19, p19) = synthetic_record("per-tooth", 0.0, 19);
+    let (r19, p19) = (r19.to_str().unwrap(), p19.to_str().unwrap());
+    let v = tsa_json(&[
+        "--input",
+        r19,
+        "--pulses",
+        p19,
+        "--time-col",
+        "0",
+        "--teeth",
+        "19",
+    ]);
+    let w = v["warnings"].to_string();
+    assert!(w.contains("no line there"), "{w}");
+    let (code, _, err) = gearwear(&[
+        "tsa",
+        "--input",
+        r19,
+        "--pulses",
+        p19,
+        "--time-col",
+        "0",
+        "--teeth",
+        "19",
+        "--nominal-rpm",
+        "1500",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("1500.0 rpm") && err.contains("pulses per revolution"),
+        "{err}"
+    );
+    // the right --ppr is accepted
+    let v = tsa_json(&[
+        "--input",
+        r19,
+        "--pulses",
+        p19,
+        "--time-col",
+        "0",
+        "--teeth",
+        "19",
+        "--ppr",
+        "19",
+        "--nominal-rpm",
+        "1500",
+    ]);
+    assert!(
+        (v["speed_rpm"]["mean"].as_f64().unwrap() - 1500.0).abs() < 0.1,
+        "{v}"
+    );
+}
+
+/// Tacholess on the synthetic record: the speed found from a nominal 2 % off, the estimate's
+/// quality in the output; a train lists every shaft and mesh; a nominal 10 % off exits 2.
+#[test]
+fn tsa_tacholess_reports_quality_and_the_train() {
+    let (r, _) = synthetic_record("tacholess", 0.0, 1);
+    let r = r.to_str().unwrap();
+    let v = tsa_json(&[
+        "--input",
+        r,
+        "--time-col",
+        "0",
+        "--train",
+        "19:38",
+        "--nominal-rpm",
+        "1530",
+    ]);
+    assert!(
+        (v["speed_rpm"]["mean"].as_f64().unwrap() / 1500.0 - 1.0).abs() < 1e-3,
+        "{v}"
+    );
+    assert!(
+        v["tacholess"]["line_snr_db"].as_f64().unwrap() > 20.0,
+        "{v}"
+    );
+    assert!(
+        v["tacholess"]["phase_residual_rad"].as_f64().is_some(),
+        "{v}"
+    );
+    assert_eq!(v["shafts"].as_array().unwrap().len(), 2);
+    assert!(
+        (v["shafts"][1]["speed_rpm"].as_f64().unwrap() / 750.0 - 1.0).abs() < 1e-3,
+        "{v}"
+    );
+    assert!(v["difference_rms"].as_f64().is_some());
+    let (code, _, err) = gearwear(&[
+        "tsa",
+        "--input",
+        r,
+        "--time-col",
+        "0",
+        "--teeth",
+        "19",
+        "--nominal-rpm",
+        "1650",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    let (code, out, err) = gearwear(&[
+        "tsa",
+        "--input",
+        r,
+        "--time-col",
+        "0",
+        "--train",
+        "19:38",
+        "--nominal-rpm",
+        "1500",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("shafts:") && out.contains("output") && out.contains("line SNR"),
+        "{out}"
+    );
+}
+
+/// The real records (../shared/real-gear-data/gfd): tacholess with the train at the nominal
+/// 1800 rpm exits 0 with the speed near 1800 rpm on a healthy record (skipped with a note
+/// when the data are absent, unless GEARWEAR_REQUIRE_REAL_DATA=1).
+#[test]
+fn tsa_tacholess_on_a_real_record() {
+    let f = "../shared/real-gear-data/gfd/h30hz0_a1.csv";
+    if !std::path::Path::new(f).is_file() {
+        assert!(
+            std::env::var("GEARWEAR_REQUIRE_REAL_DATA").map_or(true, |v| v != "1"),
+            "GEARWEAR_REQUIRE_REAL_DATA=1 but {f} is missing"
+        );
+        eprintln!("note: {f} not found: test on real data skipped");
+        return;
+    }
+    let v = tsa_json(&[
+        "--input",
+        f,
+        "--time-col",
+        "time_s",
+        "--vib-col",
+        "a1",
+        "--train",
+        "32:80,48:64",
+        "--nominal-rpm",
+        "1800",
+    ]);
+    assert!(
+        (v["speed_rpm"]["mean"].as_f64().unwrap() / 1799.9 - 1.0).abs() < 3e-3,
+        "{v}"
+    );
+    assert_eq!(v["meshes"][1]["synchronous"], false);
+}

@@ -119,7 +119,11 @@ fn tacholess_matches_the_reference_pulses_on_every_record() {
             );
         }
         assert!(
-            !full.tsa.warnings.iter().any(|w| w.kind == "band_limit_cuts"),
+            !full
+                .tsa
+                .warnings
+                .iter()
+                .any(|w| w.kind == "band_limit_cuts"),
             "{name}: {:?}",
             full.tsa.warnings
         );
@@ -146,7 +150,10 @@ fn tacholess_matches_the_reference_pulses_on_every_record() {
             .collect();
         let dflt = with_pulses(&rec, &same, AnalysisSettings::gear(32).tsa.band_limit);
         let (r, t) = (&dflt.tsa.mesh_harmonics, &tl.tsa.mesh_harmonics);
-        assert!(rel(t[0], r[0]) < 0.03, "{name}: 1× tacholess {t:?} vs {r:?}");
+        assert!(
+            rel(t[0], r[0]) < 0.03,
+            "{name}: 1× tacholess {t:?} vs {r:?}"
+        );
         for h in 1..3 {
             assert!(
                 t[h] > 0.97 * r[h],
@@ -225,4 +232,3 @@ fn intermediate_shaft_follows_the_train() {
     assert!(!input.meshes[1].synchronous && input.meshes[1].harmonics.is_none());
     assert!((input.meshes[1].order - 19.2).abs() < 1e-9);
 }
-

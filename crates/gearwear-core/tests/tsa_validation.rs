@@ -441,7 +441,10 @@ fn tacholess_tsa_recovers_the_mesh_orders_and_refuses_a_sweep() {
         "{} vs {true_mean}",
         e.mean_rpm
     );
-    assert!(e.max_rpm > 1.03 * 1500.0 && e.min_rpm < 0.97 * 1500.0, "{e:?}");
+    assert!(
+        e.max_rpm > 1.03 * 1500.0 && e.min_rpm < 0.97 * 1500.0,
+        "{e:?}"
+    );
     let avg_with = |pulses: &[f64], ppr: usize, phase: PulsePhase| {
         let how = Resampling {
             interpolation: Interpolation::Cubic,
@@ -497,7 +500,11 @@ fn tacholess_refuses_noise_and_a_wrong_nominal() {
     let off = tacholess_pulses(&x, fs, &TachoLess::at_nominal(1650.0, 19));
     assert!(off.is_err(), "{off:?}");
     let near = tacholess_pulses(&x, fs, &TachoLess::at_nominal(1530.0, 19)).unwrap();
-    assert!((near.mean_rpm / 1500.0 - 1.0).abs() < 1e-4, "{}", near.mean_rpm);
+    assert!(
+        (near.mean_rpm / 1500.0 - 1.0).abs() < 1e-4,
+        "{}",
+        near.mean_rpm
+    );
 }
 
 /// A two-stage record (32:80) whose first mesh harmonic carries sidebands of the intermediate

@@ -361,13 +361,11 @@ impl Step for DiagnosisWork {
                         None => Err(format!(
                             "{name}: give its age in pinion revolutions, or in hours with h (e.g. 1e6 or 120h)"
                         )),
-                        Some(n) => {
-                            analyse_recording(&e.file, &self.tsa).and_then(|(rec, rep, set)| {
-                                let o = observe(&name, n, &rec, &rep, &set)
-                                    .map_err(|e| e.to_string())?;
-                                Ok((o, rep.speed_rpm.mean))
-                            })
-                        }
+                        Some(n) => analyse_recording(&e.file, &self.tsa).and_then(|(rec, a)| {
+                            let o = observe(&name, n, &rec, &a.tsa, &a.settings)
+                                .map_err(|e| e.to_string())?;
+                            Ok((o, a.tsa.speed_rpm.mean))
+                        }),
                     };
                     self.out.entries.push(EntryResult {
                         name,
@@ -433,9 +431,10 @@ pub struct DiagnosisCache {
     pub out: DiagnosisOutput,
     /// The user asked to open a recording (the app shows the dialog).
     pub open_requested: bool,
-    /// The TSA view's file settings the recordings are read with: teeth, pulses per
-    /// revolution, tach (or the nominal speed) — shown beside the list.
-    read_with: Option<(u32, usize, Option<f64>)>,
+    /// The TSA view's file settings the recordings are read with: the kinematics (teeth, or
+    /// train and shaft), pulses per revolution, tach (or the nominal speed) — shown beside the
+    /// list.
+    read_with: Option<(String, usize, Option<f64>)>,
 }
 
 impl std::fmt::Debug for DiagnosisWork {
@@ -522,7 +521,15 @@ impl DiagnosisView {
     pub fn update(&mut self, scenario: &Scenario, tsa: &TsaOptions, ctx: &egui::Context) {
         let c = &mut self.cache;
         c.read_with = Some((
-            tsa.file_teeth,
+            if tsa.file_train.trim().is_empty() {
+                format!("{} teeth on the averaged shaft", tsa.file_teeth)
+            } else {
+                format!(
+                    "the train {}, shaft {} averaged",
+                    tsa.file_train.trim(),
+                    tsa.file_shaft
+                )
+            },
             tsa.file_ppr,
             (!tsa.file_tach).then_some(tsa.nominal_rpm),
         ));
@@ -675,12 +682,12 @@ fn settings_ui(ui: &mut Ui, o: &mut DiagnosisSettings, c: &mut DiagnosisCache) {
         }
     });
     if o.source == DiagnosisSource::Files {
-        if let Some((z, ppr, nominal)) = c.read_with {
+        if let Some((kin, ppr, nominal)) = &c.read_with {
             ui.label(format!(
-                "Read with the TSA view's file settings: {z} teeth on the averaged shaft, {} (change them there)",
+                "Read with the TSA view's file settings: {kin}, {} (change them there)",
                 match nominal {
                     None => format!("{ppr} tach pulses per revolution"),
-                    Some(n) => format!("no tach, nominal {} rpm", super::readable(n)),
+                    Some(n) => format!("no tach, nominal input speed {} rpm", super::readable(*n)),
                 }
             ));
         }

@@ -15,7 +15,12 @@ use gearwear_core::io::recording::{
 };
 use gearwear_core::pipeline::{RigTsaRun, TrendPoint};
 use gearwear_core::rig::{Fluctuation, RigSettings, Shaft};
-use gearwear_core::signal::report::{TsaReport, TsaSettings, analyse, report_noise_floor};
+use gearwear_core::signal::analysis::{
+    AnalysisSettings, AngleSource, MeshLine, RecordingAnalysis, ShaftLine, TachoOptions,
+};
+use gearwear_core::signal::report::{TsaReport, TsaSettings, report_noise_floor};
+use gearwear_core::signal::tacholess::TachoEstimate;
+use gearwear_core::signal::train::GearTrain;
 use gearwear_core::signal::tsa::{Interpolation, PulsePhase};
 
 const COLOURS: [Color32; 3] = [
@@ -82,8 +87,12 @@ pub struct TsaOptions {
     /// File: the recording has a tach (off: the shaft angle is estimated from a mesh
     /// harmonic's phase at `nominal_rpm`, docs/model.md §8.3).
     pub file_tach: bool,
-    /// File without a tach: nominal speed of the averaged shaft [rpm].
+    /// File without a tach: nominal speed of the input shaft [rpm].
     pub nominal_rpm: f64,
+    /// File: the recorded gear train (`32:80,48:64`; empty for one gear of `file_teeth`).
+    pub file_train: String,
+    /// File: the averaged shaft, 1-based (1 = input) [-].
+    pub file_shaft: usize,
 }
 
 impl Default for TsaOptions {
@@ -111,6 +120,8 @@ impl Default for TsaOptions {
             wav_channels: [0, 1],
             file_tach: true,
             nominal_rpm: 1500.0,
+            file_train: String::new(),
+            file_shaft: 1,
         }
     }
 }
@@ -156,11 +167,27 @@ impl PartialEq for CacheKey {
     }
 }
 
+/// What the analysis of a recording adds to its TSA report: the train's shafts and meshes and,
+/// without a tach, the estimate's quality.
+#[derive(Debug, Clone, Default)]
+pub struct FileAnalysis {
+    /// Every shaft with its speed.
+    pub shafts: Vec<ShaftLine>,
+    /// Every mesh with its order on the averaged shaft.
+    pub meshes: Vec<MeshLine>,
+    /// The tacholess estimate.
+    pub tacho: Option<TachoEstimate>,
+    /// RMS of the difference signal [unit of the record].
+    pub difference_rms: f64,
+}
+
 /// What the TSA view draws, computed by a background task.
 #[derive(Debug, Default)]
 pub struct TsaOutput {
     /// Report of the selected record, or the message why there is none.
     pub report: Option<Result<TsaReport, String>>,
+    /// Shafts, meshes and tach quality of an opened recording.
+    pub file: Option<FileAnalysis>,
     /// Noise floor of the average against M.
     pub floor: Vec<(usize, f64)>,
     /// TSA and model harmonics per checkpoint (rig source).
@@ -193,6 +220,7 @@ impl Step for TsaWork {
                 let r = run.finish();
                 Some(TsaOutput {
                     report: r.selected.map(|r| r.map_err(|e| e.to_string())),
+                    file: None,
                     floor: r.floor,
                     trend: r.trend,
                 })
@@ -210,6 +238,8 @@ pub struct TsaCache {
     jobs: Keyed<CacheKey, TsaWork>,
     /// Report of the selected record, or the message why there is none.
     pub report: Option<Result<TsaReport, String>>,
+    /// Shafts, meshes and tach quality of an opened recording.
+    pub file_analysis: Option<FileAnalysis>,
     /// Noise floor of the average against M.
     pub floor: Vec<(usize, f64)>,
     /// TSA and model harmonics per checkpoint (rig source).
@@ -256,6 +286,7 @@ impl TsaCache {
 
     fn take(&mut self, out: TsaOutput) {
         self.report = out.report;
+        self.file_analysis = out.file;
         self.floor = out.floor;
         self.trend = out.trend;
     }
@@ -291,36 +322,51 @@ fn load_file(f: &LoadedFile, o: &TsaOptions) -> Result<Recording, String> {
     r.map_err(|e| format!("{}: {e}", f.name))
 }
 
-/// Reads an opened recording and averages it as the options say: with its tach, or without
-/// one from the phase of a mesh harmonic at the nominal speed (one pulse a tooth). The
-/// recording, its report and the settings used.
+/// The train of the file options: `file_train`, or one gear of `file_teeth`.
+pub(super) fn file_train(o: &TsaOptions) -> Result<GearTrain, String> {
+    if o.file_train.trim().is_empty() {
+        Ok(GearTrain::gear(o.file_teeth))
+    } else {
+        o.file_train.parse()
+    }
+}
+
+/// Reads an opened recording and analyses it as the options say (the core's one recording
+/// analysis, `signal::analysis`): its train and averaged shaft, with its tach, or without one
+/// from the phase of a mesh line at the nominal input speed. The recording and what the
+/// analysis found.
 pub(super) fn analyse_recording(
     f: &LoadedFile,
     o: &TsaOptions,
-) -> Result<(Recording, TsaReport, TsaSettings), String> {
+) -> Result<(Recording, RecordingAnalysis), String> {
     let rec = load_file(f, o)?;
-    let (pulses, set) = if rec.tach.is_some() {
-        (None, tsa_settings(o, o.file_ppr, o.file_teeth))
+    let train = file_train(o).map_err(|e| format!("{}: {e}", f.name))?;
+    let shaft = o.file_shaft.clamp(1, train.shafts()) - 1;
+    let teeth = train.synchronous_orders(shaft)[0];
+    let source = if rec.tach.is_some() {
+        AngleSource::Tach {
+            per_rev: o.file_ppr,
+        }
     } else {
         if !(o.nominal_rpm.is_finite() && o.nominal_rpm > 0.0) {
             return Err(format!(
-                "{}: no tach: give the nominal speed of the averaged shaft",
+                "{}: no tach: give the nominal speed of the input shaft",
                 f.name
             ));
         }
-        let p = gearwear_core::signal::tacholess::tacholess_pulses(
-            &rec.vibration,
-            rec.sample_rate,
-            &gearwear_core::signal::tacholess::TachoLess::at_nominal(o.nominal_rpm, o.file_teeth),
-        )
-        .map_err(|e| format!("{}: {e}", f.name))?;
-        (
-            Some(p),
-            tsa_settings(o, o.file_teeth as usize, o.file_teeth),
-        )
+        AngleSource::TachoLess
     };
-    let r = analyse(&rec, pulses.as_deref(), &set, None).map_err(|e| format!("{}: {e}", f.name))?;
-    Ok((rec, r, set))
+    let settings = AnalysisSettings {
+        train,
+        shaft,
+        speed_shaft: 0,
+        nominal_rpm: (!o.file_tach).then_some(o.nominal_rpm),
+        tacho: TachoOptions::default(),
+        tsa: tsa_settings(o, o.file_ppr, teeth),
+    };
+    let a = gearwear_core::signal::analysis::analyse_recording(&rec, source, &settings, None)
+        .map_err(|e| format!("{}: {e}", f.name))?;
+    Ok((rec, a))
 }
 
 /// The rig settings of the options (the sample rate is each state's output rate).
@@ -365,12 +411,20 @@ pub(super) fn tsa_settings(o: &TsaOptions, pulses_per_rev: usize, teeth: u32) ->
 /// The TSA of an opened recording with the noise floor of its average.
 fn analyse_file(f: &LoadedFile, o: &TsaOptions) -> TsaOutput {
     let mut floor = Vec::new();
-    let report = analyse_recording(f, o).map(|(rec, r, set)| {
-        floor = report_noise_floor(&rec, &r, &set).unwrap_or_default();
-        r
+    let mut file = None;
+    let report = analyse_recording(f, o).map(|(rec, a)| {
+        floor = report_noise_floor(&rec, &a.tsa, &a.settings).unwrap_or_default();
+        file = Some(FileAnalysis {
+            shafts: a.shafts,
+            meshes: a.meshes,
+            tacho: a.tacho,
+            difference_rms: a.difference_rms,
+        });
+        a.tsa
     });
     TsaOutput {
         report: Some(report),
+        file,
         floor,
         trend: Vec::new(),
     }
@@ -544,12 +598,29 @@ fn settings_ui(ui: &mut Ui, cache: &TsaCache, o: &mut TsaOptions) {
                     .suffix(" pulses/rev"),
             )
             .on_hover_text("Tach pulses per revolution of the averaged shaft (PHM 2009: 10)");
+            ui.label("train");
             ui.add(
-                egui::DragValue::new(&mut o.file_teeth)
-                    .range(1..=500)
-                    .suffix(" teeth"),
+                egui::TextEdit::singleline(&mut o.file_train)
+                    .desired_width(110.0)
+                    .hint_text("32:80,48:64"),
             )
-            .on_hover_text("Teeth of the gear on the averaged shaft: its mesh order");
+            .on_hover_text("The recorded gear train: stages DRIVER:DRIVEN teeth from the input shaft, separated by commas (docs/model.md §8.4). Empty: one gear of the teeth given");
+            let shafts = file_train(o).map_or(1, |t| t.shafts());
+            if o.file_train.trim().is_empty() {
+                ui.add(
+                    egui::DragValue::new(&mut o.file_teeth)
+                        .range(1..=500)
+                        .suffix(" teeth"),
+                )
+                .on_hover_text("Teeth of the gear on the averaged shaft: its mesh order");
+            } else {
+                ui.add(
+                    egui::DragValue::new(&mut o.file_shaft)
+                        .range(1..=shafts)
+                        .prefix("average shaft "),
+                )
+                .on_hover_text("The shaft averaged: 1 is the input; its meshes' orders are the whole-number ones");
+            }
             ui.label("CSV columns t/vib/tach");
             for v in &mut o.csv_cols {
                 ui.add(egui::DragValue::new(v).range(0..=64));
@@ -559,7 +630,7 @@ fn settings_ui(ui: &mut Ui, cache: &TsaCache, o: &mut TsaOptions) {
                 ui.add(egui::DragValue::new(v).range(0..=64));
             }
             ui.checkbox(&mut o.file_tach, "tach")
-                .on_hover_text("The recording has a tach column or channel; off: the shaft angle is estimated from the phase of the strongest mesh harmonic at the nominal speed (docs/model.md §8.3)");
+                .on_hover_text("The recording has a tach column or channel; off: the shaft angle is estimated from the phase of a mesh line found within ±3 % of the nominal input speed (docs/model.md §8.3)");
             ui.add_enabled(
                 !o.file_tach,
                 egui::DragValue::new(&mut o.nominal_rpm)
@@ -568,7 +639,7 @@ fn settings_ui(ui: &mut Ui, cache: &TsaCache, o: &mut TsaOptions) {
                     .prefix("nominal ")
                     .suffix(" rpm"),
             )
-            .on_hover_text("Nominal speed of the averaged shaft, for the estimate without a tach");
+            .on_hover_text("Nominal speed of the input shaft, for the estimate without a tach (searched within ±3 %)");
         }
     });
     ui.horizontal_wrapped(|ui| {
@@ -597,7 +668,7 @@ fn settings_ui(ui: &mut Ui, cache: &TsaCache, o: &mut TsaOptions) {
             .response
             .on_hover_text("Shaft phase between tach pulses: the cubic through four pulses (default), or linear in time — the classical TSA, which under a speed that changes within a revolution misplaces the high orders (docs/model.md §8.2)");
         ui.checkbox(&mut o.band_limit, "band limit")
-            .on_hover_text("Low-pass the record below 0.25 of its sample rate before resampling, so the interpolation error near Nyquist (not synchronous) stays out of the residual and difference signals (docs/model.md §8.2)");
+            .on_hover_text("Low-pass the record below 0.25 of its sample rate (raised where it would cut the 3rd mesh harmonic) before resampling, so the interpolation error near Nyquist (not synchronous) stays out of the residual and difference signals (docs/model.md §8.2)");
         ui.add(
             egui::DragValue::new(&mut o.max_revs)
                 .range(0..=100_000)
@@ -654,7 +725,9 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
                     Shaft::Pinion => s.gear.teeth_pinion as usize,
                     Shaft::Gear => s.gear.teeth_gear as usize,
                 }),
-            TsaSource::File => o.file_teeth as usize,
+            TsaSource::File => file_train(o).map_or(o.file_teeth as usize, |t| {
+                t.synchronous_orders(o.file_shaft.clamp(1, t.shafts()) - 1)[0] as usize
+            }),
         };
     ui.label(
         RichText::new(format!(
@@ -670,6 +743,12 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
         ))
         .strong(),
     );
+    let file = (o.source == TsaSource::File)
+        .then_some(cache.file_analysis.as_ref())
+        .flatten();
+    if let Some(fa) = file {
+        file_summary(ui, fa, r);
+    }
     for w in &r.warnings {
         ui.label(RichText::new(&w.message).small());
     }
@@ -686,7 +765,7 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
         .show(ui, |ui| {
             let hgt = ((ui.available_height() - 50.0) / 2.0).max(120.0);
             overlay_plot(ui, r, teeth, unit, hgt);
-            order_plot(ui, r, teeth, unit, hgt);
+            order_plot(ui, r, teeth, file, unit, hgt);
         });
     egui::CentralPanel::default().show(ui, |ui| {
         // scrolls when the window is too low for the table and two readable plots
@@ -757,9 +836,82 @@ fn overlay_plot(ui: &mut Ui, r: &TsaReport, z: usize, unit: &str, hgt: f32) {
         });
 }
 
-fn order_plot(ui: &mut Ui, r: &TsaReport, z: usize, unit: &str, hgt: f32) {
+/// The speed, the shaft angle's source and quality, the shafts and meshes of an analysed
+/// recording, under the TSA's summary line.
+fn file_summary(ui: &mut Ui, fa: &FileAnalysis, r: &TsaReport) {
+    match &fa.tacho {
+        Some(q) => {
+            ui.label(format!(
+                "No tach: shaft angle from mesh {} harmonic {} at {:.1} Hz (band ±{:.2} orders), line SNR {:.1} dB, phase residual {:.3} rad, speed {:.1}–{:.1} rpm; nominal input {:.1} rpm, measured {:.1}",
+                q.stage + 1,
+                q.harmonic,
+                q.carrier_hz,
+                q.band_orders,
+                q.line_snr_db,
+                q.phase_residual_rad,
+                q.min_rpm,
+                q.max_rpm,
+                q.nominal_rpm,
+                q.speed_shaft_rpm
+            ));
+        }
+        None => {
+            ui.label(format!("Shaft angle from {} tach pulses", r.pulses));
+        }
+    }
+    if fa.shafts.len() > 1 {
+        let shafts: Vec<String> = fa
+            .shafts
+            .iter()
+            .map(|s| {
+                format!(
+                    "{} {:.1} rpm{}",
+                    s.name,
+                    s.speed_rpm,
+                    if s.averaged { " (averaged)" } else { "" }
+                )
+            })
+            .collect();
+        let meshes: Vec<String> = fa
+            .meshes
+            .iter()
+            .map(|m| {
+                format!(
+                    "mesh {} {:.1} Hz, order {}{}",
+                    m.stage,
+                    m.frequency_hz,
+                    super::readable(m.order),
+                    if m.synchronous { "" } else { " (averaged out)" }
+                )
+            })
+            .collect();
+        ui.label(format!(
+            "Shafts: {} · {}",
+            shafts.join(", "),
+            meshes.join(", ")
+        ));
+    }
+    ui.label(format!(
+        "Difference signal RMS {} (unit of the record)",
+        super::number(fa.difference_rms)
+    ));
+}
+
+fn order_plot(
+    ui: &mut Ui,
+    r: &TsaReport,
+    z: usize,
+    file: Option<&FileAnalysis>,
+    unit: &str,
+    hgt: f32,
+) {
     let max_order = (4 * z + 5).min(r.orders.len().saturating_sub(1));
-    ui.label("Order spectrum of the average: mesh orders h·z (grey)");
+    ui.label(match file {
+        Some(f) if f.shafts.len() > 1 => {
+            "Order spectrum of the average: each mesh's harmonics (coloured), the other shafts' orders (dotted)"
+        }
+        _ => "Order spectrum of the average: mesh orders h·z (grey)",
+    });
     let pts: Vec<[f64; 2]> = r
         .orders
         .iter()
@@ -769,6 +921,7 @@ fn order_plot(ui: &mut Ui, r: &TsaReport, z: usize, unit: &str, hgt: f32) {
         .map(|(k, a)| [k as f64, *a])
         .collect();
     let ylabel = format!("amplitude [{unit}]");
+    let block = r.block_revolutions.max(1) as f64;
     Plot::new("tsa_orders")
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
@@ -777,16 +930,63 @@ fn order_plot(ui: &mut Ui, r: &TsaReport, z: usize, unit: &str, hgt: f32) {
         .include_y(0.0)
         .x_axis_label("shaft order")
         .y_axis_label(ylabel)
+        .legend(Legend::default().position(Corner::RightTop))
         .label_formatter(|hp| super::hover(hp, "order", "", "A", 1.0, ""))
         .show(ui, |p| {
-            let mut h = z;
-            while h <= max_order {
-                p.vline(
-                    VLine::new("mesh orders", h as f64)
-                        .color(Color32::from_gray(120))
-                        .width(0.8),
-                );
-                h += z;
+            match file {
+                Some(f) if f.shafts.len() > 1 => {
+                    let mesh_colours = [
+                        Color32::from_rgb(0x80, 0x80, 0x80),
+                        Color32::from_rgb(0xb0, 0x50, 0xc0),
+                        Color32::from_rgb(0x30, 0xa0, 0xa0),
+                    ];
+                    for (i, m) in f.meshes.iter().enumerate() {
+                        let name = format!(
+                            "mesh {} ({}) × h{}",
+                            m.stage,
+                            m.driven_teeth
+                                .map_or(m.driver_teeth.to_string(), |d| format!(
+                                    "{}:{d}",
+                                    m.driver_teeth
+                                )),
+                            if m.synchronous { "" } else { ", averaged out" }
+                        );
+                        let mut h = 1.0;
+                        while h * m.order * block <= max_order as f64 {
+                            p.vline(
+                                VLine::new(name.clone(), h * m.order * block)
+                                    .color(mesh_colours[i % 3])
+                                    .width(0.9),
+                            );
+                            h += 1.0;
+                        }
+                    }
+                    for s in f.shafts.iter().filter(|s| !s.averaged) {
+                        let name = format!("{} shaft orders", s.name);
+                        for k in 1..=3 {
+                            let o = k as f64 * s.order * block;
+                            if o <= max_order as f64 {
+                                p.vline(
+                                    VLine::new(name.clone(), o)
+                                        .color(Color32::from_gray(150))
+                                        .style(LineStyle::dotted_dense())
+                                        .width(0.8),
+                                );
+                            }
+                        }
+                    }
+                }
+                _ => {
+                    let mut h = z;
+                    while h <= max_order {
+                        p.vline(
+                            VLine::new("mesh orders", h as f64)
+                                .color(Color32::from_gray(120))
+                                .width(0.8),
+                        );
+                        h += z;
+                    }
+                }
             }
             p.line(
                 Line::new("orders", PlotPoints::from(pts.clone()))

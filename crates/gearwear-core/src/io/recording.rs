@@ -197,7 +197,8 @@ pub fn read_csv<R: Read>(input: R, layout: &CsvLayout) -> Result<Recording, Reco
     }
     if layout.time_col.is_some() && layout.sample_rate.is_some() {
         return Err(RecordingError::Settings(
-            "give a time column or a sample rate, not both: the time column sets the sample rate".into(),
+            "give a time column or a sample rate, not both: the time column sets the sample rate"
+                .into(),
         ));
     }
     if let Some(fs) = layout.sample_rate

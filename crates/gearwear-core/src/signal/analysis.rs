@@ -11,7 +11,7 @@
 use super::Recording;
 use super::indicators::{Na4Baseline, rms};
 use super::report::{TsaReport, TsaSettings, analyse};
-use super::tacholess::{TachoEstimate, TachoLess, tacholess_pulses};
+use super::tacholess::{TachoEstimate, TachoLess, line_snr_db, tacholess_pulses};
 use super::train::GearTrain;
 use super::tsa::TsaError;
 
@@ -217,8 +217,7 @@ pub fn analyse_recording(
         AngleSource::TachoLess => {
             let nominal = s.nominal_rpm.ok_or_else(|| {
                 TsaError::NoTach(
-                    "no tach: give the nominal speed of a shaft for the tacholess estimate"
-                        .into(),
+                    "no tach: give the nominal speed of a shaft for the tacholess estimate".into(),
                 )
             })?;
             let mut t = TachoLess::for_train(nominal, train.clone(), s.speed_shaft, s.shaft);
@@ -271,9 +270,26 @@ pub fn analyse_recording(
             }
         }
     }
-    let tsa = analyse(rec, pulses, &settings, baseline)?;
+    let mut tsa = analyse(rec, pulses, &settings, baseline)?;
     if pulses.is_none() {
         speed_check(tsa.speed_rpm.mean)?;
+    }
+    // with a tach or pulses: is there a mesh line where they put it?
+    if tacho.is_none() {
+        let f_avg = tsa.speed_rpm.mean / 60.0;
+        let freqs: Vec<f64> = (1..=3).map(|h| f64::from(h * z) * f_avg).collect();
+        let snr = line_snr_db(&rec.vibration, rec.sample_rate, &freqs, 0.25 * f_avg);
+        if snr.is_finite() && snr < 6.0 {
+            tsa.warnings.push(crate::error::Warning {
+                kind: "no_mesh_line",
+                message: format!(
+                    "the tach puts the averaged shaft at {:.1} rpm and its mesh (order {z}) at {:.0} Hz, but the record holds no line there ({snr:.1} dB over the floor at best of 1×–3×): check the pulses per revolution ({}) and the teeth",
+                    tsa.speed_rpm.mean,
+                    freqs[0],
+                    settings.pulses_per_rev
+                ),
+            });
+        }
     }
     let avg_rpm = tsa.speed_rpm.mean;
     let f1 = avg_rpm / 60.0 / r[s.shaft];

@@ -269,21 +269,33 @@ pub fn analyse(
                 });
             }
             let mut used = frac;
-            let top_rel = top_order * fastest / rec.sample_rate;
+            // only what lies below the Nyquist frequency can be passed (the rest is flagged)
+            let top_rel = (top_order * fastest / rec.sample_rate).min(
+                ((0.5 * rec.sample_rate / fastest).floor() / (rec.sample_rate / fastest)).max(0.0),
+            );
             if settings.band_limit_raise && (1.0 - band_limit_gain(frac, top_rel)).abs() > 1e-3 {
                 used = raised_band_limit(frac, top_rel);
             }
             for (label, order) in [(z, 1), (z, 2), (z, 3)]
                 .into_iter()
                 .map(|(zz, h)| (format!("{h}×"), h * zz))
-                .chain(
-                    settings
-                        .other_mesh_order
-                        .into_iter()
-                        .flat_map(|o| (1..=3).map(move |h| (format!("{h}× of mesh order {o}"), h * o as usize * block))),
-                )
+                .chain(settings.other_mesh_order.into_iter().flat_map(|o| {
+                    (1..=3)
+                        .map(move |h| (format!("{h}× of mesh order {o}"), h * o as usize * block))
+                }))
             {
                 let f = order as f64 * fastest;
+                if f >= 0.5 * rec.sample_rate {
+                    warnings.push(Warning {
+                        kind: "above_nyquist",
+                        message: format!(
+                            "the {label} mesh harmonic ({:.0} Hz at the fastest revolution) lies above the Nyquist frequency {:.0} Hz: its amplitude and the indicators built on it mean nothing (check the speed, the teeth and the pulses per revolution, or record faster)",
+                            f,
+                            0.5 * rec.sample_rate
+                        ),
+                    });
+                    continue;
+                }
                 let g = band_limit_gain(used, f / rec.sample_rate);
                 if (1.0 - g).abs() > 0.005 {
                     warnings.push(Warning {

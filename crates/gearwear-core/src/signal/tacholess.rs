@@ -115,6 +115,8 @@ pub struct TachoEstimate {
     pub max_rpm: f64,
     /// Mean speed of the shaft whose nominal was given [rpm].
     pub speed_shaft_rpm: f64,
+    /// That shaft's name.
+    pub speed_shaft: String,
     /// The nominal given for that shaft [rpm].
     pub nominal_rpm: f64,
     /// 0-based stage whose line was followed.
@@ -169,10 +171,7 @@ impl Welch {
         }
         let s = segments.max(1) as f64;
         Self {
-            amp: power
-                .iter()
-                .map(|p| 2.0 * (p / s).sqrt() / sw)
-                .collect(),
+            amp: power.iter().map(|p| 2.0 * (p / s).sqrt() / sw).collect(),
             df: fs / len as f64,
         }
     }
@@ -180,7 +179,7 @@ impl Welch {
     /// Largest amplitude within ±1 bin of `f` [Hz] (a line between bins is not missed).
     fn at(&self, f: f64) -> f64 {
         let k = (f / self.df).round();
-        if !(k >= 1.0) || k as usize + 1 >= self.amp.len() {
+        if k.is_nan() || k < 1.0 || k as usize + 1 >= self.amp.len() {
             return 0.0;
         }
         let k = k as usize;
@@ -202,6 +201,36 @@ impl Welch {
         vals.select_nth_unstable_by(m, f64::total_cmp);
         vals[m]
     }
+}
+
+/// The largest SNR [dB] of the lines at `freqs` [Hz] in the Welch spectrum of `x` (the first
+/// 2²⁰ samples at most) at a resolution of `resolution_hz` or finer, each over its floor ring
+/// of ±10–20 % (see `Welch::floor`): whether a record holds a line where the kinematics put
+/// one. Frequencies at or above the Nyquist frequency are skipped; −∞ when none is left.
+pub fn line_snr_db(x: &[f64], fs: f64, freqs: &[f64], resolution_hz: f64) -> f64 {
+    let x = &x[..x.len().min(1 << 20)];
+    let mut len = ((fs / resolution_hz.max(1e-9)).ceil() as usize)
+        .next_power_of_two()
+        .min(1 << 16);
+    while len > 64 && len * 4 > x.len() {
+        len /= 2;
+    }
+    if x.len() < 64 {
+        return f64::NEG_INFINITY;
+    }
+    let spec = Welch::of(x, fs, len);
+    freqs
+        .iter()
+        .filter(|&&f| f > 0.0 && f < 0.5 * fs)
+        .map(|&f| {
+            let fl = spec.floor(f, 0.1);
+            if fl > 0.0 {
+                20.0 * (spec.at(f) / fl).max(1e-12).log10()
+            } else {
+                f64::NEG_INFINITY
+            }
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// The lines of the train near a carrier, for its band: other stages' mesh harmonics 1–6 and
@@ -362,7 +391,9 @@ pub fn tacholess_pulses(x: &[f64], fs: f64, s: &TachoLess) -> Result<TachoEstima
     let nyq = 0.45 * fs;
     let harmonics = |j: usize| -> Vec<u32> {
         (1..=3u32)
-            .filter(|&h| f64::from(h) * mesh_hz(j, f1_nom) * (1.0 + s.search + s.max_variation) < nyq)
+            .filter(|&h| {
+                f64::from(h) * mesh_hz(j, f1_nom) * (1.0 + s.search + s.max_variation) < nyq
+            })
             .collect()
     };
     // the floor ring clears the search and the speed variation, and a few shaft orders
@@ -471,7 +502,9 @@ pub fn tacholess_pulses(x: &[f64], fs: f64, s: &TachoLess) -> Result<TachoEstima
     let order1 = f64::from(c.h) * f64::from(train.stages[c.stage].driver_teeth) * r[c.stage];
     let band1 = c.band / f1; // band in input orders
     // 3. ridge: frames whose Hann main lobe (±2 bins) fits in the band
-    let mut flen = ((2.0 * fs / c.band).ceil() as usize).next_power_of_two().max(64);
+    let mut flen = ((2.0 * fs / c.band).ceil() as usize)
+        .next_power_of_two()
+        .max(64);
     while flen > 64 && flen * 4 > n {
         flen /= 2;
     }
@@ -654,7 +687,10 @@ pub fn tacholess_pulses(x: &[f64], fs: f64, s: &TachoLess) -> Result<TachoEstima
         }
         theta = new;
     }
-    if theta.windows(2).any(|w| !(w[1] > w[0])) {
+    if theta
+        .windows(2)
+        .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+    {
         return Err(TsaError::NoTach(
             "the estimated shaft angle does not increase monotonically: the followed mesh line is too weak or too disturbed (try --tacho-harmonic, --tacho-band)".into(),
         ));
@@ -704,6 +740,7 @@ pub fn tacholess_pulses(x: &[f64], fs: f64, s: &TachoLess) -> Result<TachoEstima
         min_rpm: fmin * ratio * 60.0,
         max_rpm: fmax_s * ratio * 60.0,
         speed_shaft_rpm,
+        speed_shaft: train.shaft_name(s.speed_shaft),
         nominal_rpm,
         stage: c.stage,
         harmonic: c.h,

@@ -97,11 +97,11 @@ impl GearTrain {
     }
 
     /// Name of 0-based shaft `i`: input, intermediate (of a two-stage train), output, or
-    /// `shaft N`.
+    /// `shaft N` (the one shaft of a gear whose mate is not described: `shaft 1`).
     pub fn shaft_name(&self, i: usize) -> String {
         let n = self.shafts();
         match (i, n) {
-            (0, 1) => "shaft".into(),
+            (0, 1) => "shaft 1".into(),
             (0, _) => "input".into(),
             (i, n) if i + 1 == n => "output".into(),
             (1, 3) => "intermediate".into(),
