@@ -232,3 +232,75 @@ fn intermediate_shaft_follows_the_train() {
     assert!(!input.meshes[1].synchronous && input.meshes[1].harmonics.is_none());
     assert!((input.meshes[1].order - 19.2).abs() < 1e-9);
 }
+
+/// What the indicators say on the real records (docs/model.md §8.5), tacholess with the train,
+/// the default chain: the sideband level factor and the 1×/2× pattern separate the broken-tooth
+/// records from the healthy ones at every load (sideband level at least 1.5× the healthy
+/// record's; 1× above 2× on every broken record and below it on every healthy one), while FM4
+/// and NA4 stay near the Gaussian 3 on both (within [2, 4]). One gearbox per condition: the
+/// difference may come from the assembly as much as from the tooth. Prints the table.
+#[test]
+fn indicators_on_the_real_records() {
+    let Some(dir) = data_dir() else { return };
+    let mut rows = Vec::new();
+    for name in RECORDS {
+        let rec = record(&dir, name);
+        let a = analyse_recording(
+            &rec,
+            AngleSource::TachoLess,
+            &settings(AnalysisSettings::gear(32).tsa.band_limit, Some(1800.0)),
+            None,
+        )
+        .unwrap();
+        rows.push((name, a));
+    }
+    let names: Vec<&str> = rows[0]
+        .1
+        .tsa
+        .indicators
+        .table()
+        .iter()
+        .map(|(n, _)| *n)
+        .collect();
+    println!(
+        "| indicator | {} |",
+        RECORDS.join(" | ")
+    );
+    println!("|---|{}", "---|".repeat(RECORDS.len()));
+    for (i, n) in names.iter().enumerate() {
+        let vals: Vec<String> = rows
+            .iter()
+            .map(|(_, a)| {
+                a.tsa.indicators.table()[i]
+                    .1
+                    .map_or("—".into(), |v| format!("{v:.3}"))
+            })
+            .collect();
+        println!("| {n} | {} |", vals.join(" | "));
+    }
+    for h in 0..3 {
+        let vals: Vec<String> = rows
+            .iter()
+            .map(|(_, a)| format!("{:.3}", a.tsa.mesh_harmonics[h]))
+            .collect();
+        println!("| mesh {}× | {} |", h + 1, vals.join(" | "));
+    }
+    let vals: Vec<String> = rows
+        .iter()
+        .map(|(_, a)| format!("{:.3}", a.difference_rms))
+        .collect();
+    println!("| difference RMS | {} |", vals.join(" | "));
+    for pair in rows.chunks(2) {
+        let (h, b) = (&pair[0].1, &pair[1].1);
+        let (hn, bn) = (pair[0].0, pair[1].0);
+        let sl = |a: &RecordingAnalysis| a.tsa.indicators.sideband_level.unwrap();
+        assert!(sl(b) > 1.5 * sl(h), "{bn} {} vs {hn} {}", sl(b), sl(h));
+        let m = |a: &RecordingAnalysis, k: usize| a.tsa.mesh_harmonics[k];
+        assert!(m(b, 0) > m(b, 1) && m(h, 0) < m(h, 1), "{bn}, {hn}");
+        for (n, a) in [(hn, h), (bn, b)] {
+            for v in [a.tsa.indicators.fm4.unwrap(), a.tsa.indicators.na4.unwrap()] {
+                assert!((2.0..=4.0).contains(&v), "{n}: {v}");
+            }
+        }
+    }
+}

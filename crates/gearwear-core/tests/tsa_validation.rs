@@ -551,13 +551,13 @@ fn tacholess_band_excludes_another_shafts_sidebands() {
             e.band_orders,
         )
     };
-    // on 1× the automatic band is narrowed below the sidebands; left to itself the estimate
-    // follows the isolated 2× (its band the full ±0.5 orders)
-    let (auto, band) = amps(None, Some(1));
+    // left to itself the estimate follows 1× (the lowest harmonic within 6 dB of the best
+    // score) in a band narrowed below the sidebands; the isolated 2× keeps the full ±0.5
+    let (auto, band) = amps(None, None);
     assert!(band < 0.4, "automatic band {band} holds the sidebands");
-    let (free, free_band) = amps(None, None);
-    assert!((free_band - 0.5).abs() < 1e-9, "{free_band}");
-    for r in [auto, free] {
+    let (second, second_band) = amps(None, Some(2));
+    assert!((second_band - 0.5).abs() < 1e-9, "{second_band}");
+    for r in [auto, second] {
         for (a, want) in r.iter().zip([1.0, 0.8, 0.6]) {
             assert!((a / want - 1.0).abs() < 0.01, "automatic: {r:?}");
         }

@@ -580,7 +580,9 @@ pub fn raised_band_limit(frac: f64, f_rel: f64) -> f64 {
 
 /// `x` low-passed by the band limit's FIR ([`band_limit_taps`]), zero-phase (the delay of the
 /// symmetric filter removed), by overlap-save FFT convolution in blocks (docs/model.md §8.2).
-/// The record's ends are extended by their edge values.
+/// The record's ends are extended by their edge values. The taps are real, so two blocks go
+/// through one complex FFT, one as the real and one as the imaginary part: (a + ib) ∗ h =
+/// a ∗ h + i (b ∗ h).
 pub fn band_limited(x: &[f64], frac: f64) -> Vec<f64> {
     use rustfft::num_complex::Complex;
     let n = x.len();
@@ -598,48 +600,58 @@ pub fn band_limited(x: &[f64], frac: f64) -> Vec<f64> {
         .map(|i| Complex::new(if i < l { h[i] } else { 0.0 }, 0.0))
         .collect();
     fft.process(&mut hf);
-    // input extended by `half` edge values on both sides; output sample k is the FIR centred
-    // on x[k]
-    let at = |i: isize| -> f64 {
-        let j = i - half as isize;
+    let scale = 1.0 / block as f64;
+    hf.iter_mut().for_each(|c| *c *= scale);
+    // extended input: `half` edge values before x[0] and after x[n − 1]; output sample k is
+    // the FIR centred on x[k], i.e. the full-overlap convolution ending at extended index
+    // k + 2·half
+    let total = n + 2 * half;
+    let at = |k: isize| -> f64 {
+        if k < 0 || k as usize >= total {
+            return 0.0;
+        }
+        let j = k - half as isize;
         x[j.clamp(0, n as isize - 1) as usize]
     };
-    let total = n + 2 * half; // extended length
-    let mut out = Vec::with_capacity(n);
+    let mut out = vec![0.0; n];
     let mut buf = vec![Complex::new(0.0, 0.0); block];
-    let mut start: isize = -((l - 1) as isize); // first block begins l-1 before 0 (saved part)
-    while out.len() < n {
+    // block q covers extended indices start_q .. start_q + block, start_q = q·step − (l − 1);
+    // its valid outputs end at start_q + l − 1 + i for i in 0..step, i.e. output sample
+    // q·step + i − 2·half + (l − 1) − ... written below through `first`
+    let blocks = (n + 2 * half).div_ceil(step);
+    let mut q = 0usize;
+    while q < blocks {
+        let pair = q + 1 < blocks;
         for (i, c) in buf.iter_mut().enumerate() {
-            let k = start + i as isize;
-            *c = Complex::new(
-                if k >= 0 && (k as usize) < total {
-                    at(k)
-                } else {
-                    0.0
-                },
-                0.0,
-            );
+            let ka = (q * step + i) as isize - (l - 1) as isize;
+            let re = at(ka);
+            let im = if pair { at(ka + step as isize) } else { 0.0 };
+            *c = Complex::new(re, im);
         }
         fft.process(&mut buf);
         for (c, hh) in buf.iter_mut().zip(&hf) {
             *c *= hh;
         }
         ifft.process(&mut buf);
-        // valid outputs: indices l-1..block, i.e. full-overlap convolution ending at start+i
-        for c in &buf[l - 1..] {
-            // y_ext[e] for e = start + i; the FIR centred on x[e - 2·half + half]
-            out.push(c.re / block as f64);
-            if out.len() == n + l - 1 {
+        for (part, qq) in [(0usize, q), (1, q + 1)] {
+            if part == 1 && !pair {
                 break;
             }
+            for (i, c) in buf[l - 1..].iter().enumerate() {
+                // the convolution ending at extended index qq·step + i, centred on x[qq·step + i − 2·half]
+                let e = qq * step + i;
+                if e < 2 * half {
+                    continue;
+                }
+                let k = e - 2 * half;
+                if k >= n {
+                    break;
+                }
+                out[k] = if part == 0 { c.re } else { c.im };
+            }
         }
-        start += step as isize;
+        q += 2;
     }
-    // y_ext index e (from start of the extended input) holds the filter ending at e, i.e.
-    // centred on extended index e - half, which is x[e - 2·half]; the first pushed value is
-    // e = 0
-    out.drain(..2 * half);
-    out.truncate(n);
     out
 }
 
