@@ -262,10 +262,7 @@ fn indicators_on_the_real_records() {
         .iter()
         .map(|(n, _)| *n)
         .collect();
-    println!(
-        "| indicator | {} |",
-        RECORDS.join(" | ")
-    );
+    println!("| indicator | {} |", RECORDS.join(" | "));
     println!("|---|{}", "---|".repeat(RECORDS.len()));
     for (i, n) in names.iter().enumerate() {
         let vals: Vec<String> = rows

@@ -592,10 +592,9 @@ pub fn band_limited(x: &[f64], frac: f64) -> Vec<f64> {
         return x.to_vec();
     }
     let half = (l - 1) / 2;
-    let block = 16_384usize;
+    let block = 4096usize;
     let step = block - (l - 1);
     let fft = crate::signal::fft::forward(block);
-    let ifft = crate::signal::fft::inverse(block);
     let mut hf: Vec<Complex<f64>> = (0..block)
         .map(|i| Complex::new(if i < l { h[i] } else { 0.0 }, 0.0))
         .collect();
@@ -613,45 +612,80 @@ pub fn band_limited(x: &[f64], frac: f64) -> Vec<f64> {
         let j = k - half as isize;
         x[j.clamp(0, n as isize - 1) as usize]
     };
-    let mut out = vec![0.0; n];
-    let mut buf = vec![Complex::new(0.0, 0.0); block];
-    // block q covers extended indices start_q .. start_q + block, start_q = q·step − (l − 1);
-    // its valid outputs end at start_q + l − 1 + i for i in 0..step, i.e. output sample
-    // q·step + i − 2·half + (l − 1) − ... written below through `first`
+    // block q covers extended indices q·step − (l − 1) .. q·step − (l − 1) + block; its valid
+    // outputs are the convolutions ending at extended index e = q·step + i, i in 0..step,
+    // each centred on x[e − 2·half]. Pairs of blocks (q, q + 1) fill ext[q·step..(q + 2)·step].
     let blocks = (n + 2 * half).div_ceil(step);
-    let mut q = 0usize;
-    while q < blocks {
-        let pair = q + 1 < blocks;
-        for (i, c) in buf.iter_mut().enumerate() {
-            let ka = (q * step + i) as isize - (l - 1) as isize;
-            let re = at(ka);
-            let im = if pair { at(ka + step as isize) } else { 0.0 };
-            *c = Complex::new(re, im);
+    // one pair's input: extended indices from `k0`, straight from x where it lies inside
+    let fill = |k0: isize, dst: &mut [Complex<f64>], imag: bool| {
+        let j0 = k0 - half as isize; // x index of dst[0]
+        let inside =
+            j0 >= 0 && k0 >= 0 && (j0 as usize + block) <= n && (k0 as usize + block) <= total;
+        if inside {
+            let src = &x[j0 as usize..j0 as usize + block];
+            if imag {
+                dst.iter_mut().zip(src).for_each(|(d, v)| d.im = *v);
+            } else {
+                dst.iter_mut().zip(src).for_each(|(d, v)| d.re = *v);
+            }
+        } else {
+            for (i, d) in dst.iter_mut().enumerate() {
+                let v = at(k0 + i as isize);
+                if imag {
+                    d.im = v;
+                } else {
+                    d.re = v;
+                }
+            }
+        }
+    };
+    let mut out = vec![0.0; n];
+    // pair c (blocks 2c, 2c + 1) gives output samples 2c·step − 2·half .. (2c + 2)·step − 2·half
+    let pairs = blocks.div_ceil(2);
+    let mut slices: Vec<(usize, &mut [f64])> = Vec::with_capacity(pairs);
+    let mut rest: &mut [f64] = &mut out;
+    for c in 0..pairs {
+        let lo = (2 * c * step).saturating_sub(2 * half);
+        let hi = ((2 * c + 2) * step).saturating_sub(2 * half).min(n);
+        let (here, tail) = rest.split_at_mut(hi - lo);
+        slices.push((c, here));
+        rest = tail;
+    }
+    let pair = |(c, dst): (usize, &mut [f64])| {
+        let q = 2 * c;
+        let two = q + 1 < blocks;
+        let fft = crate::signal::fft::forward(block);
+        let ifft = crate::signal::fft::inverse(block);
+        let mut buf = vec![Complex::new(0.0, 0.0); block];
+        let k0 = (q * step) as isize - (l - 1) as isize;
+        fill(k0, &mut buf, false);
+        if two {
+            fill(k0 + step as isize, &mut buf, true);
         }
         fft.process(&mut buf);
         for (c, hh) in buf.iter_mut().zip(&hf) {
             *c *= hh;
         }
         ifft.process(&mut buf);
-        for (part, qq) in [(0usize, q), (1, q + 1)] {
-            if part == 1 && !pair {
-                break;
-            }
-            for (i, c) in buf[l - 1..].iter().enumerate() {
-                // the convolution ending at extended index qq·step + i, centred on x[qq·step + i − 2·half]
-                let e = qq * step + i;
-                if e < 2 * half {
-                    continue;
-                }
-                let k = e - 2 * half;
-                if k >= n {
-                    break;
-                }
-                out[k] = if part == 0 { c.re } else { c.im };
-            }
+        // e = q·step + i (real part) and (q + 1)·step + i (imaginary part), output e − 2·half
+        let skip = (2 * half).saturating_sub(q * step);
+        let valid = &buf[l - 1..];
+        let values = valid
+            .iter()
+            .map(|c| c.re)
+            .chain(valid.iter().map(|c| c.im))
+            .skip(skip);
+        for (d, v) in dst.iter_mut().zip(values) {
+            *d = v;
         }
-        q += 2;
+    };
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        slices.into_par_iter().for_each(pair);
     }
+    #[cfg(target_arch = "wasm32")]
+    slices.into_iter().for_each(pair);
     out
 }
 

@@ -220,7 +220,8 @@ fn lanczos(x: &[f64], i: usize, t: f64) -> f64 {
 }
 
 /// Resamples whole revolution `k` (0-based, counted from the first pulse) at N_s equal angle
-/// steps, handing (j, x(t_{k,j})) to `sink`. `p` must hold pulses up to (k+1)·ppr.
+/// steps, handing (j, x(t_{k,j})) to `sink`. `p` must hold pulses up to (k+1)·ppr. The
+/// interpolation is chosen once per revolution, so its inner loop carries no branch on it.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn resample_revolution(
@@ -230,16 +231,96 @@ fn resample_revolution(
     ppr: usize,
     k: usize,
     how: Resampling,
+    sink: impl FnMut(usize, f64),
+    samples_per_rev: usize,
+) {
+    match how.interpolation {
+        Interpolation::Linear => resample_with(
+            x,
+            fs,
+            p,
+            ppr,
+            k,
+            how.pulse_phase,
+            sink,
+            samples_per_rev,
+            |x, u| sample_at(x, u, Interpolation::Linear),
+        ),
+        Interpolation::Cubic => resample_with(
+            x,
+            fs,
+            p,
+            ppr,
+            k,
+            how.pulse_phase,
+            sink,
+            samples_per_rev,
+            cubic_at,
+        ),
+        Interpolation::Sinc => resample_with(
+            x,
+            fs,
+            p,
+            ppr,
+            k,
+            how.pulse_phase,
+            sink,
+            samples_per_rev,
+            |x, u| sample_at(x, u, Interpolation::Sinc),
+        ),
+    }
+}
+
+/// Catmull–Rom at fractional index `u` (as [`sample_at`] with [`Interpolation::Cubic`]), the
+/// neighbours read without clamping away from the record's ends.
+#[inline(always)]
+fn cubic_at(x: &[f64], u: f64) -> f64 {
+    let n = x.len();
+    let i = (u.max(0.0) as usize).min(n - 2);
+    if i == 0 || i + 2 >= n {
+        return sample_at(x, u, Interpolation::Cubic);
+    }
+    let t = (u - i as f64).clamp(0.0, 1.0);
+    let w = &x[i - 1..i + 3];
+    let (p0, p1, p2, p3) = (w[0], w[1], w[2], w[3]);
+    p1 + 0.5
+        * t
+        * (p2 - p0 + t * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3 + t * (3.0 * (p1 - p2) + p3 - p0)))
+}
+
+/// [`resample_revolution`] with the signal's interpolation `at` fixed at compile time.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn resample_with(
+    x: &[f64],
+    fs: f64,
+    p: &[f64],
+    ppr: usize,
+    k: usize,
+    phase_rule: PulsePhase,
     mut sink: impl FnMut(usize, f64),
     samples_per_rev: usize,
+    at: impl Fn(&[f64], f64) -> f64,
 ) {
     let step = ppr as f64 / samples_per_rev as f64;
     let mut interval = PulseInterval::default();
-    for j in 0..samples_per_rev {
-        // phase in pulses from the first pulse: k·ppr + j·ppr/N_s
-        let phase = (k * ppr) as f64 + j as f64 * step;
-        let t = interval.time(p, phase, how.pulse_phase);
-        sink(j, sample_at(x, t * fs, how.interpolation));
+    // interval by interval: the instant at local phase f of pulse interval i is the
+    // interval's polynomial in f, in sample units
+    let mut j = 0usize;
+    for iv in 0..ppr {
+        let i = k * ppr + iv;
+        interval.time(p, i as f64, phase_rule);
+        let [c0, c1, c2, c3] = interval.c.map(|c| c * fs);
+        let last = iv + 1 == ppr;
+        while j < samples_per_rev {
+            let f = j as f64 * step - iv as f64;
+            if f >= 1.0 && !last {
+                break;
+            }
+            let u = c0 + f * (c1 + f * (c2 + f * c3));
+            sink(j, at(x, u));
+            j += 1;
+        }
     }
 }
 
@@ -416,6 +497,42 @@ pub fn resampled_revolutions(
         .collect())
 }
 
+/// Revolutions summed together before their partial sums are added, in order: the same
+/// grouping on every machine and thread count, so the average is the same to the last bit.
+const REVOLUTIONS_PER_CHUNK: usize = 32;
+
+/// Σ over revolutions `revs` of what `one` adds for each (into a buffer of `len`), in fixed
+/// chunks of [`REVOLUTIONS_PER_CHUNK`] summed side by side on all cores natively (rayon) and one
+/// after another in the browser, the chunks' sums then added in order [unit of the signal].
+fn chunked_sum(
+    revs: std::ops::Range<usize>,
+    len: usize,
+    one: impl Fn(usize, &mut [f64]) + Sync,
+) -> Vec<f64> {
+    let ks: Vec<usize> = revs.collect();
+    let part = |chunk: &[usize]| {
+        let mut a = vec![0.0; len];
+        for &k in chunk {
+            one(k, &mut a);
+        }
+        a
+    };
+    #[cfg(not(target_arch = "wasm32"))]
+    let parts: Vec<Vec<f64>> = {
+        use rayon::prelude::*;
+        ks.par_chunks(REVOLUTIONS_PER_CHUNK).map(part).collect()
+    };
+    #[cfg(target_arch = "wasm32")]
+    let parts: Vec<Vec<f64>> = ks.chunks(REVOLUTIONS_PER_CHUNK).map(part).collect();
+    let mut sum = vec![0.0; len];
+    for p in parts {
+        for (s, v) in sum.iter_mut().zip(p) {
+            *s += v;
+        }
+    }
+    sum
+}
+
 /// Average of whole revolutions `revs` (0-based, counted from the first pulse); the range is
 /// cut to the revolutions the record holds [unit of x].
 pub fn average_of_revolutions(
@@ -431,10 +548,9 @@ pub fn average_of_revolutions(
     let (p, whole) = usable_pulses(x.len(), fs, pulses, ppr)?;
     let revs = revs.start.min(whole)..revs.end.min(whole);
     let m = revs.len().max(1) as f64;
-    let mut avg = vec![0.0; samples_per_rev];
-    for k in revs {
-        resample_revolution(x, fs, &p, ppr, k, how, |j, v| avg[j] += v, samples_per_rev);
-    }
+    let mut avg = chunked_sum(revs, samples_per_rev, |k, a| {
+        resample_revolution(x, fs, &p, ppr, k, how, |j, v| a[j] += v, samples_per_rev)
+    });
     avg.iter_mut().for_each(|a| *a /= m);
     Ok(avg)
 }
@@ -481,10 +597,9 @@ pub fn synchronous_average(
     }
     let (p, whole) = usable_pulses(x.len(), fs, pulses, ppr)?;
     let m = max_revs.map_or(whole, |r| r.min(whole)).max(1);
-    let mut avg = vec![0.0; samples_per_rev];
-    for k in 0..m {
-        resample_revolution(x, fs, &p, ppr, k, how, |j, v| avg[j] += v, samples_per_rev);
-    }
+    let mut avg = chunked_sum(0..m, samples_per_rev, |k, a| {
+        resample_revolution(x, fs, &p, ppr, k, how, |j, v| a[j] += v, samples_per_rev)
+    });
     for a in &mut avg {
         *a /= m as f64;
     }
