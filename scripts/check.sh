@@ -3,7 +3,8 @@
 # format check, clippy (native and wasm, warnings denied), all cargo tests (core, CLI, egui_kittest
 # UI tests), the soak runs with bounded peak memory, the chapter's reproduction report
 # (assets/reproduction, files rewritten only when they change), the release web build and the
-# headless-Chromium test of that build.
+# headless-Chromium test of that build. The tests on the real recordings of ../shared/real-gear-data
+# are required here (GEARWEAR_REQUIRE_REAL_DATA=1): missing data fail the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -13,6 +14,11 @@ step() { echo; echo "=== $* ==="; }
 step "cargo fmt --check";  cargo fmt --all -- --check
 step "clippy (native)";    cargo clippy --locked --workspace --all-targets -- -D warnings
 step "clippy (wasm32)";    cargo clippy --locked --target wasm32-unknown-unknown --bin gearwear -- -D warnings
+# the real recordings live beside the clone (../shared/real-gear-data, never in the repository):
+# their tests must run here, not skip
+step "real recordings";    test -f ../shared/real-gear-data/gfd/h30hz0_a1.csv \
+  || { echo "../shared/real-gear-data/gfd is missing: the tests on real recordings cannot run"; exit 1; }
+export GEARWEAR_REQUIRE_REAL_DATA=1
 step "cargo test";         cargo test --locked --workspace
 step "soak (release CLI)";  cargo build --locked --release && scripts/soak.sh target/release/gearwear
 step "the chapter reproduced (release CLI)"; target/release/gearwear reproduce --out assets/reproduction
