@@ -700,3 +700,67 @@ fn diagnosis_view_on_the_rig_and_on_files() {
     h.get_by_label("not used");
     h.get_by_label_contains("not identifiable: one recording");
 }
+
+/// A real recording without a tach (../shared/real-gear-data/gfd, two stages 32:80, 48:64)
+/// dropped on the TSA view and read with its train, the tach off and the nominal input speed:
+/// the estimated speed and its quality stand under the average, with every shaft and mesh;
+/// the Diagnosis view reads the same file with the same settings. Skipped with a note when
+/// the data are absent (required by .ci/run).
+#[test]
+fn tsa_view_reads_a_real_recording_without_a_tach() {
+    let f = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/real-gear-data/gfd/b30hz50_a1.csv"
+    );
+    let Ok(bytes) = std::fs::read(f) else {
+        assert!(
+            std::env::var("GEARWEAR_REQUIRE_REAL_DATA").map_or(true, |v| v != "1"),
+            "GEARWEAR_REQUIRE_REAL_DATA=1 but {f} is missing"
+        );
+        eprintln!("note: {f} not found: test on real data skipped");
+        return;
+    };
+    let mut app = GearwearApp::default();
+    app.view.tab = gearwear::app::Tab::Tsa;
+    {
+        let o = &mut app.view.tsa.options;
+        o.source = gearwear::app::TsaSource::File;
+        o.file_tach = false;
+        o.file_train = "32:80,48:64".into();
+        o.file_shaft = 1;
+        o.nominal_rpm = 1800.0;
+        o.csv_cols = [0, 1, 2];
+    }
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1600.0, 1000.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    h.state_mut()
+        .file_arrived("b30hz50_a1.csv".into(), Ok(bytes.clone()));
+    settle(&mut h);
+    let rep = h.state().view.tsa.cache.report.clone().expect("a report");
+    let r = rep.expect("the recording is analysed");
+    assert!(
+        (r.speed_rpm.mean / 1795.0 - 1.0).abs() < 3e-3,
+        "{}",
+        r.speed_rpm.mean
+    );
+    h.get_by_label_contains("line SNR");
+    h.get_by_label_contains("intermediate 718");
+    h.get_by_label_contains("mesh 2 574");
+    // the diagnosis reads it with the TSA view's file settings
+    h.state_mut().view.tab = gearwear::app::Tab::Diagnosis;
+    h.state_mut().view.diagnosis.settings.source = gearwear::app::DiagnosisSource::Files;
+    settle(&mut h);
+    h.state_mut()
+        .file_arrived("b30hz50_1e6rev.csv".into(), Ok(bytes));
+    settle(&mut h);
+    let out = &h.state().view.diagnosis.cache.out;
+    assert_eq!(out.entries.len(), 1);
+    assert!(
+        out.entries[0].outcome.is_ok(),
+        "{:?}",
+        out.entries[0].outcome
+    );
+    assert!((out.entries[0].speed_rpm / 1795.0 - 1.0).abs() < 3e-3);
+    h.get_by_label_contains("the train 32:80,48:64");
+}

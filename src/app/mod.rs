@@ -11,6 +11,8 @@ mod views;
 pub use views::Channel;
 /// Where the diagnosis view's recordings come from.
 pub use views::diagnosis::DiagnosisSource;
+/// Where the TSA view's input comes from.
+pub use views::tsa::TsaSource;
 /// The wear view's lower plot choices.
 pub use views::wear::LowerPlot;
 

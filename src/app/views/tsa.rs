@@ -621,13 +621,19 @@ fn settings_ui(ui: &mut Ui, cache: &TsaCache, o: &mut TsaOptions) {
                 )
                 .on_hover_text("The shaft averaged: 1 is the input; its meshes' orders are the whole-number ones");
             }
-            ui.label("CSV columns t/vib/tach");
-            for v in &mut o.csv_cols {
-                ui.add(egui::DragValue::new(v).range(0..=64));
+            ui.label("CSV columns:");
+            for (v, name) in o.csv_cols.iter_mut().zip(["time", "vibration", "tach"]) {
+                let l = ui.label(name);
+                ui.add(egui::DragValue::new(v).range(0..=64))
+                    .labelled_by(l.id)
+                    .on_hover_text(format!("0-based CSV column of the {name}"));
             }
-            ui.label("WAV channels vib/tach");
-            for v in &mut o.wav_channels {
-                ui.add(egui::DragValue::new(v).range(0..=64));
+            ui.label("WAV channels:");
+            for (v, name) in o.wav_channels.iter_mut().zip(["vibration", "tach"]) {
+                let l = ui.label(name);
+                ui.add(egui::DragValue::new(v).range(0..=64))
+                    .labelled_by(l.id)
+                    .on_hover_text(format!("0-based WAV channel of the {name}"));
             }
             ui.checkbox(&mut o.file_tach, "tach")
                 .on_hover_text("The recording has a tach column or channel; off: the shaft angle is estimated from the phase of a mesh line found within ±3 % of the nominal input speed (docs/model.md §8.3)");
