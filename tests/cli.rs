@@ -597,16 +597,19 @@ fn diagnose_refuses_bad_ages() {
     assert!(err.contains("soon"), "{err}");
 }
 
-/// `gearwear --open FILE` with a file that is missing or not a scenario exits 2 naming it
-/// (before any window opens).
+/// `gearwear --open FILE` with a scenario file that is missing or not a scenario, or a
+/// recording that is missing, exits 2 naming it (before any window opens).
 #[test]
 fn open_refuses_a_bad_scenario_file() {
     let (code, _, err) = gearwear(&["--open", "tests/data/no-such-scenario.toml"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("no-such-scenario.toml"), "{err}");
-    let (code, _, err) = gearwear(&["--open", "tests/data/rig_sample.csv"]);
+    let (code, _, err) = gearwear(&["--open", "Cargo.toml"]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("rig_sample.csv"), "{err}");
+    assert!(err.contains("Cargo.toml"), "{err}");
+    let (code, _, err) = gearwear(&["--open", "tests/data/no-such-record.csv"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no-such-record.csv"), "{err}");
 }
 
 /// `tvms --json` states the working geometry of a shifted pair: x1 + x2 = 0.6 on 17/38 teeth,

@@ -196,6 +196,8 @@ pub struct StartOptions {
     pub preset: Option<String>,
     /// Open on this scenario (a file given on the command line).
     pub scenario: Option<Box<Scenario>>,
+    /// Open this recording (file name, bytes) in the TSA view, as if it had been dropped.
+    pub recording: Option<(String, Vec<u8>)>,
     /// Save exports straight into this folder (no file dialog).
     pub export_dir: Option<std::path::PathBuf>,
 }
@@ -211,6 +213,9 @@ impl GearwearApp {
             app.scenario = (**s).clone();
             app.preset = s.name.clone();
             app.refresh();
+        }
+        if let Some((name, bytes)) = &start.recording {
+            app.file_arrived(name.clone(), Ok(bytes.clone()));
         }
         if let Some(t) = start.tab {
             app.view.tab = t;

@@ -28,7 +28,8 @@ pub struct Cli {
     /// With no command: the view the app opens on.
     #[arg(long, value_parser = ["stiffness", "wear", "dynamics", "map", "tsa", "diagnosis"])]
     pub view: Option<String>,
-    /// With no command: open the app on this TOML scenario file.
+    /// With no command: open the app on this TOML scenario file, or on this recording
+    /// (.csv, .wav, PHM 2009 .txt) in the TSA view, read with the view's file settings.
     #[arg(long = "open")]
     pub open: Option<PathBuf>,
     /// With no command: show this view side by side with the first.
@@ -388,8 +389,27 @@ pub fn main_entry() -> Entry {
             eprintln!("error: {e}");
             return Entry::Exit(2);
         }
+        let is_scenario = cli.open.as_ref().is_none_or(|p| {
+            p.extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("toml"))
+        });
+        let recording = match &cli.open {
+            Some(path) if !is_scenario => match std::fs::read(path) {
+                Ok(b) => Some((
+                    path.file_name()
+                        .map_or("recording".into(), |n| n.to_string_lossy().into_owned()),
+                    b,
+                )),
+                Err(e) => {
+                    eprintln!("error: {}: {e}", path.display());
+                    return Entry::Exit(2);
+                }
+            },
+            _ => None,
+        };
         let scenario = match &cli.open {
             None => None,
+            Some(_) if !is_scenario => None,
             Some(path) => match std::fs::read_to_string(path)
                 .map_err(|e| e.to_string())
                 .and_then(|t| Scenario::from_toml_str(&t).map_err(|e| e.to_string()))
@@ -406,6 +426,7 @@ pub fn main_entry() -> Entry {
             beside: cli.beside.as_deref().map(view_tab),
             preset: cli.preset,
             scenario,
+            recording,
             export_dir: cli.export_dir,
         });
     };
