@@ -942,7 +942,7 @@ fn order_plot(
             match file {
                 Some(f) if f.shafts.len() > 1 => {
                     let mesh_colours = [
-                        Color32::from_rgb(0x80, 0x80, 0x80),
+                        Color32::from_rgb(0xd0, 0x40, 0x40),
                         Color32::from_rgb(0xb0, 0x50, 0xc0),
                         Color32::from_rgb(0x30, 0xa0, 0xa0),
                     ];
