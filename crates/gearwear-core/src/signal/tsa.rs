@@ -305,22 +305,23 @@ fn resample_with(
     let step = ppr as f64 / samples_per_rev as f64;
     let mut interval = PulseInterval::default();
     // interval by interval: the instant at local phase f of pulse interval i is the
-    // interval's polynomial in f, in sample units
-    let mut j = 0usize;
+    // interval's polynomial in f, in sample units; the instants first, then the signal
+    let mut u = Vec::with_capacity(samples_per_rev);
     for iv in 0..ppr {
         let i = k * ppr + iv;
         interval.time(p, i as f64, phase_rule);
         let [c0, c1, c2, c3] = interval.c.map(|c| c * fs);
         let last = iv + 1 == ppr;
-        while j < samples_per_rev {
-            let f = j as f64 * step - iv as f64;
+        while u.len() < samples_per_rev {
+            let f = u.len() as f64 * step - iv as f64;
             if f >= 1.0 && !last {
                 break;
             }
-            let u = c0 + f * (c1 + f * (c2 + f * c3));
-            sink(j, at(x, u));
-            j += 1;
+            u.push(c0 + f * (c1 + f * (c2 + f * c3)));
         }
+    }
+    for (j, &uj) in u.iter().enumerate() {
+        sink(j, at(x, uj));
     }
 }
 
