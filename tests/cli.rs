@@ -425,7 +425,7 @@ fn exit_codes_separate_bad_input_from_failed_runs() {
         "--set",
         "numerics.time_step=1e-12",
         "--duration",
-        "0.01",
+        "0.1",
     ]);
     assert_eq!(code, 2, "{err}");
     assert!(
@@ -931,4 +931,18 @@ fn tsa_tacholess_on_a_real_record() {
         "{v}"
     );
     assert_eq!(v["meshes"][1]["synchronous"], false);
+}
+
+/// `simulate` refuses a kept duration or an output rate that cannot resolve the mesh harmonics
+/// it reports (they printed as 0.0000 with exit 0), saying what would: --duration 0.02 keeps
+/// half a pinion revolution at 1500 rpm; --fs 500 is below the 475 Hz mesh's 3× (1425 Hz)
+/// twice over.
+#[test]
+fn simulate_refuses_settings_that_cannot_resolve_the_harmonics() {
+    let (code, out, err) = gearwear(&["simulate", "--revs", "0,1e6", "--duration", "0.02"]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(err.contains("--duration ≥ 0.040"), "{err}");
+    let (code, out, err) = gearwear(&["simulate", "--revs", "0,1e6", "--fs", "500"]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(err.contains("--fs above 2850 Hz"), "{err}");
 }

@@ -558,6 +558,7 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
             csv,
         } => input.load().map_err(GearwearError::from).and_then(|s| {
             let revs = parse_revs(&revs)?;
+            resolves_the_harmonics(&s, duration, fs)?;
             let r = gearwear_core::simulate_sweep(&s, &revs, duration, fs)?;
             if let Some(dir) = &csv {
                 write_csv(dir, &r)
@@ -1528,6 +1529,41 @@ fn tsa_output(
         }
         Ok(t)
     }
+}
+
+/// Refuses a kept duration or an output rate that cannot resolve the mesh harmonics 1×–3×
+/// `simulate` reports (they would print as zeros or aliases): at least one pinion revolution
+/// kept, and an output rate above twice the 3× mesh frequency. The message says what would do.
+fn resolves_the_harmonics(
+    s: &Scenario,
+    duration: Option<f64>,
+    fs: Option<f64>,
+) -> Result<(), GearwearError> {
+    let o = gearwear_core::dynamics::DynamicsOptions::of(s, duration, fs);
+    let rev_s = s.operating.speed_rpm / 60.0;
+    let mesh = f64::from(s.gear.teeth_pinion) * rev_s;
+    if !(rev_s > 0.0 && mesh.is_finite()) {
+        return Ok(()); // the scenario's own validation names a bad speed
+    }
+    if o.output_rate <= 6.0 * mesh {
+        return Err(GearwearError::Input(format!(
+            "output rate {} Hz cannot resolve the mesh harmonics 1×–3× (mesh {:.1} Hz, 3× at {:.0} Hz): give --fs above {:.0} Hz (twice the 3× mesh frequency)",
+            o.output_rate,
+            mesh,
+            3.0 * mesh,
+            6.0 * mesh
+        )));
+    }
+    let revs = o.duration * rev_s;
+    if revs < 1.0 {
+        return Err(GearwearError::Input(format!(
+            "duration {} s keeps {revs:.2} pinion revolutions at {} rpm: the mesh harmonics need at least one whole revolution, give --duration ≥ {:.3} s (the default keeps numerics.analysis_revolutions)",
+            o.duration,
+            s.operating.speed_rpm,
+            1.0 / rev_s
+        )));
+    }
+    Ok(())
 }
 
 /// Mean of `v` (0 for none).
