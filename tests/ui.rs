@@ -764,3 +764,35 @@ fn tsa_view_reads_a_real_recording_without_a_tach() {
     assert!((out.entries[0].speed_rpm / 1795.0 - 1.0).abs() < 3e-3);
     h.get_by_label_contains("the train 32:80,48:64");
 }
+
+/// A fault's row names its fields (depth, angle) and its remove button is a word the default
+/// fonts can draw (the ✕ glyph was a missing-glyph box); clicking it removes the fault.
+#[test]
+fn fault_row_is_labelled_and_removable() {
+    let mut app = quick_app();
+    app.scenario.faults.push(gearwear_core::scenario::Fault {
+        kind: gearwear_core::scenario::FaultKind::Crack,
+        tooth: 2,
+        size: 0.3,
+        ..Default::default()
+    });
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 2400.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    settle(&mut h);
+    if h.query_by_label("remove").is_none() {
+        h.get_by_label("Modifications & faults").click();
+        settle(&mut h);
+    }
+    assert_eq!(
+        h.get_by_label("depth").value().as_deref(),
+        Some("depth 0.30")
+    );
+    assert_eq!(
+        h.get_by_label("angle °").value().as_deref(),
+        Some("angle 45°")
+    );
+    h.get_by_label("remove").click();
+    settle(&mut h);
+    assert!(h.state().scenario.faults.is_empty());
+}

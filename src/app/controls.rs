@@ -155,13 +155,28 @@ fn faults_editor(ui: &mut Ui, s: &mut Scenario, problems: &[Problem]) {
                         f.size = um * 1e-6;
                     }
                 }
-                _ => {
+                kind => {
+                    let (prefix, tip) = match kind {
+                        FaultKind::Crack => (
+                            "depth ",
+                            "Crack depth q as a fraction of the root half-thickness (0–1)",
+                        ),
+                        FaultKind::Spall => (
+                            "width share ",
+                            "Share of the face width lost between from and to (0–1)",
+                        ),
+                        _ => (
+                            "addendum share ",
+                            "Share of the addendum missing at the tip (0–1)",
+                        ),
+                    };
                     ui.add(
                         egui::DragValue::new(&mut f.size)
                             .range(0.0..=1.0)
                             .speed(0.01)
-                            .prefix("size "),
-                    );
+                            .prefix(prefix),
+                    )
+                    .on_hover_text(tip);
                 }
             }
             match f.kind {
@@ -169,8 +184,10 @@ fn faults_editor(ui: &mut Ui, s: &mut Scenario, problems: &[Problem]) {
                     ui.add(
                         egui::DragValue::new(&mut f.angle_deg)
                             .range(1.0..=89.0)
+                            .prefix("angle ")
                             .suffix("°"),
-                    );
+                    )
+                    .on_hover_text("Crack angle ν to the tooth centre line (1–89°)");
                 }
                 FaultKind::Spall => {
                     ui.add(
@@ -188,8 +205,9 @@ fn faults_editor(ui: &mut Ui, s: &mut Scenario, problems: &[Problem]) {
                 }
                 _ => {}
             }
+            // a word, not a symbol: the default fonts have no glyph for ✕
             if ui
-                .small_button("✕")
+                .small_button("remove")
                 .on_hover_text("Remove this fault")
                 .clicked()
             {
