@@ -797,9 +797,11 @@ fn trend_plot(ui: &mut Ui, d: &Diagnosis, t: &ModelTrend, entries: &[EntryResult
                     .width(2.0),
                 );
                 for k in [d.wear_coefficient_interval.0, d.wear_coefficient_interval.1] {
+                    // the harmonic's own colour (a paler one made its legend entry grey:
+                    // egui_plot greys an entry whose items differ in colour)
                     p.line(
                         Line::new(name.clone(), PlotPoints::from(curve(k, hh)))
-                            .color(colour.gamma_multiply(0.6))
+                            .color(*colour)
                             .style(LineStyle::dashed_dense())
                             .width(1.0),
                     );

@@ -100,12 +100,12 @@ pub(super) fn narrow_x_axis<'a>(
     ]
 }
 
-/// A plot legend in small text at `corner` (for plots with several series, where the default
-/// size covers the data).
+/// A plot legend at `corner` (for plots with several series; the corner chosen off the data),
+/// in body-size text: the small style was hard to read beside the tick labels.
 pub(super) fn small_legend(corner: egui_plot::Corner) -> egui_plot::Legend {
     egui_plot::Legend::default()
         .position(corner)
-        .text_style(egui::TextStyle::Small)
+        .text_style(egui::TextStyle::Body)
 }
 
 /// Scale and axis title for revolution counts up to `max` (so the ticks read 0, 1, 2, 3
