@@ -796,3 +796,28 @@ fn fault_row_is_labelled_and_removable() {
     settle(&mut h);
     assert!(h.state().scenario.faults.is_empty());
 }
+
+/// After a run that fails (a wear coefficient that wears a tooth through), the plots keep the
+/// last valid result and say so above them, with the run's message; the Wear view's status
+/// names the failure.
+#[test]
+fn a_failed_run_marks_the_plots_as_the_last_valid_result() {
+    let mut app = quick_app();
+    let ctx = egui::Context::default();
+    app.wait_for_wear(&ctx);
+    assert!(app.computed.wear.is_some());
+    app.scenario.wear.coefficient = 1e-13;
+    app.refresh();
+    app.wait_for_wear(&ctx);
+    assert!(
+        app.computed.wear_error.is_some(),
+        "the run should fail: {:?}",
+        app.computed.wear_error
+    );
+    app.view.tab = gearwear::app::Tab::Wear;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    settle(&mut h);
+    h.get_by_label_contains("The plots show the last valid result: the newest run did not finish");
+}

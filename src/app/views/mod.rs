@@ -205,9 +205,14 @@ pub(super) fn status_line(ui: &mut Ui, s: &Scenario, c: &Computed) {
         } else if !c.problems.is_empty() {
             ui.label(
                 RichText::new(format!(
-                    "{} invalid value(s) in “{}” — showing the last valid result ({})",
+                    "{} invalid value(s) in “{}” ({}) — showing the last valid result ({})",
                     c.problems.len(),
                     s.name,
+                    c.problems
+                        .iter()
+                        .map(|p| p.to_string())
+                        .collect::<Vec<_>>()
+                        .join("; "),
                     c.report_scenario
                 ))
                 .color(egui::Color32::from_rgb(0xe0, 0x40, 0x40)),
@@ -337,6 +342,19 @@ pub(super) fn central(ui: &mut Ui, c: &mut Computed, view: &mut ViewOptions) {
             make_room_for_two_views(ui.ctx(), view);
         }
     });
+    // plots that no longer match the scenario say so above them
+    let stale = if !c.problems.is_empty() {
+        Some("The plots show the last valid result: the scenario has an invalid value (named in the status line and beside its control)".to_string())
+    } else if let (Some(e), Some(_)) = (&c.wear_error, &c.wear) {
+        Some(format!(
+            "The plots show the last valid result: the newest run did not finish ({e})"
+        ))
+    } else {
+        None
+    };
+    if let Some(msg) = stale {
+        ui.label(RichText::new(msg).color(egui::Color32::from_rgb(0xd0, 0x90, 0x20)));
+    }
     if view.side_by_side {
         if view.second_tab == view.tab {
             view.second_tab = TABS

@@ -352,7 +352,11 @@ impl WearLifeRun {
             }
             Err(crate::wear::WearError::Tvms(
                 e @ crate::stiffness::TvmsError::WornThrough { .. },
-            )) => {
+            ))
+            | Err(crate::wear::WearError::WornAt {
+                source: e @ crate::stiffness::TvmsError::WornThrough { .. },
+                ..
+            }) => {
                 self.worn_through_at = Some((n0, e.to_string()));
                 self.done = true;
             }

@@ -60,13 +60,15 @@ impl TvmsOptions {
 pub enum TvmsError {
     /// The wear depth removes the whole tooth thickness somewhere.
     #[error(
-        "the {which} tooth is worn through at roll parameter {roll:.4} (the wear removes the whole tooth section there)"
+        "the {which} tooth is worn through at radius {radius_mm:.2} mm (roll parameter t = {roll:.3}): the wear removes the whole tooth section there"
     )]
     WornThrough {
         /// The worn member.
         which: Member,
         /// Roll parameter of the first node without material [-].
         roll: f64,
+        /// Its radius r_b √(1 + t²) [mm].
+        radius_mm: f64,
     },
 }
 
@@ -180,9 +182,11 @@ impl ToothModel {
         let mut half = Vec::new();
         slices.worn_into(wear, &mut half);
         if let Some(i) = worn_through(&half, &slices.unworn.half_thickness_m, opts.flanks) {
+            let roll = slices.unworn.roll[i];
             return Err(TvmsError::WornThrough {
                 which,
-                roll: slices.unworn.roll[i],
+                roll,
+                radius_mm: 1e3 * gear.base_radius * (1.0 + roll * roll).sqrt(),
             });
         }
         let coast = match opts.flanks {
@@ -225,6 +229,7 @@ impl ToothModel {
             return Err(TvmsError::WornThrough {
                 which: self.which,
                 roll,
+                radius_mm: 1e3 * self.geometry.base_radius * (1.0 + roll * roll).sqrt(),
             });
         }
         if self.flanks == WornFlanks::Both {
@@ -251,6 +256,7 @@ impl ToothModel {
             return Err(TvmsError::WornThrough {
                 which: self.which,
                 roll: 0.0,
+                radius_mm: 1e3 * self.geometry.root_radius,
             });
         }
         for x in &mut t.half {

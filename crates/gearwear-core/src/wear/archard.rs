@@ -37,6 +37,14 @@ pub enum WearError {
     /// The stiffness model failed (e.g. a tooth worn through).
     #[error(transparent)]
     Tvms(#[from] TvmsError),
+    /// A tooth wore through during the run.
+    #[error("after {revolutions:.3e} pinion revolutions {source}")]
+    WornAt {
+        /// Revolutions reached [-].
+        revolutions: f64,
+        /// What failed.
+        source: TvmsError,
+    },
     /// The step bound was reached.
     #[error(
         "wear simulation stopped after {steps} steps at {revolutions:.4e} revolutions (step limit); raise wear.max_depth_step or lower the horizon"
@@ -691,8 +699,12 @@ impl WearSimulation {
                 revolutions: self.revolutions,
             });
         }
-        self.tooth_pinion.rewear(&self.wear_pinion)?;
-        self.tooth_gear.rewear(&self.wear_gear)?;
+        let at = |source| WearError::WornAt {
+            revolutions: self.revolutions,
+            source,
+        };
+        self.tooth_pinion.rewear(&self.wear_pinion).map_err(at)?;
+        self.tooth_gear.rewear(&self.wear_gear).map_err(at)?;
         let j_len = self.wear_pinion.depth_m.len();
         analyse_worn(
             &self.plan,
