@@ -393,6 +393,23 @@ impl MapView {
         };
         let current = res.wear_scenario.map(|s| s.operating.speed_rpm);
         let teeth = f64::from(res.report.pair.pinion.teeth);
+        // an unrelieved pair's K_v stays well above 1 even at low speed: say why
+        let low = m
+            .points
+            .iter()
+            .min_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm))
+            .filter(|p| p.dynamic_factor > 1.2);
+        if let (Some(p), Some(s)) = (low, res.wear_scenario)
+            && s.modification.tip_relief_amount == 0.0
+        {
+            ui.label(
+                RichText::new(format!(
+                    "K_v is {:.2} even at {:.0} rpm: without tip relief the model's ideal involutes take up their full share of the load the instant a pair enters contact, a step in the mesh force that rings the mesh mode at any speed (a real pair touches early, off the line of action, and engages gradually; docs/model.md §19). Use the design tip relief (Modifications & faults) to see the dynamic factor approach 1 at low speed.",
+                    p.dynamic_factor, p.speed_rpm
+                ))
+                .small(),
+            );
+        }
         let h = ((ui.available_height() - 70.0) / 2.0).max(140.0);
         let w = (ui.available_width() / 2.0 - 8.0).max(200.0);
         let mut clicked = None;
