@@ -108,8 +108,16 @@ fn invalid_value_shows_its_message_and_keeps_the_last_plot() {
     settle(&mut h);
     settle(&mut h);
     assert!(!h.state().computed.problems.is_empty());
-    h.get_by_label_contains("material.poisson_ratio = 0: must be in (0, 0.5)");
-    h.get_by_label_contains("showing the last valid result");
+    // beside its control and, with the others, in the status line
+    assert_eq!(
+        h.get_all_by_label_contains("material.poisson_ratio = 0: must be in (0, 0.5)")
+            .count(),
+        2
+    );
+    h.get_by_label_contains("showing the last valid result (");
+    h.get_by_label_contains(
+        "The plots show the last valid result: the scenario has an invalid value",
+    );
     // the summary (and plots) still show the last valid scenario
     assert_eq!(summary(&h), before);
 }

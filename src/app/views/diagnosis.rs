@@ -613,7 +613,12 @@ impl DiagnosisView {
                 }
             }
         } else if let Some(Err(e)) = &c.out.diagnosis {
-            ui.label(RichText::new(e).color(BAD));
+            // nothing to fit yet is a state, not an error
+            if c.out.entries.is_empty() {
+                ui.label(e);
+            } else {
+                ui.label(RichText::new(e).color(BAD));
+            }
         }
         let (Some(Ok(d)), Some(trend)) = (&c.out.diagnosis, &c.out.trend) else {
             return;

@@ -114,8 +114,8 @@ impl Default for TsaOptions {
             shaft: Shaft::Pinion,
             block: 1,
             samples_per_rev: 0,
-            file_ppr: PHM09_PULSES_PER_REV,
-            file_teeth: 32,
+            file_ppr: 1,
+            file_teeth: 19,
             csv_cols: [0, 1, 2],
             wav_channels: [0, 1],
             file_tach: true,
@@ -322,6 +322,12 @@ fn load_file(f: &LoadedFile, o: &TsaOptions) -> Result<Recording, String> {
     r.map_err(|e| format!("{}: {e}", f.name))
 }
 
+/// Whether a file of this name is read in the PHM 2009 layout (neither CSV nor WAV).
+fn is_phm09(name: &str) -> bool {
+    let lower = name.to_lowercase();
+    !(lower.ends_with(".wav") || lower.ends_with(".csv"))
+}
+
 /// The train of the file options: `file_train`, or one gear of `file_teeth`.
 pub(super) fn file_train(o: &TsaOptions) -> Result<GearTrain, String> {
     if o.file_train.trim().is_empty() {
@@ -343,9 +349,15 @@ pub(super) fn analyse_recording(
     let train = file_train(o).map_err(|e| format!("{}: {e}", f.name))?;
     let shaft = o.file_shaft.clamp(1, train.shafts()) - 1;
     let teeth = train.synchronous_orders(shaft)[0];
+    let phm = is_phm09(&f.name);
     let source = if rec.tach.is_some() {
         AngleSource::Tach {
-            per_rev: o.file_ppr,
+            // the PHM 2009 layout's tach gives 10 pulses an input revolution
+            per_rev: if phm {
+                PHM09_PULSES_PER_REV
+            } else {
+                o.file_ppr
+            },
         }
     } else {
         if !(o.nominal_rpm.is_finite() && o.nominal_rpm > 0.0) {
@@ -362,7 +374,15 @@ pub(super) fn analyse_recording(
         speed_shaft: 0,
         nominal_rpm: (!o.file_tach).then_some(o.nominal_rpm),
         tacho: TachoOptions::default(),
-        tsa: tsa_settings(o, o.file_ppr, teeth),
+        tsa: tsa_settings(
+            o,
+            if phm {
+                PHM09_PULSES_PER_REV
+            } else {
+                o.file_ppr
+            },
+            teeth,
+        ),
     };
     let a = gearwear_core::signal::analysis::analyse_recording(&rec, source, &settings, None)
         .map_err(|e| format!("{}: {e}", f.name))?;
@@ -597,7 +617,7 @@ fn settings_ui(ui: &mut Ui, cache: &TsaCache, o: &mut TsaOptions) {
                     .range(1..=3600)
                     .suffix(" pulses/rev"),
             )
-            .on_hover_text("Tach pulses per revolution of the averaged shaft (PHM 2009: 10)");
+            .on_hover_text("Tach pulses per revolution of the averaged shaft (a PHM 2009 file is read with its own 10)");
             ui.label("train");
             ui.add(
                 egui::TextEdit::singleline(&mut o.file_train)
