@@ -282,3 +282,43 @@ fn the_worn_outline_has_one_worn_flank() {
     let right_h = &healthy[n - half..];
     assert!(right.iter().zip(right_h).any(|(a, b)| a[0] < b[0] - 1e-6));
 }
+
+/// Heavy wear (0.3 mm over the loaded flank, as 850 µm-class states reach) drawn at the app's
+/// ×50 puts the worn flank across the tooth centre line (the outline folds: the bug the Wear
+/// view showed); at `largest_exaggeration(0.5)` every worn flank point keeps at least half of
+/// its unworn distance from the centre line, and an unworn flank has no limit.
+#[test]
+fn largest_exaggeration_keeps_the_drawn_flank_inside_the_tooth() {
+    let s = Scenario::default();
+    let pair = GearPair::new(&s.gear);
+    let g = &pair.pinion;
+    let (t0, t1) = (g.lowest_involute_roll(), g.tip_roll());
+    let n = 50;
+    let wear = FlankWear {
+        roll: (0..=n)
+            .map(|i| t0 + (t1 - t0) * i as f64 / n as f64)
+            .collect(),
+        depth_m: vec![0.3e-3; n + 1],
+    };
+    // the outline: the left flank (fillet, then 61 involute points) mirrored, 7 tip-land
+    // points, then the right (loaded) flank from its tip down: its first 61 points are involute
+    let right_x = |f: f64| -> Vec<f64> {
+        let o = g.tooth_outline(
+            60,
+            Some((&wear, f, gearwear_core::scenario::WornFlanks::Loaded)),
+        );
+        let l = (o.len() - 7) / 2;
+        o[l + 7..l + 7 + 61].iter().map(|p| p[0]).collect()
+    };
+    assert!(right_x(50.0).iter().any(|&x| x < 0.0), "×50 should cross");
+    let cap = g.largest_exaggeration(&wear, 0.5);
+    assert!(cap > 1.0 && cap < 50.0, "{cap}");
+    let healthy = right_x(0.0);
+    for (x, x0) in right_x(cap).iter().zip(&healthy) {
+        assert!(*x >= 0.5 * x0 - 1e-9, "{x} vs {x0}");
+    }
+    assert_eq!(
+        g.largest_exaggeration(&FlankWear::none(), 0.5),
+        f64::INFINITY
+    );
+}

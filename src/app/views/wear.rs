@@ -793,6 +793,15 @@ pub(super) fn outline_plot(
     };
     let wp = cp.pinion.as_flank_wear();
     let wg = cp.gear.as_flank_wear();
+    // heavy wear at a fixed exaggeration draws the worn flank across the tooth: keep it
+    // within half the local half-thickness, and say so
+    let cap = pair
+        .pinion
+        .largest_exaggeration(&wp, 0.5)
+        .min(pair.gear.largest_exaggeration(&wg, 0.5));
+    let asked = factor;
+    let factor = factor.min(cap).max(1.0);
+    let capped = factor < asked;
 
     let healthy_p = place(&pair.pinion, pair.pinion.tooth_outline(60, None), -1.6 * m);
     let worn_p = place(
@@ -813,9 +822,13 @@ pub(super) fn outline_plot(
         .data_aspect(1.0)
         .legend(Legend::default().position(Corner::LeftTop))
         .width(ui.available_width())
-        .x_axis_label(format!(
-            "pinion | gear tooth [mm] · loaded flank right · wear × {factor:.0}"
-        ))
+        .x_axis_label(if capped {
+            format!(
+                "pinion | gear tooth [mm] · loaded flank right · wear × {factor:.0} (× {asked:.0} would cross the tooth)"
+            )
+        } else {
+            format!("pinion | gear tooth [mm] · loaded flank right · wear × {factor:.0}")
+        })
         .y_axis_label("height above root circle [mm]")
         .label_formatter(|h| super::hover(h, "x", "mm", "y", 1.0, "mm"))
         .show(ui, |p| {

@@ -375,6 +375,23 @@ impl GearGeometry {
         out
     }
 
+    /// The largest exaggeration of the wear depth `wear` for which the drawn worn flank
+    /// ([`GearGeometry::tooth_outline`]) stays within `share` of the local half-thickness at
+    /// every flank point: min over the flank of share · x₀(t) / h(t), with x₀ the unworn
+    /// point's distance from the tooth centre line [-]. Larger factors draw the worn flank
+    /// across the centre line or over itself; `f64::INFINITY` for an unworn flank.
+    pub fn largest_exaggeration(&self, wear: &FlankWear, share: f64) -> f64 {
+        let (t_low, t_tip) = (self.lowest_involute_roll(), self.tip_roll());
+        (0..=200)
+            .map(|i| t_low + (t_tip - t_low) * f64::from(i) / 200.0)
+            .filter_map(|t| {
+                let h = wear.depth_at(t);
+                let ((x0, _), _) = self.flank_point_and_normal(t);
+                (h > 0.0 && x0 > 0.0).then(|| share * x0 / h)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// The outline of tooth `k` (see [`GearGeometry::tooth_outline`]) placed as in
     /// [`GearGeometry::gear_outline`] with the same centre and rotation, as `[x, y]` [m].
     pub fn placed_tooth(
