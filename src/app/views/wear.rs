@@ -824,7 +824,7 @@ pub(super) fn outline_plot(
         .width(ui.available_width())
         .x_axis_label(if capped {
             format!(
-                "pinion | gear tooth [mm] · loaded flank right · wear × {factor:.0} (× {asked:.0} would cross the tooth)"
+                "pinion | gear tooth [mm] · wear × {factor:.0} (capped from {asked:.0})"
             )
         } else {
             format!("pinion | gear tooth [mm] · loaded flank right · wear × {factor:.0}")
