@@ -50,9 +50,12 @@ pub enum ScenarioError {
         /// Version this build reads.
         supported: u32,
     },
-    /// `--set` named a key that does not exist.
-    #[error("unknown scenario key `{0}` (`gearwear fields` lists the keys)")]
-    UnknownKey(String),
+    /// `--set` named a key that does not exist, with the nearest key when one is close.
+    #[error("unknown scenario key `{0}`{hint} (`gearwear fields` lists the keys)", hint = match .1 {
+        Some(k) => format!(": did you mean `{k}`?"),
+        None => String::new(),
+    })]
+    UnknownKey(String, Option<String>),
     /// `--set` gave a value of the wrong type.
     #[error("`{key} = {value}`: expected {expected}")]
     BadValue {

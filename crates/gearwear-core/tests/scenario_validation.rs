@@ -70,12 +70,17 @@ fn unknown_keys_are_rejected_with_their_name() {
     let mut s = Scenario::default();
     assert!(matches!(
         s.set("gear.teeth", "3"),
-        Err(ScenarioError::UnknownKey(_))
+        Err(ScenarioError::UnknownKey(..))
     ));
     assert!(matches!(
         s.set("gear", "3"),
-        Err(ScenarioError::UnknownKey(_))
+        Err(ScenarioError::UnknownKey(..))
     ));
+    // a typo is answered with the nearest key; something far from every key gets no guess
+    let e = s.set("wear.coeficient", "1e-16").unwrap_err().to_string();
+    assert!(e.contains("did you mean `wear.coefficient`?"), "{e}");
+    let e = s.set("colour.of.the.sky", "3").unwrap_err().to_string();
+    assert!(!e.contains("did you mean"), "{e}");
     assert!(matches!(
         s.set("gear.teeth_pinion", "many"),
         Err(ScenarioError::BadValue { .. })

@@ -823,9 +823,7 @@ pub(super) fn outline_plot(
         .legend(Legend::default().position(Corner::LeftTop))
         .width(ui.available_width())
         .x_axis_label(if capped {
-            format!(
-                "pinion | gear tooth [mm] · wear × {factor:.0} (capped from {asked:.0})"
-            )
+            format!("pinion | gear tooth [mm] · wear × {factor:.0} (capped from {asked:.0})")
         } else {
             format!("pinion | gear tooth [mm] · loaded flank right · wear × {factor:.0}")
         })

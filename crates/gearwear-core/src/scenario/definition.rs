@@ -838,8 +838,9 @@ impl Scenario {
     /// TOML (so `19`, `3.2e-3`, `"plane_strain"` and bare words `plane_strain` all work).
     /// The key must be one of the field table ([`super::FIELDS`]) or `name` / `source`.
     pub fn set(&mut self, path: &str, value: &str) -> Result<(), ScenarioError> {
+        let unknown = || ScenarioError::UnknownKey(path.to_string(), nearest_key(path));
         if super::fields::field(path).is_none() && !matches!(path, "name" | "source") {
-            return Err(ScenarioError::UnknownKey(path.to_string()));
+            return Err(unknown());
         }
         let mut root =
             toml::Value::try_from(&*self).map_err(|e| ScenarioError::Parse(e.to_string()))?;
@@ -848,10 +849,10 @@ impl Scenario {
             slot = slot
                 .as_table_mut()
                 .and_then(|t| t.get_mut(part))
-                .ok_or_else(|| ScenarioError::UnknownKey(path.to_string()))?;
+                .ok_or_else(unknown)?;
         }
         if slot.is_table() {
-            return Err(ScenarioError::UnknownKey(path.to_string()));
+            return Err(unknown());
         }
         let parsed = parse_value_like(slot, value).ok_or_else(|| ScenarioError::BadValue {
             key: path.to_string(),
@@ -961,4 +962,32 @@ fn parse_value_like(like: &toml::Value, text: &str) -> Option<toml::Value> {
         }
         _ => None,
     }
+}
+
+/// The scenario key nearest to a mistyped `path` by edit distance (Levenshtein over the
+/// characters), when it is within a third of the key's length (at least 2 edits): the hint
+/// of an unknown `--set` key.
+fn nearest_key(path: &str) -> Option<String> {
+    fn distance(a: &str, b: &str) -> usize {
+        let b: Vec<char> = b.chars().collect();
+        let mut prev: Vec<usize> = (0..=b.len()).collect();
+        for (i, ca) in a.chars().enumerate() {
+            let mut row = vec![i + 1; b.len() + 1];
+            for (j, cb) in b.iter().enumerate() {
+                row[j + 1] = (prev[j] + usize::from(ca != *cb))
+                    .min(prev[j + 1] + 1)
+                    .min(row[j] + 1);
+            }
+            prev = row;
+        }
+        prev[b.len()]
+    }
+    super::FIELDS
+        .iter()
+        .map(|f| f.key)
+        .chain(["name", "source"])
+        .map(|k| (distance(path, k), k))
+        .min()
+        .filter(|(d, k)| *d <= (k.len() / 3).max(2))
+        .map(|(_, k)| k.to_string())
 }
