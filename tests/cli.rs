@@ -946,3 +946,13 @@ fn simulate_refuses_settings_that_cannot_resolve_the_harmonics() {
     assert_eq!(code, 2, "{out}{err}");
     assert!(err.contains("--fs above 2850 Hz"), "{err}");
 }
+
+/// Warnings and notes of a table go to stderr, the table to stdout: the
+/// slight undercut warning (the 17/38 preset) of `tvms` is on stderr and not in stdout.
+#[test]
+fn table_warnings_go_to_stderr() {
+    let (code, out, err) = gearwear(&["tvms", "--preset", "bgu-17-38"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning: "), "stderr: {err}");
+    assert!(!out.contains("warning: "), "stdout: {out}");
+}

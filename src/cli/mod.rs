@@ -820,9 +820,20 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     };
     match result {
         Ok(text) => {
-            if out.write_all(text.as_bytes()).is_err() {
+            // results on stdout, warnings and notes of a table on stderr (so a table or a
+            // JSON document on stdout stays clean to parse or to pipe)
+            let (mut keep, mut tell) = (String::with_capacity(text.len()), String::new());
+            for line in text.split_inclusive('\n') {
+                if line.starts_with("warning: ") || line.starts_with("note: ") {
+                    tell.push_str(line);
+                } else {
+                    keep.push_str(line);
+                }
+            }
+            if out.write_all(keep.as_bytes()).is_err() {
                 return 1;
             }
+            let _ = err.write_all(tell.as_bytes());
             0
         }
         Err(e) => {
