@@ -829,3 +829,34 @@ fn a_failed_run_marks_the_plots_as_the_last_valid_result() {
     settle(&mut h);
     h.get_by_label_contains("The plots show the last valid result: the newest run did not finish");
 }
+
+/// Side by side on (the controls hidden), the controls back on, side by side off: the Wear
+/// view's panels return to the split they had before (its flank plots had stayed squeezed at
+/// the narrow width: their panel kept the width it was dragged to in the narrow layout).
+#[test]
+fn turning_side_by_side_off_restores_the_layout() {
+    let mut app = quick_app();
+    let ctx = egui::Context::default();
+    app.wait_for_wear(&ctx);
+    app.view.tab = gearwear::app::Tab::Wear;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    settle(&mut h);
+    let x =
+        |h: &Harness<'_, GearwearApp>| h.get_by_label("Worn (red) vs healthy teeth").rect().min.x;
+    let before = x(&h);
+    h.get_by_label("Side by side").click();
+    settle(&mut h);
+    assert!(h.state().view.hide_controls);
+    h.state_mut().view.hide_controls = false;
+    settle(&mut h);
+    h.get_by_label("Side by side").click();
+    settle(&mut h);
+    assert!(!h.state().view.side_by_side);
+    let after = x(&h);
+    assert!(
+        (after - before).abs() < 2.0,
+        "the worn-teeth column starts at {after} px, {before} px before side by side"
+    );
+}

@@ -125,7 +125,7 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
     );
     ui.separator();
     let width = ui.available_width();
-    egui::Panel::left("dyn_signals")
+    super::view_panel("dyn_signals", width)
         .resizable(true)
         .default_size(width * 0.5)
         .size_range(220.0..=width * 0.75)

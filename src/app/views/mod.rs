@@ -108,6 +108,15 @@ pub(super) fn small_legend(corner: egui_plot::Corner) -> egui_plot::Legend {
         .text_style(egui::TextStyle::Body)
 }
 
+/// A view's resizable left panel whose stored width belongs to the width it was laid out in:
+/// when the view's width changes (side by side on or off, the controls shown or hidden, the
+/// window resized), the panel starts again from its default share instead of keeping the
+/// width a narrower layout squeezed it to. `width` is the view's available width [px]; its
+/// 32 px bucket is part of the panel's id.
+pub(super) fn view_panel(name: &'static str, width: f32) -> egui::Panel {
+    egui::Panel::left(egui::Id::new((name, (width / 32.0).round() as i32)))
+}
+
 /// Scale and axis title for revolution counts up to `max` (so the ticks read 0, 1, 2, 3
 /// instead of crowded 1.0e6 labels): (divisor, axis title, hover unit).
 pub(super) fn revolutions_axis(max: f64) -> (f64, &'static str, &'static str) {

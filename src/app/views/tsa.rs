@@ -784,7 +784,7 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
     } else {
         "file unit"
     };
-    egui::Panel::left("tsa_left")
+    super::view_panel("tsa_left", width)
         .resizable(true)
         .default_size(width * 0.58)
         .size_range(240.0..=width * 0.8)

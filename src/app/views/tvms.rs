@@ -50,7 +50,7 @@ impl StiffnessView {
         ui.label(egui::RichText::new(super::summary_text(report)).strong());
         ui.separator();
         let width = ui.available_width();
-        egui::Panel::left("profile_view")
+        super::view_panel("profile_view", width)
             .resizable(true)
             .default_size((width * 0.4).max(220.0))
             .size_range(180.0..=width * 0.7)

@@ -271,7 +271,7 @@ fn draw(ui: &mut Ui, report: &StiffnessReport, res: &Results, view: &mut WearVie
     }
     ui.separator();
     let width = ui.available_width();
-    egui::Panel::left("wear_depth_view")
+    super::view_panel("wear_depth_view", width)
         .resizable(true)
         .default_size(width * 0.48)
         .size_range(200.0..=width * 0.7)
