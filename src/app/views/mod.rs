@@ -114,7 +114,7 @@ pub(super) fn small_legend(corner: egui_plot::Corner) -> egui_plot::Legend {
 /// width a narrower layout squeezed it to. `width` is the view's available width [px]; its
 /// 32 px bucket is part of the panel's id.
 pub(super) fn view_panel(name: &'static str, width: f32) -> egui::Panel {
-    egui::Panel::left(egui::Id::new((name, (width / 32.0).round() as i32)))
+    egui::Panel::left((name, (width / 32.0).round() as i32))
 }
 
 /// Scale and axis title for revolution counts up to `max` (so the ticks read 0, 1, 2, 3
