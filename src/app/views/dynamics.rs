@@ -142,6 +142,9 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
             Plot::new(("dyn_accel", sel))
                 .x_grid_spacer(super::nice_grid())
                 .x_axis_formatter(super::tick_label)
+                // the y ticks too: a heavily worn state's large accelerations kept only the "0" label
+                .y_grid_spacer(super::nice_grid())
+                .y_axis_formatter(super::tick_label)
                 .height(hgt.max(120.0))
                 .width(ui.available_width())
                 .link_axis(link, [true, false])
@@ -191,6 +194,9 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
                 Plot::new(("dyn_channel", sel))
                     .x_grid_spacer(super::nice_grid())
                     .x_axis_formatter(super::tick_label)
+                    // the y ticks too: a heavily worn state's large accelerations kept only the "0" label
+                    .y_grid_spacer(super::nice_grid())
+                    .y_axis_formatter(super::tick_label)
                     .height(hgt.max(120.0))
                     .width(ui.available_width())
                     .link_axis(link, [true, false])
