@@ -860,3 +860,30 @@ fn turning_side_by_side_off_restores_the_layout() {
         "the worn-teeth column starts at {after} px, {before} px before side by side"
     );
 }
+
+/// At heavy wear (180 N·m, 5 × the default wear coefficient: some 300 µm) the pinion's and the
+/// gear's deep-wear warnings stand on one line in the Wear view (two lines pushed every plot
+/// down).
+#[test]
+fn deep_wear_warnings_share_one_line() {
+    let mut app = quick_app();
+    app.scenario.operating.pinion_torque = 180.0;
+    app.scenario.wear.coefficient *= 5.0;
+    let ctx = egui::Context::default();
+    app.wait_for_wear(&ctx);
+    app.view.tab = gearwear::app::Tab::Wear;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    settle(&mut h);
+    let lines: Vec<String> = h
+        .get_all_by_label_contains("warning: ")
+        .map(|n| format!("{n:?}"))
+        .filter(|v| v.contains("wear depth"))
+        .collect();
+    assert_eq!(lines.len(), 1, "{lines:?}");
+    assert!(
+        lines[0].contains("pinion: wear depth") && lines[0].contains("gear: wear depth"),
+        "{lines:?}"
+    );
+}

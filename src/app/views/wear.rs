@@ -261,13 +261,27 @@ fn draw(ui: &mut Ui, report: &StiffnessReport, res: &Results, view: &mut WearVie
     let sel = res.checkpoint.min(w.checkpoints.len() - 1);
     let cp = &w.checkpoints[sel];
     ui.label(RichText::new(summary(cp)).strong());
-    if !w.warnings.is_empty() {
-        for warn in &w.warnings {
-            ui.label(
-                RichText::new(format!("warning: {warn}"))
-                    .color(Color32::from_rgb(0xd0, 0x90, 0x20)),
-            );
-        }
+    // the pinion's and the gear's deep-wear warnings as one line (they pushed every plot down)
+    let deep: Vec<&str> = w
+        .warnings
+        .iter()
+        .filter(|x| x.kind == "deep_wear")
+        .map(|x| x.message.split(';').next().unwrap_or(&x.message))
+        .collect();
+    let mut lines: Vec<String> = w
+        .warnings
+        .iter()
+        .filter(|x| x.kind != "deep_wear" || deep.len() < 2)
+        .map(|x| format!("warning: {x}"))
+        .collect();
+    if deep.len() >= 2 {
+        lines.push(format!(
+            "warning: {}; unworn radii of curvature and contact points are assumed",
+            deep.join("; ")
+        ));
+    }
+    for line in lines {
+        ui.label(RichText::new(line).color(Color32::from_rgb(0xd0, 0x90, 0x20)));
     }
     ui.separator();
     let width = ui.available_width();
