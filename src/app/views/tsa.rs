@@ -612,7 +612,9 @@ fn settings_ui(ui: &mut Ui, cache: &TsaCache, o: &mut TsaOptions) {
                 });
         }
         TsaSource::File => {
-            ui.add(
+            // pulses a revolution mean something only with a tach
+            ui.add_enabled(
+                o.file_tach,
                 egui::DragValue::new(&mut o.file_ppr)
                     .range(1..=3600)
                     .suffix(" pulses/rev"),
