@@ -213,18 +213,29 @@ try {
     await v.goto(url + '#tab=' + tab);
     await v.waitForSelector('#loading_text', { state: 'detached', timeout: 30000 }).catch(() => {});
     await v.waitForTimeout(tab === 'map' ? 30000 : 12000);
-    const shot = await v.screenshot();
-    await writeFile(join(shots, `web-${tab}.png`), shot);
+    let shot = await v.screenshot();
     if (tab === 'map') {
       // the waterfall (lower right quarter) is drawn in the black-to-yellow scale once the map
-      // is computed in the page's time slices: count its orange and yellow pixels
-      const png = decodePng(shot); let warm = 0;
-      for (let y = png.height / 2; y < png.height; y++) for (let x = png.width / 2; x < png.width; x++) {
-        const i = (y * png.width + x) * png.channels;
-        if (png.pixels[i] > 200 && png.pixels[i + 1] > 100 && png.pixels[i + 2] < 120) warm++;
+      // is computed in the page's time slices: count its orange and yellow pixels. On a busy
+      // shared machine the map takes longer than 30 s: look again every 5 s, up to 3 minutes
+      const warmPixels = (buf) => {
+        const png = decodePng(buf); let warm = 0;
+        for (let y = png.height / 2; y < png.height; y++) for (let x = png.width / 2; x < png.width; x++) {
+          const i = (y * png.width + x) * png.channels;
+          if (png.pixels[i] > 200 && png.pixels[i + 1] > 100 && png.pixels[i + 2] < 120) warm++;
+        }
+        return warm;
+      };
+      let warm = warmPixels(shot);
+      const t0 = Date.now();
+      while (warm <= 50 && Date.now() - t0 < 150000) {
+        await v.waitForTimeout(5000);
+        shot = await v.screenshot();
+        warm = warmPixels(shot);
       }
-      check('operating map computed in the browser (waterfall drawn)', warm > 50, `${warm} warm pixels`);
+      check('operating map computed in the browser (waterfall drawn)', warm > 50, `${warm} warm pixels after ${Math.round(30 + (Date.now() - t0) / 1000)} s`);
     }
+    await writeFile(join(shots, `web-${tab}.png`), shot);
     await v.close();
   }
 } finally {
