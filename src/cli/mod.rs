@@ -1397,10 +1397,7 @@ fn tsa_output(
         Some(
             an.meshes
                 .iter()
-                .map(|m| match m.driven_teeth {
-                    Some(d) => format!("{}:{d}", m.driver_teeth),
-                    None => m.driver_teeth.to_string(),
-                })
+                .map(|m| m.teeth())
                 .collect::<Vec<_>>()
                 .join(","),
         )
@@ -1487,10 +1484,7 @@ fn tsa_output(
             }
             let _ = writeln!(t, "meshes:");
             for m in &an.meshes {
-                let teeth = match m.driven_teeth {
-                    Some(d) => format!("{}:{d}", m.driver_teeth),
-                    None => m.driver_teeth.to_string(),
-                };
+                let teeth = m.teeth();
                 match m.harmonics {
                     Some(h) => {
                         let _ = writeln!(

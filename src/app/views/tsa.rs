@@ -972,11 +972,7 @@ fn order_plot(
                         let name = format!(
                             "mesh {} ({}) × h{}",
                             m.stage,
-                            m.driven_teeth
-                                .map_or(m.driver_teeth.to_string(), |d| format!(
-                                    "{}:{d}",
-                                    m.driver_teeth
-                                )),
+                            m.teeth(),
                             if m.synchronous { "" } else { ", averaged out" }
                         );
                         let mut h = 1.0;

@@ -128,6 +128,17 @@ pub struct MeshLine {
     pub harmonics: Option<[f64; 3]>,
 }
 
+impl MeshLine {
+    /// The stage's teeth as written in a train: `DRIVER:DRIVEN` (or `DRIVER`).
+    pub fn teeth(&self) -> String {
+        super::train::TrainStage {
+            driver_teeth: self.driver_teeth,
+            driven_teeth: self.driven_teeth,
+        }
+        .to_string()
+    }
+}
+
 /// Everything an analysis found.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RecordingAnalysis {

@@ -22,7 +22,8 @@ pub enum Window {
     FlatTop,
 }
 
-fn window(w: Window, n: usize) -> Vec<f64> {
+/// The periodic window `w` of `n` samples (x = i/n) [-].
+pub(crate) fn window(w: Window, n: usize) -> Vec<f64> {
     let tau = std::f64::consts::TAU;
     (0..n)
         .map(|i| {

@@ -147,9 +147,7 @@ impl Welch {
     fn of(x: &[f64], fs: f64, len: usize) -> Self {
         let len = len.max(16);
         let hop = len / 2;
-        let w: Vec<f64> = (0..len)
-            .map(|i| 0.5 - 0.5 * (TAU * i as f64 / len as f64).cos())
-            .collect();
+        let w = super::spectrum::window(super::spectrum::Window::Hann, len);
         let sw: f64 = w.iter().sum();
         let fft = forward(len);
         let mut power = vec![0.0; len / 2 + 1];
@@ -510,9 +508,7 @@ pub fn tacholess_pulses(x: &[f64], fs: f64, s: &TachoLess) -> Result<TachoEstima
     }
     let hop = (flen / 4).max(1);
     let hs: Vec<u32> = harmonics(c.stage);
-    let fw: Vec<f64> = (0..flen)
-        .map(|i| 0.5 - 0.5 * (TAU * i as f64 / flen as f64).cos())
-        .collect();
+    let fw = super::spectrum::window(super::spectrum::Window::Hann, flen);
     let fft = forward(flen);
     let fdf = fs / flen as f64;
     let long_amp: Vec<f64> = hs

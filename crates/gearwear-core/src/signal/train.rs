@@ -175,16 +175,23 @@ impl GearTrain {
     }
 }
 
+impl std::fmt::Display for TrainStage {
+    /// `DRIVER:DRIVEN`, or `DRIVER` when the mate is not described.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.driven_teeth {
+            Some(d) => write!(f, "{}:{d}", self.driver_teeth),
+            None => write!(f, "{}", self.driver_teeth),
+        }
+    }
+}
+
 impl std::fmt::Display for GearTrain {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         for (i, s) in self.stages.iter().enumerate() {
             if i > 0 {
                 write!(f, ",")?;
             }
-            match s.driven_teeth {
-                Some(d) => write!(f, "{}:{d}", s.driver_teeth)?,
-                None => write!(f, "{}", s.driver_teeth)?,
-            }
+            write!(f, "{s}")?;
         }
         Ok(())
     }
