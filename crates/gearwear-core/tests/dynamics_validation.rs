@@ -339,12 +339,14 @@ fn friction_extrapolation_warns_and_the_clamp_limits_sr() {
         },
         None,
     );
+    // table node of path node 0 (after the nodes before A of extended contact)
+    let (j0, k0) = (a.before, b.before);
     assert!(
-        (b.mu[0] - at_one).abs() < 1e-12 * at_one,
+        (b.mu[k0] - at_one).abs() < 1e-12 * at_one,
         "{} vs {at_one}",
-        b.mu[0]
+        b.mu[k0]
     );
-    assert!((a.mu[0] - b.mu[0]).abs() > 1e-3 * a.mu[0]);
+    assert!((a.mu[j0] - b.mu[j0]).abs() > 1e-3 * a.mu[j0]);
     // μ vanishes where the pair passes the pitch point and changes sign continuously there
     let i = c
         .engagement
@@ -352,8 +354,9 @@ fn friction_extrapolation_warns_and_the_clamp_limits_sr() {
         .enumerate()
         .min_by(|x, y| x.1.slide_to_roll.abs().total_cmp(&y.1.slide_to_roll.abs()))
         .unwrap()
-        .0;
-    assert!(a.mu[i] < 0.1 * a.mu[0]);
+        .0
+        + j0;
+    assert!(a.mu[i] < 0.1 * a.mu[j0]);
     assert!(a.lambda[i - 2] != a.lambda[i + 2]);
 }
 
@@ -410,16 +413,10 @@ fn resumable_run_rejects_bad_settings() {
     assert!(e.to_string().contains("numerics.time_step"), "{e}");
 }
 
-/// Convergence study in the time step through the stiffness jumps (default scenario, 10 ms
-/// from equilibrium): the RMS error of the DTE against a Δt/16 reference, relative to the
-/// reference's own fluctuation. With the step split where a pair enters or leaves contact and
-/// each sub-step on one contact branch, RK4 keeps its fourth order through the jumps
-/// (measured: 2.3e-5 at the default step, 16× less at half the step); taking the jumps inside
-/// a step instead is first order (8e-3 at the default step).
-#[test]
-fn time_step_convergence_through_the_stiffness_jumps() {
-    let s = Scenario::default();
-    let p = problem(&s);
+/// The DTE's RMS error at the default step, at half of it, and at the default step without
+/// the split, each over the RMS fluctuation of a run at a sixteenth of the step [-].
+fn step_errors(s: &Scenario) -> (f64, f64, f64) {
+    let p = problem(s);
     let run = |dt: f64, split: bool| {
         simulate(
             &p,
@@ -454,6 +451,21 @@ fn time_step_convergence_through_the_stiffness_jumps() {
         err(run(dt / 2.0, true)),
         err(run(dt, false)),
     );
+    (e1, e2, e_nosplit)
+}
+
+/// Convergence study in the time step through the stiffness jumps (default scenario, 10 ms
+/// from equilibrium): the RMS error of the DTE against a Δt/16 reference, relative to the
+/// reference's own fluctuation. With the step split where a pair enters or leaves contact and
+/// each sub-step on one contact branch, RK4 keeps its fourth order through the jumps
+/// (measured: 2.3e-5 at the default step, 16× less at half the step); taking the jumps inside
+/// a step instead is first order (8e-3 at the default step).
+#[test]
+fn time_step_convergence_through_the_stiffness_jumps() {
+    // the jumps are those of the theoretical path alone (docs/model.md §4.1)
+    let mut s = Scenario::default();
+    s.contact.extended = false;
+    let (e1, e2, e_nosplit) = step_errors(&s);
     eprintln!("DTE error: dt {e1:.3e}, dt/2 {e2:.3e}, dt without split {e_nosplit:.3e}");
     // RK4 is fourth order when no stage straddles a jump: halving the step divides the error
     // by 2⁴ = 16 in the asymptotic range; 10 leaves room for the pre-asymptotic regime, and
@@ -465,6 +477,21 @@ fn time_step_convergence_through_the_stiffness_jumps() {
     assert!(e1 < 0.05 * e_nosplit, "split {e1} vs not split {e_nosplit}");
 }
 
+/// With extended contact (the default, docs/model.md §4.1) a pair's force starts where its gap
+/// closes, at a mesh deflection the time loop cannot foresee, so no split falls there: its
+/// damping term c_j·δ̇ switches on inside a step and RK4 becomes first order (measured: the
+/// error halves with the step). The error at the default step stays below 10⁻³ of the DTE's
+/// fluctuation.
+#[test]
+fn time_step_convergence_with_extended_contact() {
+    let s = Scenario::default();
+    assert!(s.contact.extended);
+    let (e1, e2, _) = step_errors(&s);
+    eprintln!("extended contact, DTE error: dt {e1:.3e}, dt/2 {e2:.3e}");
+    assert!(e1 < 1e-3, "error at the default step {e1}");
+    assert!(e2 < 0.6 * e1, "halving the step: {e1} -> {e2}");
+}
+
 /// The dynamic contact outputs: k_m(t) sums the pairs that carry load at that instant, and a
 /// pair counts as having lost contact only when it carries load in the quasi-static state at
 /// that position but none dynamically. Unworn at the default load nothing separates and k_m(t)
@@ -472,14 +499,32 @@ fn time_step_convergence_through_the_stiffness_jumps() {
 /// samples with a lost pair pull the mean below the unworn one.
 #[test]
 fn dynamic_mesh_stiffness_counts_the_loaded_pairs() {
-    let s = Scenario::default();
-    let r = gearwear_core::simulate_sweep(&s, &[0.0, 3e6], Some(0.2), None).unwrap();
+    for extended in [false, true] {
+        let mut s = Scenario::default();
+        s.contact.extended = extended;
+        dynamic_mesh_stiffness_of(&s);
+    }
+}
+
+fn dynamic_mesh_stiffness_of(s: &Scenario) {
+    let r = gearwear_core::simulate_sweep(s, &[0.0, 3e6], Some(0.2), None).unwrap();
     let healthy = &r.states[0].signals;
-    let tvms = r.wear.checkpoints[0].geometric.summary.mean;
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    // on the theoretical path alone the loaded pairs are the TVMS's pairs; with extended
+    // contact the pairs outside it that touch under load add their stiffness, as they do to
+    // the quasi-static tangent stiffness
+    let reference = if s.contact.extended {
+        mean(&r.wear.checkpoints[0].contact.tangent_stiffness_n_per_m)
+    } else {
+        r.wear.checkpoints[0].geometric.summary.mean
+    };
     assert_eq!(healthy.contact_loss_fraction, 0.0);
     let km0 = mean(&healthy.k_mesh_n_per_m);
-    assert!((km0 / tvms - 1.0).abs() < 0.01, "{km0:e} against {tvms:e}");
+    assert!(
+        (km0 / reference - 1.0).abs() < 0.01,
+        "{km0:e} against {reference:e} (extended {})",
+        s.contact.extended
+    );
     let worn = &r.states[1].signals;
     for (k, f) in worn.k_mesh_n_per_m.iter().zip(&worn.pair_force_n) {
         // no load, no stiffness
@@ -537,10 +582,12 @@ fn friction_follows_the_instantaneous_load() {
                     None,
                 )
             };
-            let table = |f: f64| t.mu_at(j, f);
+            // the table's node of path node j (extended contact puts nodes before A first)
+            let jt = t.before + j;
+            let table = |f: f64| t.mu_at(jt, f);
             if c.force_n > 0.0 {
                 let f = c.force_n;
-                assert!((table(f) / t.mu[j] - 1.0).abs() < 1e-9, "node {j}");
+                assert!((table(f) / t.mu[jt] - 1.0).abs() < 1e-9, "node {j}");
                 for x in [0.75, 1.25] {
                     let rel = (table(x * f) / xu(x * f) - 1.0).abs();
                     worst = worst.max(rel);
@@ -552,7 +599,7 @@ fn friction_follows_the_instantaneous_load() {
                 assert!(table(10.0 * f) > 0.0 && table(0.0) > 0.0, "node {j}");
             } else {
                 unloaded += 1;
-                assert_eq!(t.mu[j], 0.0);
+                assert_eq!(t.mu[jt], 0.0);
                 let f = 0.5 * cp.contact.normal_force;
                 assert!(
                     table(f) > 0.0 && (table(f) / xu(f) - 1.0).abs() < 1e-9,

@@ -41,7 +41,9 @@ fn difference(cp: &WearCheckpoint, member: Member, tooth: u32) -> Option<&ToothW
 /// the healthy share (the code's Hertz path, 1e-9).
 #[test]
 fn first_step_follows_the_two_springs_and_archard() {
-    let s = with_fault(FaultKind::Crack, 0.5);
+    // the two springs of the theoretical path: no pair outside it (docs/model.md §4.1)
+    let mut s = with_fault(FaultKind::Crack, 0.5);
+    s.contact.extended = false;
     let v = validate(&s).unwrap();
     let revs = 1000.0;
     let r = v.wear_run(&[0.0, revs]).unwrap();
@@ -144,7 +146,9 @@ fn pitch_gap(cp: &WearCheckpoint, pitch: f64) -> f64 {
 /// its deviation and wears as the representative flank.
 #[test]
 fn wear_evens_out_a_pitch_error_where_the_load_is_shared() {
-    let s = with_fault(FaultKind::Pitch, -5e-6);
+    // single and double contact of the theoretical path (docs/model.md §4.1)
+    let mut s = with_fault(FaultKind::Pitch, -5e-6);
+    s.contact.extended = false;
     let v = validate(&s).unwrap();
     let r = v.wear_run(&[0.0, 1e5, 1e6, 3e6]).unwrap();
     let n = r.checkpoints[0].contact.points;
@@ -204,7 +208,11 @@ fn identical_teeth_and_long_hunting_periods_wear_alike() {
 /// 747 N → 215 N at 3·10⁶ revolutions, against the same worn state with the teeth worn alike).
 #[test]
 fn worn_in_pitch_error_eases_its_cycle() {
-    let s = with_fault(FaultKind::Pitch, -5e-6);
+    // the proud tooth's step is that of contact on the theoretical path alone: with extended
+    // contact (docs/model.md §4.1) the proud tooth's cycle does not stand out at all
+    // (measured −22 N against the median cycle), so there is nothing to wear in
+    let mut s = with_fault(FaultKind::Pitch, -5e-6);
+    s.contact.extended = false;
     let v = validate(&s).unwrap();
     let r = v.wear_run(&[3e6]).unwrap();
     let excess = |cp: &WearCheckpoint| {

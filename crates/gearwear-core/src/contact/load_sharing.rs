@@ -112,6 +112,56 @@ pub struct ContactAnalysis {
     pub period_rad: f64,
     /// Total normal load F [N].
     pub normal_force: f64,
+    /// The pairs outside the theoretical path (extended tooth contact, §4.1), when the plan
+    /// has them ([`ContactPlan::with_extended_contact`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extended: Option<ExtendedEngagement>,
+}
+
+/// The engagement nodes outside the theoretical path of contact (docs/model.md §4.1): before
+/// the start A at θ = −n·T/N, n = `before.len()` … 1 (earliest first), and after the end E
+/// at θ = (J + a)·T/N, a = 0 …, J the theoretical path's node count. Each node's
+/// `deviation_m` includes its rigid separation g; its stiffness is that of the flank point
+/// facing the tip corner with the corner's tooth loaded at its tip; its radii and speeds are
+/// those of the nearest node of the theoretical path (a sharp tip corner has no radius of
+/// curvature of its own: its Hertz pressure is not modelled).
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct ExtendedEngagement {
+    /// Nodes before A, earliest first.
+    pub before: Vec<PairContact>,
+    /// Rigid separation g of each node before A [m].
+    pub separation_before_m: Vec<f64>,
+    /// Nodes after E, in order.
+    pub after: Vec<PairContact>,
+    /// Rigid separation g of each node after E [m].
+    pub separation_after_m: Vec<f64>,
+}
+
+impl ExtendedEngagement {
+    /// Normal load carried outside the theoretical path summed over the nodes before A and
+    /// after E [N] (over one mesh period each node is one position's pair).
+    pub fn carried_force(&self) -> (f64, f64) {
+        (
+            self.before.iter().map(|c| c.force_n).sum(),
+            self.after.iter().map(|c| c.force_n).sum(),
+        )
+    }
+}
+
+/// One node outside the theoretical path in a [`ContactPlan`].
+#[derive(Debug, Clone)]
+struct ExtendedNode {
+    /// Kinematics (those of the nearest theoretical node, the node's own angle).
+    base: PairContact,
+    pinion: FlankPoint,
+    gear: FlankPoint,
+    /// Theoretical nodes whose wear depths thin the pinion and gear teeth here.
+    node_pinion: usize,
+    node_gear: usize,
+    /// Rolls at which the profile deviation (wear, relief) is taken.
+    roll_pinion: f64,
+    roll_gear: f64,
+    separation: f64,
 }
 
 /// Solves F_j = k_j max(δ − e_j, 0), Σ F_j = F for δ, with `pairs` = (k_j, e_j) (reordered
@@ -178,6 +228,9 @@ pub struct ContactPlan {
     gear: Vec<FlankPoint>,
     /// Kinematics of each engagement point (load fields zero).
     base: Vec<PairContact>,
+    /// Nodes before A (earliest first) and after E (extended contact; empty without).
+    before: Vec<ExtendedNode>,
+    after: Vec<ExtendedNode>,
 }
 
 impl ContactPlan {
@@ -213,6 +266,8 @@ impl ContactPlan {
             pinion: Vec::with_capacity(j_len),
             gear: Vec::with_capacity(j_len),
             base: Vec::with_capacity(j_len),
+            before: Vec::new(),
+            after: Vec::new(),
         };
         for j in 0..j_len {
             let theta = j as f64 * dtheta;
@@ -251,7 +306,102 @@ impl ContactPlan {
             points: self.n,
             period_rad: self.period,
             normal_force: self.normal_force,
+            extended: None,
         }
+    }
+
+    /// The plan with extended tooth contact (docs/model.md §4.1): nodes before the start of
+    /// contact A and after its end E, each with the rigid separation g of the tip corner from
+    /// the mating flank ([`super::extended::separation`]), as far as g stays below four times
+    /// the deflection of the single pair at A under the plan's load (4·F/k_A: the dynamic
+    /// deflection rarely reaches more) and the facing point on the flank's involute, and at
+    /// most half a mesh period on each side. `pinion` and `gear` as in [`ContactPlan::new`].
+    pub fn with_extended_contact(
+        mut self,
+        pair: &GearPair,
+        pinion: &ToothModel,
+        gear: &ToothModel,
+    ) -> Self {
+        let j_len = self.base.len();
+        if j_len == 0 || self.normal_force <= 0.0 {
+            return self;
+        }
+        let k_a = 1.0
+            / (1.0 / self.kh
+                + pinion.compliance_at(&self.pinion[0], 0.0).total()
+                + gear.compliance_at(&self.gear[0], 0.0).total());
+        let cap = 4.0 * self.normal_force / k_a;
+        let max_nodes = self.n / 2;
+        let ratio = f64::from(pair.pinion.teeth) / f64::from(pair.gear.teeth);
+        let (t1a, t2a) = (self.base[0].roll_pinion, self.base[0].roll_gear);
+        let last = &self.base[j_len - 1];
+        let (t1e, t2e) = (last.roll_pinion, last.roll_gear);
+        // the theoretical node nearest to a pinion roll (nodes are T/N apart in t1 and
+        // T/N·z1/z2 in t2)
+        let node_of_t1 =
+            |t1: f64| (((t1 - t1a) / self.dtheta).round().max(0.0) as usize).min(j_len - 1);
+        let node_of_t2 = |t2: f64| {
+            (((t2a - t2) / (self.dtheta * ratio)).round().max(0.0) as usize).min(j_len - 1)
+        };
+        let tip_gear = pair.gear.tip_roll();
+        let tip_pinion = pair.pinion.tip_roll();
+        for b in 1..=max_nodes {
+            let theta = -(b as f64) * self.dtheta;
+            let Some((g, t1)) = super::extended::separation(pair, theta) else {
+                break;
+            };
+            if g > cap {
+                break;
+            }
+            let t1 = t1.min(t1e);
+            self.before.push(ExtendedNode {
+                base: PairContact {
+                    angle_rad: theta,
+                    roll_pinion: t1,
+                    roll_gear: tip_gear,
+                    ..self.base[0]
+                },
+                pinion: pinion.flank_point(t1),
+                gear: gear.flank_point(tip_gear),
+                node_pinion: node_of_t1(t1),
+                node_gear: 0,
+                roll_pinion: t1,
+                roll_gear: t2a,
+                separation: g,
+            });
+        }
+        self.before.reverse();
+        for a in 0..max_nodes {
+            let theta = (j_len + a) as f64 * self.dtheta;
+            let Some((g, t2)) = super::extended::separation(pair, theta) else {
+                break;
+            };
+            if g > cap {
+                break;
+            }
+            let t2 = t2.min(t2a);
+            self.after.push(ExtendedNode {
+                base: PairContact {
+                    angle_rad: theta,
+                    roll_pinion: tip_pinion,
+                    roll_gear: t2,
+                    ..*last
+                },
+                pinion: pinion.flank_point(tip_pinion),
+                gear: gear.flank_point(t2),
+                node_pinion: j_len - 1,
+                node_gear: node_of_t2(t2),
+                roll_pinion: t1e,
+                roll_gear: t2.max(t2e),
+                separation: g,
+            });
+        }
+        self
+    }
+
+    /// Nodes before A and after E (0, 0 without extended contact) [-].
+    pub fn extended_nodes(&self) -> (usize, usize) {
+        (self.before.len(), self.after.len())
     }
 
     /// The analysis with the teeth `pinion` and `gear`, written into `out` (its buffers
@@ -284,7 +434,36 @@ impl ContactPlan {
                     ..*b
                 }
             }));
-        let eng = &mut out.engagement;
+        let extended = !(self.before.is_empty() && self.after.is_empty());
+        if extended {
+            let node = |x: &ExtendedNode| {
+                let c = 1.0 / self.kh
+                    + pinion
+                        .compliance_at(&x.pinion, depth_pinion(x.node_pinion, x.roll_pinion))
+                        .total()
+                    + gear
+                        .compliance_at(&x.gear, depth_gear(x.node_gear, x.roll_gear))
+                        .total();
+                PairContact {
+                    stiffness_n_per_m: 1.0 / c,
+                    deviation_m: deviation(x.roll_pinion, x.roll_gear) + x.separation,
+                    ..x.base
+                }
+            };
+            let ext = out.extended.get_or_insert_with(ExtendedEngagement::default);
+            ext.before.clear();
+            ext.before.extend(self.before.iter().map(node));
+            ext.after.clear();
+            ext.after.extend(self.after.iter().map(node));
+            ext.separation_before_m.clear();
+            ext.separation_before_m
+                .extend(self.before.iter().map(|x| x.separation));
+            ext.separation_after_m.clear();
+            ext.separation_after_m
+                .extend(self.after.iter().map(|x| x.separation));
+        } else {
+            out.extended = None;
+        }
         for v in [
             &mut out.transmission_error_m,
             &mut out.tangent_stiffness_n_per_m,
@@ -298,23 +477,32 @@ impl ContactPlan {
             v.clear();
             v.resize(n, 0);
         }
-        let mut buf: Vec<(f64, f64)> = Vec::with_capacity(4);
+        let eng = &mut out.engagement;
+        let n_pre = self.before.len();
+        let total = n_pre + j_len + self.after.len();
+        // node J of the engagement extended both ways: before A, the path, after E
+        let mut ext_nodes = out.extended.as_mut();
+        let mut buf: Vec<(f64, f64)> = Vec::with_capacity(6);
         for i in 0..n {
             buf.clear();
-            let mut j = i;
-            while j < j_len {
-                buf.push((eng[j].stiffness_n_per_m, eng[j].deviation_m));
-                j += n;
+            let first = if extended { (i + n_pre) % n } else { i };
+            let mut jj = first;
+            while jj < total {
+                let c = pair_at(eng, ext_nodes.as_deref_mut(), n_pre, j_len, jj);
+                buf.push((c.stiffness_n_per_m, c.deviation_m));
+                jj += n;
             }
             let first_contact = buf.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
             let delta = solve_load_sharing(&mut buf, self.normal_force);
             out.transmission_error_m[i] = delta;
             out.force_over_te_n_per_m[i] = self.normal_force / delta;
             out.effective_stiffness_n_per_m[i] = self.normal_force / (delta - first_contact);
-            let mut j = i;
-            while j < j_len {
-                out.pairs_in_contact[i] += 1;
-                let c = &mut eng[j];
+            let mut jj = first;
+            while jj < total {
+                if (n_pre..n_pre + j_len).contains(&jj) {
+                    out.pairs_in_contact[i] += 1;
+                }
+                let c = pair_at(eng, ext_nodes.as_deref_mut(), n_pre, j_len, jj);
                 c.force_n = (c.stiffness_n_per_m * (delta - c.deviation_m)).max(0.0);
                 if c.force_n > 0.0 {
                     out.loaded_pairs[i] += 1;
@@ -328,7 +516,7 @@ impl ContactPlan {
                 let slip = (c.rolling_speed_pinion - c.rolling_speed_gear).abs();
                 c.sliding_pinion_m = 2.0 * a * slip / c.rolling_speed_pinion;
                 c.sliding_gear_m = 2.0 * a * slip / c.rolling_speed_gear;
-                j += n;
+                jj += n;
             }
         }
         out.angle_rad.clear();
@@ -336,6 +524,23 @@ impl ContactPlan {
         out.points = n;
         out.period_rad = self.period;
         out.normal_force = self.normal_force;
+    }
+}
+
+/// Node `jj` of the engagement extended both ways (`n_pre` nodes before A, the `j_len` of
+/// the path, then those after E).
+#[inline]
+fn pair_at<'a>(
+    eng: &'a mut [PairContact],
+    ext: Option<&'a mut ExtendedEngagement>,
+    n_pre: usize,
+    j_len: usize,
+    jj: usize,
+) -> &'a mut PairContact {
+    match ext {
+        Some(x) if jj < n_pre => &mut x.before[jj],
+        Some(x) if jj >= n_pre + j_len => &mut x.after[jj - n_pre - j_len],
+        _ => &mut eng[jj - n_pre],
     }
 }
 

@@ -356,7 +356,7 @@ impl DynamicsRun {
                     let last = pk.static_loaded.len().saturating_sub(1);
                     (0..own.pairs).any(|k| {
                         let theta = s[PINION] - own.origin + k as f64 * pk.period;
-                        let x = (theta * pk.inv_dtheta).round().max(0.0) as usize;
+                        let x = ((theta - pk.start) * pk.inv_dtheta).round().max(0.0) as usize;
                         pk.static_loaded[x.min(last)] && mv.pair_force[k] <= 0.0
                     })
                 };
@@ -662,6 +662,9 @@ fn next_event(pk: &PackedTables, s: &State, phi: f64, accel: f64, horizon: f64) 
         let mut d = e - phi;
         if d <= 0.0 {
             d += pk.period;
+        } else if d > pk.period {
+            // φ < 0 before the start of contact (extended contact)
+            d -= pk.period;
         }
         if d <= near {
             out.near = true;

@@ -246,18 +246,41 @@ impl DynamicsProblem {
             period: t.period,
             inv_period: 1.0 / t.period,
             engagement: t.engagement,
+            start: t.start,
+            end: if t.after > 0 {
+                t.start + t.stiffness.len() as f64 * t.dtheta
+            } else {
+                t.engagement
+            },
             inv_inertia: self.inertia.map(|j| 1.0 / j),
             inv_mass: self.mass.map(|m| 1.0 / m),
             load_torque: self.load_torque(),
             damping_per_stiffness: self.mesh_damping / t.mean_stiffness,
+            // contact loss is counted on the theoretical path: a pair outside it that
+            // touches under the static load only barely may part at once (§4.1)
             static_loaded: (0..t.stiffness.len())
-                .map(|i| t.static_force.get(i).is_none_or(|&f| f > 0.0))
+                .map(|i| {
+                    (t.before..t.before + t.path_nodes()).contains(&i)
+                        && t.static_force.get(i).is_none_or(|&f| f > 0.0)
+                })
                 .collect(),
             events: if t.constant_mesh_stiffness.is_some() {
                 Vec::new()
             } else {
-                let exit = t.engagement - t.period * (t.engagement / t.period).floor();
-                let mut e = vec![t.period];
+                // the ends of the tables: jumps of the mesh stiffness without extended
+                // contact (the start of contact at phase 0 ≡ T)
+                let end = if t.after > 0 {
+                    t.start + t.stiffness.len() as f64 * t.dtheta
+                } else {
+                    t.engagement
+                };
+                let wrap = |a: f64| a - t.period * (a / t.period).floor();
+                let mut e = vec![if t.before > 0 {
+                    wrap(t.start)
+                } else {
+                    t.period
+                }];
+                let exit = wrap(end);
                 if exit > 1e-9 * t.period && exit < t.period * (1.0 - 1e-9) {
                     e.push(exit);
                 }
@@ -394,7 +417,7 @@ fn mesh_pairs<const FAULTS: bool>(
     while k_pair < branch.pairs {
         // node below θ, clamped to the table (w < 0 or > 1 extrapolates the end
         // interval; `as usize` saturates negative values at 0)
-        let x = theta * pk.inv_dtheta;
+        let x = (theta - pk.start) * pk.inv_dtheta;
         let i = (x as usize).min(last.saturating_sub(1));
         let w = x - i as f64;
         let (a, b) = (&pk.nodes[i], &pk.nodes[i + 1]);
@@ -516,13 +539,15 @@ impl Branch {
         self.pairs == other.pairs && (self.origin - other.origin).abs() < 0.5 * pk.period
     }
 
-    /// The branch at pinion angle `theta` [rad]: pairs with θ_p mod T + jT < εT (§3.6).
+    /// The branch at pinion angle `theta` [rad]: the newest pair at φ = (θ_p − θ₀) mod T + θ₀
+    /// (θ₀ the tables' first angle, 0 without extended contact) and pairs φ + jT below the
+    /// tables' end (εT without extended contact; §3.6).
     #[inline(always)]
     pub(super) fn at(pk: &PackedTables, theta: f64) -> Self {
-        let phi = mesh_phase(pk, theta);
+        let phi = mesh_phase(pk, theta - pk.start) + pk.start;
         let mut pairs = 0;
         let mut t = phi;
-        while t < pk.engagement && pairs < MAX_PAIRS {
+        while t < pk.end && pairs < MAX_PAIRS {
             pairs += 1;
             t += pk.period;
         }

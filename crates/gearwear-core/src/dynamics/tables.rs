@@ -30,6 +30,14 @@ pub struct MeshTables {
     pub period: f64,
     /// Engagement length ε T [rad].
     pub engagement: f64,
+    /// Engagement angle of the first node [rad]: 0, or before the start of contact A with
+    /// extended tooth contact (docs/model.md §4.1), −n·T/N for n nodes before A.
+    pub start: f64,
+    /// Nodes before A (0 without extended contact) [-]: node `before + j` is node j of the
+    /// theoretical path (the faults' rows are on that path).
+    pub before: usize,
+    /// Nodes after E (0 without extended contact) [-].
+    pub after: usize,
     /// Pair stiffness k_j [N/m].
     pub stiffness: Vec<f64>,
     /// Profile deviation e_j [m].
@@ -76,7 +84,25 @@ impl MeshTables {
         contact: &ContactAnalysis,
         friction: FrictionMode,
     ) -> Self {
-        let eng = &contact.engagement;
+        // the nodes before A, the path's, those after E (docs/model.md §4.1)
+        let ext = contact.extended.as_ref();
+        let eng: Vec<&crate::contact::PairContact> = ext
+            .into_iter()
+            .flat_map(|x| x.before.iter())
+            .chain(contact.engagement.iter())
+            .chain(ext.into_iter().flat_map(|x| x.after.iter()))
+            .collect();
+        let before = ext.map_or(0, |x| x.before.len());
+        let stiffness: Vec<f64> = ext
+            .into_iter()
+            .flat_map(|x| x.before.iter().map(|c| c.stiffness_n_per_m))
+            .chain(mesh.engagement.k_n_per_m.iter().copied())
+            .chain(
+                ext.into_iter()
+                    .flat_map(|x| x.after.iter().map(|c| c.stiffness_n_per_m)),
+            )
+            .collect();
+        let dtheta = mesh.period_rad / mesh.k_n_per_m.len() as f64;
         let width = s.gear.face_width;
         let e_star =
             crate::contact::effective_modulus(s.material.youngs_modulus, s.material.poisson_ratio);
@@ -96,12 +122,12 @@ impl MeshTables {
                 (s.lubricant.slide_to_roll_clamp > 0.0).then_some(s.lubricant.slide_to_roll_clamp),
             ),
         };
-        let mu = eng.iter().map(|c| mu_at(c, c.p_max_pa)).collect();
+        let mu: Vec<f64> = eng.iter().map(|c| mu_at(c, c.p_max_pa)).collect();
         // μ(F) ≈ μ₀ + μ₁F through μ at the reference load F_s, slope the secant over
         // [F_s/2, 3F_s/2]
         let (mut mu_intercept, mut mu_slope, mut mu_reference_force) =
             (Vec::new(), Vec::new(), Vec::new());
-        for c in eng {
+        for &c in &eng {
             let r_eq = c.radius_pinion_m * c.radius_gear_m / (c.radius_pinion_m + c.radius_gear_m);
             let f_ref = if c.force_n > 0.0 {
                 c.force_n
@@ -124,10 +150,13 @@ impl MeshTables {
             mu_reference_force.push(f_ref);
         }
         Self {
-            dtheta: mesh.period_rad / mesh.k_n_per_m.len() as f64,
+            dtheta,
             period: mesh.period_rad,
             engagement: mesh.contact_ratio * mesh.period_rad,
-            stiffness: mesh.engagement.k_n_per_m.clone(),
+            start: -(before as f64) * dtheta,
+            before,
+            after: ext.map_or(0, |x| x.after.len()),
+            stiffness,
             deviation: eng.iter().map(|c| c.deviation_m).collect(),
             mu,
             mu_intercept,
@@ -145,6 +174,12 @@ impl MeshTables {
             faults: Vec::new(),
             teeth: [0, 0],
         }
+    }
+
+    /// Nodes of the theoretical path of contact, ⌈εN⌉ [-] (the tables' nodes without those
+    /// before A and after E).
+    pub fn path_nodes(&self) -> usize {
+        self.stiffness.len() - self.before - self.after
     }
 
     /// μ at node `j` for a pair force `f` [N]: μ₀ + μ₁ f with f held inside [F_s/2, 3F_s/2]
@@ -219,6 +254,10 @@ pub struct PackedTables {
     pub(super) period: f64,
     pub(super) inv_period: f64,
     pub(super) engagement: f64,
+    /// Engagement angle of node 0 [rad] (≤ 0; < 0 with extended contact).
+    pub(super) start: f64,
+    /// Engagement angle past the last node's reach: εT, or the end of the extension [rad].
+    pub(super) end: f64,
     pub(super) inv_inertia: [f64; 4],
     pub(super) inv_mass: [f64; 2],
     pub(super) load_torque: f64,
@@ -238,6 +277,9 @@ pub struct PackedTables {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PackedFaults {
     pub(super) teeth: [i64; 2],
+    /// Table nodes before the theoretical path's first (extended contact): node i takes the
+    /// rows' node i − `before`, held at the rows' ends outside them.
+    pub(super) before: usize,
     /// Per pinion tooth: its row, or `u32::MAX` for a healthy tooth.
     pub(super) pinion: Vec<u32>,
     /// Per gear tooth: its row, or `u32::MAX`.
@@ -253,6 +295,7 @@ impl PackedFaults {
         }
         let mut out = Self {
             teeth: [i64::from(t.teeth[0]), i64::from(t.teeth[1])],
+            before: t.before,
             pinion: vec![u32::MAX; t.teeth[0] as usize],
             gear: vec![u32::MAX; t.teeth[1] as usize],
             rows: Vec::new(),
@@ -286,6 +329,7 @@ impl PackedFaults {
             if r != u32::MAX {
                 let row = &self.rows[r as usize];
                 let last = row.len() - 1;
+                let i = i.saturating_sub(self.before);
                 let (a, b) = (row[i.min(last)], row[(i + 1).min(last)]);
                 *k *= a[0] + w * (b[0] - a[0]);
                 *e += a[1] + w * (b[1] - a[1]);

@@ -270,8 +270,24 @@ fn switched_problem(
             // the wear's share of e_j removed; a relief stays
             let relief = crate::geometry::PairRelief::new(v.pair(), &s.modification);
             let mut t = MeshTables::new(s, &cp.geometric, &cp.contact, fm);
-            for (e, c) in t.deviation.iter_mut().zip(&cp.contact.engagement) {
+            let before = t.before;
+            for (e, c) in t
+                .deviation
+                .iter_mut()
+                .skip(before)
+                .zip(&cp.contact.engagement)
+            {
                 *e = relief.at(c.roll_pinion, c.roll_gear);
+            }
+            if let Some(x) = &cp.contact.extended {
+                // outside the path: the relief at the node's rolls and the separation
+                let after = before + cp.contact.engagement.len();
+                let outside = (0..).zip(x.before.iter().zip(&x.separation_before_m));
+                let outside =
+                    outside.chain((after..).zip(x.after.iter().zip(&x.separation_after_m)));
+                for (j, (c, g)) in outside {
+                    t.deviation[j] = relief.at(c.roll_pinion, c.roll_gear) + g;
+                }
             }
             let t = with_faults(v, t, &[])?;
             DynamicsProblem::new(s, v.pair(), t, cp0.contact.transmission_error_m[0])

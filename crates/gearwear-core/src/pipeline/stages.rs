@@ -313,12 +313,16 @@ pub fn dynamic_pair_forces(
     let sig = &st.signals;
     let period = v.pair().mesh_period();
     let dtheta = period / f64::from(s.numerics.tvms_points.max(2));
+    // the newest pair's engagement angle: in [θ₀, θ₀ + T), θ₀ ≤ 0 the first node's angle
+    // (before the start of contact with extended contact, docs/model.md §4.1)
+    let start = -(cp.contact.extended.as_ref().map_or(0, |x| x.before.len()) as f64) * dtheta;
     let (mut sum, mut cnt) = (vec![0.0; nodes], vec![0usize; nodes]);
     for (th, f) in sig.pinion_angle_rad.iter().zip(&sig.pair_force_n) {
-        let phase = th.rem_euclid(period);
+        let phase = (th - start).rem_euclid(period) + start;
         for (k, &fk) in f.iter().enumerate() {
-            let j = ((phase + k as f64 * period) / dtheta).floor() as usize;
-            if j < nodes {
+            let a = (phase + k as f64 * period) / dtheta;
+            let j = a.floor() as usize;
+            if a >= 0.0 && j < nodes {
                 sum[j] += fk;
                 cnt[j] += 1;
             }
@@ -535,7 +539,8 @@ pub(crate) fn with_faults(
         return Ok(tables);
     }
     let pair = v.pair();
-    let nodes = tables.stiffness.len();
+    // the faults' rows are on the theoretical path (held at its ends outside it)
+    let nodes = tables.path_nodes();
     let mut f = crate::stiffness::faults::fault_tables(pair, s, nodes, tables.dtheta)?;
     for t in teeth {
         let row = crate::stiffness::faults::tooth_row(&mut f, t.member, t.tooth, nodes);

@@ -56,6 +56,24 @@ pub struct Scenario {
     pub faults: Vec<Fault>,
     /// Pitch errors of every tooth and runout (docs/model.md §17).
     pub tooth_errors: ToothErrors,
+    /// Contact model choices (docs/model.md §4.1).
+    pub contact: ContactParams,
+}
+
+/// Contact model choices (docs/model.md §4.1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ContactParams {
+    /// Extended tooth contact: a loaded pair touches before the start and after the end of
+    /// its theoretical path where the deflection exceeds the rigid separation of the tip
+    /// corner from the mating flank (default on; off: contact only on the theoretical path).
+    pub extended: bool,
+}
+
+impl Default for ContactParams {
+    fn default() -> Self {
+        Self { extended: true }
+    }
 }
 
 /// Pitch errors of every tooth (explicit, or random by an ISO 1328-1 flank tolerance class)
@@ -710,6 +728,7 @@ impl Default for Scenario {
             modification: ModificationParams::default(),
             faults: Vec::new(),
             tooth_errors: ToothErrors::default(),
+            contact: ContactParams::default(),
         }
     }
 }

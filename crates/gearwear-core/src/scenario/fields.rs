@@ -1014,6 +1014,21 @@ pub static FIELDS: &[Field] = &[
         real!(numerics.time_step),
     ),
     f(
+        "contact.extended",
+        Modifications,
+        "Extended tooth contact",
+        "",
+        ("", 1.0),
+        Valid::closed(0.0, 1.0),
+        (0.0, 1.0),
+        Linear,
+        "Loaded teeth deflect, so a pair touches before the start and after the end of its theoretical path wherever the deflection exceeds the gap between the tip corner and the mating flank: the engagement force grows from zero instead of stepping (default on; off: contact only on the theoretical path, as without tooth deflection).",
+        Access::Flag {
+            get: |s| s.contact.extended,
+            set: |s, v| s.contact.extended = v,
+        },
+    ),
+    f(
         "numerics.split_steps_at_contact",
         Numerics,
         "Split steps at contact entry/exit",

@@ -457,7 +457,21 @@ impl WearSimulation {
         let m = &scenario.material;
         let tooth_pinion = ToothModel::new(&pair.pinion, &none, m, w, &opts.tvms, Member::Pinion)?;
         let tooth_gear = ToothModel::new(&pair.gear, &none, m, w, &opts.tvms, Member::Gear)?;
-        let plan = ContactPlan::new(pair, m, &tooth_pinion, &tooth_gear, &op, opts.tvms.points);
+        let extend = |p: ContactPlan| {
+            if scenario.contact.extended {
+                p.with_extended_contact(pair, &tooth_pinion, &tooth_gear)
+            } else {
+                p
+            }
+        };
+        let plan = extend(ContactPlan::new(
+            pair,
+            m,
+            &tooth_pinion,
+            &tooth_gear,
+            &op,
+            opts.tvms.points,
+        ));
         let contact = plan.empty();
         let blocks = scenario
             .wear
@@ -468,8 +482,14 @@ impl WearSimulation {
                     normal_force: b.pinion_torque / pair.pinion.base_radius,
                     pinion_speed: b.speed_rpm * std::f64::consts::TAU / 60.0,
                 };
-                let p =
-                    ContactPlan::new(pair, m, &tooth_pinion, &tooth_gear, &op, opts.tvms.points);
+                let p = extend(ContactPlan::new(
+                    pair,
+                    m,
+                    &tooth_pinion,
+                    &tooth_gear,
+                    &op,
+                    opts.tvms.points,
+                ));
                 let a = p.empty();
                 (p, a, b.fraction)
             })
@@ -797,11 +817,19 @@ impl WearSimulation {
             let dynamic = |b: usize| self.load_override.as_ref().map(|f| &f[b][..]);
             if self.blocks.is_empty() {
                 let c = &self.contact;
-                pt.add_rates(&c.engagement, c.normal_force, per_newton, 1.0, dynamic(0));
+                pt.add_rates(
+                    &c.engagement,
+                    c.extended.as_ref(),
+                    c.normal_force,
+                    per_newton,
+                    1.0,
+                    dynamic(0),
+                );
             } else {
                 for (b, (_, c, share)) in self.blocks.iter().enumerate() {
                     pt.add_rates(
                         &c.engagement,
+                        c.extended.as_ref(),
                         c.normal_force,
                         per_newton,
                         *share,

@@ -183,6 +183,7 @@ impl PerTooth {
     pub(crate) fn add_rates(
         &mut self,
         eng: &[PairContact],
+        ext: Option<&crate::contact::ExtendedEngagement>,
         force: f64,
         per_newton: f64,
         share: f64,
@@ -233,6 +234,39 @@ impl PerTooth {
                     self.slots.push((j, tp, tg, k, e));
                     if k > 0.0 {
                         self.buf.push((k, e));
+                    }
+                }
+                // pairs outside the path (extended contact, docs/model.md §4.1) share the
+                // load with the faults and differences of their end node; they do not wear
+                if let Some(x) = ext {
+                    let mut outside = |node: &PairContact, m: usize, ahead: bool, j: usize| {
+                        let c = if ahead {
+                            (cycle + 1) % self.cycles
+                        } else {
+                            (cycle + self.cycles - m % self.cycles) % self.cycles
+                        };
+                        let (tp, tg) = (c % z[0], c % z[1]);
+                        let k =
+                            node.stiffness_n_per_m * self.factor[0][tp][j] * self.factor[1][tg][j];
+                        let e = node.deviation_m
+                            + self.deviation[0][tp][j]
+                            + self.deviation[1][tg][j]
+                            + self.difference[0][tp][j]
+                            + self.difference[1][tg][j];
+                        if k > 0.0 {
+                            self.buf.push((k, e));
+                        }
+                    };
+                    let n_pre = x.before.len();
+                    if n - i <= n_pre {
+                        outside(&x.before[n_pre - (n - i)], 0, true, 0);
+                    }
+                    let mut jj = i;
+                    while jj < j_len + x.after.len() {
+                        if jj >= j_len {
+                            outside(&x.after[jj - j_len], jj / n, false, j_len - 1);
+                        }
+                        jj += n;
                     }
                 }
                 // no pair able to carry (a chipped tip in single contact): no force
