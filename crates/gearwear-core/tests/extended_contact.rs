@@ -163,9 +163,7 @@ fn the_extension_grows_with_the_load() {
         let v = s.validate().unwrap();
         let cp = gearwear_core::wear::WearSimulation::unworn_checkpoint(v.pair(), &s).unwrap();
         let c = cp.contact;
-        let Some(x) = c.extended else {
-            return None;
-        };
+        let x = c.extended?;
         let nodes = x
             .before
             .iter()
