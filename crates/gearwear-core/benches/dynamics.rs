@@ -15,6 +15,13 @@ fn dynamics(c: &mut Criterion) {
     c.bench_function("dynamics_1s_default", |b| {
         b.iter(|| simulate(black_box(&p), &o).unwrap())
     });
+    // extended tooth contact off (docs/model.md §4.1): the ratio to the default above
+    let mut off = s.clone();
+    off.contact.extended = false;
+    let (_, p_off) = healthy_problem(&off).unwrap();
+    c.bench_function("dynamics_1s_without_extended_contact", |b| {
+        b.iter(|| simulate(black_box(&p_off), &o).unwrap())
+    });
     let no_split = DynamicsOptions {
         split_at_events: false,
         mesh_locked_step: false,

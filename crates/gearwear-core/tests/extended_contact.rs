@@ -239,3 +239,58 @@ fn the_dynamics_meet_the_quasi_static_limit() {
         );
     }
 }
+
+/// Where a tip corner touches outside the path it slides over the facing flank: each point
+/// it passes is slid over by the contact band, S = 2a_h, so a pass wears k·p·2a_h = k·4F/(πW)
+/// there (Archard with the Hertz band; independent of the radii). One wear step of 1000
+/// revolutions from the unworn default pair, on against off: on the pinion's lower flank the
+/// nodes the gear's corner sweeps before A (whose own path loads are the same both ways: no
+/// pair outside the path shares those positions) are deeper by exactly that, interpolated in
+/// the facing roll between the nodes outside the path (relative 1e-9); the gear's tip, the
+/// corner itself, wears the same both ways (its rounding by wear is not modelled).
+#[test]
+fn the_corner_wears_the_flank_it_sweeps() {
+    let run = |on: bool| {
+        let mut s = Scenario::default();
+        s.contact.extended = on;
+        let v = s.validate().unwrap();
+        (s.clone(), v.wear_run(&[0.0, 1000.0]).unwrap().checkpoints)
+    };
+    let (s, on) = run(true);
+    let (_, off) = run(false);
+    let x = on[0].contact.extended.as_ref().expect("extended contact");
+    let eng = &on[0].contact.engagement;
+    let per_newton = s.wear.coefficient * 4.0 / (std::f64::consts::PI * s.gear.face_width);
+    let revs = on[1].revolutions;
+    assert_eq!((on[1].steps, off[1].steps), (1, 1));
+    // the swept pinion nodes: facing rolls of the loaded nodes before A, ascending
+    let mut pts: Vec<(f64, f64)> = x
+        .before
+        .iter()
+        .map(|p| (p.roll_pinion, p.force_n))
+        .collect();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (lo, hi) = (pts[0].0, pts[pts.len() - 1].0);
+    let mut checked = 0;
+    for (j, c) in eng.iter().enumerate() {
+        let t = c.roll_pinion;
+        if !(t >= lo && t < hi) || j >= on[0].contact.points - x.before.len() {
+            continue;
+        }
+        let i = pts.partition_point(|p| p.0 <= t);
+        let (a, b) = (pts[i - 1], pts[i]);
+        let f = a.1 + (t - a.0) / (b.0 - a.0) * (b.1 - a.1);
+        let extra = on[1].pinion.depth_m[j] - off[1].pinion.depth_m[j];
+        let expect = per_newton * f * revs;
+        assert!(
+            (extra - expect).abs() <= 1e-9 * expect.abs().max(1e-15),
+            "node {j}: {extra:e} vs {expect:e}"
+        );
+        if f > 0.0 {
+            checked += 1;
+        }
+    }
+    assert!(checked > 10, "{checked} swept nodes carry");
+    let tip = off[1].gear.depth_m.len() - 1;
+    assert_eq!(on[1].gear.depth_m[tip], off[1].gear.depth_m[tip]);
+}

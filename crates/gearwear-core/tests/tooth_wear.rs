@@ -255,6 +255,9 @@ fn worn_in_pitch_error_eases_its_cycle() {
 #[test]
 fn hunting_period_shares_out_the_passes() {
     let mut s = Scenario::preset("bgu-17-38").unwrap();
+    // the pass relation of pairs on the theoretical path: outside it (docs/model.md §4.1) a
+    // tip corner wears the facing flank and not itself
+    s.contact.extended = false;
     s.faults.push(Fault {
         gear: FaultGear::Pinion,
         tooth: 3,
@@ -393,6 +396,10 @@ fn the_deep_wear_warning_watches_the_deepest_tooth() {
 #[test]
 fn a_stiff_feedback_does_not_overshoot() {
     let mut s = with_fault(FaultKind::Pitch, -5e-6);
+    // the two-spring end state (equal deviations of the pairs in double contact) is that of
+    // the theoretical path; with extended contact (docs/model.md §4.1) the corner's sweep of
+    // the facing flank shifts it by 4·10⁻⁴ of the error (measured −1.9 nm)
+    s.contact.extended = false;
     s.wear.coefficient *= 200.0;
     s.operating.pinion_torque = 0.5;
     let v = validate(&s).unwrap();

@@ -401,10 +401,11 @@ impl MapView {
             .filter(|p| p.dynamic_factor > 1.2);
         if let (Some(p), Some(s)) = (low, res.wear_scenario)
             && s.modification.tip_relief_amount == 0.0
+            && !s.contact.extended
         {
             ui.label(
                 RichText::new(format!(
-                    "K_v is {:.2} even at {:.0} rpm: without tip relief the model's ideal involutes take up their full share of the load the instant a pair enters contact, a step in the mesh force that rings the mesh mode at any speed (a real pair touches early, off the line of action, and engages gradually; docs/model.md §19). Use the design tip relief (Modifications & faults) to see the dynamic factor approach 1 at low speed.",
+                    "K_v is {:.2} even at {:.0} rpm: with extended tooth contact off and without tip relief the model's ideal involutes take up their full share of the load the instant a pair enters contact, a step in the mesh force that rings the mesh mode at any speed (a real pair touches early, off the line of action, and engages gradually; docs/model.md §4.1, §19). Turn Extended tooth contact on, or use the design tip relief (Modifications & faults), to see the dynamic factor approach 1 at low speed.",
                     p.dynamic_factor, p.speed_rpm
                 ))
                 .small(),

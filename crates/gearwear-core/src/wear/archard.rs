@@ -407,6 +407,46 @@ fn analyse_worn(
     );
 }
 
+/// Adds the Archard rates of the pairs outside the theoretical path of `contact` (extended
+/// contact, docs/model.md §4.1) to the flank they slide over: before A the gear's tip corner
+/// sweeps the pinion's flank, after E the pinion's corner sweeps the gear's. A flank point the
+/// corner passes is slid over by the contact band, S = 2a_h (the corner's material moves over
+/// it at the sweep speed), so its depth per pass is k·p·2a_h, interpolated in the facing
+/// point's roll between the nodes outside the path (their Hertz values at the quasi-static
+/// load with the radii of the path's end node: the corner has no radius of its own, and its
+/// own wear — the rounding of the corner — is not modelled). `c` = [k·(pressure factor),
+/// z1/z2, duty share]; `rolls` = the flank tables' rolls [pinion, gear] (ascending); rates per
+/// pinion revolution; dynamic-load wear keeps these quasi-static.
+fn outside_rates(
+    contact: &ContactAnalysis,
+    c: [f64; 3],
+    rolls: [&[f64]; 2],
+    rate_p: &mut [f64],
+    rate_g: &mut [f64],
+) {
+    let Some(x) = &contact.extended else {
+        return;
+    };
+    let [kp, gear_passes, share] = c;
+    for (nodes, roll_table, rate, scale, pinion) in [
+        (&x.before, rolls[0], rate_p, share * kp, true),
+        (&x.after, rolls[1], rate_g, share * kp * gear_passes, false),
+    ] {
+        let facing: Vec<f64> = nodes
+            .iter()
+            .map(|p| if pinion { p.roll_pinion } else { p.roll_gear })
+            .collect();
+        // depth per pass / k: p_max·2a_h = 4F/(πW)
+        let per_pass: Vec<f64> = nodes
+            .iter()
+            .map(|p| p.p_max_pa * 2.0 * p.half_width_m)
+            .collect();
+        for (j, lo, hi, w) in super::per_tooth::sweep_weights(&facing, roll_table) {
+            rate[j] += scale * ((1.0 - w) * per_pass[lo] + w * per_pass[hi]);
+        }
+    }
+}
+
 /// Sorts and checks a list of requested revolution counts.
 pub fn checked_checkpoints(revs: &[f64]) -> Result<Vec<f64>, WearError> {
     if revs.is_empty() {
@@ -805,6 +845,27 @@ impl WearSimulation {
                     rate_p[j] += *share * rp;
                     rate_g[j_len - 1 - j] += *share * rg;
                 }
+            }
+        }
+        // the pairs outside the path (extended contact) wear the flank points they touch
+        let rolls = [&self.wear_pinion.roll[..], &self.wear_gear.roll[..]];
+        if self.blocks.is_empty() {
+            outside_rates(
+                &self.contact,
+                [k * pf, gear_passes, 1.0],
+                rolls,
+                rate_p,
+                rate_g,
+            );
+        } else {
+            for (_, contact, share) in &self.blocks {
+                outside_rates(
+                    contact,
+                    [k * pf, gear_passes, *share],
+                    rolls,
+                    rate_p,
+                    rate_g,
+                );
             }
         }
         for j in 0..j_len {

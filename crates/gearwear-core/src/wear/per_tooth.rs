@@ -83,6 +83,33 @@ pub(crate) struct PerTooth {
     /// (node, pinion tooth, gear tooth, k, e).
     buf: Vec<(f64, f64)>,
     slots: Vec<(usize, usize, usize, f64, f64)>,
+    /// The pairs outside the path at one position (before A?, node, pinion tooth, gear
+    /// tooth, representative force [N]) and their (k, e).
+    outside: Vec<(bool, usize, usize, usize, f64)>,
+    outside_ke: Vec<(f64, f64)>,
+}
+
+/// Linear interpolation weights from points at rolls `facing` (any order) onto the nodes at
+/// `rolls`: (node, lower point, upper point, weight of the upper) for every node at or above
+/// the lowest and below the highest facing roll [-].
+pub(crate) fn sweep_weights(facing: &[f64], rolls: &[f64]) -> Vec<(usize, usize, usize, f64)> {
+    let mut order: Vec<usize> = (0..facing.len()).collect();
+    order.sort_by(|&a, &b| facing[a].total_cmp(&facing[b]));
+    let mut out = Vec::new();
+    if order.len() < 2 {
+        return out;
+    }
+    for (j, &t) in rolls.iter().enumerate() {
+        let i = order.partition_point(|&k| facing[k] <= t);
+        if i == 0 || i == order.len() {
+            continue;
+        }
+        let (lo, hi) = (order[i - 1], order[i]);
+        let (a, b) = (facing[lo], facing[hi]);
+        let w = if b > a { (t - a) / (b - a) } else { 0.0 };
+        out.push((j, lo, hi, w));
+    }
+    out
 }
 
 /// The largest `per_tooth[g][k][j] + common[g][j]` over both gears, every tooth k and
@@ -143,6 +170,8 @@ impl PerTooth {
             lambda: 0.0,
             buf: Vec::with_capacity(4),
             slots: Vec::with_capacity(4),
+            outside: Vec::with_capacity(4),
+            outside_ke: Vec::with_capacity(4),
         };
         for f in faults {
             debug_assert_eq!(
@@ -215,8 +244,32 @@ impl PerTooth {
                     * (1.0 / c.rolling_speed_pinion + gear_passes / c.rolling_speed_gear),
             );
         }
+        // a node outside the path: depth per pass per_newton·F on the facing flank (§4.1)
+        for c in ext
+            .into_iter()
+            .flat_map(|x| x.before.iter().chain(&x.after))
+        {
+            lambda = lambda.max(per_newton * c.stiffness_n_per_m);
+        }
         self.lambda += share * lambda;
+        // the flank nodes the tip corners sweep outside the path: before A the pinion's
+        // (facing rolls of the nodes before A), after E the gear's (docs/model.md §4.1)
+        let (nb, na) = ext.map_or((0, 0), |x| (x.before.len(), x.after.len()));
+        let sweeps = ext.map(|x| {
+            let facing_p: Vec<f64> = x.before.iter().map(|p| p.roll_pinion).collect();
+            let facing_g: Vec<f64> = x.after.iter().map(|p| p.roll_gear).collect();
+            let rp: Vec<f64> = eng.iter().map(|c| c.roll_pinion).collect();
+            let rg: Vec<f64> = eng.iter().map(|c| c.roll_gear).collect();
+            (sweep_weights(&facing_p, &rp), sweep_weights(&facing_g, &rg))
+        });
+        let (mut d_before, mut d_after, mut tooth_after) =
+            (vec![0.0; nb], vec![0.0; na], vec![0usize; na]);
         for cycle in 0..self.cycles {
+            // the pair entering next cycle: the one before A at every position of this cycle
+            let ahead = (cycle + 1) % self.cycles;
+            let tp_ahead = ahead % z[0];
+            d_before.iter_mut().for_each(|d| *d = 0.0);
+            d_after.iter_mut().for_each(|d| *d = 0.0);
             for i in 0..n.min(j_len) {
                 // the pairs in contact at position i: node i + mN entered m cycles ago
                 self.slots.clear();
@@ -237,15 +290,34 @@ impl PerTooth {
                     }
                 }
                 // pairs outside the path (extended contact, docs/model.md §4.1) share the
-                // load with the faults and differences of their end node; they do not wear
+                // load with the faults and differences of their end node
+                self.outside.clear();
                 if let Some(x) = ext {
-                    let mut outside = |node: &PairContact, m: usize, ahead: bool, j: usize| {
-                        let c = if ahead {
-                            (cycle + 1) % self.cycles
+                    let n_pre = x.before.len();
+                    if n - i <= n_pre {
+                        let a = n_pre - (n - i);
+                        self.outside
+                            .push((true, a, tp_ahead, 0, x.before[a].force_n));
+                    }
+                    let mut jj = i;
+                    while jj < j_len + x.after.len() {
+                        if jj >= j_len {
+                            let m = jj / n;
+                            let c = (cycle + self.cycles - m % self.cycles) % self.cycles;
+                            let a = jj - j_len;
+                            self.outside
+                                .push((false, a, c % z[0], c % z[1], x.after[a].force_n));
+                        }
+                        jj += n;
+                    }
+                    for o in self.outside.iter_mut() {
+                        let (node, j) = if o.0 {
+                            (&x.before[o.1], 0)
                         } else {
-                            (cycle + self.cycles - m % self.cycles) % self.cycles
+                            (&x.after[o.1], j_len - 1)
                         };
-                        let (tp, tg) = (c % z[0], c % z[1]);
+                        let (tp, tg) = (o.2, o.3);
+                        let tg = if o.0 { ahead % z[1] } else { tg };
                         let k =
                             node.stiffness_n_per_m * self.factor[0][tp][j] * self.factor[1][tg][j];
                         let e = node.deviation_m
@@ -256,22 +328,28 @@ impl PerTooth {
                         if k > 0.0 {
                             self.buf.push((k, e));
                         }
-                    };
-                    let n_pre = x.before.len();
-                    if n - i <= n_pre {
-                        outside(&x.before[n_pre - (n - i)], 0, true, 0);
-                    }
-                    let mut jj = i;
-                    while jj < j_len + x.after.len() {
-                        if jj >= j_len {
-                            outside(&x.after[jj - j_len], jj / n, false, j_len - 1);
-                        }
-                        jj += n;
+                        // keep (k, e) for the force once δ is known
+                        o.3 = tg;
+                        self.outside_ke.push((k, e));
                     }
                 }
                 // no pair able to carry (a chipped tip in single contact): no force
                 let delta = (!self.buf.is_empty())
                     .then(|| crate::contact::solve_load_sharing(&mut self.buf, force));
+                for (o, &(k, e)) in self.outside.iter().zip(&self.outside_ke) {
+                    let f = match delta {
+                        Some(d) if k > 0.0 => (k * (d - e)).max(0.0),
+                        _ => 0.0,
+                    };
+                    // the difference the corner's sweep makes on the facing flank
+                    if o.0 {
+                        d_before[o.1] = f - o.4;
+                    } else {
+                        d_after[o.1] = f - o.4;
+                        tooth_after[o.1] = o.3;
+                    }
+                }
+                self.outside_ke.clear();
                 for &(j, tp, tg, k, e) in &self.slots {
                     let f = match delta {
                         Some(d) if k > 0.0 => (k * (d - e)).max(0.0),
@@ -292,6 +370,19 @@ impl PerTooth {
                         * (c.rolling_speed_pinion - c.rolling_speed_gear).abs();
                     self.rate[0][tp][j] += dh / c.rolling_speed_pinion;
                     self.rate[1][tg][j] += dh / c.rolling_speed_gear;
+                }
+            }
+            // a corner's sweep slides each facing flank point over by the band 2a_h: depth
+            // per pass k·p·2a_h = per_newton·F, the pinion's under the pair entering next,
+            // the gear's under the pair of each node after E
+            if let Some((sb, sa)) = &sweeps {
+                let c = per_rev * per_newton;
+                for &(j, lo, hi, w) in sb {
+                    self.rate[0][tp_ahead][j] += c * ((1.0 - w) * d_before[lo] + w * d_before[hi]);
+                }
+                for &(j, lo, hi, w) in sa {
+                    self.rate[1][tooth_after[lo]][j] += c * (1.0 - w) * d_after[lo];
+                    self.rate[1][tooth_after[hi]][j] += c * w * d_after[hi];
                 }
             }
         }
