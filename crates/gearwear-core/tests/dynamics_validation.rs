@@ -478,18 +478,19 @@ fn time_step_convergence_through_the_stiffness_jumps() {
 }
 
 /// With extended contact (the default, docs/model.md §4.1) a pair's force starts where its gap
-/// closes, at a mesh deflection the time loop cannot foresee, so no split falls there: its
-/// damping term c_j·δ̇ switches on inside a step and RK4 becomes first order (measured: the
-/// error halves with the step). The error at the default step stays below 10⁻³ of the DTE's
-/// fluctuation.
+/// closes, at a deflection no mesh phase gives, with its damping term c_j·δ̇ switching on: the
+/// step is also split at the touch (or parting) predicted over the sub-step, and the pair is
+/// held on its new side for every stage of the next sub-step. Measured: 2.1·10⁻⁵ at the default
+/// step, 8.7× less at half of it (without the touch split the error was first order, 3.3·10⁻⁴
+/// halving with the step). Required: below 10⁻⁴ and at least 6× less per halved step.
 #[test]
 fn time_step_convergence_with_extended_contact() {
     let s = Scenario::default();
     assert!(s.contact.extended);
     let (e1, e2, _) = step_errors(&s);
     eprintln!("extended contact, DTE error: dt {e1:.3e}, dt/2 {e2:.3e}");
-    assert!(e1 < 1e-3, "error at the default step {e1}");
-    assert!(e2 < 0.6 * e1, "halving the step: {e1} -> {e2}");
+    assert!(e1 < 1e-4, "error at the default step {e1}");
+    assert!(e2 < e1 / 6.0, "halving the step: {e1} -> {e2}");
 }
 
 /// The dynamic contact outputs: k_m(t) sums the pairs that carry load at that instant, and a

@@ -404,21 +404,37 @@ impl DynamicsRun {
                 let mut current = own;
                 for sub in 0..4 {
                     let e = next_event(pk, &s, s[PINION] - current.origin, k1[vel(PINION)], rest);
-                    let (h, crossing) = match e.at {
+                    let (mut h, crossing) = match e.at {
                         Some(t) if sub < 3 => (t, false),
                         Some(_) => (rest, true),
                         None => (rest, false),
                     };
+                    // extended contact: a pair's first touch (or parting) inside the sub-step
+                    // is a kink of the force and a jump of its damping term, at a deflection no
+                    // phase gives: split there too (predicted linearly over the sub-step)
+                    let mut touch = None;
+                    if pk.extended
+                        && sub < 3
+                        && !crossing
+                        && let Some((t, k, entering)) = next_touch(p, pk, &s, &current, h)
+                    {
+                        h = t;
+                        touch = Some((k, entering));
+                    }
                     let branch = if crossing {
                         None
                     } else if e.at.is_none() && !e.near {
                         // no jump up to the end of the sub-step: the branch of its start
                         Some(current)
                     } else {
-                        Some(Branch::at(
+                        let mut b = Branch::at(
                             pk,
                             s[PINION] + 0.5 * h * s[vel(PINION)] + 0.125 * h * h * k1[vel(PINION)],
-                        ))
+                        );
+                        if b.same_as(&current, pk) {
+                            (b.held_in, b.held_out) = (current.held_in, current.held_out);
+                        }
+                        Some(b)
                     };
                     if let Some(b) = &branch
                         && !b.same_as(&current, pk)
@@ -441,6 +457,18 @@ impl DynamicsRun {
                         break;
                     }
                     current = Branch::at(pk, s[PINION]);
+                    // after a predicted touch (parting) the pair is in (out of) contact for
+                    // the whole next sub-step
+                    if let Some((k, entering)) = touch
+                        && k < current.pairs
+                    {
+                        let bit = 1u8 << k;
+                        if entering {
+                            current.held_in |= bit;
+                        } else {
+                            current.held_out |= bit;
+                        }
+                    }
                     p.rhs_on(pk, &s, &mut k1, &mut mv, false, &current);
                 }
             } else {
@@ -630,6 +658,41 @@ fn rk4(
     for i in 0..16 {
         s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
+}
+
+/// The first time [s] within `horizon` at which a pair of `branch` touches or parts — its
+/// compression δ − e_j crosses zero — predicted from the state's δ, δ̇ and e_j at the start and
+/// at the end of the horizon (the pinion at its present speed), with that pair's index and
+/// whether it enters; `None` if none does (pairs the branch holds are skipped, and crossings
+/// within 10⁻⁶ of the horizon of either end). Extended contact (docs/model.md §4.1).
+#[inline(always)]
+fn next_touch(
+    p: &DynamicsProblem,
+    pk: &PackedTables,
+    s: &State,
+    branch: &Branch,
+    horizon: f64,
+) -> Option<(f64, usize, bool)> {
+    let [rbp, rbg] = p.base_radius;
+    let delta = rbp * s[PINION] - rbg * s[GEAR] + s[PINION_Y] - s[GEAR_Y];
+    let ddelta = rbp * s[vel(PINION)] - rbg * s[vel(GEAR)] + s[vel(PINION_Y)] - s[vel(GEAR_Y)];
+    let ahead = s[PINION] + s[vel(PINION)] * horizon;
+    let mut best: Option<(f64, usize, bool)> = None;
+    for k in 0..branch.pairs {
+        if (branch.held_in | branch.held_out) & (1u8 << k) != 0 {
+            continue;
+        }
+        let c0 = delta - super::problem::pair_deviation(pk, branch, s[PINION], k);
+        let c1 = delta + ddelta * horizon - super::problem::pair_deviation(pk, branch, ahead, k);
+        if (c0 > 0.0) == (c1 > 0.0) {
+            continue;
+        }
+        let t = horizon * c0 / (c0 - c1);
+        if t > 1e-6 * horizon && t < horizon * (1.0 - 1e-6) && best.is_none_or(|b| t < b.0) {
+            best = Some((t, k, c0 <= 0.0));
+        }
+    }
+    best
 }
 
 /// The next stiffness jump ahead of a state, from [`next_event`].

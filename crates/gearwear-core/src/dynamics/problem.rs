@@ -287,6 +287,7 @@ impl DynamicsProblem {
                 e
             },
             faults: super::tables::PackedFaults::new(t),
+            extended: t.before > 0 || t.after > 0,
         }
     }
 
@@ -429,7 +430,8 @@ fn mesh_pairs<const FAULTS: bool>(
             fl.apply(n, i, w, &mut k, &mut e);
         }
         let comp = delta - e;
-        let f = if comp > 0.0 {
+        let bit = 1u8 << k_pair;
+        let f = if (comp > 0.0 || branch.held_in & bit != 0) && branch.held_out & bit == 0 {
             (k * (comp + cscale * ddelta)).max(0.0)
         } else {
             0.0
@@ -463,6 +465,25 @@ fn mesh_pairs<const FAULTS: bool>(
         theta += pk.period;
     }
     (sum_f, sum_ff, mom_p, mom_g, km, mu_f, k_pair)
+}
+
+/// The deviation e_j [m] of pair `k` of `branch` (faults included) at pinion angle
+/// `theta_p` [rad]: the interpolation of [`mesh_pairs`].
+#[inline(always)]
+pub(super) fn pair_deviation(pk: &PackedTables, branch: &Branch, theta_p: f64, k: usize) -> f64 {
+    let last = pk.nodes.len() - 1;
+    let theta = theta_p - branch.origin + k as f64 * pk.period;
+    let x = (theta - pk.start) * pk.inv_dtheta;
+    let i = (x as usize).min(last.saturating_sub(1));
+    let w = x - i as f64;
+    let (a, b) = (&pk.nodes[i], &pk.nodes[i + 1]);
+    let mut kk = a[0] + w * (b[0] - a[0]);
+    let mut e = a[1] + w * (b[1] - a[1]);
+    if let Some(fl) = &pk.faults {
+        let n = (branch.origin * pk.inv_period).round() as i64 - k as i64;
+        fl.apply(n, i, w, &mut kk, &mut e);
+    }
+    e
 }
 
 /// State [θ_m, θ_p, θ_g, θ_L, x_p, y_p, x_g, y_g, then their rates] (rad, m, rad/s, m/s),
@@ -529,6 +550,12 @@ pub struct MeshValues {
 pub(super) struct Branch {
     pub(super) origin: f64,
     pub(super) pairs: usize,
+    /// Pairs (bit k: pair k) held in contact, or out of it, whatever the sign of their
+    /// compression, for the one sub-step after a predicted first touch or parting (extended
+    /// contact): the crossing's prediction misses by O(h²), and every RK4 stage of that
+    /// sub-step must see the same side of it. 0 without.
+    pub(super) held_in: u8,
+    pub(super) held_out: u8,
 }
 
 impl Branch {
@@ -554,6 +581,8 @@ impl Branch {
         Self {
             origin: theta - phi,
             pairs,
+            held_in: 0,
+            held_out: 0,
         }
     }
 }

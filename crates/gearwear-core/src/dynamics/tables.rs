@@ -269,6 +269,9 @@ pub struct PackedTables {
     pub(super) events: Vec<f64>,
     /// Single-tooth faults, if any (docs/model.md §17).
     pub(super) faults: Option<PackedFaults>,
+    /// Nodes outside the theoretical path (extended contact): steps are also split where a
+    /// pair first touches or parts.
+    pub(super) extended: bool,
 }
 
 /// Single-tooth faults for the time loop: the pair of mesh cycle n has pinion tooth
