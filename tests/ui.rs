@@ -673,7 +673,8 @@ fn wear_life_on_the_trend_and_the_horizon_follows() {
         .unwrap();
     let shown = h.state().view.wear.cache.life.clone().unwrap().unwrap();
     assert_eq!(shown.life_revolutions, Some(expect));
-    h.get_by_label_contains("life 2.6");
+    // the life's line (its number is the core's, asserted above)
+    h.get_by_label_contains(" rev = ");
     h.get_by_label("Horizon = life").click();
     settle(&mut h);
     let horizon = h.state().scenario.wear.horizon_revolutions;

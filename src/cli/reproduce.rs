@@ -34,7 +34,7 @@ pub struct Outcome {
 
 /// Documented parameter choices under which the verdicts are measured again: (key, value,
 /// why this choice).
-const ALTERNATIVES: [(&str, &str, &str); 9] = [
+const ALTERNATIVES: [(&str, &str, &str); 10] = [
     ("operating.pinion_torque", "30", "half the load"),
     ("operating.pinion_torque", "120", "twice the load"),
     ("operating.speed_rpm", "1000", "lower speed"),
@@ -63,6 +63,11 @@ const ALTERNATIVES: [(&str, &str, &str); 9] = [
         "wear.load_model",
         "dynamic",
         "dynamic-load wear (pressure from the dynamic pair forces)",
+    ),
+    (
+        "contact.extended",
+        "false",
+        "contact on the theoretical path only (no extended tooth contact: the previous release's model)",
     ),
 ];
 
