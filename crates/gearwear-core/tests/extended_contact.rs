@@ -244,7 +244,8 @@ fn the_dynamics_meet_the_quasi_static_limit() {
 /// it passes is slid over by the contact band, S = 2a_h, so a pass wears k·p·2a_h = k·4F/(πW)
 /// there (Archard with the Hertz band; independent of the radii). One wear step of 1000
 /// revolutions from the unworn default pair, on against off: on the pinion's lower flank the
-/// nodes the gear's corner sweeps before A (whose own path loads are the same both ways: no
+/// nodes the gear's corner sweeps before A (from A, the nearest outside node's load up to its
+/// facing point) (whose own path loads are the same both ways: no
 /// pair outside the path shares those positions) are deeper by exactly that, interpolated in
 /// the facing roll between the nodes outside the path (relative 1e-9); the gear's tip, the
 /// corner itself, wears the same both ways (its rounding by wear is not modelled).
@@ -274,12 +275,18 @@ fn the_corner_wears_the_flank_it_sweeps() {
     let mut checked = 0;
     for (j, c) in eng.iter().enumerate() {
         let t = c.roll_pinion;
-        if !(t >= lo && t < hi) || j >= on[0].contact.points - x.before.len() {
+        // the sweep starts at A (the path's first node) and takes the nearest outside node's
+        // load up to its facing point
+        if !(t >= eng[0].roll_pinion && t < hi) || j >= on[0].contact.points - x.before.len() {
             continue;
         }
-        let i = pts.partition_point(|p| p.0 <= t);
-        let (a, b) = (pts[i - 1], pts[i]);
-        let f = a.1 + (t - a.0) / (b.0 - a.0) * (b.1 - a.1);
+        let f = if t < lo {
+            pts[0].1
+        } else {
+            let i = pts.partition_point(|p| p.0 <= t);
+            let (a, b) = (pts[i - 1], pts[i]);
+            a.1 + (t - a.0) / (b.0 - a.0) * (b.1 - a.1)
+        };
         let extra = on[1].pinion.depth_m[j] - off[1].pinion.depth_m[j];
         let expect = per_newton * f * revs;
         assert!(

@@ -182,7 +182,6 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
         .default_size(width * 0.5)
         .size_range(220.0..=width * 0.75)
         .show(ui, |ui| {
-            let hgt = (ui.available_height() - 60.0) / 2.0;
             let (z1, z2) = (d.scenario.gear.teeth_pinion, d.scenario.gear.teeth_gear);
             let t_first = r.time_s.first().copied().unwrap_or(0.0);
             let t_end = r.time_s.last().copied().unwrap_or(0.0);
@@ -212,6 +211,9 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
                         }
                     });
             });
+            // the two plots share the height left under the header (which wraps in a narrow
+            // panel) and the DTE plot's own header row
+            let hgt = (ui.available_height() - 36.0) / 2.0;
             let span = view.window.span_s(z1, z2, d.mesh_frequency_hz);
             // the plots' ids carry the window, so a new window opens on its own bounds
             let link = ui.make_persistent_id(("dyn_time_link", view.window));

@@ -441,7 +441,15 @@ fn outside_rates(
             .iter()
             .map(|p| p.p_max_pa * 2.0 * p.half_width_m)
             .collect();
-        for (j, lo, hi, w) in super::per_tooth::sweep_weights(&facing, roll_table) {
+        // from the path's end (A on the pinion, E on the gear: the lowest roll the path
+        // reaches on that flank), where the sweep starts
+        let from = contact
+            .engagement
+            .iter()
+            .map(|c| if pinion { c.roll_pinion } else { c.roll_gear })
+            .fold(f64::INFINITY, f64::min)
+            - 1e-12;
+        for (j, lo, hi, w) in super::per_tooth::sweep_weights(&facing, roll_table, from) {
             rate[j] += scale * ((1.0 - w) * per_pass[lo] + w * per_pass[hi]);
         }
     }

@@ -91,17 +91,28 @@ pub(crate) struct PerTooth {
 
 /// Linear interpolation weights from points at rolls `facing` (any order) onto the nodes at
 /// `rolls`: (node, lower point, upper point, weight of the upper) for every node at or above
-/// the lowest and below the highest facing roll [-].
-pub(crate) fn sweep_weights(facing: &[f64], rolls: &[f64]) -> Vec<(usize, usize, usize, f64)> {
+/// `from` and below the highest facing roll [-]; nodes between `from` (the path's end, where
+/// the sweep starts) and the lowest facing roll take the lowest point's value.
+pub(crate) fn sweep_weights(
+    facing: &[f64],
+    rolls: &[f64],
+    from: f64,
+) -> Vec<(usize, usize, usize, f64)> {
     let mut order: Vec<usize> = (0..facing.len()).collect();
     order.sort_by(|&a, &b| facing[a].total_cmp(&facing[b]));
     let mut out = Vec::new();
-    if order.len() < 2 {
+    let Some(&first) = order.first() else {
         return out;
-    }
+    };
     for (j, &t) in rolls.iter().enumerate() {
         let i = order.partition_point(|&k| facing[k] <= t);
-        if i == 0 || i == order.len() {
+        if i == 0 {
+            if t >= from {
+                out.push((j, first, first, 0.0));
+            }
+            continue;
+        }
+        if i == order.len() {
             continue;
         }
         let (lo, hi) = (order[i - 1], order[i]);
@@ -260,7 +271,12 @@ impl PerTooth {
             let facing_g: Vec<f64> = x.after.iter().map(|p| p.roll_gear).collect();
             let rp: Vec<f64> = eng.iter().map(|c| c.roll_pinion).collect();
             let rg: Vec<f64> = eng.iter().map(|c| c.roll_gear).collect();
-            (sweep_weights(&facing_p, &rp), sweep_weights(&facing_g, &rg))
+            // from the path's ends, A on the pinion and E on the gear
+            let (from_p, from_g) = (rp[0] - 1e-12, rg[rg.len() - 1] - 1e-12);
+            (
+                sweep_weights(&facing_p, &rp, from_p),
+                sweep_weights(&facing_g, &rg, from_g),
+            )
         });
         let (mut d_before, mut d_after, mut tooth_after) =
             (vec![0.0; nb], vec![0.0; na], vec![0usize; na]);
