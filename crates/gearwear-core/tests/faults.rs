@@ -63,6 +63,10 @@ fn a_crack_softens_only_the_cycles_of_its_tooth() {
     let (z, eps) = (pair.pinion.teeth, pair.contact_ratio);
     let h = single_zone_stiffness(&state(&healthy, None), z, eps);
     let c = single_zone_stiffness(&state(&cracked(0.5), None), z, eps);
+    eprintln!(
+        "single-zone k_m of the cracked tooth's cycles over healthy: {}",
+        c[3] / h[3]
+    );
     for t in 0..z as usize {
         let r = c[t] / h[t];
         if t == 3 {
@@ -76,8 +80,9 @@ fn a_crack_softens_only_the_cycles_of_its_tooth() {
 /// With one faulty pinion tooth on the 19/19 pair the response repeats every pinion
 /// revolution (the hunting period, lcm(19, 19) mesh cycles), and the order spectra of its
 /// averages hold the shaft-order sidebands z ± 1 of the mesh order: in the DTE where the
-/// healthy pair has none (measured 6.6e-9 / 6.2e-9 m against 2e-15 m), in ÿ_g above the
-/// healthy pair's small non-mesh content (measured 0.0021 / 0.0026 against 0.0002 m/s²: the
+/// healthy pair has none (measured 5.4e-9 / 6.3e-9 m against 4e-13 m; without extended contact
+/// 6.6e-9 / 6.2e-9 against 2e-15), in ÿ_g above the healthy pair's small non-mesh content
+/// (measured 0.0025 / 0.0015 against 0.0008 m/s²; 0.0021 / 0.0026 against 0.0002 without: the
 /// crack's compliance shows in the deflection far more than in the force).
 #[test]
 fn a_faulty_tooth_repeats_per_hunting_period_and_brings_sidebands() {
@@ -127,8 +132,13 @@ fn a_faulty_tooth_repeats_per_hunting_period_and_brings_sidebands() {
     };
     let (oh, oc) = (orders(&sh), orders(&sc));
     let (eh, ec) = (order_spectrum(&mh), order_spectrum(&mc));
+    eprintln!(
+        "orders 18 / 20: DTE {:e} / {:e} m (healthy {:e}), ÿ_g {} / {} m/s² (healthy {} / {})",
+        ec[18], ec[20], eh[18], oc[18], oc[20], oh[18], oh[20]
+    );
     for o in [18, 20] {
-        // the DTE of identical teeth has no shaft orders at all (round-off, ~1e-15 m)
+        // the DTE of identical teeth has no shaft orders but the integration's residue (4e-13 m
+        // with extended contact, whose touches fall anywhere in a step; 2e-15 without)
         assert!(
             ec[o] > 1e3 * eh[o] && ec[o] > 1e-9,
             "DTE order {o}: {} vs {}",
@@ -148,8 +158,8 @@ fn a_faulty_tooth_repeats_per_hunting_period_and_brings_sidebands() {
 /// FM4 of the rig's recording (default housing and sensor, 50 kHz, 60 revolutions, 1 % speed
 /// fluctuation, 30 dB SNR) is near 3 for the healthy pair (the Gaussian value) and grows with
 /// the crack depth, to more than three times that at a crack of 0.2 of the root half-thickness
-/// (measured 3.32, 28.6, 31.6, 31.8 for q = 0, 0.2, 0.5, 0.8: one tooth's impulse a revolution,
-/// whose kurtosis saturates).
+/// (measured with extended contact 3.22, 28.0, 29.8, 30.5 for q = 0, 0.2, 0.5, 0.8 — 3.32, 28.6,
+/// 31.6, 31.8 without: one tooth's impulse a revolution, whose kurtosis saturates).
 #[test]
 fn fm4_grows_with_the_crack() {
     let fm4 = |s: &Scenario| {
