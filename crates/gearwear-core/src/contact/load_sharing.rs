@@ -315,7 +315,8 @@ impl ContactPlan {
     /// the mating flank ([`super::extended::separation`]), as far as g stays below four times
     /// the deflection of the single pair at A under the plan's load (4·F/k_A: the dynamic
     /// deflection rarely reaches more) and the facing point on the flank's involute, and at
-    /// most half a mesh period on each side. `pinion` and `gear` as in [`ContactPlan::new`].
+    /// most half a mesh period on each side (less where ε is so large that the extended
+    /// engagement would exceed four mesh periods, the most pairs the dynamics track). `pinion` and `gear` as in [`ContactPlan::new`].
     pub fn with_extended_contact(
         mut self,
         pair: &GearPair,
@@ -331,7 +332,12 @@ impl ContactPlan {
                 + pinion.compliance_at(&self.pinion[0], 0.0).total()
                 + gear.compliance_at(&self.gear[0], 0.0).total());
         let cap = 4.0 * self.normal_force / k_a;
-        let max_nodes = self.n / 2;
+        // at most half a mesh period a side, and the whole engagement within the dynamics'
+        // four pairs in contact (ε + both sides < 4)
+        let room = ((4.0 - pair.contact_ratio) * 0.5 * self.n as f64)
+            .floor()
+            .max(0.0) as usize;
+        let max_nodes = (self.n / 2).min(room.saturating_sub(1));
         let ratio = f64::from(pair.pinion.teeth) / f64::from(pair.gear.teeth);
         let (t1a, t2a) = (self.base[0].roll_pinion, self.base[0].roll_gear);
         let last = &self.base[j_len - 1];
