@@ -409,26 +409,14 @@ fn mesh_pairs<const FAULTS: bool>(
     full: bool,
     m: &mut MeshValues,
 ) -> (f64, f64, f64, f64, f64, f64, usize) {
-    let last = pk.nodes.len() - 1;
     let cscale = pk.damping_per_stiffness;
     let (mut sum_f, mut sum_ff, mut mom_p, mut mom_g, mut km, mut mu_f) =
         (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     let mut k_pair = 0;
     let mut theta = theta_p - branch.origin;
     while k_pair < branch.pairs {
-        // node below θ, clamped to the table (w < 0 or > 1 extrapolates the end
-        // interval; `as usize` saturates negative values at 0)
-        let x = (theta - pk.start) * pk.inv_dtheta;
-        let i = (x as usize).min(last.saturating_sub(1));
-        let w = x - i as f64;
+        let (i, w, k, e) = pair_at::<FAULTS>(pk, branch, theta, k_pair);
         let (a, b) = (&pk.nodes[i], &pk.nodes[i + 1]);
-        let mut k = a[0] + w * (b[0] - a[0]);
-        let mut e = a[1] + w * (b[1] - a[1]);
-        if FAULTS && let Some(fl) = &pk.faults {
-            // the pair entered in mesh cycle n: branch origin / T, minus j
-            let n = (branch.origin * pk.inv_period).round() as i64 - k_pair as i64;
-            fl.apply(n, i, w, &mut k, &mut e);
-        }
         let comp = delta - e;
         let bit = 1u8 << k_pair;
         let f = if (comp > 0.0 || branch.held_in & bit != 0) && branch.held_out & bit == 0 {
@@ -467,23 +455,43 @@ fn mesh_pairs<const FAULTS: bool>(
     (sum_f, sum_ff, mom_p, mom_g, km, mu_f, k_pair)
 }
 
-/// The deviation e_j [m] of pair `k` of `branch` (faults included) at pinion angle
-/// `theta_p` [rad]: the interpolation of [`mesh_pairs`].
+/// Pair `k_pair` of `branch` at its engagement angle `theta` [rad]: the table node i below θ
+/// (clamped to the table: w < 0 or > 1 extrapolates the end interval; `as usize` saturates
+/// negative values at 0), the weight w toward node i + 1, and the interpolated stiffness k
+/// [N/m] and deviation e [m], with the single-tooth faults when `FAULTS`.
 #[inline(always)]
-pub(super) fn pair_deviation(pk: &PackedTables, branch: &Branch, theta_p: f64, k: usize) -> f64 {
+fn pair_at<const FAULTS: bool>(
+    pk: &PackedTables,
+    branch: &Branch,
+    theta: f64,
+    k_pair: usize,
+) -> (usize, f64, f64, f64) {
     let last = pk.nodes.len() - 1;
-    let theta = theta_p - branch.origin + k as f64 * pk.period;
     let x = (theta - pk.start) * pk.inv_dtheta;
     let i = (x as usize).min(last.saturating_sub(1));
     let w = x - i as f64;
     let (a, b) = (&pk.nodes[i], &pk.nodes[i + 1]);
-    let mut kk = a[0] + w * (b[0] - a[0]);
+    let mut k = a[0] + w * (b[0] - a[0]);
     let mut e = a[1] + w * (b[1] - a[1]);
-    if let Some(fl) = &pk.faults {
-        let n = (branch.origin * pk.inv_period).round() as i64 - k as i64;
-        fl.apply(n, i, w, &mut kk, &mut e);
+    if FAULTS && let Some(fl) = &pk.faults {
+        // the pair entered in mesh cycle n: branch origin / T, minus j
+        let n = (branch.origin * pk.inv_period).round() as i64 - k_pair as i64;
+        fl.apply(n, i, w, &mut k, &mut e);
     }
-    e
+    (i, w, k, e)
+}
+
+/// The deviation e_j [m] of pair `k` of `branch` (faults included) at pinion angle
+/// `theta_p` [rad], as [`mesh_pairs`] interpolates it.
+#[inline(always)]
+pub(super) fn pair_deviation(pk: &PackedTables, branch: &Branch, theta_p: f64, k: usize) -> f64 {
+    pair_at::<true>(
+        pk,
+        branch,
+        theta_p - branch.origin + k as f64 * pk.period,
+        k,
+    )
+    .3
 }
 
 /// State [θ_m, θ_p, θ_g, θ_L, x_p, y_p, x_g, y_g, then their rates] (rad, m, rad/s, m/s),

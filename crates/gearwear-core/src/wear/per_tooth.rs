@@ -313,7 +313,7 @@ impl PerTooth {
                     if n - i <= n_pre {
                         let a = n_pre - (n - i);
                         self.outside
-                            .push((true, a, tp_ahead, 0, x.before[a].force_n));
+                            .push((true, a, tp_ahead, ahead % z[1], x.before[a].force_n));
                     }
                     let mut jj = i;
                     while jj < j_len + x.after.len() {
@@ -326,14 +326,13 @@ impl PerTooth {
                         }
                         jj += n;
                     }
-                    for o in self.outside.iter_mut() {
+                    for o in &self.outside {
                         let (node, j) = if o.0 {
                             (&x.before[o.1], 0)
                         } else {
                             (&x.after[o.1], j_len - 1)
                         };
                         let (tp, tg) = (o.2, o.3);
-                        let tg = if o.0 { ahead % z[1] } else { tg };
                         let k =
                             node.stiffness_n_per_m * self.factor[0][tp][j] * self.factor[1][tg][j];
                         let e = node.deviation_m
@@ -345,7 +344,6 @@ impl PerTooth {
                             self.buf.push((k, e));
                         }
                         // keep (k, e) for the force once δ is known
-                        o.3 = tg;
                         self.outside_ke.push((k, e));
                     }
                 }
