@@ -77,6 +77,14 @@ pub enum ScenarioError {
     /// One or more values are out of range.
     #[error("invalid scenario:\n{}", list(.0))]
     Invalid(Vec<Problem>),
+    /// A gear train asked of a computation of one pair.
+    #[error(
+        "the scenario is a gear train of {stages} stages and this computes one pair: pick a stage (`--stage K`, 1 to {stages}; in the app the stage selector), or use `simulate`, `rig`, `wear` or `modes`, which model the whole train"
+    )]
+    Train {
+        /// Stages of the train.
+        stages: usize,
+    },
 }
 
 fn list(p: &[Problem]) -> String {

@@ -61,6 +61,50 @@ pub const MAX_INTEGRATION_STEPS: f64 = 2e8;
 /// For cost estimates only.
 pub const SECONDS_PER_STEP: f64 = 2.5e-7;
 
+/// Checks a run's settings (step, kept and transient durations, output rate) and its cost: the
+/// integration steps times `cost_factor` (the meshes of a train) against
+/// [`MAX_INTEGRATION_STEPS`].
+pub(super) fn check_options(o: &DynamicsOptions, cost_factor: f64) -> Result<(), DynamicsError> {
+    let dt = o.time_step;
+    if !(dt.is_finite() && dt > 0.0 && dt <= 1e-3) {
+        return Err(DynamicsError::BadSetting {
+            field: "numerics.time_step",
+            value: dt,
+            allowed: "in (0, 1e-3] s",
+        });
+    }
+    if !(o.duration.is_finite() && o.duration > 0.0 && o.duration <= 100.0) {
+        return Err(DynamicsError::BadSetting {
+            field: "duration",
+            value: o.duration,
+            allowed: "in (0, 100] s",
+        });
+    }
+    if !(o.transient.is_finite() && o.transient >= 0.0 && o.transient <= 100.0) {
+        return Err(DynamicsError::BadSetting {
+            field: "transient",
+            value: o.transient,
+            allowed: "in [0, 100] s",
+        });
+    }
+    if !(o.output_rate.is_finite() && o.output_rate > 0.0) {
+        return Err(DynamicsError::BadSetting {
+            field: "numerics.output_rate",
+            value: o.output_rate,
+            allowed: "> 0 Hz",
+        });
+    }
+    let steps = o.integration_steps() * cost_factor;
+    if steps > MAX_INTEGRATION_STEPS {
+        return Err(DynamicsError::TooCostly {
+            steps,
+            estimate_s: steps * SECONDS_PER_STEP,
+            limit: MAX_INTEGRATION_STEPS,
+        });
+    }
+    Ok(())
+}
+
 /// Integrates the problem from its static equilibrium.
 pub fn simulate(p: &DynamicsProblem, o: &DynamicsOptions) -> Result<DynamicsResult, DynamicsError> {
     simulate_from(p, o, p.equilibrium())
@@ -115,43 +159,8 @@ pub struct DynamicsRun {
 impl DynamicsRun {
     /// Checks the settings and prepares a run of `p` from state `s0`.
     pub fn new(p: DynamicsProblem, o: &DynamicsOptions, s0: State) -> Result<Self, DynamicsError> {
+        check_options(o, 1.0)?;
         let dt = o.time_step;
-        if !(dt.is_finite() && dt > 0.0 && dt <= 1e-3) {
-            return Err(DynamicsError::BadSetting {
-                field: "numerics.time_step",
-                value: dt,
-                allowed: "in (0, 1e-3] s",
-            });
-        }
-        if !(o.duration.is_finite() && o.duration > 0.0 && o.duration <= 100.0) {
-            return Err(DynamicsError::BadSetting {
-                field: "duration",
-                value: o.duration,
-                allowed: "in (0, 100] s",
-            });
-        }
-        if !(o.transient.is_finite() && o.transient >= 0.0 && o.transient <= 100.0) {
-            return Err(DynamicsError::BadSetting {
-                field: "transient",
-                value: o.transient,
-                allowed: "in [0, 100] s",
-            });
-        }
-        if !(o.output_rate.is_finite() && o.output_rate > 0.0) {
-            return Err(DynamicsError::BadSetting {
-                field: "numerics.output_rate",
-                value: o.output_rate,
-                allowed: "> 0 Hz",
-            });
-        }
-        let steps = o.integration_steps();
-        if steps > MAX_INTEGRATION_STEPS {
-            return Err(DynamicsError::TooCostly {
-                steps,
-                estimate_s: steps * SECONDS_PER_STEP,
-                limit: MAX_INTEGRATION_STEPS,
-            });
-        }
         let mut warnings = Vec::new();
         let every = ((1.0 / (o.output_rate * dt)).round() as usize).max(1);
         if 1.0 / (o.output_rate * dt) < 0.5 {
@@ -403,7 +412,13 @@ impl DynamicsRun {
                 let mut rest = dt;
                 let mut current = own;
                 for sub in 0..4 {
-                    let e = next_event(pk, &s, s[PINION] - current.origin, k1[vel(PINION)], rest);
+                    let e = next_event(
+                        pk,
+                        s[vel(PINION)],
+                        s[PINION] - current.origin,
+                        k1[vel(PINION)],
+                        rest,
+                    );
                     let (mut h, crossing) = match e.at {
                         Some(t) if sub < 3 => (t, false),
                         Some(_) => (rest, true),
@@ -676,13 +691,36 @@ fn next_touch(
     let [rbp, rbg] = p.base_radius;
     let delta = rbp * s[PINION] - rbg * s[GEAR] + s[PINION_Y] - s[GEAR_Y];
     let ddelta = rbp * s[vel(PINION)] - rbg * s[vel(GEAR)] + s[vel(PINION_Y)] - s[vel(GEAR_Y)];
-    let ahead = s[PINION] + s[vel(PINION)] * horizon;
+    next_touch_of(
+        pk,
+        branch,
+        s[PINION],
+        s[vel(PINION)],
+        delta,
+        ddelta,
+        horizon,
+    )
+}
+
+/// [`next_touch`] of one mesh given its driving gear's angle `theta` [rad] and speed `w`
+/// [rad/s] and its deflection `delta` [m] and rate `ddelta` [m/s] (a mesh of a gear train).
+#[inline(always)]
+pub(super) fn next_touch_of(
+    pk: &PackedTables,
+    branch: &Branch,
+    theta: f64,
+    w: f64,
+    delta: f64,
+    ddelta: f64,
+    horizon: f64,
+) -> Option<(f64, usize, bool)> {
+    let ahead = theta + w * horizon;
     let mut best: Option<(f64, usize, bool)> = None;
     for k in 0..branch.pairs {
         if (branch.held_in | branch.held_out) & (1u8 << k) != 0 {
             continue;
         }
-        let c0 = delta - super::problem::pair_deviation(pk, branch, s[PINION], k);
+        let c0 = delta - super::problem::pair_deviation(pk, branch, theta, k);
         let c1 = delta + ddelta * horizon - super::problem::pair_deviation(pk, branch, ahead, k);
         if (c0 > 0.0) == (c1 > 0.0) {
             continue;
@@ -697,12 +735,12 @@ fn next_touch(
 
 /// The next stiffness jump ahead of a state, from [`next_event`].
 #[derive(Debug, Clone, Copy)]
-struct NextEvent {
+pub(super) struct NextEvent {
     /// Time to it [s], if it comes within the horizon (and not within `near`).
-    at: Option<f64>,
+    pub(super) at: Option<f64>,
     /// A jump lies within 1e-6 of the horizon's reach ahead: the state is on the point of
     /// crossing it (a previous sub-step landed just short of it).
-    near: bool,
+    pub(super) near: bool,
 }
 
 /// The next stiffness jump (a pair entering or leaving contact) ahead of state `s` at mesh
@@ -711,8 +749,13 @@ struct NextEvent {
 /// t = 2d/(ω + √(ω² + 2αd)). Jumps closer than 1e-6 of the horizon's reach are not returned
 /// but flagged as `near`. For ω ≤ 0 nothing is predicted.
 #[inline(always)]
-fn next_event(pk: &PackedTables, s: &State, phi: f64, accel: f64, horizon: f64) -> NextEvent {
-    let w = s[vel(PINION)];
+pub(super) fn next_event(
+    pk: &PackedTables,
+    w: f64,
+    phi: f64,
+    accel: f64,
+    horizon: f64,
+) -> NextEvent {
     let mut out = NextEvent {
         at: None,
         near: false,
@@ -747,7 +790,7 @@ fn next_event(pk: &PackedTables, s: &State, phi: f64, accel: f64, horizon: f64) 
 /// Σ a_i b_i with eight independent partial sums (lets the compiler keep several
 /// multiply-adds in flight instead of one dependent chain).
 #[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let mut acc = [0.0f64; 8];
     let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
     let (ra, rb) = (ca.remainder(), cb.remainder());

@@ -8,8 +8,10 @@ pub mod modal;
 mod output;
 mod problem;
 mod tables;
+mod train;
 
 pub use integrator::*;
 pub use output::*;
 pub use problem::*;
 pub use tables::*;
+pub use train::*;

@@ -400,7 +400,7 @@ impl DynamicsProblem {
 /// out of the time loop.
 #[inline(always)]
 #[allow(clippy::type_complexity)]
-fn mesh_pairs<const FAULTS: bool>(
+pub(super) fn mesh_pairs<const FAULTS: bool>(
     pk: &PackedTables,
     branch: &Branch,
     theta_p: f64,

@@ -11,6 +11,7 @@ pub mod reproduce;
 mod rig_tsa;
 mod stages;
 mod sweep;
+mod train;
 mod valid;
 
 pub use cost::{MAX_INTEGRATION_STEPS, RunCost, SECONDS_PER_STEP};
@@ -21,4 +22,5 @@ pub use sweep::{
     SimulationReport, Sweep, SweepOptions, SweepProgress, SweepStatus, UNIT_STEPS, record_states,
     rig_sweep, rig_sweep_options, simulate_sweep,
 };
-pub use valid::{ValidScenario, validate};
+pub use train::{TrainLife, TrainLifeEnd, TrainWear};
+pub use valid::{ValidScenario, ValidTrain, validate};

@@ -49,6 +49,11 @@ impl Scenario {
     /// with the warnings that go with any result computed from it.
     pub fn validate(&self) -> Result<ValidScenario, ScenarioError> {
         let mut problems = self.problems();
+        if problems.is_empty() && !self.stages.is_empty() {
+            return Err(ScenarioError::Train {
+                stages: self.stage_count(),
+            });
+        }
         let geometry_inputs_ok = !problems.iter().any(|p| p.field.starts_with("gear."));
         let mut warnings = Vec::new();
         let pair = GearPair::new(&self.gear);
@@ -105,4 +110,74 @@ impl Scenario {
 /// [`Scenario::validate`] as a function.
 pub fn validate(s: &Scenario) -> Result<ValidScenario, ScenarioError> {
     s.validate()
+}
+
+/// A gear train that passed validation: every stage as a validated one-stage scenario at its
+/// operating point ([`Scenario::stage_scenario`]), first stage first.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidTrain {
+    scenario: Scenario,
+    stages: Vec<ValidScenario>,
+}
+
+impl ValidTrain {
+    /// The train's scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The stages, each a validated one-stage scenario.
+    pub fn stages(&self) -> &[ValidScenario] {
+        &self.stages
+    }
+
+    /// The train's kinematics for the recording chain (`signal::train`), shaft 0 the input.
+    pub fn gear_train(&self) -> crate::signal::train::GearTrain {
+        crate::signal::train::GearTrain {
+            stages: self
+                .stages
+                .iter()
+                .map(|v| crate::signal::train::TrainStage {
+                    driver_teeth: v.pair().pinion.teeth,
+                    driven_teeth: Some(v.pair().gear.teeth),
+                })
+                .collect(),
+        }
+    }
+}
+
+impl Scenario {
+    /// Checks every rule of the train and of each stage (a stage's problems named
+    /// `stages[k].…`) and validates every stage at its operating point. A one-stage scenario
+    /// is a train of one.
+    pub fn validate_train(&self) -> Result<ValidTrain, ScenarioError> {
+        let problems = self.problems();
+        if !problems.is_empty() {
+            return Err(ScenarioError::Invalid(problems));
+        }
+        let mut stages = Vec::new();
+        for i in 0..self.stage_count() {
+            let s = self.stage_scenario(i).ok_or(ScenarioError::Train {
+                stages: self.stage_count(),
+            })?;
+            match s.validate() {
+                Ok(v) => stages.push(v),
+                Err(ScenarioError::Invalid(p)) if i > 0 => {
+                    return Err(ScenarioError::Invalid(
+                        p.into_iter()
+                            .map(|mut q| {
+                                q.field = format!("stages[{}].{}", i - 1, q.field);
+                                q
+                            })
+                            .collect(),
+                    ));
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(ValidTrain {
+            scenario: self.clone(),
+            stages,
+        })
+    }
 }

@@ -10,12 +10,13 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Problem, ScenarioError};
 
 /// Version of the scenario file format written by this build.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// Brings a scenario table of format `from` to the current [`FORMAT_VERSION`]: renamed or
 /// moved keys are rewritten here, one step per version; fields added since `from` take
-/// their defaults when the table is read (every field has a `serde(default)`). Format 1 is
-/// the current one, so nothing is rewritten yet.
+/// their defaults when the table is read (every field has a `serde(default)`). Format 2 added
+/// the gear train's further stages (`[[stages]]`, [`super::train`]); a format-1 file is one
+/// stage, its keys unchanged, so nothing is rewritten.
 pub fn migrate(from: u32, table: &mut toml::Table) {
     if from < FORMAT_VERSION {
         table.insert(
@@ -58,6 +59,10 @@ pub struct Scenario {
     pub tooth_errors: ToothErrors,
     /// Contact model choices (docs/model.md §4.1).
     pub contact: ContactParams,
+    /// The gear train's stages after this pair (format 2; empty: one stage; docs/model.md §23,
+    /// [`super::train`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub stages: Vec<super::train::Stage>,
 }
 
 /// Contact model choices (docs/model.md §4.1).
@@ -729,6 +734,7 @@ impl Default for Scenario {
             faults: Vec::new(),
             tooth_errors: ToothErrors::default(),
             contact: ContactParams::default(),
+            stages: Vec::new(),
         }
     }
 }
@@ -751,6 +757,10 @@ pub const PRESETS: &[Preset] = &[
     Preset {
         name: "bgu-17-38",
         build: preset_bgu_17_38,
+    },
+    Preset {
+        name: "spectraquest-2-stage",
+        build: super::train::preset_spectraquest,
     },
 ];
 
@@ -951,6 +961,7 @@ impl Scenario {
                 "at most 64 faults",
             ));
         }
+        p.extend(self.stage_problems());
         p
     }
 }

@@ -2,6 +2,8 @@
 
 mod definition;
 pub mod fields;
+pub mod train;
 
 pub use definition::*;
 pub use fields::{FIELDS, Field, Group, field};
+pub use train::{MAX_STAGES, Stage};

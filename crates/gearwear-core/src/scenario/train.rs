@@ -1,0 +1,266 @@
+//! Gear trains in the scenario (format 2, docs/model.md §23): the scenario's own pair is the
+//! first stage; `[[stages]]` adds the stages after it, each a spur pair with its own geometry,
+//! modification, faults and contact model, the inertias, masses and bearings of its two gears,
+//! and the shaft that joins it to the stage before (from that stage's driven gear to this
+//! stage's driving gear). Material, lubricant, wear law, numerics, the motor, the load and the
+//! couplings at the two ends are the train's.
+//!
+//! Each stage runs at its own operating point, from the input's speed and torque through the
+//! ratios before it (lossless): n_i = n_1 Π_{j<i} z_{d,j}/z_{g,j},
+//! T_i = T_1 Π_{j<i} z_{g,j}/z_{d,j}. [`Scenario::stage_scenario`] gives a stage as a one-stage
+//! scenario at that point, so its geometry, stiffness and wear are the one-stage model's.
+
+use serde::{Deserialize, Serialize};
+
+use super::definition::{
+    ContactParams, Fault, GearParams, ModificationParams, Scenario, SystemParams, ToothErrors,
+};
+use crate::error::Problem;
+
+/// At most this many stages in a train [-].
+pub const MAX_STAGES: usize = 4;
+
+/// A stage of a gear train after the first (docs/model.md §23).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Stage {
+    /// The stage's pair: its driving gear is the "pinion", its driven gear the "gear".
+    pub gear: GearParams,
+    /// Tip and root relief of the stage's pair.
+    pub modification: ModificationParams,
+    /// Local faults of single teeth of the stage's pair.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<Fault>,
+    /// Contact model of the stage's pair.
+    pub contact: ContactParams,
+    /// Polar inertia of the driving gear [kg·m²].
+    pub inertia_pinion: f64,
+    /// Polar inertia of the driven gear [kg·m²].
+    pub inertia_gear: f64,
+    /// Mass of the driving gear [kg].
+    pub mass_pinion: f64,
+    /// Mass of the driven gear [kg].
+    pub mass_gear: f64,
+    /// Bearing stiffness of the driving gear [N/m].
+    pub bearing_stiffness_pinion: f64,
+    /// Bearing stiffness of the driven gear [N/m].
+    pub bearing_stiffness_gear: f64,
+    /// Bearing damping of the driving gear [N·s/m].
+    pub bearing_damping_pinion: f64,
+    /// Bearing damping of the driven gear [N·s/m].
+    pub bearing_damping_gear: f64,
+    /// Mesh damping ratio ζ_m of the stage [-].
+    pub mesh_damping_ratio: f64,
+    /// Torsional stiffness of the shaft from the previous stage's driven gear to this stage's
+    /// driving gear [N·m/rad].
+    pub shaft_stiffness: f64,
+    /// Torsional damping of that shaft [N·m·s/rad].
+    pub shaft_damping: f64,
+}
+
+impl Default for Stage {
+    fn default() -> Self {
+        let y = SystemParams::default();
+        Self {
+            gear: GearParams::default(),
+            modification: ModificationParams::default(),
+            faults: Vec::new(),
+            contact: ContactParams::default(),
+            inertia_pinion: y.inertia_pinion,
+            inertia_gear: y.inertia_gear,
+            mass_pinion: y.mass_pinion,
+            mass_gear: y.mass_gear,
+            bearing_stiffness_pinion: y.bearing_stiffness_pinion,
+            bearing_stiffness_gear: y.bearing_stiffness_gear,
+            bearing_damping_pinion: y.bearing_damping_pinion,
+            bearing_damping_gear: y.bearing_damping_gear,
+            mesh_damping_ratio: y.mesh_damping_ratio,
+            shaft_stiffness: 2.0e5,
+            shaft_damping: 0.5,
+        }
+    }
+}
+
+impl Scenario {
+    /// Stages of the train, the scenario's own pair included (1 for a single pair) [-].
+    pub fn stage_count(&self) -> usize {
+        1 + self.stages.len()
+    }
+
+    /// Tooth numbers [z_driving, z_driven] of every stage, first stage first.
+    pub fn stage_teeth(&self) -> Vec<[u32; 2]> {
+        std::iter::once([self.gear.teeth_pinion, self.gear.teeth_gear])
+            .chain(
+                self.stages
+                    .iter()
+                    .map(|s| [s.gear.teeth_pinion, s.gear.teeth_gear]),
+            )
+            .collect()
+    }
+
+    /// Speed of stage `i`'s driving shaft over the input's, Π_{j<i} z_{d,j}/z_{g,j} [-].
+    pub fn stage_speed_ratio(&self, i: usize) -> f64 {
+        self.stage_teeth()
+            .iter()
+            .take(i)
+            .map(|[d, g]| f64::from(*d) / f64::from(*g))
+            .product()
+    }
+
+    /// Stage `i` (0: the scenario's own pair) as a one-stage scenario at its operating point
+    /// (module docs): speed and torque (and every duty-cycle block) through the ratios before
+    /// it; its pair, modification, faults, contact model, gears' inertias, masses and
+    /// bearings; its couplings the shafts on either side (the train's input coupling for the
+    /// first stage, its output coupling for the last). The stages after it are dropped, and a
+    /// stage after the first has no pitch errors. `None` past the last stage.
+    pub fn stage_scenario(&self, i: usize) -> Option<Scenario> {
+        if i >= self.stage_count() {
+            return None;
+        }
+        let mut s = self.clone();
+        s.stages.clear();
+        if self.stages.is_empty() {
+            return Some(s);
+        }
+        let ratio = self.stage_speed_ratio(i);
+        s.name = format!("{} — stage {}", self.name, i + 1);
+        s.operating.speed_rpm *= ratio;
+        s.operating.pinion_torque /= ratio;
+        for b in &mut s.wear.duty_cycle {
+            b.speed_rpm *= ratio;
+            b.pinion_torque /= ratio;
+        }
+        if i > 0 {
+            let st = &self.stages[i - 1];
+            s.gear = st.gear.clone();
+            s.modification = st.modification.clone();
+            s.faults = st.faults.clone();
+            s.contact = st.contact.clone();
+            s.tooth_errors = ToothErrors::default();
+            let y = &mut s.system;
+            y.inertia_pinion = st.inertia_pinion;
+            y.inertia_gear = st.inertia_gear;
+            y.mass_pinion = st.mass_pinion;
+            y.mass_gear = st.mass_gear;
+            y.bearing_stiffness_pinion = st.bearing_stiffness_pinion;
+            y.bearing_stiffness_gear = st.bearing_stiffness_gear;
+            y.bearing_damping_pinion = st.bearing_damping_pinion;
+            y.bearing_damping_gear = st.bearing_damping_gear;
+            y.mesh_damping_ratio = st.mesh_damping_ratio;
+            y.coupling_stiffness_input = st.shaft_stiffness;
+            y.coupling_damping_input = st.shaft_damping;
+        }
+        if let Some(next) = self.stages.get(i) {
+            s.system.coupling_stiffness_output = next.shaft_stiffness;
+            s.system.coupling_damping_output = next.shaft_damping;
+        }
+        Some(s)
+    }
+
+    /// The problems of the train's further stages, each field named `stages[k].…` (k from 0
+    /// for the second stage): the stage's own rules as a one-stage scenario, its shaft's range.
+    pub(crate) fn stage_problems(&self) -> Vec<Problem> {
+        let mut p = Vec::new();
+        if self.stages.len() + 1 > MAX_STAGES {
+            p.push(Problem::new(
+                "stages",
+                self.stages.len() as f64,
+                &format!("at most {} stages after the first", MAX_STAGES - 1),
+            ));
+            return p;
+        }
+        for (k, st) in self.stages.iter().enumerate() {
+            let name = |f: &str| format!("stages[{k}].{f}");
+            for (f, v, lo, hi) in [
+                ("shaft_stiffness", st.shaft_stiffness, 1.0, 1e12),
+                ("shaft_damping", st.shaft_damping, 0.0, 1e6),
+            ] {
+                if !(v.is_finite() && v >= lo && v <= hi && (lo == 0.0 || v > 0.0)) {
+                    p.push(Problem::new(&name(f), v, &format!("in [{lo}, {hi}]")));
+                }
+            }
+            let Some(s) = self.stage_scenario(k + 1) else {
+                continue;
+            };
+            for mut q in s.problems() {
+                let own = ["gear.", "modification.", "faults", "contact."]
+                    .iter()
+                    .any(|g| q.field.starts_with(g));
+                if own {
+                    q.field = name(&q.field);
+                } else if let Some(f) = q.field.strip_prefix("system.") {
+                    if matches!(f, "coupling_stiffness_input" | "coupling_damping_input") {
+                        continue; // the shaft, checked above
+                    }
+                    if f.starts_with("coupling") || f.contains("motor") || f.contains("load") {
+                        continue; // the train's own, reported without the prefix
+                    }
+                    q.field = name(f);
+                } else {
+                    continue; // the train's own fields, reported once
+                }
+                p.push(q);
+            }
+        }
+        p
+    }
+}
+
+/// Preset `spectraquest-2-stage`: the two-stage train of the SpectraQuest Gearbox Fault
+/// Diagnostics Simulator as its public records show it (32/80 then 48/64, 30 Hz input;
+/// `../shared/real-gear-data/README.md`). The tooth counts and speed are read from the records'
+/// spectra; module, face width, bores, torque and every inertia, bearing and shaft are
+/// **assumptions** (a plausible bench gearbox: module 1.5 mm, face width 12 mm, steel discs).
+pub fn preset_spectraquest() -> Scenario {
+    let mut s = Scenario {
+        name: "spectraquest-2-stage".into(),
+        source: "SpectraQuest GDS two-stage train 32/80 + 48/64 at 1800 rpm (tooth counts and speed from the public records' spectra); module 1.5 mm, face width 12 mm, bores, torque, inertias, bearings and shafts assumed".into(),
+        ..Scenario::default()
+    };
+    let module = 1.5e-3;
+    let width = 0.012;
+    let rho = s.material.density;
+    let disc = |z: u32, bore: f64| {
+        let r = 0.5 * module * f64::from(z);
+        let m = rho * std::f64::consts::PI * (r * r - bore * bore) * width;
+        (m, 0.5 * m * (r * r + bore * bore))
+    };
+    let gear = |zp: u32, zg: u32, bore: f64| GearParams {
+        teeth_pinion: zp,
+        teeth_gear: zg,
+        module,
+        face_width: width,
+        bore_radius_pinion: bore,
+        bore_radius_gear: bore,
+        ..GearParams::default()
+    };
+    s.gear = gear(32, 80, 0.010);
+    s.operating.speed_rpm = 1800.0;
+    s.operating.pinion_torque = 10.0;
+    let (mp, jp) = disc(32, 0.010);
+    let (mg, jg) = disc(80, 0.010);
+    let y = &mut s.system;
+    y.mass_pinion = mp;
+    y.inertia_pinion = jp;
+    y.mass_gear = mg;
+    y.inertia_gear = jg;
+    y.inertia_motor = 5.0e-3;
+    y.inertia_load = 5.0e-3;
+    y.bearing_stiffness_pinion = 2.0e8;
+    y.bearing_stiffness_gear = 2.0e8;
+    let (m2p, j2p) = disc(48, 0.010);
+    let (m2g, j2g) = disc(64, 0.010);
+    s.stages.push(Stage {
+        gear: gear(48, 64, 0.010),
+        inertia_pinion: j2p,
+        inertia_gear: j2g,
+        mass_pinion: m2p,
+        mass_gear: m2g,
+        bearing_stiffness_pinion: 2.0e8,
+        bearing_stiffness_gear: 2.0e8,
+        ..Stage::default()
+    });
+    s.numerics.transient_revolutions = 10.0;
+    s.numerics.analysis_revolutions = 20.0;
+    s
+}

@@ -1,0 +1,307 @@
+//! Gear trains (docs/model.md §23.1): the scenario's stages, the train's dynamics, modes,
+//! wear and the virtual rig of a train. References: the one-stage model (a train of one
+//! stage integrates the same equations; a second stage made stiff and light is the one-stage
+//! model with its inertia and compliance lumped, an analytic limit), an eigen-analysis written
+//! here (Jacobi rotations, independent of nalgebra), the train's kinematics (§23: shaft ratios
+//! Π z_d/z_g, mesh orders z_d·ratio) and the one-stage wear model at the stage's torque.
+
+use gearwear_core::dynamics::{
+    DynamicsOptions, DynamicsProblem, TrainProblem, simulate, simulate_train, train_matrices,
+    train_modes,
+};
+use gearwear_core::scenario::{Scenario, Stage};
+
+fn short(s: &Scenario, duration: f64) -> DynamicsOptions {
+    let mut o = DynamicsOptions::of(s, Some(duration), None);
+    o.transient = 0.02;
+    o
+}
+
+fn rms(x: &[f64]) -> f64 {
+    let m = x.iter().sum::<f64>() / x.len() as f64;
+    (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / x.len() as f64).sqrt()
+}
+
+#[test]
+fn a_train_of_one_stage_is_the_one_stage_model() {
+    let s = Scenario::default();
+    let v = s.validate().unwrap();
+    let one = v.healthy_problem().unwrap();
+    let o = short(&s, 0.02);
+    let a = simulate(&one, &o).unwrap();
+    let t = s.validate_train().unwrap();
+    let train = t.healthy_problem().unwrap();
+    let b = simulate_train(&train, &o).unwrap();
+    assert_eq!(a.time_s.len(), b.time_s.len());
+    let scale = rms(&a.dte_m).max(1e-12);
+    let worst = a
+        .dte_m
+        .iter()
+        .zip(&b.meshes[0].dte_m)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    // the same equations in the same order: equal to rounding
+    assert!(
+        worst < 1e-9 * scale.max(a.dte_m[0].abs()),
+        "DTE differs by {worst:e} m"
+    );
+    let worst_a = a
+        .accel_gear_y
+        .iter()
+        .zip(&b.bearings[0].gear_y)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst_a < 1e-9 * rms(&a.accel_gear_y),
+        "ÿ_g differs by {worst_a:e} m/s²"
+    );
+    assert_eq!(b.shaft_angle_rad.len(), 2);
+}
+
+/// The second stage as a 1:1 pair with a constant, stiff mesh, light gears and a stiff shaft:
+/// in the limit it is rigid and massless, and the train is the one-stage model whose gear
+/// carries the stage's inertia and whose output coupling is in series with the stage's
+/// compliance (shaft, mesh and bearings referred to torsion: (1/k_m + 1/k_bp + 1/k_bg)/r_b²).
+#[test]
+fn a_stiff_light_second_stage_reproduces_the_one_stage_model() {
+    let s = Scenario::default();
+    let v = s.validate().unwrap();
+    let one = v.healthy_problem().unwrap();
+    let mut second: DynamicsProblem = one.clone();
+    let (j2, m2, km2, kb2, ks) = (2e-6, 5e-3, 2e9, 2e9, 2e6);
+    second.tables.constant_mesh_stiffness = Some(km2);
+    second.tables.mean_stiffness = km2;
+    second.inertia[1] = j2;
+    second.inertia[2] = j2;
+    second.mass = [m2, m2];
+    second.bearing_stiffness = [kb2, kb2];
+    second.coupling_stiffness[0] = ks;
+    second.coupling_damping[0] = 0.0;
+    let rb = second.base_radius[0];
+    second.mesh_damping = 2.0 * 0.05 * (km2 * 0.5 * j2 / (rb * rb)).sqrt();
+    second.static_deflection = second.pinion_torque / rb / km2;
+    let train = TrainProblem::new(vec![one.clone(), second]);
+    let mut lumped = one.clone();
+    lumped.inertia[2] += 2.0 * j2;
+    let stage = (1.0 / km2 + 2.0 / kb2) / (rb * rb);
+    lumped.coupling_stiffness[1] = 1.0 / (1.0 / ks + stage + 1.0 / one.coupling_stiffness[1]);
+    let mut o = short(&s, 0.02);
+    o.time_step = 5e-7;
+    let a = simulate(&lumped, &o).unwrap();
+    let b = simulate_train(&train, &o).unwrap();
+    let (ra, rb_) = (rms(&a.dte_m), rms(&b.meshes[0].dte_m));
+    let diff: Vec<f64> = a
+        .dte_m
+        .iter()
+        .zip(&b.meshes[0].dte_m)
+        .map(|(x, y)| x - y)
+        .collect();
+    println!(
+        "DTE RMS one-stage {ra:e}, train {rb_:e}, difference RMS {:e}; mean {:e} vs {:e}",
+        rms(&diff),
+        a.dte_m.iter().sum::<f64>() / a.dte_m.len() as f64,
+        b.meshes[0].dte_m.iter().sum::<f64>() / b.meshes[0].dte_m.len() as f64
+    );
+    assert!(
+        rms(&diff) < 0.01 * ra,
+        "DTE differs by {:e} m RMS",
+        rms(&diff)
+    );
+    let (ga, gb) = (rms(&a.accel_gear_y), rms(&b.bearings[0].gear_y));
+    println!("ÿ_g RMS one-stage {ga:.3}, train {gb:.3} m/s²");
+    assert!((ga - gb).abs() < 0.01 * ga);
+    // and the modes: the train's lowest seven are the lumped model's
+    let lm = gearwear_core::dynamics::modal::modes(&lumped);
+    let tm = train_modes(&train);
+    for (x, y) in lm.iter().zip(&tm) {
+        assert!(
+            (x.frequency_hz - y.frequency_hz).abs() < 1e-3 * x.frequency_hz,
+            "{} Hz lumped, {} Hz train",
+            x.frequency_hz,
+            y.frequency_hz
+        );
+    }
+    // the limit itself: the stage's mesh, bearings and shaft c times stiffer and its gears'
+    // inertia c times smaller, the train's lowest modes converge on the one-stage model's (the
+    // stage's compliance and inertia are O(1/c); its bodies' translations, decoupled from the
+    // torsion in the limit, keep their mass, so the eigenproblem stays well conditioned)
+    let reference = gearwear_core::dynamics::modal::modes(&one);
+    let mut last = f64::INFINITY;
+    for c in [1.0, 10.0, 100.0] {
+        let mut st = train.stages[1].clone();
+        st.tables.constant_mesh_stiffness = Some(km2 * c);
+        st.tables.mean_stiffness = km2 * c;
+        st.inertia[1] = j2 / c;
+        st.inertia[2] = j2 / c;
+        st.bearing_stiffness = [kb2 * c; 2];
+        st.coupling_stiffness[0] = ks * c;
+        let t = TrainProblem::new(vec![one.clone(), st]);
+        let err = train_modes(&t)
+            .iter()
+            .zip(&reference)
+            .map(|(a, b)| (a.frequency_hz - b.frequency_hz).abs() / b.frequency_hz)
+            .fold(0.0, f64::max);
+        println!("stage {c}× stiffer and lighter: largest mode error {err:.2e}");
+        assert!(err < last / 8.0, "no convergence: {err} after {last}");
+        last = err;
+    }
+    assert!(last < 2e-4, "{last}");
+}
+
+/// Eigenvalues of a symmetric matrix by cyclic Jacobi rotations (written for this test).
+fn jacobi_eigenvalues(mut a: Vec<Vec<f64>>) -> Vec<f64> {
+    let n = a.len();
+    for _sweep in 0..100 {
+        let off: f64 = (0..n)
+            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
+            .map(|(i, j)| a[i][j] * a[i][j])
+            .sum();
+        let diag: f64 = (0..n).map(|i| a[i][i] * a[i][i]).sum();
+        if off <= 1e-30 * diag {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                if a[p][q].abs() < 1e-300 {
+                    continue;
+                }
+                let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for row in a.iter_mut() {
+                    let (akp, akq) = (row[p], row[q]);
+                    row[p] = c * akp - s * akq;
+                    row[q] = s * akp + c * akq;
+                }
+                let (rp, rq) = (a[p].clone(), a[q].clone());
+                for (k, (apk, aqk)) in rp.into_iter().zip(rq).enumerate() {
+                    a[p][k] = c * apk - s * aqk;
+                    a[q][k] = s * apk + c * aqk;
+                }
+            }
+        }
+    }
+    let mut e: Vec<f64> = (0..n).map(|i| a[i][i]).collect();
+    e.sort_by(f64::total_cmp);
+    e
+}
+
+#[test]
+fn the_train_modes_match_an_independent_eigen_analysis() {
+    let s = Scenario::preset("spectraquest-2-stage").unwrap();
+    let t = s.validate_train().unwrap();
+    let p = t.healthy_problem().unwrap();
+    let (m, k, meshes) = train_matrices(&p);
+    assert_eq!(m.len(), 14);
+    let n = m.len();
+    let a: Vec<Vec<f64>> = (0..n)
+        .map(|i| (0..n).map(|j| k[i][j] / (m[i] * m[j]).sqrt()).collect())
+        .collect();
+    let reference: Vec<f64> = jacobi_eigenvalues(a)
+        .into_iter()
+        .map(|l| l.max(0.0).sqrt() / std::f64::consts::TAU)
+        .filter(|f| *f >= 1e-3)
+        .collect();
+    let modes = train_modes(&p);
+    assert_eq!(modes.len(), reference.len());
+    for (x, f) in modes.iter().zip(&reference) {
+        assert!(
+            (x.frequency_hz - f).abs() < 1e-6 * f,
+            "{} Hz vs {f} Hz",
+            x.frequency_hz
+        );
+        let share: f64 = x.mesh_energy_share.iter().sum();
+        assert!((0.0..=1.0 + 1e-9).contains(&share));
+    }
+    // each mesh has a mode that is mostly its own (the mesh modes)
+    for i in 0..meshes.len() {
+        let best = modes
+            .iter()
+            .map(|x| x.mesh_energy_share[i])
+            .fold(0.0, f64::max);
+        println!("mesh {i}: largest strain-energy share {best:.3}");
+        assert!(best > 0.3, "mesh {i}: no mode holds its strain energy");
+    }
+}
+
+#[test]
+fn the_spectraquest_train_turns_at_its_ratios_and_carries_its_torques() {
+    // friction off: the mean normal force then carries the whole torque
+    let mut s = Scenario::preset("spectraquest-2-stage").unwrap();
+    s.lubricant.friction_model = gearwear_core::scenario::FrictionModel::Constant;
+    s.lubricant.constant_friction = 0.0;
+    let t = s.validate_train().unwrap();
+    let p = t.healthy_problem().unwrap();
+    let o = short(&s, 0.05);
+    let r = simulate_train(&p, &o).unwrap();
+    let f0 = r.mean_shaft_revolutions_per_s(0).unwrap();
+    assert!((f0 - 30.0).abs() < 0.05 * 30.0, "input {f0} rev/s");
+    for (k, ratio) in [(1, 0.4), (2, 0.3)] {
+        let fk = r.mean_shaft_revolutions_per_s(k).unwrap();
+        assert!((fk / f0 - ratio).abs() < 1e-4, "shaft {k}: {}", fk / f0);
+    }
+    // the mean mesh force of stage i is T_i / r_bd,i, T_2 = T_1 · 80/32
+    for (i, st) in p.stages.iter().enumerate() {
+        let mean =
+            r.meshes[i].mesh_force_n.iter().sum::<f64>() / r.meshes[i].mesh_force_n.len() as f64;
+        let expect = st.pinion_torque / st.base_radius[0];
+        println!("mesh {i}: mean force {mean:.1} N, expected {expect:.1} N");
+        assert!((mean - expect).abs() < 2e-3 * expect);
+    }
+    assert!((p.stages[1].pinion_torque - 10.0 * 80.0 / 32.0).abs() < 1e-12);
+}
+
+#[test]
+fn a_stage_wears_as_the_one_stage_model_at_its_torque() {
+    let mut s = Scenario::preset("spectraquest-2-stage").unwrap();
+    s.wear.coefficient = 1e-15;
+    let t = s.validate_train().unwrap();
+    let w = t.wear_runs(&[1e5]).unwrap();
+    // the second stage alone: its pair at T_1·80/32 and n_1·32/80
+    let mut one = Scenario {
+        gear: s.stages[0].gear.clone(),
+        ..s.clone()
+    };
+    one.stages.clear();
+    one.operating.pinion_torque = s.operating.pinion_torque * 80.0 / 32.0;
+    one.operating.speed_rpm = s.operating.speed_rpm * 32.0 / 80.0;
+    let direct = one.validate().unwrap().wear_run(&[1e5 * 0.4]).unwrap();
+    let (a, b) = (
+        w.stages[1].checkpoints.last().unwrap(),
+        direct.checkpoints.last().unwrap(),
+    );
+    assert!((a.revolutions - 4e4).abs() < 1e-6);
+    assert!(a.pinion.max_depth_m > 0.0);
+    assert_eq!(a.pinion.depth_m, b.pinion.depth_m);
+    assert_eq!(a.gear.depth_m, b.gear.depth_m);
+}
+
+#[test]
+fn scenario_files_of_both_formats_load_and_a_train_round_trips() {
+    // a format-1 file is one stage, unchanged
+    let one = Scenario::from_toml_str("format_version = 1\n[gear]\nmodule = 0.004\n").unwrap();
+    assert!(one.stages.is_empty());
+    assert_eq!(one.gear.module, 0.004);
+    assert!(one.validate().is_ok());
+    let s = Scenario::preset("spectraquest-2-stage").unwrap();
+    let text = s.to_toml_string();
+    assert!(text.contains("[[stages]]"));
+    let back = Scenario::from_toml_str(&text).unwrap();
+    assert_eq!(back, s);
+    // one pair asked of a train: a clear error naming the way out
+    let e = s.validate().unwrap_err().to_string();
+    assert!(e.contains("--stage"), "{e}");
+    // a bad stage is named by its index
+    let mut bad = s.clone();
+    bad.stages[0].gear.module = -1.0;
+    bad.stages.push(Stage {
+        shaft_stiffness: f64::NAN,
+        ..Stage::default()
+    });
+    let e = bad.validate_train().unwrap_err().to_string();
+    assert!(e.contains("stages[0].gear.module"), "{e}");
+    assert!(e.contains("stages[1].shaft_stiffness"), "{e}");
+    let _ = Stage::default();
+}
