@@ -305,3 +305,84 @@ fn scenario_files_of_both_formats_load_and_a_train_round_trips() {
     assert!(e.contains("stages[1].shaft_stiffness"), "{e}");
     let _ = Stage::default();
 }
+
+/// The SpectraQuest train on the virtual rig: the record's spectrum has the meshes at 32 and
+/// 19.2 input-shaft orders (what the real records show, `../shared/real-gear-data/README.md`),
+/// and tacholess estimates of the shafts' speeds, the input's from mesh 1 and the other two's
+/// from mesh 2, measure them at 0.4 and 0.3 of the input. The accelerometer is on the
+/// intermediate shaft's bearing, which carries a gear of each mesh.
+#[test]
+fn a_simulated_spectraquest_record_has_the_real_records_orders() {
+    use gearwear_core::rig::{RigSettings, TrainSensor};
+    use gearwear_core::signal::analysis::{AnalysisSettings, AngleSource, analyse_recording};
+    use gearwear_core::signal::spectrum::{Window, amplitude_spectrum};
+    let s = Scenario::preset("spectraquest-2-stage").unwrap();
+    let t = s.validate_train().unwrap();
+    let rig = RigSettings {
+        revolutions: 40.0,
+        sample_rate_hz: 12_905.0,
+        speed_fluctuation: 0.0,
+        snr_db: Some(40.0),
+        ..RigSettings::default()
+    };
+    let (_, recs) = t.rig(0.0, &[TrainSensor::on_shaft(1, 2)], 0, &rig).unwrap();
+    let rec = &recs[0];
+    let f0 = rec.mean_speed_rpm / 60.0;
+    let (f, a) = amplitude_spectrum(
+        &rec.recording.vibration,
+        rec.recording.sample_rate,
+        Window::Hann,
+    );
+    let peak_order = |order: f64| {
+        let (mut best, mut at) = (0.0, 0.0);
+        for (fi, ai) in f.iter().zip(&a) {
+            if (fi / f0 - order).abs() < 1.0 && *ai > best {
+                best = *ai;
+                at = fi / f0;
+            }
+        }
+        (at, best)
+    };
+    for order in [32.0, 19.2, 64.0, 38.4] {
+        let (at, amp) = peak_order(order);
+        println!("line near order {order}: at {at:.3}, {amp:.4} m/s²");
+        assert!(
+            (at - order).abs() < 0.02,
+            "the line near {order} is at {at}"
+        );
+    }
+    // tacholess: the input shaft from mesh 1's line, the other two from mesh 2's, so the
+    // ratios are measured, not the train's kinematics applied to one estimate
+    let train = t.gear_train();
+    let mut speeds = Vec::new();
+    for shaft in 0..3 {
+        let mut settings = AnalysisSettings {
+            train: train.clone(),
+            shaft,
+            speed_shaft: 0,
+            nominal_rpm: Some(1800.0),
+            ..AnalysisSettings::gear(32)
+        };
+        settings.tacho.mesh = Some(if shaft == 0 { 0 } else { 1 });
+        let mut no_tach = rec.recording.clone();
+        no_tach.tach = None;
+        let r = analyse_recording(&no_tach, AngleSource::TachoLess, &settings, None).unwrap();
+        let est = r.tacho.as_ref().unwrap();
+        println!(
+            "shaft {shaft}: {:.2} rpm from mesh {} harmonic {}",
+            est.mean_rpm,
+            est.stage + 1,
+            est.harmonic
+        );
+        assert_eq!(est.stage, if shaft == 0 { 0 } else { 1 });
+        speeds.push(est.mean_rpm);
+    }
+    assert!((speeds[0] - rec.mean_speed_rpm).abs() < 1e-3 * rec.mean_speed_rpm);
+    for (k, ratio) in [(1, 0.4), (2, 0.3)] {
+        assert!(
+            (speeds[k] / speeds[0] - ratio).abs() < 1e-4,
+            "shaft {k}: {}",
+            speeds[k] / speeds[0]
+        );
+    }
+}

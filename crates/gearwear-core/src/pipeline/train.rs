@@ -162,6 +162,28 @@ impl ValidTrain {
         Ok((wear, r))
     }
 
+    /// The virtual rig's recordings of the train after `revolutions` input-shaft revolutions
+    /// of wear: the train simulated (output rate at least twice the rig's sample rate, as for
+    /// one stage) and recorded by each of `sensors` with the tach on `tach_shaft`
+    /// ([`crate::rig::record_train`]). Returns the signals too.
+    pub fn rig(
+        &self,
+        revolutions: f64,
+        sensors: &[crate::rig::TrainSensor],
+        tach_shaft: usize,
+        settings: &crate::rig::RigSettings,
+    ) -> Result<(TrainResult, Vec<crate::rig::RigRecording>), GearwearError> {
+        let s = self.scenario();
+        let opts = self.options(
+            None,
+            Some(s.numerics.output_rate.max(2.0 * settings.sample_rate_hz)),
+        );
+        let (_, signals) = self.simulate(revolutions, &opts)?;
+        let teeth = s.stage_teeth();
+        let recs = crate::rig::record_train(&signals, &teeth, sensors, tach_shaft, settings)?;
+        Ok((signals, recs))
+    }
+
     /// The modes of the unworn train.
     pub fn modes(&self) -> Result<Vec<TrainMode>, GearwearError> {
         Ok(crate::dynamics::train_modes(&self.healthy_problem()?))

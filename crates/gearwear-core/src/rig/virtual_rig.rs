@@ -413,18 +413,67 @@ pub fn record(
     settings: &RigSettings,
 ) -> Result<RigRecording, RigError> {
     check(settings)?;
-    let angle = &signals.pinion_angle_rad;
     let x = match settings.channel {
         Channel::GearY => &signals.accel_gear_y,
         Channel::PinionY => &signals.accel_pinion_y,
     };
-    let n = x.len().min(angle.len()).min(signals.time_s.len());
+    let (ratio, shaft_teeth) = match settings.shaft {
+        Shaft::Pinion => (1.0, teeth[0]),
+        Shaft::Gear => (teeth[0] as f64 / teeth[1] as f64, teeth[1]),
+    };
+    record_signal(
+        Simulated {
+            x,
+            angle: &signals.pinion_angle_rad,
+            time_s: &signals.time_s,
+            sample_rate_hz: signals.sample_rate_hz,
+            revolutions_per_s: signals.mean_pinion_revolutions_per_s().unwrap_or(0.0),
+            noise_stream: 0,
+        },
+        TachShaft {
+            ratio,
+            teeth: shaft_teeth,
+            period_revs: 1,
+        },
+        settings,
+    )
+}
+
+/// One simulated signal against the angle of the shaft it repeats with (the input shaft).
+struct Simulated<'a> {
+    x: &'a [f64],
+    angle: &'a [f64],
+    time_s: &'a [f64],
+    sample_rate_hz: f64,
+    /// Mean speed of that shaft [rev/s].
+    revolutions_per_s: f64,
+    /// The random generator's stream for the noise (0: the seed's own; another sensor of the
+    /// same rig: its own stream, the same speed profile and tones).
+    noise_stream: u64,
+}
+
+/// The shaft with the tach: its speed over the input's [-], its teeth (its mesh order) and the
+/// input revolutions after which the whole signal repeats (1 for a pair; the train's period).
+struct TachShaft {
+    ratio: f64,
+    teeth: u32,
+    period_revs: usize,
+}
+
+/// The rig's steps 1–4 (module docs) on one simulated signal.
+fn record_signal(
+    sim: Simulated<'_>,
+    on: TachShaft,
+    settings: &RigSettings,
+) -> Result<RigRecording, RigError> {
+    let (angle, x) = (sim.angle, sim.x);
+    let n = x.len().min(angle.len()).min(sim.time_s.len());
     if n < 4 {
         return Err(RigError::TooShort(0.0));
     }
     let span_revs = (angle[n - 1] - angle[0]) / TAU;
-    let f_rev = signals.mean_pinion_revolutions_per_s().unwrap_or(0.0);
-    if !(span_revs.is_finite() && span_revs >= 1.0 && f_rev > 0.0) {
+    let f_rev = sim.revolutions_per_s;
+    if !(span_revs.is_finite() && span_revs >= on.period_revs as f64 && f_rev > 0.0) {
         return Err(RigError::TooShort(span_revs));
     }
     let omega0 = TAU * f_rev; // mean pinion speed [rad/s]
@@ -433,13 +482,19 @@ pub fn record(
     // ≥ 2 points per simulated sample, a power of two per revolution, by interpolation
     let (table, k_revs, per_rev_in) =
         match crate::signal::spectrum::whole_samples_per_rev(&angle[..n]) {
-            Some((per, revs)) => (x[..per * revs].to_vec(), revs, per),
+            Some((per, revs)) => {
+                let revs = revs - revs % on.period_revs;
+                (x[..per * revs].to_vec(), revs, per)
+            }
             None => {
-                let sim_per_rev = signals.sample_rate_hz * TAU / omega0;
+                let sim_per_rev = sim.sample_rate_hz * TAU / omega0;
                 let per_rev = ((2.0 * sim_per_rev).max(64.0) as usize)
                     .next_power_of_two()
                     .min(1 << 16);
-                let (t, k) = crate::signal::spectrum::angle_resample(&x[..n], &angle[..n], per_rev);
+                let (mut t, k) =
+                    crate::signal::spectrum::angle_resample(&x[..n], &angle[..n], per_rev);
+                let k = k - k % on.period_revs;
+                t.truncate(k * per_rev);
                 (t, k, per_rev)
             }
         };
@@ -466,10 +521,7 @@ pub fn record(
     let clean_rms = crate::signal::indicators::rms(&table);
 
     // rig time base
-    let ratio = match settings.shaft {
-        Shaft::Pinion => 1.0,
-        Shaft::Gear => teeth[0] as f64 / teeth[1] as f64,
-    };
+    let ratio = on.ratio;
     let shaft_omega0 = omega0 * ratio;
     let duration = settings.revolutions * TAU / shaft_omega0;
     let fs = settings.sample_rate_hz;
@@ -499,6 +551,9 @@ pub fn record(
     });
     let normal =
         Normal::new(0.0, sigma.max(f64::MIN_POSITIVE)).map_err(|_| bad("SNR", sigma, "finite"))?;
+    if sim.noise_stream > 0 {
+        rng.set_stream(sim.noise_stream);
+    }
     let ppr = settings.pulses_per_rev as f64;
     let high = settings.tach_high_v;
     let rise = settings.tach_rise_s;
@@ -538,10 +593,7 @@ pub fn record(
             tach: Some(tach),
         },
         pulses_per_rev: settings.pulses_per_rev,
-        shaft_teeth: match settings.shaft {
-            Shaft::Pinion => teeth[0],
-            Shaft::Gear => teeth[1],
-        },
+        shaft_teeth: on.teeth,
         mean_speed_rpm: shaft_omega0 * 60.0 / TAU,
         noise_sigma: sigma,
         // the table starts at the first simulated sample's angle; the tach's first rising
@@ -549,4 +601,134 @@ pub fn record(
         first_pulse_shaft_angle_rad: (angle[0] * ratio + std::f64::consts::PI / ppr)
             .rem_euclid(TAU),
     })
+}
+
+/// An accelerometer of a gear train's rig (docs/model.md §23.1): it sums every bearing's
+/// acceleration along its stage's line of action, each times a weight (the share of that
+/// bearing's vibration reaching the sensor's mounting, direction cosines included), then sees
+/// the sum through its transfer path.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TrainSensor {
+    /// Per stage: the weights [driving gear's bearing, driven gear's bearing] [-].
+    pub weights: Vec<[f64; 2]>,
+    /// Its own transfer path; `None`: the rig settings' one.
+    #[serde(default)]
+    pub transfer: Option<TransferPath>,
+}
+
+impl TrainSensor {
+    /// A sensor on the bearing of shaft `k` of an `n`-stage train: weight 1 on the gears that
+    /// shaft carries (stage k's driven gear, stage k + 1's driving gear), 0 elsewhere. The
+    /// two gears of one mesh move in opposite senses along its line of action (±F/k_b), so a
+    /// sensor weighting both alike would cancel that mesh: a sensor is on one shaft's bearing.
+    pub fn on_shaft(k: usize, n: usize) -> Self {
+        let mut weights = vec![[0.0, 0.0]; n];
+        if k > 0 && k <= n {
+            weights[k - 1][1] = 1.0;
+        }
+        if k < n {
+            weights[k][0] = 1.0;
+        }
+        Self {
+            weights,
+            transfer: None,
+        }
+    }
+}
+
+/// Input-shaft revolutions after which every shaft of a train with `teeth` ([z_d, z_g] per
+/// stage) has turned a whole number of times: the least common multiple of the denominators of
+/// the shaft ratios Π z_d/z_g in lowest terms [-] (10 for 32/80 + 48/64: ratios 2/5, 3/10).
+pub fn train_period_revolutions(teeth: &[[u32; 2]]) -> usize {
+    fn gcd(a: u64, b: u64) -> u64 {
+        if b == 0 { a } else { gcd(b, a % b) }
+    }
+    let (mut num, mut den, mut period) = (1u64, 1u64, 1u64);
+    for [d, g] in teeth {
+        num *= u64::from(*d);
+        den *= u64::from(*g);
+        let c = gcd(num, den).max(1);
+        num /= c;
+        den /= c;
+        period = period / gcd(period, den).max(1) * den;
+    }
+    period as usize
+}
+
+/// Records a gear train's simulated response on the virtual rig, one recording per sensor:
+/// each sensor's weighted sum of the bearing accelerations (its own transfer path if it has
+/// one), with the tach on shaft `tach_shaft` (0: the input; k: the shaft of stage k's driven
+/// gear) and that shaft's speed; every sensor sees the same speed profile and tones, and
+/// its own noise (sensor j: stream j of the seed's generator). The simulated signal is
+/// a function of the input-shaft angle with the train's period
+/// ([`train_period_revolutions`]; the simulated record must span one).
+pub fn record_train(
+    signals: &crate::dynamics::TrainResult,
+    teeth: &[[u32; 2]],
+    sensors: &[TrainSensor],
+    tach_shaft: usize,
+    settings: &RigSettings,
+) -> Result<Vec<RigRecording>, RigError> {
+    check(settings)?;
+    if tach_shaft > teeth.len() {
+        return Err(bad(
+            "tach shaft",
+            tach_shaft as f64,
+            "a shaft of the train, 0 (input) to the number of stages",
+        ));
+    }
+    if sensors.is_empty() || sensors.len() > 16 {
+        return Err(bad("accelerometers", sensors.len() as f64, "1 to 16"));
+    }
+    let ratio: f64 = teeth
+        .iter()
+        .take(tach_shaft)
+        .map(|[d, g]| f64::from(*d) / f64::from(*g))
+        .product();
+    let shaft_teeth = match teeth.get(tach_shaft) {
+        Some(t) => t[0],
+        None => teeth[teeth.len() - 1][1],
+    };
+    let period = train_period_revolutions(teeth);
+    let mut out = Vec::new();
+    for (j, sensor) in sensors.iter().enumerate() {
+        if sensor.weights.len() != signals.bearings.len()
+            || sensor.weights.iter().flatten().any(|w| !w.is_finite())
+        {
+            return Err(bad(
+                "accelerometer weights",
+                sensor.weights.len() as f64,
+                "two finite weights per stage",
+            ));
+        }
+        let n = signals.time_s.len();
+        let mut x = vec![0.0; n];
+        for (b, [wd, wg]) in signals.bearings.iter().zip(&sensor.weights) {
+            for (i, v) in x.iter_mut().enumerate() {
+                *v += wd * b.pinion_y.get(i).copied().unwrap_or(0.0)
+                    + wg * b.gear_y.get(i).copied().unwrap_or(0.0);
+            }
+        }
+        let mut own = settings.clone();
+        if let Some(t) = &sensor.transfer {
+            own.transfer = t.clone();
+        }
+        out.push(record_signal(
+            Simulated {
+                x: &x,
+                angle: &signals.shaft_angle_rad[0],
+                time_s: &signals.time_s,
+                sample_rate_hz: signals.sample_rate_hz,
+                revolutions_per_s: signals.mean_shaft_revolutions_per_s(0).unwrap_or(0.0),
+                noise_stream: j as u64,
+            },
+            TachShaft {
+                ratio,
+                teeth: shaft_teeth,
+                period_revs: period,
+            },
+            &own,
+        )?);
+    }
+    Ok(out)
 }
