@@ -1124,3 +1124,56 @@ fn tsa_view_marks_the_faulty_tooth_on_the_difference_signal() {
     assert!(fm4 >= 3.9, "FM4 {fm4} of a 0.8 root crack");
     assert!(h.query_all_by_label_contains("× healthy").count() >= 1);
 }
+
+/// A gear train: the stage selector shows each stage as a pair at its own operating point and
+/// writes edits back; the Gear train view simulates the whole train and its record, with both
+/// meshes at their input-shaft orders, and hands the record to the TSA view, which averages it
+/// as a recording of that train.
+#[test]
+fn a_gear_train_by_stage_and_whole() {
+    let mut app = GearwearApp::default();
+    app.load_preset("spectraquest-2-stage").unwrap();
+    app.view.hint_dismissed = true;
+    assert_eq!(app.scenario.gear.teeth_pinion, 32);
+    app.view.tab = gearwear::app::Tab::Train;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    h.run_steps(3);
+    h.get_by_label("2: 48/64").click();
+    h.run_steps(3);
+    assert_eq!(h.state().scenario.gear.teeth_pinion, 48);
+    assert!((h.state().scenario.operating.pinion_torque - 25.0).abs() < 1e-9);
+    // an edit of stage 2 lands in the train's second stage
+    h.state_mut().scenario.gear.face_width = 0.014;
+    h.run_steps(2);
+    assert_eq!(h.state().full_scenario().stages[0].gear.face_width, 0.014);
+    assert_eq!(h.state().full_scenario().gear.face_width, 0.012);
+    for _ in 0..3 {
+        if h.state().view.train.cache.is_computing() {
+            h.state_mut().view.train.cache.wait();
+        }
+        h.run_steps(3);
+    }
+    h.get_by_label_contains("mesh 1 at 32.00 input orders");
+    h.get_by_label_contains("mesh 2 at 19.20 input orders");
+    h.get_by_label("Analyse the record in the TSA view").click();
+    h.run_steps(3);
+    assert_eq!(h.state().view.tab, gearwear::app::Tab::Tsa);
+    assert_eq!(h.state().view.tsa.options.file_train, "32:80,48:64");
+    settle(&mut h);
+    let a = h
+        .state()
+        .view
+        .tsa
+        .cache
+        .file_analysis
+        .clone()
+        .expect("the record analysed as a train");
+    assert_eq!(a.meshes.len(), 2);
+    assert!(
+        !a.meshes[1].synchronous,
+        "mesh 2 averages out on the input shaft"
+    );
+    assert!(a.meshes[0].harmonics.is_some_and(|x| x[0] > 0.0));
+}

@@ -31,6 +31,7 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
         }
     });
     ui.label(RichText::new(&app.scenario.source).small().weak());
+    stage_selector(ui, app);
     ui.separator();
 
     let problems = app.computed.problems.clone();
@@ -42,7 +43,10 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
         .filter_map(|p| problem_group(&p.field))
         .collect();
     app.computed.problems_shown = problems.iter().map(|p| p.field.clone()).collect();
-    let base = Scenario::preset(&app.preset).unwrap_or_default();
+    // a train's preset: the values of the stage shown
+    let base = Scenario::preset(&app.preset)
+        .map(|b| b.stage_scenario(app.view.stage).unwrap_or(b))
+        .unwrap_or_default();
     for group in Group::ALL {
         let open = matches!(group, Group::Gear | Group::Material | Group::WearOperating);
         egui::CollapsingHeader::new(group.title())
@@ -399,6 +403,45 @@ fn decade_slider(
 fn show_problems(ui: &mut Ui, problems: &[Problem], key: &str) {
     for p in problems.iter().filter(|p| p.field == key) {
         ui.label(RichText::new(format!("{p}")).color(ERROR_COLOUR).small());
+    }
+}
+
+/// For a gear train: which stage the controls and the one-pair views show (each stage edited
+/// as a pair at its own speed and torque, written back into the train), and where the whole
+/// train is shown.
+fn stage_selector(ui: &mut Ui, app: &mut GearwearApp) {
+    let Some(train) = &app.train else {
+        return;
+    };
+    let teeth = train.stage_teeth();
+    let mut chosen = None;
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Stage");
+        for (i, [d, g]) in teeth.iter().enumerate() {
+            if ui
+                .selectable_label(app.view.stage == i, format!("{}: {d}/{g}", i + 1))
+                .on_hover_text(format!(
+                    "Show and edit stage {} of the train as a pair at its own speed and torque (the views of one pair: geometry, wear, stiffness, dynamics, TSA)",
+                    i + 1
+                ))
+                .clicked()
+            {
+                chosen = Some(i);
+            }
+        }
+    });
+    ui.label(
+        RichText::new(format!(
+            "a gear train of {} stages: this stage runs at {:.1} rpm and {:.2} N·m; the Gear train view shows the whole train",
+            teeth.len(),
+            app.scenario.operating.speed_rpm,
+            app.scenario.operating.pinion_torque
+        ))
+        .small()
+        .weak(),
+    );
+    if let Some(i) = chosen {
+        app.select_stage(i);
     }
 }
 

@@ -57,6 +57,8 @@ pub enum Tab {
     Tsa,
     /// Wear coefficient, present wear and life fitted to recordings of known ages.
     Diagnosis,
+    /// A gear train: its drawing, modes and spectrum with every mesh and shaft marked.
+    Train,
 }
 
 /// View settings that persist with the scenario: which views are shown, the scrubber, and
@@ -88,6 +90,10 @@ pub struct ViewOptions {
     pub map: views::map::MapView,
     /// The diagnosis view.
     pub diagnosis: views::diagnosis::DiagnosisView,
+    /// The stage of a gear train the one-pair views show (0: the input stage).
+    pub stage: usize,
+    /// The gear-train view.
+    pub train: views::train::TrainView,
 }
 
 impl Default for ViewOptions {
@@ -105,6 +111,8 @@ impl Default for ViewOptions {
             tsa: Default::default(),
             map: Default::default(),
             diagnosis: Default::default(),
+            stage: 0,
+            train: Default::default(),
         }
     }
 }
@@ -168,8 +176,11 @@ pub struct Computed {
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(default)]
 pub struct GearwearApp {
-    /// The scenario being edited.
+    /// The scenario being edited: a pair, or the selected stage of `train` as a pair at its
+    /// operating point (`Scenario::stage_scenario`; edits are written back into the train).
     pub scenario: Scenario,
+    /// The whole gear train when the scenario has several stages.
+    pub train: Option<Scenario>,
     /// Name of the preset the scenario started from.
     pub preset: String,
     /// View settings.
@@ -183,6 +194,7 @@ impl Default for GearwearApp {
     fn default() -> Self {
         let mut app = Self {
             scenario: Scenario::default(),
+            train: None,
             preset: PRESETS[0].name.to_string(),
             view: ViewOptions::default(),
             computed: Computed::default(),
@@ -219,7 +231,7 @@ impl GearwearApp {
             let _ = app.load_preset(p);
         }
         if let Some(s) = &start.scenario {
-            app.scenario = (**s).clone();
+            app.set_scenario((**s).clone());
             app.preset = s.name.clone();
             app.refresh();
         }
@@ -264,7 +276,7 @@ impl GearwearApp {
         match share::decode(hash) {
             Ok(Some((s, tab))) => {
                 if let Some(s) = s {
-                    self.scenario = s;
+                    self.set_scenario(s);
                     self.preset = "link".into();
                 }
                 if let Some(t) = tab {
@@ -316,6 +328,7 @@ impl GearwearApp {
                 .as_ref()
                 .map(|m| (format!("{stem}-map.csv"), m.to_csv())),
             Tab::Diagnosis => None,
+            Tab::Train => self.view.train.csv(&stem),
             Tab::Tsa => match &self.view.tsa.cache.report {
                 Some(Ok(r)) => Some((
                     format!("{stem}-tsa.csv"),
@@ -370,7 +383,7 @@ impl GearwearApp {
     /// Keeps the page's URL hash and title in step with the scenario and view (web).
     #[cfg(target_arch = "wasm32")]
     fn sync_page(&mut self) {
-        let hash = share::encode(&self.scenario, self.view.tab);
+        let hash = share::encode(&self.full_scenario(), self.view.tab);
         if self.computed.written_hash.as_deref() == Some(hash.as_str()) {
             return;
         }
@@ -391,10 +404,49 @@ impl GearwearApp {
 
     /// Loads a preset by name, replacing the scenario.
     pub fn load_preset(&mut self, name: &str) -> Result<(), ScenarioError> {
-        self.scenario = Scenario::preset(name)?;
+        self.set_scenario(Scenario::preset(name)?);
         self.preset = name.to_string();
         self.refresh();
         Ok(())
+    }
+
+    /// Replaces the scenario: a gear train is kept whole in `train` and its selected stage
+    /// (kept if it exists, else the first) edited as the pair `scenario`.
+    pub fn set_scenario(&mut self, s: Scenario) {
+        if s.stages.is_empty() {
+            self.train = None;
+            self.view.stage = 0;
+            self.scenario = s;
+        } else {
+            self.view.stage = self.view.stage.min(s.stage_count() - 1);
+            self.scenario = s.stage_scenario(self.view.stage).unwrap_or_default();
+            self.train = Some(s);
+        }
+    }
+
+    /// The whole scenario: the train with the edited stage written back, or the pair.
+    pub fn full_scenario(&self) -> Scenario {
+        match &self.train {
+            Some(t) => {
+                let mut t = t.clone();
+                t.set_stage(self.view.stage, &self.scenario);
+                t
+            }
+            None => self.scenario.clone(),
+        }
+    }
+
+    /// Shows stage `k` of the train in the one-pair views (the edits of the stage shown so far
+    /// written back first); nothing without a train.
+    pub fn select_stage(&mut self, k: usize) {
+        let full = self.full_scenario();
+        if full.stages.is_empty() || k >= full.stage_count() {
+            return;
+        }
+        self.view.stage = k;
+        self.scenario = full.stage_scenario(k).unwrap_or_default();
+        self.train = Some(full);
+        self.refresh();
     }
 
     /// Recomputes the derived results if the scenario changed (same frame: the stiffness
@@ -404,6 +456,9 @@ impl GearwearApp {
             return;
         }
         self.computed.key = Some(self.scenario.clone());
+        if let Some(t) = &mut self.train {
+            t.set_stage(self.view.stage, &self.scenario);
+        }
         match stiffness_report(&self.scenario) {
             Ok(r) => {
                 self.computed.profile = views::ProfileDrawing::of(&r);
@@ -603,7 +658,7 @@ impl GearwearApp {
             .and_then(|t| Scenario::from_toml_str(&t).map_err(|e| e.to_string()));
         match parsed {
             Ok(s) => {
-                self.scenario = s;
+                self.set_scenario(s);
                 self.preset = name;
                 self.computed.notice = None;
                 self.refresh();
@@ -691,8 +746,9 @@ impl GearwearApp {
                     .on_hover_text("The scenario as a TOML file (open it again with Open… or by dropping it on the window)")
                     .clicked()
                 {
-                    let name = format!("{}.toml", export::file_stem(&self.scenario.name));
-                    let bytes = self.scenario.to_toml_string().into_bytes();
+                    let full = self.full_scenario();
+                    let name = format!("{}.toml", export::file_stem(&full.name));
+                    let bytes = full.to_toml_string().into_bytes();
                     let c = &mut self.computed;
                     if let Some(m) =
                         export::save_as(c.export_dir.as_deref(), &name, bytes, ui.ctx(), &c.notices)
@@ -794,6 +850,20 @@ impl GearwearApp {
                 &self.view.tsa.cache.pending,
                 &self.computed.notices,
             );
+        }
+        if self.shown(Tab::Train) {
+            let full = self.train.as_ref().map(|_| self.full_scenario());
+            self.view.train.update(full.as_ref(), ui.ctx());
+        }
+        if let Some((name, bytes, train, shaft)) = self.view.train.cache.send_to_tsa.take() {
+            // the train's record, read as a recording of that train with its tach
+            let o = &mut self.view.tsa.options;
+            o.file_train = train;
+            o.file_shaft = shaft;
+            o.file_tach = true;
+            o.file_ppr = 1;
+            o.csv_cols = [0, 1, 2];
+            self.open_recording(&name, bytes);
         }
         let map_shown = self.view.tab == Tab::Map
             || (self.view.side_by_side && self.view.second_tab == Tab::Map);

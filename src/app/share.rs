@@ -27,6 +27,7 @@ fn tab_name(t: Tab) -> &'static str {
         Tab::Map => "map",
         Tab::Diagnosis => "diagnosis",
         Tab::Tsa => "tsa",
+        Tab::Train => "train",
     }
 }
 
@@ -96,6 +97,7 @@ pub fn decode(hash: &str) -> Result<Option<Link>, String> {
                     "map" => Tab::Map,
                     "diagnosis" => Tab::Diagnosis,
                     "tsa" => Tab::Tsa,
+                    "train" => Tab::Train,
                     other => return Err(format!("unknown view `{other}` in the link")),
                 })
             }

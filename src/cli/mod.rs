@@ -16,6 +16,7 @@ mod scenario;
 mod simulate;
 mod sweep;
 mod timing;
+mod train;
 mod tsa;
 mod tvms;
 mod wear;
@@ -37,14 +38,14 @@ pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
     /// With no command: the view the app opens on.
-    #[arg(long, value_parser = ["stiffness", "wear", "dynamics", "map", "tsa", "diagnosis"])]
+    #[arg(long, value_parser = ["stiffness", "wear", "dynamics", "map", "tsa", "diagnosis", "train"])]
     pub view: Option<String>,
     /// With no command: open the app on this TOML scenario file, or on this recording
     /// (.csv, .wav, PHM 2009 .txt) in the TSA view, read with the view's file settings.
     #[arg(long = "open")]
     pub open: Option<PathBuf>,
     /// With no command: show this view side by side with the first.
-    #[arg(long, value_parser = ["stiffness", "wear", "dynamics", "map", "tsa", "diagnosis"])]
+    #[arg(long, value_parser = ["stiffness", "wear", "dynamics", "map", "tsa", "diagnosis", "train"])]
     pub beside: Option<String>,
     /// With no command: open on this preset instead of the last session's scenario.
     #[arg(long)]
@@ -154,6 +155,11 @@ pub struct ScenarioArgs {
     /// (repeatable); `gearwear fields` lists every key with its unit and range.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// One stage of a gear train (1 = the input stage) as a single pair at its operating
+    /// point, for the commands that compute one pair; without it `simulate`, `rig`, `wear`
+    /// and `modes` model the whole train.
+    #[arg(long)]
+    pub stage: Option<usize>,
 }
 
 impl ScenarioArgs {
@@ -176,6 +182,17 @@ impl ScenarioArgs {
                 expected: "KEY=VALUE".into(),
             })?;
             s.set(k.trim(), v)?;
+        }
+        if let Some(k) = self.stage {
+            let n = s.stage_count();
+            s = k
+                .checked_sub(1)
+                .and_then(|i| s.stage_scenario(i))
+                .ok_or_else(|| ScenarioError::BadValue {
+                    key: "--stage".into(),
+                    value: k.to_string(),
+                    expected: format!("a stage of the scenario's train, 1 to {n}"),
+                })?;
         }
         Ok(s)
     }
@@ -251,6 +268,7 @@ fn view_tab(name: &str) -> crate::app::Tab {
         "map" => crate::app::Tab::Map,
         "diagnosis" => crate::app::Tab::Diagnosis,
         "tsa" => crate::app::Tab::Tsa,
+        "train" => crate::app::Tab::Train,
         _ => crate::app::Tab::Stiffness,
     }
 }

@@ -21,6 +21,9 @@ pub struct Args {
 pub(super) fn command(a: Args) -> Result<String, GearwearError> {
     let Args { input, json } = a;
     input.load().map_err(GearwearError::from).and_then(|s| {
+        if !s.stages.is_empty() {
+            return super::train::modes(&s, json);
+        }
         let (_, p) = gearwear_core::pipeline::healthy_problem(&s)?;
         let m = gearwear_core::dynamics::modal::modes(&p);
         let fm = p.mesh_frequency();

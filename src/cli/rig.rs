@@ -59,6 +59,16 @@ pub struct Args {
     /// (frequency [Hz], magnitude, phase [deg]) in place of the generic housing.
     #[arg(long, default_value = "housing")]
     pub transfer: String,
+    /// Gear train: the shaft carrying the tach, a 1-based number or input / intermediate /
+    /// output (default input); in place of --shaft.
+    #[arg(long)]
+    pub tach_shaft: Option<String>,
+    /// Gear train: an accelerometer, on the bearing of a shaft (a 1-based number or input /
+    /// intermediate / output) or as weights of every bearing's ÿ, driving then driven gear of
+    /// each stage (`0,1,1,0` for two stages); repeatable, one recording each (`-a<k>` added to
+    /// the file stem). Default: the bearing of the second shaft.
+    #[arg(long = "accelerometer")]
+    pub accelerometers: Vec<String>,
 }
 
 /// Runs `gearwear rig`: the text for standard output.
@@ -79,6 +89,8 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
         channel,
         seed,
         transfer,
+        tach_shaft,
+        accelerometers,
     } = a;
     input.load().map_err(GearwearError::from).and_then(|s| {
         let bad = GearwearError::Input;
@@ -127,6 +139,14 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
         };
         // the recordings come in the sweep's order: sorted, each revolution count once
         let revs = gearwear_core::wear::checked_checkpoints(&revs)?;
+        if !s.stages.is_empty() {
+            return train_rig(&s, &revs, &out, &rig, tach_shaft.as_deref(), &accelerometers);
+        }
+        if tach_shaft.is_some() || !accelerometers.is_empty() {
+            return Err(bad(
+                "--tach-shaft and --accelerometer are for a gear train; a pair takes --shaft and --channel".into(),
+            ));
+        }
         let recs = gearwear_core::pipeline::rig_sweep(&s.validate()?, &revs, &rig)?;
         let mut text = String::new();
         for (rv, r) in revs.iter().zip(&recs) {
@@ -137,22 +157,7 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
                 let ext = out.extension().and_then(|x| x.to_str()).unwrap_or("csv");
                 out.with_file_name(format!("{stem}-{rv}.{ext}"))
             };
-            let wav = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("wav"));
-            let res = std::fs::File::create(&path)
-                .map_err(|e| e.to_string())
-                .and_then(|f| {
-                    if wav {
-                        gearwear_core::io::recording::write_wav(std::io::BufWriter::new(f), &r.recording)
-                            .map_err(|e| e.to_string())
-                    } else {
-                        gearwear_core::io::recording::write_csv(f, &r.recording).map_err(|e| e.to_string())
-                    }
-                });
-            res.map_err(|message| GearwearError::Io {
-                action: IoAction::Write,
-                path: path.display().to_string(),
-                message,
-            })?;
+            let wav = write_recording(&path, &r.recording)?;
             text.push_str(&format!(
                 "{}: {} samples at {} Hz, {:.1} rpm tach shaft ({} teeth, {} pulses/rev), noise σ {:.4} m/s²; TSA with --ppr {} --teeth {}{}\n",
                 path.display(),
@@ -169,4 +174,115 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
         }
         Ok(text)
     })
+}
+
+/// Writes a recording as WAV or CSV by the file's extension; true for WAV.
+fn write_recording(
+    path: &std::path::Path,
+    rec: &gearwear_core::signal::Recording,
+) -> Result<bool, GearwearError> {
+    let wav = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("wav"));
+    let res = std::fs::File::create(path)
+        .map_err(|e| e.to_string())
+        .and_then(|f| {
+            if wav {
+                gearwear_core::io::recording::write_wav(std::io::BufWriter::new(f), rec)
+                    .map_err(|e| e.to_string())
+            } else {
+                gearwear_core::io::recording::write_csv(f, rec).map_err(|e| e.to_string())
+            }
+        });
+    res.map_err(|message| GearwearError::Io {
+        action: IoAction::Write,
+        path: path.display().to_string(),
+        message,
+    })?;
+    Ok(wav)
+}
+
+/// `rig` of a gear train: one recording per checkpoint and accelerometer.
+fn train_rig(
+    s: &gearwear_core::scenario::Scenario,
+    revs: &[f64],
+    out: &std::path::Path,
+    rig: &gearwear_core::rig::RigSettings,
+    tach_shaft: Option<&str>,
+    accelerometers: &[String],
+) -> Result<String, GearwearError> {
+    use gearwear_core::rig::TrainSensor;
+    let bad = GearwearError::Input;
+    let t = s.validate_train()?;
+    let train = t.gear_train();
+    let n = s.stage_count();
+    let shaft = match tach_shaft {
+        None => 0,
+        Some(v) => train
+            .shaft_index(v)
+            .map_err(|e| bad(format!("--tach-shaft: {e}")))?,
+    };
+    let mut sensors = Vec::new();
+    for a in accelerometers {
+        if a.contains(',') {
+            let w: Vec<f64> = a
+                .split(',')
+                .map(|x| x.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|_| bad(format!("--accelerometer `{a}`: weights must be numbers")))?;
+            if w.len() != 2 * n || w.iter().any(|x| !x.is_finite()) {
+                return Err(bad(format!(
+                    "--accelerometer `{a}`: give {} finite weights (driving and driven gear of each of the {n} stages)",
+                    2 * n
+                )));
+            }
+            sensors.push(TrainSensor {
+                weights: w.chunks(2).map(|c| [c[0], c[1]]).collect(),
+                transfer: None,
+            });
+        } else {
+            let k = train
+                .shaft_index(a)
+                .map_err(|e| bad(format!("--accelerometer: {e}")))?;
+            sensors.push(TrainSensor::on_shaft(k, n));
+        }
+    }
+    if sensors.is_empty() {
+        sensors.push(TrainSensor::on_shaft(1, n));
+    }
+    let mut text = String::new();
+    for rv in revs {
+        let (_, recs) = t.rig(*rv, &sensors, shaft, rig)?;
+        for (j, r) in recs.iter().enumerate() {
+            let stem = out.file_stem().and_then(|x| x.to_str()).unwrap_or("rig");
+            let ext = out.extension().and_then(|x| x.to_str()).unwrap_or("csv");
+            let mut name = stem.to_string();
+            if revs.len() > 1 {
+                name += &format!("-{rv}");
+            }
+            if recs.len() > 1 {
+                name += &format!("-a{}", j + 1);
+            }
+            let path = if name == stem {
+                out.to_path_buf()
+            } else {
+                out.with_file_name(format!("{name}.{ext}"))
+            };
+            let wav = write_recording(&path, &r.recording)?;
+            text.push_str(&format!(
+                "{}: {} samples at {} Hz, tach on the {} shaft at {:.1} rpm ({} pulses/rev), noise σ {:.4} m/s²; TSA with --train {train} --shaft {} --ppr {}{}\n",
+                path.display(),
+                r.recording.vibration.len(),
+                r.recording.sample_rate,
+                train.shaft_name(shaft),
+                r.mean_speed_rpm,
+                r.pulses_per_rev,
+                r.noise_sigma,
+                shaft + 1,
+                r.pulses_per_rev,
+                if wav { " --format wav --vib-col 0 --tach-col 1" } else { " --time-col 0 --vib-col 1 --tach-col 2" },
+            ));
+        }
+    }
+    Ok(text)
 }

@@ -45,6 +45,15 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
     } = a;
     input.load().map_err(GearwearError::from).and_then(|s| {
         let revs = parse_revs(&revs)?;
+        if !s.stages.is_empty() {
+            if csv.is_some() {
+                return Err(GearwearError::Input(
+                    "--csv writes one pair's signals: give --stage K for one stage of the train"
+                        .into(),
+                ));
+            }
+            return super::train::simulate(&s, &revs, duration, fs, json);
+        }
         resolves_the_harmonics(&s, duration, fs)?;
         let r = gearwear_core::simulate_sweep(&s, &revs, duration, fs)?;
         if let Some(dir) = &csv {

@@ -39,6 +39,9 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
     } = a;
     let s = input.load()?;
     let revs = parse_revs(&revs)?;
+    if !s.stages.is_empty() {
+        return super::train::wear(&s, &revs, until_depth, max_revs, json);
+    }
     if let Some(limit) = until_depth {
         let life = s.validate()?.wear_life(&revs, limit, max_revs)?;
         return Ok(life_output(&s, &life, json));
@@ -63,7 +66,7 @@ fn flank_json(f: &gearwear_core::wear::FlankDepth) -> serde_json::Value {
     })
 }
 
-fn wear_json(r: &gearwear_core::wear::WearResult) -> String {
+pub(super) fn wear_json(r: &gearwear_core::wear::WearResult) -> String {
     let cps: Vec<_> = r
         .checkpoints
         .iter()
@@ -152,7 +155,7 @@ fn life_output(s: &Scenario, l: &gearwear_core::pipeline::WearLife, json: bool) 
     }
 }
 
-fn wear_table(s: &Scenario, r: &gearwear_core::wear::WearResult) -> String {
+pub(super) fn wear_table(s: &Scenario, r: &gearwear_core::wear::WearResult) -> String {
     use std::fmt::Write as _;
     let mut t = String::new();
     let _ = writeln!(

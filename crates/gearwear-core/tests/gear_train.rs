@@ -386,3 +386,42 @@ fn a_simulated_spectraquest_record_has_the_real_records_orders() {
         );
     }
 }
+
+/// `set_stage` is the inverse of `stage_scenario`: writing a stage back unchanged changes
+/// nothing (to rounding of the ratio), and an edit of a stage lands in that stage only.
+#[test]
+fn a_stage_edited_as_a_pair_writes_back_into_the_train() {
+    let s = Scenario::preset("spectraquest-2-stage").unwrap();
+    for i in 0..2 {
+        let mut t = s.clone();
+        t.set_stage(i, &s.stage_scenario(i).unwrap());
+        assert_eq!(t.stages, s.stages);
+        assert_eq!(t.gear, s.gear);
+        assert_eq!(t.system, s.system);
+        assert!((t.operating.speed_rpm - s.operating.speed_rpm).abs() < 1e-9);
+        assert!((t.operating.pinion_torque - s.operating.pinion_torque).abs() < 1e-12);
+    }
+    let mut t = s.clone();
+    let mut st = s.stage_scenario(1).unwrap();
+    st.gear.face_width = 0.02;
+    st.modification.tip_relief_amount = 5e-6;
+    st.system.coupling_stiffness_input = 3e5;
+    st.operating.pinion_torque = 50.0; // the stage's torque: the input's is 50 · 32/80
+    t.set_stage(1, &st);
+    assert_eq!(t.stages[0].gear.face_width, 0.02);
+    assert_eq!(t.stages[0].modification.tip_relief_amount, 5e-6);
+    assert_eq!(t.stages[0].shaft_stiffness, 3e5);
+    assert_eq!(t.gear, s.gear);
+    assert!((t.operating.pinion_torque - 20.0).abs() < 1e-12);
+    assert_eq!(t.stage_scenario(1).unwrap().gear.face_width, 0.02);
+    // the first stage's output coupling is the shaft to the second
+    let mut t = s.clone();
+    let mut st = s.stage_scenario(0).unwrap();
+    st.system.coupling_stiffness_output = 4e5;
+    t.set_stage(0, &st);
+    assert_eq!(t.stages[0].shaft_stiffness, 4e5);
+    assert_eq!(
+        t.system.coupling_stiffness_output,
+        s.system.coupling_stiffness_output
+    );
+}

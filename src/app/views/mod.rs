@@ -4,6 +4,7 @@ pub(super) mod diagnosis;
 pub(super) mod dynamics;
 pub(super) mod map;
 mod profile;
+pub(super) mod train;
 pub(super) mod tsa;
 pub(super) mod tvms;
 pub(super) mod wear;
@@ -321,13 +322,14 @@ pub(super) fn make_room_for_two_views(ctx: &egui::Context, view: &mut ViewOption
 }
 
 /// The views in the order of the tab bar, with their names.
-const TABS: [(Tab, &str); 6] = [
+const TABS: [(Tab, &str); 7] = [
     (Tab::Stiffness, "Geometry & stiffness"),
     (Tab::Wear, "Wear"),
     (Tab::Dynamics, "Dynamics & spectra"),
     (Tab::Map, "Operating map"),
     (Tab::Tsa, "TSA & indicators"),
     (Tab::Diagnosis, "Diagnosis"),
+    (Tab::Train, "Gear train"),
 ];
 
 /// What to do first, for a newcomer: one framed line above the views until "Got it".
@@ -466,6 +468,7 @@ fn show_view(ui: &mut Ui, tab: Tab, c: &mut Computed, view: &mut ViewOptions) {
         Tab::Map => view.map.ui(ui, &r),
         Tab::Tsa => view.tsa.ui(ui, &r),
         Tab::Diagnosis => view.diagnosis.ui(ui, &r),
+        Tab::Train => view.train.ui(ui),
     }
 }
 

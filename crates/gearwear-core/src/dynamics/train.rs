@@ -808,3 +808,15 @@ pub fn train_modes(p: &TrainProblem) -> Vec<TrainMode> {
     out.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
     out
 }
+
+/// Names of a train's coordinates in the order of [`TrainMode::shape`]: θ_m, θ_L, then per
+/// stage i (from 1) θ_d,i, θ_g,i, x_d,i, y_d,i, x_g,i, y_g,i.
+pub fn train_dof_names(stages: usize) -> Vec<String> {
+    let mut v = vec!["θ_m".to_string(), "θ_L".to_string()];
+    for i in 1..=stages {
+        for n in ["θ_d", "θ_g", "x_d", "y_d", "x_g", "y_g"] {
+            v.push(format!("{n}{i}"));
+        }
+    }
+    v
+}

@@ -157,6 +157,90 @@ impl Scenario {
         Some(s)
     }
 
+    /// Writes `stage`, an edited copy of [`Scenario::stage_scenario`]`(i)`, back into the train:
+    /// the inverse of `stage_scenario` (an app edits one stage as a pair). Stage i's pair,
+    /// modification, faults, contact model, gears' inertias, masses, bearings and mesh damping
+    /// go to stage i; its couplings to the shafts on either side; its operating point and
+    /// duty cycle, divided by the ratios before it, to the train's input; material,
+    /// lubricant, wear law and numerics to the train; the first stage also gives the pitch
+    /// errors, the motor and the load. Name and source stay the train's. Out of range: no change.
+    pub fn set_stage(&mut self, i: usize, stage: &Scenario) {
+        if i >= self.stage_count() {
+            return;
+        }
+        if self.stages.is_empty() {
+            let stages = std::mem::take(&mut self.stages);
+            *self = Scenario {
+                stages,
+                ..stage.clone()
+            };
+            return;
+        }
+        let ratio = self.stage_speed_ratio(i);
+        let (name, source) = (self.name.clone(), self.source.clone());
+        let stages = std::mem::take(&mut self.stages);
+        let mut train = Scenario {
+            stages,
+            name,
+            source,
+            ..stage.clone()
+        };
+        train.operating.speed_rpm = stage.operating.speed_rpm / ratio;
+        train.operating.pinion_torque = stage.operating.pinion_torque * ratio;
+        for b in &mut train.wear.duty_cycle {
+            b.speed_rpm /= ratio;
+            b.pinion_torque *= ratio;
+        }
+        let y = &stage.system;
+        if i > 0 {
+            // the first stage's own pair, errors, gears and input coupling stay
+            train.gear = self.gear.clone();
+            train.modification = self.modification.clone();
+            train.faults = self.faults.clone();
+            train.contact = self.contact.clone();
+            train.tooth_errors = self.tooth_errors.clone();
+            train.system = self.system.clone();
+            let st = &mut train.stages[i - 1];
+            st.gear = stage.gear.clone();
+            st.modification = stage.modification.clone();
+            st.faults = stage.faults.clone();
+            st.contact = stage.contact.clone();
+            st.inertia_pinion = y.inertia_pinion;
+            st.inertia_gear = y.inertia_gear;
+            st.mass_pinion = y.mass_pinion;
+            st.mass_gear = y.mass_gear;
+            st.bearing_stiffness_pinion = y.bearing_stiffness_pinion;
+            st.bearing_stiffness_gear = y.bearing_stiffness_gear;
+            st.bearing_damping_pinion = y.bearing_damping_pinion;
+            st.bearing_damping_gear = y.bearing_damping_gear;
+            st.mesh_damping_ratio = y.mesh_damping_ratio;
+            st.shaft_stiffness = y.coupling_stiffness_input;
+            st.shaft_damping = y.coupling_damping_input;
+        }
+        match train.stages.get_mut(i) {
+            Some(next) => {
+                next.shaft_stiffness = y.coupling_stiffness_output;
+                next.shaft_damping = y.coupling_damping_output;
+                train.system.coupling_stiffness_output = self.system.coupling_stiffness_output;
+                train.system.coupling_damping_output = self.system.coupling_damping_output;
+            }
+            None => {
+                train.system.coupling_stiffness_output = y.coupling_stiffness_output;
+                train.system.coupling_damping_output = y.coupling_damping_output;
+            }
+        }
+        if i > 0 {
+            // the motor and load are the train's, whatever the stage view held
+            train.system.inertia_motor = self.system.inertia_motor;
+            train.system.inertia_load = if i + 1 == self.stage_count() {
+                y.inertia_load
+            } else {
+                self.system.inertia_load
+            };
+        }
+        *self = train;
+    }
+
     /// The problems of the train's further stages, each field named `stages[k].…` (k from 0
     /// for the second stage): the stage's own rules as a one-stage scenario, its shaft's range.
     pub(crate) fn stage_problems(&self) -> Vec<Problem> {
@@ -210,7 +294,7 @@ impl Scenario {
 /// Diagnostics Simulator as its public records show it (32/80 then 48/64, 30 Hz input;
 /// `../shared/real-gear-data/README.md`). The tooth counts and speed are read from the records'
 /// spectra; module, face width, bores, torque and every inertia, bearing and shaft are
-/// **assumptions** (a plausible bench gearbox: module 1.5 mm, face width 12 mm, steel discs).
+/// **assumptions** (a plausible bench gearbox: module 1.5 mm, face width 12 mm, steel discs with bores of about half the root radius).
 pub fn preset_spectraquest() -> Scenario {
     let mut s = Scenario {
         name: "spectraquest-2-stage".into(),
@@ -225,20 +309,22 @@ pub fn preset_spectraquest() -> Scenario {
         let m = rho * std::f64::consts::PI * (r * r - bore * bore) * width;
         (m, 0.5 * m * (r * r + bore * bore))
     };
-    let gear = |zp: u32, zg: u32, bore: f64| GearParams {
+    // bores at about half the root radius (r_f/r_int ≈ 2, inside the Sainsot fit's range)
+    let bore = |z: u32| (0.25 * module * f64::from(z) - 0.6 * module).max(0.005);
+    let gear = |zp: u32, zg: u32| GearParams {
         teeth_pinion: zp,
         teeth_gear: zg,
         module,
         face_width: width,
-        bore_radius_pinion: bore,
-        bore_radius_gear: bore,
+        bore_radius_pinion: bore(zp),
+        bore_radius_gear: bore(zg),
         ..GearParams::default()
     };
-    s.gear = gear(32, 80, 0.010);
+    s.gear = gear(32, 80);
     s.operating.speed_rpm = 1800.0;
     s.operating.pinion_torque = 10.0;
-    let (mp, jp) = disc(32, 0.010);
-    let (mg, jg) = disc(80, 0.010);
+    let (mp, jp) = disc(32, bore(32));
+    let (mg, jg) = disc(80, bore(80));
     let y = &mut s.system;
     y.mass_pinion = mp;
     y.inertia_pinion = jp;
@@ -248,10 +334,10 @@ pub fn preset_spectraquest() -> Scenario {
     y.inertia_load = 5.0e-3;
     y.bearing_stiffness_pinion = 2.0e8;
     y.bearing_stiffness_gear = 2.0e8;
-    let (m2p, j2p) = disc(48, 0.010);
-    let (m2g, j2g) = disc(64, 0.010);
+    let (m2p, j2p) = disc(48, bore(48));
+    let (m2g, j2g) = disc(64, bore(64));
     s.stages.push(Stage {
-        gear: gear(48, 64, 0.010),
+        gear: gear(48, 64),
         inertia_pinion: j2p,
         inertia_gear: j2g,
         mass_pinion: m2p,
