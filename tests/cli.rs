@@ -1007,3 +1007,105 @@ fn window_size_is_checked() {
         assert!(err.contains("WIDTHxHEIGHT"), "{err}");
     }
 }
+
+/// A gear train from the command line: `simulate --json` lists the shafts and meshes with
+/// per-mesh outputs, `wear` reports every stage at its own load, one-pair commands ask for a
+/// stage (and take `--stage`), and the virtual rig's record with the tach on the intermediate
+/// shaft is averaged there by `tsa --train` with both meshes synchronous (orders 80 and 48).
+#[test]
+fn a_gear_train_through_simulate_wear_rig_and_tsa() {
+    let p = ["--preset", "spectraquest-2-stage"];
+    let (code, out, err) = gearwear(&[&["simulate", "--revs", "0", "--json"][..], &p].concat());
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["train"], "32:80,48:64");
+    assert_eq!(v["shafts"].as_array().unwrap().len(), 3);
+    assert!((v["shafts"][1]["ratio"].as_f64().unwrap() - 0.4).abs() < 1e-12);
+    assert!((v["meshes"][1]["input_order"].as_f64().unwrap() - 19.2).abs() < 1e-9);
+    let cp = &v["checkpoints"][0]["meshes"];
+    assert_eq!(cp.as_array().unwrap().len(), 2);
+    for m in cp.as_array().unwrap() {
+        assert!(m["harmonics"]["gear_y"][0].as_f64().unwrap() > 0.0);
+        assert!(m["mesh_force_mean_n"].as_f64().unwrap() > 0.0);
+    }
+    let (code, out, err) = gearwear(&[&["wear", "--revs", "0,1e6", "--json"][..], &p].concat());
+    assert_eq!(code, 0, "{err}");
+    let w: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(w["stages"].as_array().unwrap().len(), 2);
+    // the second stage's checkpoint is at 0.4 of the input revolutions
+    let last = &w["stages"][1]["checkpoints"][1];
+    assert!((last["revolutions"].as_f64().unwrap() - 4e5).abs() < 1e-6);
+    let (code, _, err) = gearwear(&[&["tvms"][..], &p].concat());
+    assert_eq!(code, 2);
+    assert!(err.contains("--stage"), "{err}");
+    let (code, out, err) = gearwear(&[&["tvms", "--stage", "2"][..], &p].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("48/64"), "{out}");
+    let (code, _, err) = gearwear(&[&["tvms", "--stage", "3"][..], &p].concat());
+    assert_eq!(code, 2);
+    assert!(err.contains("1 to 2"), "{err}");
+    let dir = std::env::temp_dir().join(format!("gearwear-train-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rec = dir.join("train.csv");
+    let (code, out, err) = gearwear(
+        &[
+            &[
+                "rig",
+                "--out",
+                rec.to_str().unwrap(),
+                "--tach-shaft",
+                "intermediate",
+                "--length-revs",
+                "30",
+                "--fluctuation",
+                "0",
+                "--snr-db",
+                "40",
+            ][..],
+            &p,
+        ]
+        .concat(),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("--train 32:80,48:64 --shaft 2"), "{out}");
+    let (code, out, err) = gearwear(&[
+        "tsa",
+        "--input",
+        rec.to_str().unwrap(),
+        "--time-col",
+        "0",
+        "--vib-col",
+        "1",
+        "--tach-col",
+        "2",
+        "--train",
+        "32:80,48:64",
+        "--shaft",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let t: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let meshes = t["meshes"].as_array().unwrap();
+    assert_eq!(meshes[0]["order"].as_f64().unwrap(), 80.0);
+    assert_eq!(meshes[1]["order"].as_f64().unwrap(), 48.0);
+    assert!(meshes.iter().all(|m| m["synchronous"] == true));
+    assert!((t["shafts"][1]["speed_rpm"].as_f64().unwrap() - 720.0).abs() < 1.0);
+    // a pair's options on a train, and a bad accelerometer, say what is wrong
+    let (code, _, err) = gearwear(
+        &[
+            &[
+                "rig",
+                "--out",
+                rec.to_str().unwrap(),
+                "--accelerometer",
+                "1,2,3",
+            ][..],
+            &p,
+        ]
+        .concat(),
+    );
+    assert_eq!(code, 2);
+    assert!(err.contains("give 4 finite weights"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

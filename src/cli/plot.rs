@@ -238,6 +238,19 @@ pub fn spectrum_panel(
     marks: &[f64],
     peaks: &[(Vec<(f64, f64)>, RGBColor)],
 ) -> Result<(), String> {
+    spectrum_panel_in(area, title, "frequency [Hz]", series, x_max, marks, peaks)
+}
+
+/// [`spectrum_panel`] with its own x axis (e.g. orders of a shaft).
+pub fn spectrum_panel_in(
+    area: &Area,
+    title: &str,
+    x_desc: &str,
+    series: &[Series],
+    x_max: f64,
+    marks: &[f64],
+    peaks: &[(Vec<(f64, f64)>, RGBColor)],
+) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<_>| e.to_string();
     let ys = series
         .iter()
@@ -254,7 +267,7 @@ pub fn spectrum_panel(
         .map_err(err)?;
     chart
         .configure_mesh()
-        .x_desc("frequency [Hz]")
+        .x_desc(x_desc)
         .y_desc("amplitude [m/s²]")
         .label_style((FONT, 16))
         .axis_desc_style((FONT, 18))

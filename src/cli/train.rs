@@ -1,4 +1,4 @@
-//! The commands that model a whole gear train (docs/model.md §23.1): `simulate`, `rig`, `wear`
+//! The commands that model a whole gear train (docs/model.md §21.1): `simulate`, `rig`, `wear`
 //! and `modes` of a scenario with `[[stages]]`. Revolutions are input-shaft revolutions; each
 //! stage reports at its own operating point. One-stage scenarios never come here.
 

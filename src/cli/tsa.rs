@@ -108,6 +108,10 @@ pub struct TsaArgs {
     /// Print JSON.
     #[arg(long)]
     json: bool,
+    /// Also draw the record's amplitude spectrum (Hann window) in orders of the averaged
+    /// shaft to this PNG, every mesh's harmonics 1×–3× and every shaft's order marked.
+    #[arg(long)]
+    spectrum_png: Option<std::path::PathBuf>,
 }
 
 /// Runs `gearwear tsa`: the text for standard output.
@@ -116,8 +120,80 @@ pub(super) fn command(a: &TsaArgs) -> Result<String, GearwearError> {
         .input
         .clone()
         .ok_or_else(|| GearwearError::Input("tsa: give the recording with --input FILE".into()))?;
-    let (_, r) = tsa_report(a, &input)?;
+    let (rec, r) = tsa_report(a, &input)?;
+    if let Some(png) = &a.spectrum_png {
+        let name = input
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or("record")
+            .to_string();
+        let bytes = order_spectrum_png(&rec, &r, &name)
+            .map_err(|e| GearwearError::Failed(format!("{}: {e}", png.display())))?;
+        std::fs::write(png, bytes).map_err(|e| {
+            GearwearError::io(gearwear_core::pipeline::IoAction::Write, png.display(), &e)
+        })?;
+    }
     tsa_output(a, &r)
+}
+
+/// The record's amplitude spectrum in orders of the averaged shaft, with the train's meshes
+/// (1×–3×, grey dashed) and shafts marked, as PNG bytes.
+fn order_spectrum_png(
+    rec: &gearwear_core::signal::Recording,
+    an: &gearwear_core::signal::analysis::RecordingAnalysis,
+    name: &str,
+) -> Result<Vec<u8>, String> {
+    use super::plot::{PALETTE, Series, render, spectrum_panel_in};
+    let shaft = an
+        .shafts
+        .iter()
+        .find(|s| s.averaged)
+        .ok_or("no averaged shaft")?;
+    let f_shaft = shaft.speed_rpm / 60.0;
+    let (f, a) = gearwear_core::signal::spectrum::amplitude_spectrum(
+        &rec.vibration,
+        rec.sample_rate,
+        gearwear_core::signal::spectrum::Window::Hann,
+    );
+    let top_order = an.meshes.iter().map(|m| m.order).fold(0.0, f64::max);
+    let x_max = (3.4 * top_order).min(0.5 * rec.sample_rate / f_shaft);
+    let points: Vec<(f64, f64)> = f
+        .iter()
+        .zip(&a)
+        .skip(1)
+        .map(|(fi, ai)| (fi / f_shaft, *ai))
+        .filter(|p| p.0 <= x_max)
+        .collect();
+    let mut marks = Vec::new();
+    for m in &an.meshes {
+        for h in 1..=3 {
+            marks.push(m.order * f64::from(h));
+        }
+    }
+    for s in &an.shafts {
+        marks.push(s.order);
+    }
+    let title = format!(
+        "{name}: orders of the {} shaft ({:.1} rpm); mesh 1×–3× and shafts dashed",
+        shaft.name, shaft.speed_rpm
+    );
+    render(1200, 520, |area| {
+        spectrum_panel_in(
+            area,
+            &title,
+            &format!("order of the {} shaft [-]", shaft.name),
+            &[Series {
+                label: "record".into(),
+                points,
+                color: PALETTE[0],
+                dashed: false,
+                markers: false,
+            }],
+            x_max,
+            &marks,
+            &[],
+        )
+    })
 }
 
 /// Reads `input` with the layout of `a` and runs the one recording analysis on it

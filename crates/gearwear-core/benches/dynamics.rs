@@ -1,8 +1,9 @@
 //! 1 s of simulated time at default settings (target < 100 ms, one thread) and a
-//! 5-checkpoint sweep with spectra (target < 1 s on 2 cores); FFT/harmonic extraction.
+//! 5-checkpoint sweep with spectra (target < 1 s on 2 cores); FFT/harmonic extraction; 1 s of
+//! the two-stage SpectraQuest train against 1 s of its first stage alone (target ≤ 2.5×).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use gearwear_core::dynamics::{DynamicsOptions, simulate};
+use gearwear_core::dynamics::{DynamicsOptions, simulate, simulate_train};
 use gearwear_core::pipeline::healthy_problem;
 use gearwear_core::scenario::Scenario;
 use gearwear_core::signal::spectrum::{Window, amplitude_spectrum, mesh_harmonics};
@@ -36,6 +37,19 @@ fn dynamics(c: &mut Criterion) {
     });
     c.bench_function("mesh_harmonics_1s", |b| {
         b.iter(|| mesh_harmonics(black_box(&r.accel_gear_y), &r.pinion_angle_rad, 19, 1024, 5))
+    });
+    // a gear train (docs/model.md §21): 1 s of the two-stage train and of its first stage
+    // alone, same step and output rate
+    let sq = Scenario::preset("spectraquest-2-stage").unwrap();
+    let train = sq.validate_train().unwrap();
+    let tp = train.healthy_problem().unwrap();
+    let stage1 = train.stages()[0].healthy_problem().unwrap();
+    let ot = gearwear_core::timing::one_second(train.stages()[0].scenario());
+    c.bench_function("dynamics_1s_spectraquest_first_stage_alone", |b| {
+        b.iter(|| simulate(black_box(&stage1), &ot).unwrap())
+    });
+    c.bench_function("dynamics_1s_spectraquest_train", |b| {
+        b.iter(|| simulate_train(black_box(&tp), &ot).unwrap())
     });
     c.bench_function("sweep_5_checkpoints_default", |b| {
         b.iter(|| {

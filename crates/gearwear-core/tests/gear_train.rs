@@ -1,8 +1,8 @@
-//! Gear trains (docs/model.md §23.1): the scenario's stages, the train's dynamics, modes,
+//! Gear trains (docs/model.md §21.1): the scenario's stages, the train's dynamics, modes,
 //! wear and the virtual rig of a train. References: the one-stage model (a train of one
 //! stage integrates the same equations; a second stage made stiff and light is the one-stage
 //! model with its inertia and compliance lumped, an analytic limit), an eigen-analysis written
-//! here (Jacobi rotations, independent of nalgebra), the train's kinematics (§23: shaft ratios
+//! here (Jacobi rotations, independent of nalgebra), the train's kinematics (the research notes' §23: shaft ratios
 //! Π z_d/z_g, mesh orders z_d·ratio) and the one-stage wear model at the stage's torque.
 
 use gearwear_core::dynamics::{

@@ -1,4 +1,4 @@
-//! The gear-train view (docs/model.md §23.1): a drawing of the train (shafts, gears, meshes,
+//! The gear-train view (docs/model.md §21.1): a drawing of the train (shafts, gears, meshes,
 //! speeds), the train's modes with each mesh's share of their strain energy, and the virtual
 //! rig's record of the train (one accelerometer on a shaft's bearing) as a spectrum in orders
 //! of the input shaft, every mesh's harmonics and every shaft's first orders marked. The

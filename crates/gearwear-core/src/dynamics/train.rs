@@ -1,4 +1,4 @@
-//! Dynamics of a gear train of n spur stages (docs/model.md §23.1): the eight-degree-of-freedom
+//! Dynamics of a gear train of n spur stages (docs/model.md §21.1): the eight-degree-of-freedom
 //! model of §7 repeated per stage and joined by torsional shafts.
 //!
 //! * Degrees of freedom (2 + 6n): the motor θ_m and the load θ_L; per stage i its driving gear
@@ -322,7 +322,7 @@ pub struct TrainRun {
     r: TrainResult,
 }
 
-/// Integrates a train from its static equilibrium (docs/model.md §23.1).
+/// Integrates a train from its static equilibrium (docs/model.md §21.1).
 pub fn simulate_train(p: &TrainProblem, o: &DynamicsOptions) -> Result<TrainResult, DynamicsError> {
     let mut run = TrainRun::new(p.clone(), o)?;
     while !run.advance(usize::MAX)? {}
@@ -696,7 +696,7 @@ pub struct TrainMode {
 
 /// Mass and stiffness matrices of the train linearised about each mesh's mean stiffness k̄_i
 /// (no friction, no damping): M diagonal, K from the shafts, the bearings and k̄_i b_i b_iᵀ with
-/// b_i = ∂δ_i/∂q (docs/model.md §23.1). Also the b_i.
+/// b_i = ∂δ_i/∂q (docs/model.md §21.1). Also the b_i.
 #[allow(clippy::type_complexity)]
 pub fn train_matrices(p: &TrainProblem) -> (Vec<f64>, Vec<Vec<f64>>, Vec<(f64, Vec<f64>)>) {
     let n = p.dof();

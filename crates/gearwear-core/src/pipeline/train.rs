@@ -1,4 +1,4 @@
-//! The chain for a gear train (docs/model.md §23.1): every stage's wear at its own operating
+//! The chain for a gear train (docs/model.md §21.1): every stage's wear at its own operating
 //! point (the one-stage model on the stage's scenario, `Scenario::stage_scenario`), the
 //! train's dynamics at the stages' worn states, its modes, and the wear life naming the stage
 //! and tooth that reach the depth limit first. Revolutions of a train are input-shaft

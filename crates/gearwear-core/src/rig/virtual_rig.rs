@@ -603,7 +603,7 @@ fn record_signal(
     })
 }
 
-/// An accelerometer of a gear train's rig (docs/model.md §23.1): it sums every bearing's
+/// An accelerometer of a gear train's rig (docs/model.md §21.1): it sums every bearing's
 /// acceleration along its stage's line of action, each times a weight (the share of that
 /// bearing's vibration reaching the sensor's mounting, direction cosines included), then sees
 /// the sum through its transfer path.

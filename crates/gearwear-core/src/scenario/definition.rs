@@ -59,7 +59,7 @@ pub struct Scenario {
     pub tooth_errors: ToothErrors,
     /// Contact model choices (docs/model.md §4.1).
     pub contact: ContactParams,
-    /// The gear train's stages after this pair (format 2; empty: one stage; docs/model.md §23,
+    /// The gear train's stages after this pair (format 2; empty: one stage; docs/model.md §21,
     /// [`super::train`]).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub stages: Vec<super::train::Stage>,

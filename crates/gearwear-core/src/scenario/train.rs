@@ -1,4 +1,4 @@
-//! Gear trains in the scenario (format 2, docs/model.md §23): the scenario's own pair is the
+//! Gear trains in the scenario (format 2, docs/model.md §21): the scenario's own pair is the
 //! first stage; `[[stages]]` adds the stages after it, each a spur pair with its own geometry,
 //! modification, faults and contact model, the inertias, masses and bearings of its two gears,
 //! and the shaft that joins it to the stage before (from that stage's driven gear to this
@@ -20,7 +20,7 @@ use crate::error::Problem;
 /// At most this many stages in a train [-].
 pub const MAX_STAGES: usize = 4;
 
-/// A stage of a gear train after the first (docs/model.md §23).
+/// A stage of a gear train after the first (docs/model.md §21).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Stage {
