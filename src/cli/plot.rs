@@ -238,14 +238,23 @@ pub fn spectrum_panel(
     marks: &[f64],
     peaks: &[(Vec<(f64, f64)>, RGBColor)],
 ) -> Result<(), String> {
-    spectrum_panel_in(area, title, "frequency [Hz]", series, x_max, marks, peaks)
+    spectrum_panel_in(
+        area,
+        title,
+        ("frequency [Hz]", "amplitude [m/s²]"),
+        series,
+        x_max,
+        marks,
+        peaks,
+    )
 }
 
-/// [`spectrum_panel`] with its own x axis (e.g. orders of a shaft).
+/// [`spectrum_panel`] with its own axis names (x, y), e.g. orders of a shaft and the record's
+/// unit.
 pub fn spectrum_panel_in(
     area: &Area,
     title: &str,
-    x_desc: &str,
+    (x_desc, y_desc): (&str, &str),
     series: &[Series],
     x_max: f64,
     marks: &[f64],
@@ -268,7 +277,7 @@ pub fn spectrum_panel_in(
     chart
         .configure_mesh()
         .x_desc(x_desc)
-        .y_desc("amplitude [m/s²]")
+        .y_desc(y_desc)
         .label_style((FONT, 16))
         .axis_desc_style((FONT, 18))
         .light_line_style(RGBColor(240, 240, 240))

@@ -127,7 +127,8 @@ pub(super) fn command(a: &TsaArgs) -> Result<String, GearwearError> {
             .and_then(|n| n.to_str())
             .unwrap_or("record")
             .to_string();
-        let bytes = order_spectrum_png(&rec, &r, &name)
+        let unit = a.unit.clone().unwrap_or_else(|| "unit of the record".into());
+        let bytes = order_spectrum_png(&rec, &r, &name, &unit)
             .map_err(|e| GearwearError::Failed(format!("{}: {e}", png.display())))?;
         std::fs::write(png, bytes).map_err(|e| {
             GearwearError::io(gearwear_core::pipeline::IoAction::Write, png.display(), &e)
@@ -137,11 +138,14 @@ pub(super) fn command(a: &TsaArgs) -> Result<String, GearwearError> {
 }
 
 /// The record's amplitude spectrum in orders of the averaged shaft, with the train's meshes
-/// (1×–3×, grey dashed) and shafts marked, as PNG bytes.
+/// (1×–3×, grey dashed) and shafts marked, as PNG bytes. Drawn as the largest amplitude in
+/// each of 1000 bins across the range (a line spectrum's envelope: every line stands out at
+/// its height, the floor as a band, where all the FFT's bins would fill the plot).
 fn order_spectrum_png(
     rec: &gearwear_core::signal::Recording,
     an: &gearwear_core::signal::analysis::RecordingAnalysis,
     name: &str,
+    unit: &str,
 ) -> Result<Vec<u8>, String> {
     use super::plot::{PALETTE, Series, render, spectrum_panel_in};
     let shaft = an
@@ -157,13 +161,19 @@ fn order_spectrum_png(
     );
     let top_order = an.meshes.iter().map(|m| m.order).fold(0.0, f64::max);
     let x_max = (3.4 * top_order).min(0.5 * rec.sample_rate / f_shaft);
-    let points: Vec<(f64, f64)> = f
-        .iter()
-        .zip(&a)
-        .skip(1)
-        .map(|(fi, ai)| (fi / f_shaft, *ai))
-        .filter(|p| p.0 <= x_max)
-        .collect();
+    const BINS: usize = 1000;
+    let mut peak = vec![(0.0f64, 0.0f64); BINS];
+    for (fi, ai) in f.iter().zip(&a).skip(1) {
+        let o = fi / f_shaft;
+        if o > x_max {
+            break;
+        }
+        let b = ((o / x_max * BINS as f64) as usize).min(BINS - 1);
+        if *ai > peak[b].1 {
+            peak[b] = (o, *ai);
+        }
+    }
+    let points: Vec<(f64, f64)> = peak.into_iter().filter(|p| p.1 > 0.0).collect();
     let mut marks = Vec::new();
     for m in &an.meshes {
         for h in 1..=3 {
@@ -181,9 +191,12 @@ fn order_spectrum_png(
         spectrum_panel_in(
             area,
             &title,
-            &format!("order of the {} shaft [-]", shaft.name),
+            (
+                &format!("order of the {} shaft [-]", shaft.name),
+                &format!("amplitude [{unit}]"),
+            ),
             &[Series {
-                label: "record".into(),
+                label: "record (largest in each bin)".into(),
                 points,
                 color: PALETTE[0],
                 dashed: false,

@@ -243,7 +243,8 @@ try {
     await v.close();
   }
   // a gear train from a link: the Gear train view simulates the whole train in the page's
-  // time slices and marks mesh 1's harmonics (its blue) on the record's spectrum
+  // time slices and marks mesh 1's harmonics (dashed, in its blue) on the record's spectrum:
+  // count the bluish pixels below the drawing, right of the controls
   if (nativeBin) {
     const toml = execFileSync(nativeBin, ['scenario', '--preset', 'spectraquest-2-stage'], { encoding: 'utf8' });
     const g = await browser.newPage({ viewport: { width: 1280, height: 800 } });
@@ -257,19 +258,20 @@ try {
       const png = decodePng(buf); let n = 0;
       for (let y = Math.floor(png.height * 0.45); y < png.height; y++) for (let x = Math.floor(png.width * 0.33); x < png.width; x++) {
         const i = (y * png.width + x) * png.channels;
-        if (Math.abs(png.pixels[i] - 0x1f) < 24 && Math.abs(png.pixels[i + 1] - 0x77) < 24 && Math.abs(png.pixels[i + 2] - 0xb4) < 24) n++;
+        const [r, gr, b] = [png.pixels[i], png.pixels[i + 1], png.pixels[i + 2]];
+        if (b > 100 && b > r + 60 && b > gr + 20) n++;
       }
       return n;
     };
     let shot = await g.screenshot();
     let blue = bluePixels(shot);
     const t0 = Date.now();
-    while (blue <= 200 && Date.now() - t0 < 180000) {
+    while (blue <= 50 && Date.now() - t0 < 180000) {
       await g.waitForTimeout(5000);
       shot = await g.screenshot();
       blue = bluePixels(shot);
     }
-    check('gear train simulated in the browser (mesh 1 marked on the spectrum)', blue > 200 && trainErrors.length === 0, `${blue} pixels after ${Math.round((Date.now() - t0) / 1000)} s; ${trainErrors.join(' | ')}`);
+    check('gear train simulated in the browser (mesh 1 marked on the spectrum)', blue > 50 && trainErrors.length === 0, `${blue} pixels after ${Math.round((Date.now() - t0) / 1000)} s; ${trainErrors.join(' | ')}`);
     await writeFile(join(shots, 'web-train.png'), shot);
     await g.close();
   }

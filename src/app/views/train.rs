@@ -19,6 +19,8 @@ use gearwear_core::rig::{RigSettings, TrainSensor};
 const UNIT: usize = 4000;
 /// Highest order of the input shaft the spectrum shows [-].
 const MAX_ORDER: f64 = 110.0;
+/// Bins of the spectrum drawn (each its largest amplitude) [-].
+const SPECTRUM_BINS: usize = 1100;
 /// The meshes' colours (mesh 1, 2, …).
 const MESH_COLOURS: [Color32; 4] = [
     Color32::from_rgb(0x1f, 0x77, 0xb4),
@@ -60,7 +62,8 @@ impl Default for TrainSettings {
 pub struct TrainOutput {
     /// The train's modes (unworn).
     pub modes: Vec<TrainMode>,
-    /// The record's amplitude spectrum: (input-shaft order, dB re 1 m/s²).
+    /// The record's amplitude spectrum, the largest in each of [`SPECTRUM_BINS`] bins:
+    /// (input-shaft order, dB re 1 m/s²).
     pub spectrum: Vec<[f64; 2]>,
     /// Input shaft speed of the record [Hz].
     pub input_hz: f64,
@@ -248,16 +251,23 @@ fn finish(
         rec.recording.sample_rate,
         gearwear_core::signal::spectrum::Window::Hann,
     );
-    let spectrum: Vec<[f64; 2]> = f
-        .iter()
-        .zip(&a)
-        .map(|(fi, ai)| {
-            [
-                fi / input_hz,
-                gearwear_core::signal::spectrum::to_db(*ai, 1.0),
-            ]
-        })
-        .filter(|p| p[0] <= MAX_ORDER)
+    // the largest amplitude in each of SPECTRUM_BINS bins across the range: every line at its
+    // height and the floor as a band, where all the FFT's bins would fill the plot
+    let mut peak = vec![(0.0f64, 0.0f64); SPECTRUM_BINS];
+    for (fi, ai) in f.iter().zip(&a).skip(1) {
+        let o = fi / input_hz;
+        if o > MAX_ORDER {
+            break;
+        }
+        let b = ((o / MAX_ORDER * SPECTRUM_BINS as f64) as usize).min(SPECTRUM_BINS - 1);
+        if *ai > peak[b].1 {
+            peak[b] = (o, *ai);
+        }
+    }
+    let spectrum: Vec<[f64; 2]> = peak
+        .into_iter()
+        .filter(|p| p.1 > 0.0)
+        .map(|(o, ai)| [o, gearwear_core::signal::spectrum::to_db(ai, 1.0)])
         .collect();
     let line = |order: f64| {
         f.iter()
@@ -563,10 +573,11 @@ fn draw_train(ui: &mut Ui, s: &Scenario, height: f32) {
 /// and each shaft's orders 1× and 2× dashed grey.
 fn spectrum_plot(ui: &mut Ui, r: &TrainOutput, h: f32) {
     ui.label(format!(
-        "Spectrum of the record (accelerometer through the housing, Hann window) in orders of the input shaft ({:.2} Hz): mesh harmonics in the meshes' colours, shaft orders 1× and 2× dashed grey",
+        "Spectrum of the record (accelerometer through the housing, Hann window; the largest line in each 0.1-order bin) in orders of the input shaft ({:.2} Hz): mesh harmonics dashed in the meshes' colours, shaft orders 1× and 2× dashed grey",
         r.input_hz
     ));
     let f0 = r.input_hz;
+    let ink = ui.visuals().text_color();
     Plot::new("train_spectrum")
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
@@ -605,7 +616,8 @@ fn spectrum_plot(ui: &mut Ui, r: &TrainOutput, h: f32) {
                     if x <= MAX_ORDER {
                         p.vline(
                             VLine::new(format!("mesh {} harmonics", i + 1), x)
-                                .color(MESH_COLOURS[i % 4])
+                                .color(MESH_COLOURS[i % 4].gamma_multiply(0.6))
+                                .style(LineStyle::dashed_loose())
                                 .width(1.0),
                         );
                     }
@@ -613,8 +625,8 @@ fn spectrum_plot(ui: &mut Ui, r: &TrainOutput, h: f32) {
             }
             p.line(
                 Line::new("record", PlotPoints::from(r.spectrum.clone()))
-                    .color(Color32::from_gray(60))
-                    .width(1.0),
+                    .color(ink)
+                    .width(1.2),
             );
         });
 }
