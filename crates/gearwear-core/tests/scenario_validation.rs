@@ -15,7 +15,13 @@ fn fields(s: &Scenario) -> Vec<String> {
 fn presets_are_valid_and_round_trip_through_toml() {
     for p in PRESETS {
         let s = (p.build)();
-        assert!(validate(&s).is_ok(), "{}: {:?}", p.name, validate(&s).err());
+        if s.stages.is_empty() {
+            assert!(validate(&s).is_ok(), "{}: {:?}", p.name, validate(&s).err());
+        } else {
+            // a gear train: every stage valid at its operating point
+            let t = s.validate_train();
+            assert!(t.is_ok(), "{}: {:?}", p.name, t.err());
+        }
         assert!(!s.source.is_empty());
         let back = Scenario::from_toml_str(&s.to_toml_string()).unwrap();
         assert_eq!(back, s, "{}", p.name);
