@@ -127,7 +127,10 @@ pub(super) fn command(a: &TsaArgs) -> Result<String, GearwearError> {
             .and_then(|n| n.to_str())
             .unwrap_or("record")
             .to_string();
-        let unit = a.unit.clone().unwrap_or_else(|| "unit of the record".into());
+        let unit = a
+            .unit
+            .clone()
+            .unwrap_or_else(|| "unit of the record".into());
         let bytes = order_spectrum_png(&rec, &r, &name, &unit)
             .map_err(|e| GearwearError::Failed(format!("{}: {e}", png.display())))?;
         std::fs::write(png, bytes).map_err(|e| {

@@ -232,7 +232,9 @@ impl TrainProblem {
             DriveModel::SpeedRegulator => (tm - t[0]) * pks[0].inv_inertia[0],
             DriveModel::PrescribedMotorSpeed => 0.0,
         };
-        ds[n + TRAIN_LOAD] = (t[last] - self.load_torque()) * pks[last - 1].inv_inertia[3];
+        // the last stage's own load torque T_n z_g,n/z_d,n is the train's T_L
+        let tl = pks[last - 1].load_torque;
+        ds[n + TRAIN_LOAD] = (t[last] - tl) * pks[last - 1].inv_inertia[3];
     }
 }
 
@@ -465,8 +467,7 @@ impl TrainRun {
                 r[slot + ring_len] = s[d];
             }
             if keep && (step - self.n_transient).is_multiple_of(self.every) {
-                let mut ds = vec![0.0; 2 * n];
-                p.rhs(pks, &s, &mut ds, &mut mv, true, &own);
+                p.rhs(pks, &s, &mut ks[0], &mut mv, true, &own);
                 self.r.time_s.push((step - self.n_transient) as f64 * dt);
                 for j in 0..=k {
                     let d = if j == 0 {
@@ -665,20 +666,30 @@ fn rk4_train(
     mv: &mut [MeshValues; MAX_STAGES],
     branch: &[Option<Branch>; MAX_STAGES],
 ) {
-    for i in 0..s.len() {
-        tmp[i] = s[i] + 0.5 * h * k1[i];
+    let n = s.len();
+    let (k2, k3, k4) = (&mut k2[..n], &mut k3[..n], &mut k4[..n]);
+    let (tmp, k1) = (&mut tmp[..n], &k1[..n]);
+    for ((t, x), k) in tmp.iter_mut().zip(s.iter()).zip(k1) {
+        *t = x + 0.5 * h * k;
     }
     p.rhs(pks, tmp, k2, mv, false, branch);
-    for i in 0..s.len() {
-        tmp[i] = s[i] + 0.5 * h * k2[i];
+    for ((t, x), k) in tmp.iter_mut().zip(s.iter()).zip(k2.iter()) {
+        *t = x + 0.5 * h * k;
     }
     p.rhs(pks, tmp, k3, mv, false, branch);
-    for i in 0..s.len() {
-        tmp[i] = s[i] + h * k3[i];
+    for ((t, x), k) in tmp.iter_mut().zip(s.iter()).zip(k3.iter()) {
+        *t = x + h * k;
     }
     p.rhs(pks, tmp, k4, mv, false, branch);
-    for i in 0..s.len() {
-        s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    let h6 = h / 6.0;
+    for ((((x, a), b), c), d) in s
+        .iter_mut()
+        .zip(k1)
+        .zip(k2.iter())
+        .zip(k3.iter())
+        .zip(k4.iter())
+    {
+        *x += h6 * (a + 2.0 * b + 2.0 * c + d);
     }
 }
 
