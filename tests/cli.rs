@@ -1038,6 +1038,16 @@ fn a_gear_train_through_simulate_wear_rig_and_tsa() {
     let (code, _, err) = gearwear(&[&["tvms"][..], &p].concat());
     assert_eq!(code, 2);
     assert!(err.contains("--stage"), "{err}");
+    // the scenario prints whole (the browser test links it), a stage as a pair
+    let (code, out, err) = gearwear(&[&["scenario"][..], &p].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("[[stages]]"), "{out}");
+    let (code, out, err) = gearwear(&[&["scenario", "--stage", "2"][..], &p].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        !out.contains("[[stages]]") && out.contains("teeth_pinion = 48"),
+        "{out}"
+    );
     let (code, out, err) = gearwear(&[&["tvms", "--stage", "2"][..], &p].concat());
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("48/64"), "{out}");
@@ -1107,5 +1117,26 @@ fn a_gear_train_through_simulate_wear_rig_and_tsa() {
     );
     assert_eq!(code, 2);
     assert!(err.contains("give 4 finite weights"), "{err}");
+    // a record shorter than the train's period (10 input revolutions) and a duration that
+    // keeps less than a turn of the slowest driving shaft: refused, saying what would do
+    let (code, _, err) = gearwear(
+        &[
+            &[
+                "rig",
+                "--out",
+                rec.to_str().unwrap(),
+                "--set",
+                "numerics.analysis_revolutions=6",
+            ][..],
+            &p,
+        ]
+        .concat(),
+    );
+    assert_eq!(code, 2);
+    assert!(err.contains("train period of 10"), "{err}");
+    let (code, _, err) =
+        gearwear(&[&["simulate", "--revs", "0", "--duration", "0.05"][..], &p].concat());
+    assert_eq!(code, 2);
+    assert!(err.contains("--duration ≥"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -16,7 +16,12 @@ pub struct Args {
 pub(super) fn command(a: Args) -> Result<String, GearwearError> {
     let Args { input } = a;
     input.load().map_err(GearwearError::from).and_then(|s| {
-        gearwear_core::validate(&s)?;
+        // a gear train is checked stage by stage and printed whole
+        if s.stages.is_empty() {
+            gearwear_core::validate(&s)?;
+        } else {
+            s.validate_train()?;
+        }
         Ok(s.to_toml_string())
     })
 }

@@ -107,6 +107,19 @@ pub(super) fn simulate(
             6.0 * fastest
         )));
     }
+    // each mesh's harmonics are taken over whole revolutions of its driving shaft: the
+    // slowest (the last stage's) must turn at least once in the kept duration
+    let last = s.stage_count() - 1;
+    let slowest = s.operating.speed_rpm / 60.0 * s.stage_speed_ratio(last);
+    if opts.duration * slowest < 1.0 {
+        return Err(GearwearError::Input(format!(
+            "duration {} s keeps {:.2} revolutions of the last stage's driving shaft ({:.1} rpm): each mesh's harmonics need at least one, give --duration ≥ {:.3} s",
+            opts.duration,
+            opts.duration * slowest,
+            slowest * 60.0,
+            1.0 / slowest
+        )));
+    }
     let modes = t.modes()?;
     let mut cps = Vec::new();
     let mut warnings: Vec<String> = Vec::new();

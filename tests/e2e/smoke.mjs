@@ -256,7 +256,8 @@ try {
     check('gear train link: its first stage shown as a pair (title)', title.includes('stage 1') && title.includes('z 32/80'), title);
     const bluePixels = (buf) => {
       const png = decodePng(buf); let n = 0;
-      for (let y = Math.floor(png.height * 0.45); y < png.height; y++) for (let x = Math.floor(png.width * 0.33); x < png.width; x++) {
+      // below the drawing, above the status lines (the wear job's blue progress bar)
+      for (let y = Math.floor(png.height * 0.45); y < Math.floor(png.height * 0.9); y++) for (let x = Math.floor(png.width * 0.33); x < png.width; x++) {
         const i = (y * png.width + x) * png.channels;
         const [r, gr, b] = [png.pixels[i], png.pixels[i + 1], png.pixels[i + 2]];
         if (b > 100 && b > r + 60 && b > gr + 20) n++;

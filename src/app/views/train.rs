@@ -19,6 +19,9 @@ use gearwear_core::rig::{RigSettings, TrainSensor};
 const UNIT: usize = 4000;
 /// Highest order of the input shaft the spectrum shows [-].
 const MAX_ORDER: f64 = 110.0;
+/// Most wear the view runs before its record [input-shaft revolutions] (each stage's wear runs
+/// in one unit of the task: a fraction of a second natively at this length).
+const MAX_WEAR_REVS: f64 = 1e8;
 /// Bins of the spectrum drawn (each its largest amplitude) [-].
 const SPECTRUM_BINS: usize = 1100;
 /// The meshes' colours (mesh 1, 2, …).
@@ -201,8 +204,10 @@ fn rig_settings(k: &TrainKey) -> RigSettings {
 fn start(k: &TrainKey) -> Result<(ValidTrain, TrainRun, Vec<[f64; 2]>), String> {
     let t = k.scenario.validate_train().map_err(|e| e.to_string())?;
     let revs = k.settings.revolutions;
-    if !(revs.is_finite() && (0.0..=1e12).contains(&revs)) {
-        return Err(format!("wear revolutions {revs}: must be in [0, 1e12]"));
+    if !(revs.is_finite() && (0.0..=MAX_WEAR_REVS).contains(&revs)) {
+        return Err(format!(
+            "wear revolutions {revs}: this view wears the train up to {MAX_WEAR_REVS:e} input revolutions (each stage's wear runs in one piece here; longer wear: the CLI's `wear`)"
+        ));
     }
     let (problem, wear) = if revs > 0.0 {
         let w = t.wear_runs(&[revs]).map_err(|e| e.to_string())?;
@@ -365,7 +370,7 @@ impl TrainView {
             ui.label("Wear before the record");
             ui.add(
                 egui::DragValue::new(&mut self.settings.revolutions)
-                    .range(0.0..=1e10)
+                    .range(0.0..=MAX_WEAR_REVS)
                     .speed(1e4)
                     .suffix(" input rev"),
             )

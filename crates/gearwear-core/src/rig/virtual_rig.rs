@@ -194,6 +194,11 @@ pub enum RigError {
         "the simulated signal spans {0:.4} pinion revolutions; the rig needs at least one whole: raise numerics.analysis_revolutions (a loaded pinion turns slightly slower than its nominal speed, so one nominal revolution of response is a little less than one)"
     )]
     TooShort(f64),
+    /// A gear train's simulated signal is shorter than the train's period.
+    #[error(
+        "the simulated signal spans {0:.4} input-shaft revolutions; a gear train's record needs a whole train period of {1} (after which every shaft has turned a whole number of times): raise numerics.analysis_revolutions above a multiple of {1} (a loaded shaft turns slightly slower than its nominal speed)"
+    )]
+    TrainTooShort(f64, usize),
 }
 
 /// A virtual recording and what it was made from.
@@ -474,7 +479,13 @@ fn record_signal(
     let span_revs = (angle[n - 1] - angle[0]) / TAU;
     let f_rev = sim.revolutions_per_s;
     if !(span_revs.is_finite() && span_revs >= on.period_revs as f64 && f_rev > 0.0) {
-        return Err(RigError::TooShort(span_revs));
+        return Err(
+            if on.period_revs > 1 && span_revs.is_finite() && f_rev > 0.0 {
+                RigError::TrainTooShort(span_revs, on.period_revs)
+            } else {
+                RigError::TooShort(span_revs)
+            },
+        );
     }
     let omega0 = TAU * f_rev; // mean pinion speed [rad/s]
     // angle-domain table: the simulated samples themselves when a revolution is a whole
