@@ -1117,8 +1117,9 @@ fn a_gear_train_through_simulate_wear_rig_and_tsa() {
     );
     assert_eq!(code, 2);
     assert!(err.contains("give 4 finite weights"), "{err}");
-    // a record shorter than the train's period (10 input revolutions) and a duration that
-    // keeps less than a turn of the slowest driving shaft: refused, saying what would do
+    // a record shorter than the train's period (10 input revolutions): made from the whole
+    // revolutions simulated, with a note saying what that costs; a duration that keeps less
+    // than a turn of the slowest driving shaft: refused, saying what would do
     let (code, _, err) = gearwear(
         &[
             &[
@@ -1132,8 +1133,11 @@ fn a_gear_train_through_simulate_wear_rig_and_tsa() {
         ]
         .concat(),
     );
-    assert_eq!(code, 2);
-    assert!(err.contains("train period of 10"), "{err}");
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("repeats every 10 input-shaft revolutions"),
+        "{err}"
+    );
     let (code, _, err) =
         gearwear(&[&["simulate", "--revs", "0", "--duration", "0.05"][..], &p].concat());
     assert_eq!(code, 2);

@@ -282,6 +282,11 @@ fn train_rig(
                 r.pulses_per_rev,
                 if wav { " --format wav --vib-col 0 --tach-col 1" } else { " --time-col 0 --vib-col 1 --tach-col 2" },
             ));
+            if j == 0
+                && let Some(n) = &r.note
+            {
+                text.push_str(&format!("note: {n}\n"));
+            }
         }
     }
     Ok(text)

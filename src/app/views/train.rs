@@ -83,6 +83,8 @@ pub struct TrainOutput {
     pub tach_shaft: usize,
     /// The train as `32:80,48:64`.
     pub train: String,
+    /// What the record cannot be (a train period longer than the simulated record).
+    pub note: Option<String>,
 }
 
 /// The view (settings persisted, cache not).
@@ -214,8 +216,9 @@ fn start(k: &TrainKey) -> Result<(ValidTrain, TrainRun, Vec<[f64; 2]>), String> 
         let cps: Vec<_> = w
             .stages
             .iter()
-            .filter_map(|r| r.checkpoints.last())
-            .collect();
+            .map(|r| r.checkpoints.last())
+            .collect::<Option<Vec<_>>>()
+            .ok_or("a stage's wear run gave no worn state")?;
         let depth = cps
             .iter()
             .map(|c| [c.pinion.max_depth_m, c.gear.max_depth_m])
@@ -309,6 +312,7 @@ fn finish(
         ),
         tach_shaft: tach,
         train: t.gear_train().to_string(),
+        note: rec.note.clone(),
     })
 }
 
@@ -420,6 +424,12 @@ impl TrainView {
             Some(Ok(r)) => {
                 if computing {
                     ui.label(RichText::new("computing newer results…").weak());
+                }
+                if let Some(n) = &r.note {
+                    ui.label(
+                        RichText::new(format!("note: {n}"))
+                            .color(Color32::from_rgb(0xd0, 0x90, 0x20)),
+                    );
                 }
                 let mut send = false;
                 ui.horizontal_wrapped(|ui| {

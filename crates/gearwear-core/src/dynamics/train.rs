@@ -69,6 +69,9 @@ impl TrainProblem {
     /// one-stage scenario, `Scenario::stage_scenario`), with the motor, load, couplings, drive
     /// and operating point of the first stage's problem and the shafts between stages from
     /// each later stage's input coupling.
+    ///
+    /// # Panics
+    /// With no stage (a train has at least one; [`TrainRun::new`] refuses more than four).
     pub fn new(stages: Vec<DynamicsProblem>) -> Self {
         let first = &stages[0];
         let last = &stages[stages.len() - 1];
@@ -352,9 +355,25 @@ impl TrainRun {
             });
         }
         let every = ((1.0 / (o.output_rate * dt)).round() as usize).max(1);
+        if 1.0 / (o.output_rate * dt) < 0.5 {
+            warnings.push(Warning {
+                kind: "output_rate",
+                message: format!(
+                    "output rate {} Hz exceeds the integration rate; sampling every step ({:.0} Hz)",
+                    o.output_rate,
+                    1.0 / dt
+                ),
+            });
+        }
         let n_transient = (o.transient / dt).round() as usize;
         let n_keep = ((o.duration / dt).round() as usize).max(1);
-        let pks: Vec<PackedTables> = p.stages.iter().map(|s| s.packed()).collect();
+        let mut pks: Vec<PackedTables> = p.stages.iter().map(|s| s.packed()).collect();
+        // the motor, the load and the load torque as the train's fields give them (the right-
+        // hand side reads them from the first and last stages' packed tables)
+        let k_last = pks.len() - 1;
+        pks[0].inv_inertia[0] = 1.0 / p.inertia_motor;
+        pks[k_last].inv_inertia[3] = 1.0 / p.inertia_load;
+        pks[k_last].load_torque = p.load_torque();
         if pks.iter().any(|pk| pk.nodes.len() < 2) {
             return Err(DynamicsError::BadSetting {
                 field: "numerics.tvms_points",
@@ -629,6 +648,8 @@ impl TrainRun {
                         (rbp * s[d] - rbg * s[d + 1] + s[d + 3] - s[d + 5]).abs() > 1e-2
                     });
                 if bad {
+                    // the state stays (a second advance reports the divergence again)
+                    self.s = s;
                     return Err(DynamicsError::Diverged {
                         time_s: step as f64 * dt,
                         time_step: dt,

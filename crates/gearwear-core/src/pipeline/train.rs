@@ -100,6 +100,13 @@ impl ValidTrain {
     /// The train's dynamic problem at one worn state per stage (`checkpoints[i]` of stage i;
     /// each with the stage's faults).
     pub fn problem(&self, checkpoints: &[&WearCheckpoint]) -> Result<TrainProblem, GearwearError> {
+        if checkpoints.len() != self.stages().len() {
+            return Err(GearwearError::Input(format!(
+                "{} worn states for a train of {} stages: one per stage",
+                checkpoints.len(),
+                self.stages().len()
+            )));
+        }
         let stages = self
             .stages()
             .iter()

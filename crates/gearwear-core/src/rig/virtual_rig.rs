@@ -194,11 +194,6 @@ pub enum RigError {
         "the simulated signal spans {0:.4} pinion revolutions; the rig needs at least one whole: raise numerics.analysis_revolutions (a loaded pinion turns slightly slower than its nominal speed, so one nominal revolution of response is a little less than one)"
     )]
     TooShort(f64),
-    /// A gear train's simulated signal is shorter than the train's period.
-    #[error(
-        "the simulated signal spans {0:.4} input-shaft revolutions; a gear train's record needs a whole train period of {1} (after which every shaft has turned a whole number of times): raise numerics.analysis_revolutions above a multiple of {1} (a loaded shaft turns slightly slower than its nominal speed)"
-    )]
-    TrainTooShort(f64, usize),
 }
 
 /// A virtual recording and what it was made from.
@@ -221,6 +216,9 @@ pub struct RigRecording {
     /// angle 2πk/z (mesh cycle n has pinion tooth n mod z₁ and gear tooth n mod z₂,
     /// docs/model.md §17), so at TSA angle (2πk/z − this) mod 2π.
     pub first_pulse_shaft_angle_rad: f64,
+    /// What the record cannot be, when the simulated signal was shorter than it needs (a gear
+    /// train's period longer than the simulated record); `None` when exact.
+    pub note: Option<String>,
 }
 
 fn bad(field: &'static str, value: f64, allowed: &'static str) -> RigError {
@@ -478,15 +476,17 @@ fn record_signal(
     }
     let span_revs = (angle[n - 1] - angle[0]) / TAU;
     let f_rev = sim.revolutions_per_s;
-    if !(span_revs.is_finite() && span_revs >= on.period_revs as f64 && f_rev > 0.0) {
-        return Err(
-            if on.period_revs > 1 && span_revs.is_finite() && f_rev > 0.0 {
-                RigError::TrainTooShort(span_revs, on.period_revs)
-            } else {
-                RigError::TooShort(span_revs)
-            },
-        );
+    if !(span_revs.is_finite() && span_revs >= 1.0 && f_rev > 0.0) {
+        return Err(RigError::TooShort(span_revs));
     }
+    // whole train periods when the record holds one; else whole input revolutions, and a note
+    let periods = |k: usize| {
+        if k >= on.period_revs {
+            k - k % on.period_revs
+        } else {
+            k
+        }
+    };
     let omega0 = TAU * f_rev; // mean pinion speed [rad/s]
     // angle-domain table: the simulated samples themselves when a revolution is a whole
     // number of them (a mesh-locked run, whose first sample is on the first mark); otherwise
@@ -494,7 +494,7 @@ fn record_signal(
     let (table, k_revs, per_rev_in) =
         match crate::signal::spectrum::whole_samples_per_rev(&angle[..n]) {
             Some((per, revs)) => {
-                let revs = revs - revs % on.period_revs;
+                let revs = periods(revs);
                 (x[..per * revs].to_vec(), revs, per)
             }
             None => {
@@ -504,7 +504,7 @@ fn record_signal(
                     .min(1 << 16);
                 let (mut t, k) =
                     crate::signal::spectrum::angle_resample(&x[..n], &angle[..n], per_rev);
-                let k = k - k % on.period_revs;
+                let k = periods(k);
                 t.truncate(k * per_rev);
                 (t, k, per_rev)
             }
@@ -611,6 +611,12 @@ fn record_signal(
         // edge is half a pulse pitch in (ψ = 1 above)
         first_pulse_shaft_angle_rad: (angle[0] * ratio + std::f64::consts::PI / ppr)
             .rem_euclid(TAU),
+        note: (k_revs % on.period_revs != 0).then(|| {
+            format!(
+                "the gear train repeats every {} input-shaft revolutions, more than the {k_revs} simulated: the record repeats those, so the lines whose orders are not whole multiples of 1/{k_revs} of the input jump where it wraps (spread around their orders); simulate at least {} (numerics.analysis_revolutions) for an exact record",
+                on.period_revs, on.period_revs
+            )
+        }),
     })
 }
 
@@ -681,6 +687,16 @@ pub fn record_train(
     settings: &RigSettings,
 ) -> Result<Vec<RigRecording>, RigError> {
     check(settings)?;
+    if teeth.is_empty()
+        || teeth.iter().flatten().any(|z| *z == 0)
+        || teeth.len() != signals.bearings.len()
+    {
+        return Err(bad(
+            "train",
+            teeth.len() as f64,
+            "one [driving, driven] tooth count (≥ 1) per simulated stage",
+        ));
+    }
     if tach_shaft > teeth.len() {
         return Err(bad(
             "tach shaft",
@@ -712,12 +728,16 @@ pub fn record_train(
                 "two finite weights per stage",
             ));
         }
-        let n = signals.time_s.len();
+        // the samples every series has (a run finished early has fewer accelerations)
+        let n = signals
+            .bearings
+            .iter()
+            .map(|b| b.pinion_y.len().min(b.gear_y.len()))
+            .fold(signals.time_s.len(), usize::min);
         let mut x = vec![0.0; n];
         for (b, [wd, wg]) in signals.bearings.iter().zip(&sensor.weights) {
-            for (i, v) in x.iter_mut().enumerate() {
-                *v += wd * b.pinion_y.get(i).copied().unwrap_or(0.0)
-                    + wg * b.gear_y.get(i).copied().unwrap_or(0.0);
+            for ((v, p), g) in x.iter_mut().zip(&b.pinion_y).zip(&b.gear_y) {
+                *v += wd * p + wg * g;
             }
         }
         let mut own = settings.clone();
