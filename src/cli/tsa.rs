@@ -164,19 +164,7 @@ fn order_spectrum_png(
     );
     let top_order = an.meshes.iter().map(|m| m.order).fold(0.0, f64::max);
     let x_max = (3.4 * top_order).min(0.5 * rec.sample_rate / f_shaft);
-    const BINS: usize = 1000;
-    let mut peak = vec![(0.0f64, 0.0f64); BINS];
-    for (fi, ai) in f.iter().zip(&a).skip(1) {
-        let o = fi / f_shaft;
-        if o > x_max {
-            break;
-        }
-        let b = ((o / x_max * BINS as f64) as usize).min(BINS - 1);
-        if *ai > peak[b].1 {
-            peak[b] = (o, *ai);
-        }
-    }
-    let points: Vec<(f64, f64)> = peak.into_iter().filter(|p| p.1 > 0.0).collect();
+    let points = gearwear_core::signal::spectrum::peak_envelope(&f, &a, 1.0 / f_shaft, x_max, 1000);
     let mut marks = Vec::new();
     for m in &an.meshes {
         for h in 1..=3 {

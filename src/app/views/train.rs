@@ -211,24 +211,14 @@ fn start(k: &TrainKey) -> Result<(ValidTrain, TrainRun, Vec<[f64; 2]>), String> 
             "wear revolutions {revs}: this view wears the train up to {MAX_WEAR_REVS:e} input revolutions (each stage's wear runs in one piece here; longer wear: the CLI's `wear`)"
         ));
     }
-    let (problem, wear) = if revs > 0.0 {
-        let w = t.wear_runs(&[revs]).map_err(|e| e.to_string())?;
-        let cps: Vec<_> = w
-            .stages
+    let (w, problem) = t.worn_problem(revs).map_err(|e| e.to_string())?;
+    let wear = match w.stages.as_slice() {
+        [] => vec![[0.0, 0.0]; t.stages().len()],
+        stages => stages
             .iter()
-            .map(|r| r.checkpoints.last())
-            .collect::<Option<Vec<_>>>()
-            .ok_or("a stage's wear run gave no worn state")?;
-        let depth = cps
-            .iter()
+            .filter_map(|r| r.checkpoints.last())
             .map(|c| [c.pinion.max_depth_m, c.gear.max_depth_m])
-            .collect();
-        (t.problem(&cps).map_err(|e| e.to_string())?, depth)
-    } else {
-        (
-            t.healthy_problem().map_err(|e| e.to_string())?,
-            vec![[0.0, 0.0]; t.stages().len()],
-        )
+            .collect(),
     };
     let rig = rig_settings(k);
     let opts = t.options(None, Some(40_000.0f64.max(2.0 * rig.sample_rate_hz)));
@@ -259,24 +249,16 @@ fn finish(
         rec.recording.sample_rate,
         gearwear_core::signal::spectrum::Window::Hann,
     );
-    // the largest amplitude in each of SPECTRUM_BINS bins across the range: every line at its
-    // height and the floor as a band, where all the FFT's bins would fill the plot
-    let mut peak = vec![(0.0f64, 0.0f64); SPECTRUM_BINS];
-    for (fi, ai) in f.iter().zip(&a).skip(1) {
-        let o = fi / input_hz;
-        if o > MAX_ORDER {
-            break;
-        }
-        let b = ((o / MAX_ORDER * SPECTRUM_BINS as f64) as usize).min(SPECTRUM_BINS - 1);
-        if *ai > peak[b].1 {
-            peak[b] = (o, *ai);
-        }
-    }
-    let spectrum: Vec<[f64; 2]> = peak
-        .into_iter()
-        .filter(|p| p.1 > 0.0)
-        .map(|(o, ai)| [o, gearwear_core::signal::spectrum::to_db(ai, 1.0)])
-        .collect();
+    let spectrum: Vec<[f64; 2]> = gearwear_core::signal::spectrum::peak_envelope(
+        &f,
+        &a,
+        1.0 / input_hz,
+        MAX_ORDER,
+        SPECTRUM_BINS,
+    )
+    .into_iter()
+    .map(|(o, ai)| [o, gearwear_core::signal::spectrum::to_db(ai, 1.0)])
+    .collect();
     let line = |order: f64| {
         f.iter()
             .zip(&a)
@@ -381,7 +363,7 @@ impl TrainView {
             .on_hover_text("Every stage wears at its own torque and speed for this many input-shaft revolutions (the wear law and coefficient of the scenario)");
             ui.separator();
             let names = |k: usize| shaft_name(&train, k);
-            ui.label("accelerometer on");
+            let sensor_label = ui.label("accelerometer on");
             egui::ComboBox::from_id_salt("train_sensor")
                 .selected_text(names(self.settings.sensor_shaft))
                 .show_ui(ui, |ui| {
@@ -390,15 +372,19 @@ impl TrainView {
                     }
                 })
                 .response
+                .labelled_by(sensor_label.id)
                 .on_hover_text("The shaft whose bearing carries the accelerometer: it sees the gears on that shaft, each mesh they belong to");
-            ui.label("tach on");
+            let tach_label = ui.label("tach on");
             egui::ComboBox::from_id_salt("train_tach")
                 .selected_text(names(self.settings.tach_shaft))
                 .show_ui(ui, |ui| {
                     for k in 0..=n {
                         ui.selectable_value(&mut self.settings.tach_shaft, k, names(k));
                     }
-                });
+                })
+                .response
+                .labelled_by(tach_label.id)
+                .on_hover_text("The shaft whose revolutions the record's tach marks (and the TSA view averages)");
             ui.label("SNR");
             ui.add(
                 egui::DragValue::new(&mut self.settings.snr_db)
@@ -485,16 +471,7 @@ impl TrainView {
 
 /// A shaft's name with its speed.
 fn shaft_name(s: &Scenario, k: usize) -> String {
-    let t = gearwear_core::signal::train::GearTrain {
-        stages: s
-            .stage_teeth()
-            .iter()
-            .map(|[d, g]| gearwear_core::signal::train::TrainStage {
-                driver_teeth: *d,
-                driven_teeth: Some(*g),
-            })
-            .collect(),
-    };
+    let t = s.gear_train();
     format!(
         "{} ({:.0} rpm)",
         t.shaft_name(k),

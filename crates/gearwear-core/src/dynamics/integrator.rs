@@ -105,6 +105,42 @@ pub(super) fn check_options(o: &DynamicsOptions, cost_factor: f64) -> Result<(),
     Ok(())
 }
 
+/// The output's decimation: every D-th step is a sample, D = step rate / output rate (at least
+/// 1), with the warning when the output rate exceeds the integration rate.
+pub(super) fn output_every(o: &DynamicsOptions) -> (usize, Vec<Warning>) {
+    let dt = o.time_step;
+    let every = ((1.0 / (o.output_rate * dt)).round() as usize).max(1);
+    let mut warnings = Vec::new();
+    if 1.0 / (o.output_rate * dt) < 0.5 {
+        warnings.push(Warning {
+            kind: "output_rate",
+            message: format!(
+                "output rate {} Hz exceeds the integration rate; sampling every step ({:.0} Hz)",
+                o.output_rate,
+                1.0 / dt
+            ),
+        });
+    }
+    (every, warnings)
+}
+
+/// The output accelerations' FIR on the step velocities for decimation by `every`: the
+/// anti-alias filter ([`antialias_taps`]) folded with the fourth-order central difference
+/// [8(v₊₁ − v₋₁) − (v₊₂ − v₋₂)]/12 (times Δt), 2H + 5 taps; and H + 2, the steps after an
+/// output step at which its filtered value can be formed.
+pub(super) fn output_taps(every: usize) -> (Vec<f64>, usize) {
+    let aa = antialias_taps(every);
+    let half = (aa.len() - 1) / 2 + 2;
+    let stencil = [1.0 / 12.0, -8.0 / 12.0, 0.0, 8.0 / 12.0, -1.0 / 12.0];
+    let mut taps = vec![0.0f64; aa.len() + 4];
+    for (i, a) in aa.iter().enumerate() {
+        for (j, d) in stencil.iter().enumerate() {
+            taps[i + j] += a * d;
+        }
+    }
+    (taps, half)
+}
+
 /// Integrates the problem from its static equilibrium.
 pub fn simulate(p: &DynamicsProblem, o: &DynamicsOptions) -> Result<DynamicsResult, DynamicsError> {
     simulate_from(p, o, p.equilibrium())
@@ -161,18 +197,7 @@ impl DynamicsRun {
     pub fn new(p: DynamicsProblem, o: &DynamicsOptions, s0: State) -> Result<Self, DynamicsError> {
         check_options(o, 1.0)?;
         let dt = o.time_step;
-        let mut warnings = Vec::new();
-        let every = ((1.0 / (o.output_rate * dt)).round() as usize).max(1);
-        if 1.0 / (o.output_rate * dt) < 0.5 {
-            warnings.push(Warning {
-                kind: "output_rate",
-                message: format!(
-                    "output rate {} Hz exceeds the integration rate; sampling every step ({:.0} Hz)",
-                    o.output_rate,
-                    1.0 / dt
-                ),
-            });
-        }
+        let (every, warnings) = output_every(o);
         let n_transient = (o.transient / dt).round() as usize;
         let n_keep = ((o.duration / dt).round() as usize).max(1);
         let n_out = n_keep / every + 1;
@@ -219,15 +244,7 @@ impl DynamicsRun {
         // instant it happened. The ring holds the last 2H + 5 step velocities; the filtered
         // value of output step c is formed H + 2 steps later, so the run goes H + 2 steps past
         // the last output.
-        let aa = antialias_taps(every);
-        let half = (aa.len() - 1) / 2 + 2;
-        let stencil = [1.0 / 12.0, -8.0 / 12.0, 0.0, 8.0 / 12.0, -1.0 / 12.0];
-        let mut taps = vec![0.0f64; aa.len() + 4];
-        for (i, a) in aa.iter().enumerate() {
-            for (j, d) in stencil.iter().enumerate() {
-                taps[i + j] += a * d;
-            }
-        }
+        let (taps, half) = output_taps(every);
         // four channels, each a mirrored ring of 2L (every value written at i and i + L) so
         // the L most recent values are always one contiguous slice
         let ring = vec![vec![0.0f64; 2 * taps.len()]; 4];

@@ -326,19 +326,7 @@ impl DynamicsProblem {
         let delta = rbp * q[PINION] - rbg * q[GEAR] + q[PINION_Y] - q[GEAR_Y];
         let ddelta = rbp * v[PINION] - rbg * v[GEAR] + v[PINION_Y] - v[GEAR_Y];
         let (sum_f, sum_ff, mom_p, mom_g, km, mu_f, k_pair) =
-            if let Some(k) = self.tables.constant_mesh_stiffness {
-                let f = if delta > 0.0 {
-                    (k * delta + self.mesh_damping * ddelta).max(0.0)
-                } else {
-                    0.0
-                };
-                m.pair_force[0] = f;
-                (f, 0.0, 0.0, 0.0, if f > 0.0 { k } else { 0.0 }, 0.0, 1)
-            } else if pk.faults.is_some() {
-                mesh_pairs::<true>(pk, branch, q[PINION], delta, ddelta, full, m)
-            } else {
-                mesh_pairs::<false>(pk, branch, q[PINION], delta, ddelta, full, m)
-            };
+            self.mesh_forces(pk, branch, q[PINION], delta, ddelta, full, m);
         if full {
             for p in m.pair_force.iter_mut().skip(k_pair) {
                 *p = 0.0;
@@ -394,13 +382,46 @@ impl DynamicsProblem {
     }
 }
 
+impl DynamicsProblem {
+    /// The mesh's forces at pinion angle `theta_p` [rad], deflection `delta` [m] and its rate
+    /// `ddelta` [m/s]: one spring of the constant mesh stiffness (a problem given one), or the
+    /// pairs of `branch` ([`mesh_pairs`], with the faults' check compiled in only when the
+    /// tables have faults). Returns what [`mesh_pairs`] returns.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
+    pub(super) fn mesh_forces(
+        &self,
+        pk: &PackedTables,
+        branch: &Branch,
+        theta_p: f64,
+        delta: f64,
+        ddelta: f64,
+        full: bool,
+        m: &mut MeshValues,
+    ) -> (f64, f64, f64, f64, f64, f64, usize) {
+        if let Some(k) = self.tables.constant_mesh_stiffness {
+            let f = if delta > 0.0 {
+                (k * delta + self.mesh_damping * ddelta).max(0.0)
+            } else {
+                0.0
+            };
+            m.pair_force[0] = f;
+            (f, 0.0, 0.0, 0.0, if f > 0.0 { k } else { 0.0 }, 0.0, 1)
+        } else if pk.faults.is_some() {
+            mesh_pairs::<true>(pk, branch, theta_p, delta, ddelta, full, m)
+        } else {
+            mesh_pairs::<false>(pk, branch, theta_p, delta, ddelta, full, m)
+        }
+    }
+}
+
 /// The pairs of `branch` at pinion angle `theta_p`: (ΣF, ΣF_f, friction moments on pinion and
 /// gear, k_m over the loaded pairs, Σ μF, pairs) and, when `full`, each pair's force in `m`.
 /// `FAULTS` adds the single-tooth faults (docs/model.md §17); without, the check is compiled
 /// out of the time loop.
 #[inline(always)]
 #[allow(clippy::type_complexity)]
-pub(super) fn mesh_pairs<const FAULTS: bool>(
+fn mesh_pairs<const FAULTS: bool>(
     pk: &PackedTables,
     branch: &Branch,
     theta_p: f64,

@@ -21,9 +21,8 @@
 //! equations in the same order as the one-stage model. The lock of the step to the mesh is not
 //! available for a train (the meshes' periods differ); it is ignored with a warning.
 
-use super::decimation::antialias_taps;
 use super::integrator::{NextEvent, dot, next_event, next_touch_of};
-use super::problem::{Branch, mesh_pairs};
+use super::problem::Branch;
 use super::*;
 use crate::error::Warning;
 use crate::scenario::{DriveModel, MAX_STAGES};
@@ -185,23 +184,9 @@ impl TrainProblem {
             let delta = rbp * q[b] - rbg * q[b + 1] + q[b + 3] - q[b + 5];
             let ddelta = rbp * v[b] - rbg * v[b + 1] + v[b + 3] - v[b + 5];
             let mv = &mut m[i];
+            let br = branches[i].unwrap_or_else(|| Branch::at(pk, q[b]));
             let (sum_f, sum_ff, mom_p, mom_g, km, mu_f, k_pair) =
-                if let Some(k) = p.tables.constant_mesh_stiffness {
-                    let f = if delta > 0.0 {
-                        (k * delta + p.mesh_damping * ddelta).max(0.0)
-                    } else {
-                        0.0
-                    };
-                    mv.pair_force[0] = f;
-                    (f, 0.0, 0.0, 0.0, if f > 0.0 { k } else { 0.0 }, 0.0, 1)
-                } else {
-                    let br = branches[i].unwrap_or_else(|| Branch::at(pk, q[b]));
-                    if pk.faults.is_some() {
-                        mesh_pairs::<true>(pk, &br, q[b], delta, ddelta, full, mv)
-                    } else {
-                        mesh_pairs::<false>(pk, &br, q[b], delta, ddelta, full, mv)
-                    }
-                };
+                p.mesh_forces(pk, &br, q[b], delta, ddelta, full, mv);
             if full {
                 for f in mv.pair_force.iter_mut().skip(k_pair) {
                     *f = 0.0;
@@ -347,22 +332,11 @@ impl TrainRun {
         let steps_factor = p.stages.len() as f64;
         super::integrator::check_options(o, steps_factor)?;
         let dt = o.time_step;
-        let mut warnings = Vec::new();
+        let (every, mut warnings) = super::integrator::output_every(o);
         if o.mesh_locked_step {
             warnings.push(Warning {
                 kind: "mesh_locked_step",
                 message: "numerics.mesh_locked_step is not available for a gear train (the meshes' periods differ): the step is not locked".into(),
-            });
-        }
-        let every = ((1.0 / (o.output_rate * dt)).round() as usize).max(1);
-        if 1.0 / (o.output_rate * dt) < 0.5 {
-            warnings.push(Warning {
-                kind: "output_rate",
-                message: format!(
-                    "output rate {} Hz exceeds the integration rate; sampling every step ({:.0} Hz)",
-                    o.output_rate,
-                    1.0 / dt
-                ),
             });
         }
         let n_transient = (o.transient / dt).round() as usize;
@@ -381,15 +355,7 @@ impl TrainRun {
                 allowed: "enough for 2 table nodes",
             });
         }
-        let aa = antialias_taps(every);
-        let half = (aa.len() - 1) / 2 + 2;
-        let stencil = [1.0 / 12.0, -8.0 / 12.0, 0.0, 8.0 / 12.0, -1.0 / 12.0];
-        let mut taps = vec![0.0f64; aa.len() + 4];
-        for (i, a) in aa.iter().enumerate() {
-            for (j, d) in stencil.iter().enumerate() {
-                taps[i + j] += a * d;
-            }
-        }
+        let (taps, half) = super::integrator::output_taps(every);
         let k = p.stages.len();
         let ring = vec![vec![0.0f64; 2 * taps.len()]; 4 * k];
         let total = n_transient + n_keep;

@@ -132,6 +132,30 @@ impl ValidTrain {
         DynamicsOptions::of(self.stages()[0].scenario(), duration, output_rate)
     }
 
+    /// The train's problem at the stages' worn states after `revolutions` input-shaft
+    /// revolutions of wear (0: unworn, and no wear result), with the wear.
+    pub fn worn_problem(
+        &self,
+        revolutions: f64,
+    ) -> Result<(TrainWear, TrainProblem), GearwearError> {
+        if revolutions <= 0.0 {
+            let wear = TrainWear {
+                revolutions: vec![0.0],
+                stages: Vec::new(),
+            };
+            return Ok((wear, self.healthy_problem()?));
+        }
+        let wear = self.wear_runs(&[revolutions])?;
+        let cps: Vec<&WearCheckpoint> = wear
+            .stages
+            .iter()
+            .map(|w| w.checkpoints.last())
+            .collect::<Option<Vec<_>>>()
+            .ok_or_else(|| GearwearError::Failed("a stage's wear run gave no checkpoint".into()))?;
+        let problem = self.problem(&cps)?;
+        Ok((wear, problem))
+    }
+
     /// Simulates the train at the stages' worn states after `revolutions` input-shaft
     /// revolutions of wear (0: unworn): returns the wear and the signals.
     pub fn simulate(
@@ -139,27 +163,7 @@ impl ValidTrain {
         revolutions: f64,
         opts: &DynamicsOptions,
     ) -> Result<(TrainWear, TrainResult), GearwearError> {
-        let wear = if revolutions > 0.0 {
-            self.wear_runs(&[revolutions])?
-        } else {
-            TrainWear {
-                revolutions: vec![0.0],
-                stages: Vec::new(),
-            }
-        };
-        let problem = if revolutions > 0.0 {
-            let cps: Vec<&WearCheckpoint> = wear
-                .stages
-                .iter()
-                .map(|w| w.checkpoints.last())
-                .collect::<Option<Vec<_>>>()
-                .ok_or_else(|| {
-                    GearwearError::Failed("a stage's wear run gave no checkpoint".into())
-                })?;
-            self.problem(&cps)?
-        } else {
-            self.healthy_problem()?
-        };
+        let (wear, problem) = self.worn_problem(revolutions)?;
         let mut run = TrainRun::new(problem, opts)?;
         while !run.advance(usize::MAX)? {}
         let mut r = run.finish();

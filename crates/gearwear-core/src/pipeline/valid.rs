@@ -133,16 +133,7 @@ impl ValidTrain {
 
     /// The train's kinematics for the recording chain (`signal::train`), shaft 0 the input.
     pub fn gear_train(&self) -> crate::signal::train::GearTrain {
-        crate::signal::train::GearTrain {
-            stages: self
-                .stages
-                .iter()
-                .map(|v| crate::signal::train::TrainStage {
-                    driver_teeth: v.pair().pinion.teeth,
-                    driven_teeth: Some(v.pair().gear.teeth),
-                })
-                .collect(),
-        }
+        self.scenario.gear_train()
     }
 }
 

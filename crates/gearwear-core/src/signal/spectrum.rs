@@ -73,6 +73,26 @@ pub fn amplitude_spectrum(x: &[f64], fs: f64, w: Window) -> (Vec<f64>, Vec<f64>)
     (freqs, amps)
 }
 
+/// A line spectrum's envelope for drawing: the largest amplitude of `a` at frequencies `f`
+/// [Hz] in each of `bins` equal bins of x = f·`scale` over (0, `x_max`] (e.g. `scale` = 1/f_shaft
+/// for orders), with the x where it stands; DC and empty bins left out. Every line keeps its
+/// height and the floor becomes a band, where all of an FFT's bins would fill a plot.
+pub fn peak_envelope(f: &[f64], a: &[f64], scale: f64, x_max: f64, bins: usize) -> Vec<(f64, f64)> {
+    let bins = bins.max(1);
+    let mut peak = vec![(0.0f64, 0.0f64); bins];
+    for (fi, ai) in f.iter().zip(a).skip(1) {
+        let x = fi * scale;
+        if x.is_nan() || x > x_max {
+            break;
+        }
+        let b = ((x / x_max * bins as f64) as usize).min(bins - 1);
+        if *ai > peak[b].1 {
+            peak[b] = (x, *ai);
+        }
+    }
+    peak.into_iter().filter(|p| p.1 > 0.0).collect()
+}
+
 /// 20 log10(a / reference), floored at −300 dB.
 pub fn to_db(a: f64, reference: f64) -> f64 {
     20.0 * (a / reference).max(1e-15).log10()
