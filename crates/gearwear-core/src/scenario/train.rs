@@ -98,20 +98,6 @@ impl Scenario {
             .collect()
     }
 
-    /// The train's kinematics for the recording chain (`signal::train`), shaft 0 the input.
-    pub fn gear_train(&self) -> crate::signal::train::GearTrain {
-        crate::signal::train::GearTrain {
-            stages: self
-                .stage_teeth()
-                .iter()
-                .map(|[d, g]| crate::signal::train::TrainStage {
-                    driver_teeth: *d,
-                    driven_teeth: Some(*g),
-                })
-                .collect(),
-        }
-    }
-
     /// Speed of stage `i`'s driving shaft over the input's, Π_{j<i} z_{d,j}/z_{g,j} [-].
     pub fn stage_speed_ratio(&self, i: usize) -> f64 {
         self.stage_teeth()

@@ -175,6 +175,25 @@ impl GearTrain {
     }
 }
 
+/// The scenario's train as the recording chain sees it; here rather than in `scenario` so the
+/// scenario folder uses nothing after it in the chain.
+impl crate::scenario::Scenario {
+    /// The train's kinematics for the recording chain, shaft 0 the input: every stage's
+    /// [z_driving, z_driven] from `Scenario::stage_teeth`.
+    pub fn gear_train(&self) -> GearTrain {
+        GearTrain {
+            stages: self
+                .stage_teeth()
+                .iter()
+                .map(|[d, g]| TrainStage {
+                    driver_teeth: *d,
+                    driven_teeth: Some(*g),
+                })
+                .collect(),
+        }
+    }
+}
+
 impl std::fmt::Display for TrainStage {
     /// `DRIVER:DRIVEN`, or `DRIVER` when the mate is not described.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
