@@ -45,6 +45,18 @@ fn fields_listing(s: &Scenario, json: bool) -> String {
                 })
             })
             .collect();
+        let mut v = v;
+        for r in stage_rows(s) {
+            v.push(json!({
+                "key": r.key,
+                "group": r.group,
+                "label": r.label,
+                "unit": r.unit,
+                "accepts": r.accepts,
+                "value": r.value,
+                "description": r.description,
+            }));
+        }
         return format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default());
     }
     use std::fmt::Write as _;
@@ -64,5 +76,76 @@ fn fields_listing(s: &Scenario, json: bool) -> String {
             f.label
         );
     }
+    let mut group = String::new();
+    for r in stage_rows(s) {
+        if group != r.group {
+            let _ = writeln!(t, "\n[{}]", r.group);
+            group = r.group.clone();
+        }
+        let _ = writeln!(
+            t,
+            "  {:<42} {:<22} {:<44} {}",
+            r.key, r.value, r.accepts, r.label
+        );
+    }
     t
+}
+
+/// A later stage's key in the listing.
+struct StageRow {
+    key: String,
+    group: String,
+    label: String,
+    unit: &'static str,
+    accepts: String,
+    value: String,
+    description: &'static str,
+}
+
+/// The keys of every later stage of a train (`stages[k].…`), each shown as its field of the
+/// stage's one-stage scenario (`Stage::field_key`), the shaft with its own range.
+fn stage_rows(s: &Scenario) -> Vec<StageRow> {
+    use gearwear_core::scenario::{
+        FIELDS, SHAFT_DAMPING_RANGE, SHAFT_STIFFNESS_RANGE, Stage, field,
+    };
+    let mut keys = Stage::keys();
+    keys.sort_by_key(|k| FIELDS.iter().position(|f| f.key == Stage::field_key(k)));
+    let mut rows = Vec::new();
+    for k in 0..s.stages.len() {
+        let Some(st) = s.stage_scenario(k + 1) else {
+            continue;
+        };
+        let group = format!("Stage {} (stages[{k}])", k + 2);
+        for key in &keys {
+            let Some(f) = field(&Stage::field_key(key)) else {
+                continue;
+            };
+            let shaft = match key.as_str() {
+                "shaft_stiffness" => Some(("Shaft torsional stiffness", SHAFT_STIFFNESS_RANGE)),
+                "shaft_damping" => Some(("Shaft torsional damping", SHAFT_DAMPING_RANGE)),
+                _ => None,
+            };
+            let (label, accepts) = match shaft {
+                Some((l, [lo, hi])) => (
+                    format!("{l} (from the previous stage's driven gear)"),
+                    format!("in [{lo}, {hi:e}] {}", f.unit),
+                ),
+                None => (f.label.to_string(), f.accepts()),
+            };
+            rows.push(StageRow {
+                key: format!("stages[{k}].{key}"),
+                group: group.clone(),
+                label,
+                unit: f.unit,
+                accepts,
+                value: f.value_text(&st),
+                description: if shaft.is_some() {
+                    "Torsional stiffness or damping of the shaft joining the previous stage's driven gear to this stage's driving gear."
+                } else {
+                    f.tooltip
+                },
+            });
+        }
+    }
+    rows
 }

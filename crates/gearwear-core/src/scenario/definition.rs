@@ -865,36 +865,80 @@ impl Scenario {
 
     /// Sets one value by its dotted path (e.g. `gear.module = 0.004`), with the value parsed as
     /// TOML (so `19`, `3.2e-3`, `"plane_strain"` and bare words `plane_strain` all work).
-    /// The key must be one of the field table ([`super::FIELDS`]) or `name` / `source`.
+    /// The key must be one of the field table ([`super::FIELDS`]) or `name` / `source`, or a
+    /// key of a later stage of a train, `stages[k].…` (k from 0, the second stage; the keys of
+    /// a `[[stages]]` table, e.g. `stages[0].gear.teeth_pinion`, `stages[0].shaft_stiffness`).
     pub fn set(&mut self, path: &str, value: &str) -> Result<(), ScenarioError> {
-        let unknown = || ScenarioError::UnknownKey(path.to_string(), nearest_key(path));
+        if let Some(rest) = path.strip_prefix("stages[") {
+            return self.set_stage_value(path, rest, value);
+        }
+        let unknown = || {
+            ScenarioError::UnknownKey(
+                path.to_string(),
+                nearest_key(
+                    path,
+                    super::FIELDS
+                        .iter()
+                        .map(|f| f.key.to_string())
+                        .chain(["name".into(), "source".into()]),
+                ),
+            )
+        };
         if super::fields::field(path).is_none() && !matches!(path, "name" | "source") {
             return Err(unknown());
         }
         let mut root =
             toml::Value::try_from(&*self).map_err(|e| ScenarioError::Parse(e.to_string()))?;
-        let mut slot = &mut root;
-        for part in path.split('.') {
-            slot = slot
-                .as_table_mut()
-                .and_then(|t| t.get_mut(part))
-                .ok_or_else(unknown)?;
-        }
-        if slot.is_table() {
-            return Err(unknown());
-        }
-        let parsed = parse_value_like(slot, value).ok_or_else(|| ScenarioError::BadValue {
-            key: path.to_string(),
-            value: value.to_string(),
-            expected: type_name(slot),
-        })?;
-        *slot = parsed;
-        let next = Scenario::deserialize(root).map_err(|e| ScenarioError::BadValue {
+        set_leaf(&mut root, path, path, value, unknown)?;
+        *self = Scenario::deserialize(root).map_err(|e| ScenarioError::BadValue {
             key: path.to_string(),
             value: value.to_string(),
             expected: e.message().to_string(),
         })?;
-        *self = next;
+        Ok(())
+    }
+
+    /// [`Scenario::set`] of `stages[k].key` (`rest` is `k].key`).
+    fn set_stage_value(
+        &mut self,
+        path: &str,
+        rest: &str,
+        value: &str,
+    ) -> Result<(), ScenarioError> {
+        let n = self.stages.len();
+        let bad_index = || ScenarioError::BadValue {
+            key: path.to_string(),
+            value: value.to_string(),
+            expected: if n == 0 {
+                "a key of a train's later stage, but this scenario is one stage (a `[[stages]]` table in its file adds one)".into()
+            } else if n == 1 {
+                "stages[0], the only stage after the first, then `.` and a key".into()
+            } else {
+                format!(
+                    "stages[0] to stages[{}] (the stages after the first), then `.` and a key",
+                    n - 1
+                )
+            },
+        };
+        let (index, key) = rest.split_once("].").ok_or_else(bad_index)?;
+        let k: usize = index.parse().map_err(|_| bad_index())?;
+        let stage = self.stages.get(k).ok_or_else(bad_index)?;
+        let mut root =
+            toml::Value::try_from(stage).map_err(|e| ScenarioError::Parse(e.to_string()))?;
+        let keys = super::train::Stage::keys();
+        let unknown = || {
+            ScenarioError::UnknownKey(
+                path.to_string(),
+                nearest_key(key, keys.iter().cloned()).map(|b| format!("stages[{k}].{b}")),
+            )
+        };
+        set_leaf(&mut root, path, key, value, unknown)?;
+        self.stages[k] =
+            super::train::Stage::deserialize(root).map_err(|e| ScenarioError::BadValue {
+                key: path.to_string(),
+                value: value.to_string(),
+                expected: e.message().to_string(),
+            })?;
         Ok(())
     }
 
@@ -976,6 +1020,50 @@ fn type_name(v: &toml::Value) -> String {
     }
 }
 
+/// Replaces the leaf at dotted `key` under `root` by `value` parsed as the leaf's kind
+/// (`path` the key as the user wrote it, for messages).
+fn set_leaf(
+    root: &mut toml::Value,
+    path: &str,
+    key: &str,
+    value: &str,
+    unknown: impl Fn() -> ScenarioError,
+) -> Result<(), ScenarioError> {
+    let mut slot = root;
+    for part in key.split('.') {
+        slot = slot
+            .as_table_mut()
+            .and_then(|t| t.get_mut(part))
+            .ok_or_else(&unknown)?;
+    }
+    if slot.is_table() {
+        return Err(unknown());
+    }
+    *slot = parse_value_like(slot, value).ok_or_else(|| ScenarioError::BadValue {
+        key: path.to_string(),
+        value: value.to_string(),
+        expected: type_name(slot),
+    })?;
+    Ok(())
+}
+
+/// The dotted keys of every number, word and flag under `v` (tables walked, arrays left out).
+pub(super) fn leaf_keys(v: &toml::Value, prefix: &str) -> Vec<String> {
+    let Some(t) = v.as_table() else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for (k, x) in t {
+        let key = format!("{prefix}{k}");
+        if x.is_table() {
+            out.extend(leaf_keys(x, &format!("{key}.")));
+        } else if !x.is_array() {
+            out.push(key);
+        }
+    }
+    out
+}
+
 /// Parses `text` as a TOML value of the same kind as `like`.
 fn parse_value_like(like: &toml::Value, text: &str) -> Option<toml::Value> {
     let text = text.trim();
@@ -994,10 +1082,10 @@ fn parse_value_like(like: &toml::Value, text: &str) -> Option<toml::Value> {
     }
 }
 
-/// The scenario key nearest to a mistyped `path` by edit distance (Levenshtein over the
+/// The key of `keys` nearest to a mistyped `path` by edit distance (Levenshtein over the
 /// characters), when it is within a third of the key's length (at least 2 edits): the hint
 /// of an unknown `--set` key.
-fn nearest_key(path: &str) -> Option<String> {
+fn nearest_key(path: &str, keys: impl Iterator<Item = String>) -> Option<String> {
     fn distance(a: &str, b: &str) -> usize {
         let b: Vec<char> = b.chars().collect();
         let mut prev: Vec<usize> = (0..=b.len()).collect();
@@ -1012,12 +1100,8 @@ fn nearest_key(path: &str) -> Option<String> {
         }
         prev[b.len()]
     }
-    super::FIELDS
-        .iter()
-        .map(|f| f.key)
-        .chain(["name", "source"])
-        .map(|k| (distance(path, k), k))
+    keys.map(|k| (distance(path, &k), k))
         .min()
         .filter(|(d, k)| *d <= (k.len() / 3).max(2))
-        .map(|(_, k)| k.to_string())
+        .map(|(_, k)| k)
 }

@@ -6,4 +6,4 @@ pub mod train;
 
 pub use definition::*;
 pub use fields::{FIELDS, Field, Group, field};
-pub use train::{MAX_STAGES, Stage};
+pub use train::{MAX_STAGES, SHAFT_DAMPING_RANGE, SHAFT_STIFFNESS_RANGE, Stage};

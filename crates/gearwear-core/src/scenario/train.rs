@@ -20,6 +20,12 @@ use crate::error::Problem;
 /// At most this many stages in a train [-].
 pub const MAX_STAGES: usize = 4;
 
+/// Valid torsional stiffness of the shaft before a later stage, [min, max] [N·m/rad].
+pub const SHAFT_STIFFNESS_RANGE: [f64; 2] = [1.0, 1e12];
+
+/// Valid torsional damping of the shaft before a later stage, [min, max] [N·m·s/rad].
+pub const SHAFT_DAMPING_RANGE: [f64; 2] = [0.0, 1e6];
+
 /// A stage of a gear train after the first (docs/model.md §21).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -31,6 +37,8 @@ pub struct Stage {
     /// Local faults of single teeth of the stage's pair.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<Fault>,
+    /// Pitch errors and runout of the stage's two gears (docs/model.md §17).
+    pub tooth_errors: ToothErrors,
     /// Contact model of the stage's pair.
     pub contact: ContactParams,
     /// Polar inertia of the driving gear [kg·m²].
@@ -65,6 +73,7 @@ impl Default for Stage {
             gear: GearParams::default(),
             modification: ModificationParams::default(),
             faults: Vec::new(),
+            tooth_errors: ToothErrors::default(),
             contact: ContactParams::default(),
             inertia_pinion: y.inertia_pinion,
             inertia_gear: y.inertia_gear,
@@ -77,6 +86,35 @@ impl Default for Stage {
             mesh_damping_ratio: y.mesh_damping_ratio,
             shaft_stiffness: 2.0e5,
             shaft_damping: 0.5,
+        }
+    }
+}
+
+impl Stage {
+    /// The dotted keys of a `[[stages]]` table's numbers, words and flags, as
+    /// [`Scenario::set`] takes them after `stages[k].` (`gear.module`, `shaft_stiffness`, …;
+    /// the faults are a list, written in the file).
+    pub fn keys() -> Vec<String> {
+        toml::Value::try_from(Stage::default())
+            .map(|v| super::definition::leaf_keys(&v, ""))
+            .unwrap_or_default()
+    }
+
+    /// The field of [`super::FIELDS`] that a stage key is shown and checked as in the stage's
+    /// one-stage scenario ([`Scenario::stage_scenario`]): the pair's `gear.`, `modification.`,
+    /// `contact.` and `tooth_errors.` keys as themselves, the gears' inertias, masses, bearings and mesh
+    /// damping as `system.…`, the shaft as the stage's input coupling.
+    pub fn field_key(key: &str) -> String {
+        match key {
+            "shaft_stiffness" => "system.coupling_stiffness_input".into(),
+            "shaft_damping" => "system.coupling_damping_input".into(),
+            k if ["gear.", "modification.", "contact.", "tooth_errors."]
+                .iter()
+                .any(|g| k.starts_with(g)) =>
+            {
+                k.into()
+            }
+            k => format!("system.{k}"),
         }
     }
 }
@@ -109,10 +147,10 @@ impl Scenario {
 
     /// Stage `i` (0: the scenario's own pair) as a one-stage scenario at its operating point
     /// (module docs): speed and torque (and every duty-cycle block) through the ratios before
-    /// it; its pair, modification, faults, contact model, gears' inertias, masses and
-    /// bearings; its couplings the shafts on either side (the train's input coupling for the
-    /// first stage, its output coupling for the last). The stages after it are dropped, and a
-    /// stage after the first has no pitch errors. `None` past the last stage.
+    /// it; its pair, modification, faults, pitch errors and runout, contact model, gears'
+    /// inertias, masses and bearings; its couplings the shafts on either side (the train's
+    /// input coupling for the first stage, its output coupling for the last). The stages after
+    /// it are dropped. `None` past the last stage.
     pub fn stage_scenario(&self, i: usize) -> Option<Scenario> {
         if i >= self.stage_count() {
             return None;
@@ -136,7 +174,7 @@ impl Scenario {
             s.modification = st.modification.clone();
             s.faults = st.faults.clone();
             s.contact = st.contact.clone();
-            s.tooth_errors = ToothErrors::default();
+            s.tooth_errors = st.tooth_errors.clone();
             let y = &mut s.system;
             y.inertia_pinion = st.inertia_pinion;
             y.inertia_gear = st.inertia_gear;
@@ -159,11 +197,11 @@ impl Scenario {
 
     /// Writes `stage`, an edited copy of [`Scenario::stage_scenario`]`(i)`, back into the train:
     /// the inverse of `stage_scenario` (an app edits one stage as a pair). Stage i's pair,
-    /// modification, faults, contact model, gears' inertias, masses, bearings and mesh damping
+    /// modification, faults, pitch errors, contact model, gears' inertias, masses, bearings and mesh damping
     /// go to stage i; its couplings to the shafts on either side; its operating point and
     /// duty cycle, divided by the ratios before it, to the train's input; material,
-    /// lubricant, wear law and numerics to the train; the first stage also gives the pitch
-    /// errors, the motor and the load. Name and source stay the train's. Out of range: no change.
+    /// lubricant, wear law and numerics to the train; the first stage also gives the motor
+    /// and the load. Name and source stay the train's. Out of range: no change.
     pub fn set_stage(&mut self, i: usize, stage: &Scenario) {
         if i >= self.stage_count() {
             return;
@@ -205,6 +243,7 @@ impl Scenario {
             st.modification = stage.modification.clone();
             st.faults = stage.faults.clone();
             st.contact = stage.contact.clone();
+            st.tooth_errors = stage.tooth_errors.clone();
             st.inertia_pinion = y.inertia_pinion;
             st.inertia_gear = y.inertia_gear;
             st.mass_pinion = y.mass_pinion;
@@ -255,9 +294,9 @@ impl Scenario {
         }
         for (k, st) in self.stages.iter().enumerate() {
             let name = |f: &str| format!("stages[{k}].{f}");
-            for (f, v, lo, hi) in [
-                ("shaft_stiffness", st.shaft_stiffness, 1.0, 1e12),
-                ("shaft_damping", st.shaft_damping, 0.0, 1e6),
+            for (f, v, [lo, hi]) in [
+                ("shaft_stiffness", st.shaft_stiffness, SHAFT_STIFFNESS_RANGE),
+                ("shaft_damping", st.shaft_damping, SHAFT_DAMPING_RANGE),
             ] {
                 if !(v.is_finite() && v >= lo && v <= hi && (lo == 0.0 || v > 0.0)) {
                     p.push(Problem::new(&name(f), v, &format!("in [{lo}, {hi}]")));
@@ -267,9 +306,15 @@ impl Scenario {
                 continue;
             };
             for mut q in s.problems() {
-                let own = ["gear.", "modification.", "faults", "contact."]
-                    .iter()
-                    .any(|g| q.field.starts_with(g));
+                let own = [
+                    "gear.",
+                    "modification.",
+                    "faults",
+                    "contact.",
+                    "tooth_errors",
+                ]
+                .iter()
+                .any(|g| q.field.starts_with(g));
                 if own {
                     q.field = name(&q.field);
                 } else if let Some(f) = q.field.strip_prefix("system.") {
