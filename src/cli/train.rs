@@ -13,31 +13,7 @@ use gearwear_core::scenario::Scenario;
 
 /// The train's kinematics as JSON: shafts (speed, ratio) and meshes (teeth, frequency).
 fn kinematics(t: &ValidTrain) -> serde_json::Value {
-    let s = t.scenario();
-    let teeth = s.stage_teeth();
-    let n_in = s.operating.speed_rpm;
-    let shafts: Vec<_> = (0..=teeth.len())
-        .map(|k| {
-            let r = s.stage_speed_ratio(k);
-            json!({ "shaft": k, "name": t.gear_train().shaft_name(k), "speed_rpm": n_in * r, "ratio": r })
-        })
-        .collect();
-    let meshes: Vec<_> = teeth
-        .iter()
-        .enumerate()
-        .map(|(i, [d, g])| {
-            let r = s.stage_speed_ratio(i);
-            json!({
-                "stage": i + 1,
-                "driving_teeth": d,
-                "driven_teeth": g,
-                "frequency_hz": f64::from(*d) * n_in * r / 60.0,
-                "input_order": f64::from(*d) * r,
-                "pinion_torque_n_m": s.operating.pinion_torque / r,
-            })
-        })
-        .collect();
-    json!({ "train": t.gear_train().to_string(), "shafts": shafts, "meshes": meshes })
+    serde_json::to_value(t.kinematics()).unwrap_or_default()
 }
 
 /// Per mesh of a run: harmonics 1×–3× of its driven gear's ÿ in its own mesh orders, RMS,

@@ -306,6 +306,127 @@ fn scenario_files_of_both_formats_load_and_a_train_round_trips() {
     let _ = Stage::default();
 }
 
+/// `Scenario::set` reaches a later stage's keys as `stages[k].…` (what `--set` and the Python
+/// package pass on), and answers a wrong index, an unknown key and a wrong value with what
+/// would do.
+#[test]
+fn a_later_stage_is_set_by_its_key() {
+    let mut s = Scenario::preset("spectraquest-2-stage").unwrap();
+    s.set("stages[0].gear.teeth_pinion", "47").unwrap();
+    s.set("stages[0].shaft_stiffness", "3e5").unwrap();
+    s.set("stages[0].contact.extended", "false").unwrap();
+    assert_eq!(s.stages[0].gear.teeth_pinion, 47);
+    assert_eq!(s.stages[0].shaft_stiffness, 3e5);
+    assert!(!s.stages[0].contact.extended);
+    assert_eq!(s.stage_teeth()[1], [47, 64]);
+    // the first stage is untouched, and the train still validates
+    assert_eq!(s.stage_teeth()[0], [32, 80]);
+    assert!(s.validate_train().is_ok());
+    // an out-of-range value passes `set` and is named by validation, as for the first stage
+    s.set("stages[0].gear.module", "-1").unwrap();
+    let e = s.validate_train().unwrap_err().to_string();
+    assert!(e.contains("stages[0].gear.module"), "{e}");
+    // no such stage, a mistyped key, a wrong kind of value
+    let e = s
+        .set("stages[1].gear.module", "0.002")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("stages[0], the only stage after the first"),
+        "{e}"
+    );
+    let e = s
+        .set("stages[x].gear.module", "0.002")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("stages[0], the only stage after the first"),
+        "{e}"
+    );
+    let e = s
+        .set("stages[0].shaft_stifness", "1e5")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("did you mean `stages[0].shaft_stiffness`?"),
+        "{e}"
+    );
+    let e = s.set("stages[0].gear", "3").unwrap_err().to_string();
+    assert!(e.contains("unknown scenario key"), "{e}");
+    assert!(matches!(
+        s.set("stages[0].gear.teeth_pinion", "many"),
+        Err(gearwear_core::ScenarioError::BadValue { .. })
+    ));
+    // a one-stage scenario has no later stage to set
+    let e = Scenario::default()
+        .set("stages[0].gear.module", "0.002")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("this scenario is one stage"), "{e}");
+}
+
+/// Runout of a later stage's gear reaches that stage's mesh: e_r sin(2πk/z) sin α_w on tooth k
+/// (docs/model.md §17) is a geometric transmission error once per turn of the intermediate
+/// shaft. Far below the train's lowest mode the gears turn to follow it (the mesh force hardly
+/// changes), so mesh 2's DTE at that shaft's order — projected on the shaft's own angle over
+/// whole turns — is the error itself, e_r sin α_w (the kinematic limit, within 5 %; measured
+/// 0.3 % below it, the lowest mode at 288 Hz).
+#[test]
+fn a_later_stages_runout_modulates_its_mesh_at_its_shaft_speed() {
+    let base = Scenario::preset("spectraquest-2-stage").unwrap();
+    let once_per_turn = |s: &Scenario| {
+        let t = s.validate_train().unwrap();
+        let p = t.healthy_problem().unwrap();
+        let mut o = short(s, 0.26);
+        o.transient = 0.05;
+        let r = simulate_train(&p, &o).unwrap();
+        let (th, x) = (&r.meshes[1].driving_angle_rad, &r.meshes[1].dte_m);
+        let turns = ((th[th.len() - 1] - th[0]) / std::f64::consts::TAU).floor();
+        let (mut re, mut im, mut n) = (0.0, 0.0, 0usize);
+        for (a, v) in th.iter().zip(x) {
+            if a - th[0] >= turns * std::f64::consts::TAU {
+                break;
+            }
+            re += v * a.cos();
+            im += v * a.sin();
+            n += 1;
+        }
+        let lowest = train_modes(&p)
+            .iter()
+            .map(|m| m.frequency_hz)
+            .fold(f64::INFINITY, f64::min);
+        (2.0 * (re * re + im * im).sqrt() / n as f64, turns, lowest)
+    };
+    let (clean, _, _) = once_per_turn(&base);
+    let mut worn = base.clone();
+    let e_r = 2e-6;
+    worn.set("stages[0].tooth_errors.runout_pinion", &e_r.to_string())
+        .unwrap();
+    assert_eq!(
+        worn.stage_scenario(1).unwrap().tooth_errors.runout_pinion,
+        e_r
+    );
+    assert!(worn.stage_scenario(0).unwrap().tooth_errors.is_none());
+    let (with, turns, lowest) = once_per_turn(&worn);
+    let alpha = worn.validate_train().unwrap().stages()[1]
+        .pair()
+        .working_pressure_angle;
+    let kinematic = e_r * alpha.sin();
+    println!(
+        "mesh 2 DTE at the intermediate shaft's order (12 Hz; lowest mode {lowest:.1} Hz) over {turns} turns: {clean:.3e} m without runout, {with:.3e} m with {e_r:e} m (e_r sin α_w = {kinematic:.3e} m)"
+    );
+    assert!(turns >= 2.0);
+    assert!(
+        lowest > 3.0 * 12.0,
+        "the check needs 12 Hz well below every mode"
+    );
+    assert!(with > 20.0 * clean, "{with} vs {clean}");
+    assert!(
+        (with / kinematic - 1.0).abs() < 0.05,
+        "{with} vs {kinematic}"
+    );
+}
+
 /// The SpectraQuest train on the virtual rig: the record's spectrum has the meshes at 32 and
 /// 19.2 input-shaft orders (what the real records show, `../shared/real-gear-data/README.md`),
 /// and tacholess estimates of the shafts' speeds, the input's from mesh 1 and the other two's
@@ -406,8 +527,14 @@ fn a_stage_edited_as_a_pair_writes_back_into_the_train() {
     st.gear.face_width = 0.02;
     st.modification.tip_relief_amount = 5e-6;
     st.system.coupling_stiffness_input = 3e5;
+    st.tooth_errors.tolerance_class = 6;
     st.operating.pinion_torque = 50.0; // the stage's torque: the input's is 50 · 32/80
     t.set_stage(1, &st);
+    assert_eq!(t.stages[0].tooth_errors.tolerance_class, 6);
+    assert!(
+        t.tooth_errors.is_none(),
+        "the first stage's errors stay its own"
+    );
     assert_eq!(t.stages[0].gear.face_width, 0.02);
     assert_eq!(t.stages[0].modification.tip_relief_amount, 5e-6);
     assert_eq!(t.stages[0].shaft_stiffness, 3e5);
@@ -424,4 +551,87 @@ fn a_stage_edited_as_a_pair_writes_back_into_the_train() {
         t.system.coupling_stiffness_output,
         s.system.coupling_stiffness_output
     );
+}
+
+/// Dynamic-load wear of a train (docs/model.md §21.2) takes every stage's loads from the
+/// train's dynamics. A train of one stage integrates the one-stage equations, so its dynamic
+/// loads, updates and depths are the one-stage model's (reference: the one-stage dynamic-load
+/// wear, `tests/dynamic_wear.rs`); the wear life follows the same loads.
+#[test]
+fn a_train_of_one_stage_wears_under_dynamic_loads_as_the_one_stage_model() {
+    let mut s = Scenario::default();
+    let v = s.validate().unwrap();
+    s.modification.tip_relief_amount = v.design_tip_relief_m();
+    s.operating.speed_rpm = 3000.0;
+    s.wear.load_model = gearwear_core::scenario::WearLoadModel::Dynamic;
+    let v = s.validate().unwrap();
+    let t = s.validate_train().unwrap();
+    let revs = [0.0, 2e5, 4e5];
+    let (one, n1) = v.wear_run_dynamic(&revs, 10).unwrap();
+    let (train, n2) = t.wear_runs_dynamic(&revs).unwrap();
+    assert_eq!(n1, n2, "dynamic updates");
+    assert!(n1 >= 2);
+    for (a, b) in one.checkpoints.iter().zip(&train.stages[0].checkpoints) {
+        for (x, y) in [
+            (a.pinion.max_depth_m, b.pinion.max_depth_m),
+            (a.gear.max_depth_m, b.gear.max_depth_m),
+        ] {
+            println!("one-stage {x:e} m, train of one {y:e} m");
+            assert!((x - y).abs() <= 1e-6 * x.abs().max(1e-12), "{x} vs {y}");
+        }
+    }
+    assert!(
+        train.stages[0]
+            .warnings
+            .iter()
+            .any(|w| w.kind == "dynamic_wear" && w.message.contains("train's dynamics"))
+    );
+    let limit = 0.5
+        * one.checkpoints[2]
+            .pinion
+            .max_depth_m
+            .max(one.checkpoints[2].gear.max_depth_m);
+    let a = v.wear_life(&[], limit, 1e6).unwrap();
+    let b = t.wear_life(limit, 1e6).unwrap();
+    let (la, lb) = (
+        a.life_revolutions.unwrap(),
+        b.stages[0].life_revolutions.unwrap(),
+    );
+    println!("life to {limit:e} m: one-stage {la:.1}, train of one {lb:.1} revolutions");
+    assert!((la - lb).abs() <= 1e-6 * la);
+    assert_eq!(b.first.as_ref().map(|f| f.stage), Some(0));
+}
+
+/// The SpectraQuest train under dynamic loads: every stage wears (finite, positive depths that
+/// grow), its result says where its loads came from, and the life names a stage.
+#[test]
+fn the_spectraquest_train_wears_under_its_own_dynamic_loads() {
+    let mut s = Scenario::preset("spectraquest-2-stage").unwrap();
+    s.wear.load_model = gearwear_core::scenario::WearLoadModel::Dynamic;
+    s.wear.dynamic_update_steps = 2;
+    let t = s.validate_train().unwrap();
+    let revs = [0.0, 1e5, 2e5];
+    let (w, updates) = t.wear_runs_dynamic(&revs).unwrap();
+    let mut q = s.clone();
+    q.wear.load_model = gearwear_core::scenario::WearLoadModel::QuasiStatic;
+    let qs = q.validate_train().unwrap().wear_runs(&revs).unwrap();
+    assert!(updates >= 2);
+    for (i, (d, r)) in w.stages.iter().zip(&qs.stages).enumerate() {
+        let depth =
+            |c: &gearwear_core::wear::WearCheckpoint| c.pinion.max_depth_m.max(c.gear.max_depth_m);
+        let dd: Vec<f64> = d.checkpoints.iter().map(depth).collect();
+        let dq: Vec<f64> = r.checkpoints.iter().map(depth).collect();
+        println!(
+            "stage {}: dynamic {dd:?} m, quasi-static {dq:?} m ({updates} updates)",
+            i + 1
+        );
+        assert!(dd[1] > 0.0 && dd[2] > dd[1] && dd[2].is_finite());
+        // the train's dynamic loads average to its static ones: the same order of depth
+        assert!(dd[2] / dq[2] > 0.5 && dd[2] / dq[2] < 3.0, "stage {i}");
+        assert!(
+            d.warnings
+                .iter()
+                .any(|w| w.message.contains("train's dynamics"))
+        );
+    }
 }

@@ -15,7 +15,7 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use gearwear_core::pipeline::{GearwearError, SimulationReport, ValidScenario};
+use gearwear_core::pipeline::{GearwearError, SimulationReport, ValidScenario, ValidTrain};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use gearwear_core::pipeline::{Sweep, SweepOptions, record_states, rig_sweep_options};
@@ -54,6 +54,13 @@ fn field_of(e: &GearwearError) -> Option<String> {
 /// The core's error as a Python exception: `InputError` (with `field`) for bad input,
 /// `RuntimeError` for a failed run.
 fn to_py(py: Python<'_>, e: GearwearError) -> PyErr {
+    // a train where one pair is computed: the Python way out, not the CLI's
+    let e = match e {
+        GearwearError::Scenario(ScenarioError::Train { stages }) => input(format!(
+            "the scenario is a gear train of {stages} stages and this computes one pair: use simulate_train or rig_train for the whole train, or Scenario.stage(k) (k from 1 to {stages}) for one stage as a pair at its own speed and torque"
+        )),
+        e => e,
+    };
     if e.is_input_error() {
         let err = InputError::new_err(e.to_string());
         let field = field_of(&e);
@@ -74,11 +81,27 @@ fn input(msg: impl Into<String>) -> GearwearError {
     GearwearError::Input(msg.into())
 }
 
-/// The scenario of `toml`, validated.
+/// The scenario of `toml`, validated as one pair.
 fn valid(toml: &str) -> Result<(Scenario, ValidScenario), GearwearError> {
     let s = Scenario::from_toml_str(toml)?;
     let v = s.validate()?;
     Ok((s, v))
+}
+
+/// Stage `k` (1-based) of the scenario `toml` as a one-pair scenario at its operating point:
+/// its full TOML.
+#[pyfunction]
+fn stage_toml(py: Python<'_>, toml: &str, k: usize) -> PyResult<String> {
+    let build = || -> Result<String, GearwearError> {
+        let s = Scenario::from_toml_str(toml)?;
+        let n = s.stage_count();
+        let st = k
+            .checked_sub(1)
+            .and_then(|i| s.stage_scenario(i))
+            .ok_or_else(|| input(format!("stage {k}: the scenario has stages 1 to {n}")))?;
+        Ok(st.to_toml_string())
+    };
+    build().map_err(|e| to_py(py, e))
 }
 
 /// Builds a scenario: the preset `preset` (default "default") or the TOML text `toml`, then
@@ -101,7 +124,11 @@ fn scenario_toml(
         for (k, v) in &set {
             s.set(k.trim(), v)?;
         }
-        s.validate()?;
+        if s.stages.is_empty() {
+            s.validate()?;
+        } else {
+            s.validate_train()?;
+        }
         Ok(s.to_toml_string())
     };
     build().map_err(|e| to_py(py, e))
@@ -196,17 +223,20 @@ fn wear<'py>(py: Python<'py>, scenario: &str, revs: Vec<f64>) -> PyResult<Bound<
     Ok(d)
 }
 
-/// Runs the wear + dynamics `sweep` as the CLI does (the states on all cores) with the
-/// GIL released, on a worker thread; this thread looks for Ctrl-C every
-/// [`SIGNAL_POLL`] and stops the worker at its next slice of work when it comes.
-fn run_sweep(py: Python<'_>, sweep: Sweep) -> PyResult<SimulationReport> {
+/// Runs `work` with the GIL released, on a worker thread; this thread looks for Ctrl-C
+/// every [`SIGNAL_POLL`] and, when it comes, sets the flag `work` is given, so the worker
+/// stops at its next slice of work (`Ok(None)`), and raises `KeyboardInterrupt`.
+fn interruptible<T: Send>(
+    py: Python<'_>,
+    work: impl FnOnce(&AtomicBool) -> Result<Option<T>, GearwearError> + Send,
+) -> PyResult<T> {
     let stop = AtomicBool::new(false);
     let outcome = py.detach(|| {
         std::thread::scope(|scope| {
             let (tx, rx) = std::sync::mpsc::channel();
             let stop = &stop;
             scope.spawn(move || {
-                let _ = tx.send(sweep.finish_parallel_unless(stop));
+                let _ = tx.send(work(stop));
             });
             let mut interrupted = None;
             loop {
@@ -237,6 +267,12 @@ fn run_sweep(py: Python<'_>, sweep: Sweep) -> PyResult<SimulationReport> {
         (Ok(None), None) => Err(PyRuntimeError::new_err("the run was stopped")),
         (Err(e), None) => Err(to_py(py, e)),
     }
+}
+
+/// Runs the wear + dynamics `sweep` as the CLI does (the states on all cores), stoppable by
+/// Ctrl-C ([`interruptible`]).
+fn run_sweep(py: Python<'_>, sweep: Sweep) -> PyResult<SimulationReport> {
+    interruptible(py, move |stop| sweep.finish_parallel_unless(stop))
 }
 
 /// Wear checkpoints at `revs` through the 8-DOF dynamics: per checkpoint the time signals
@@ -793,16 +829,248 @@ fn diagnose(
     serde_json::to_string(&d).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
 
+/// The train of `toml`, validated as a train (one stage is a train of one).
+fn valid_train(toml: &str) -> Result<ValidTrain, GearwearError> {
+    Ok(Scenario::from_toml_str(toml)?.validate_train()?)
+}
+
+/// The train's kinematics as dict entries: `train` ("32:80,48:64"), `shafts` [{`shaft`
+/// (0-based), `name`, `speed_rpm`, `ratio`}], `meshes` [{`stage` (1-based), `driving_teeth`,
+/// `driven_teeth`, `frequency_hz`, `input_order`, `pinion_torque_n_m`}].
+fn put_kinematics(py: Python<'_>, d: &Bound<'_, PyDict>, t: &ValidTrain) -> PyResult<()> {
+    let k = t.kinematics();
+    d.set_item("train", k.train)?;
+    let shafts = PyList::empty(py);
+    for s in k.shafts {
+        let x = PyDict::new(py);
+        x.set_item("shaft", s.shaft)?;
+        x.set_item("name", s.name)?;
+        x.set_item("speed_rpm", s.speed_rpm)?;
+        x.set_item("ratio", s.ratio)?;
+        shafts.append(x)?;
+    }
+    d.set_item("shafts", shafts)?;
+    let meshes = PyList::empty(py);
+    for m in k.meshes {
+        let x = PyDict::new(py);
+        x.set_item("stage", m.stage)?;
+        x.set_item("driving_teeth", m.driving_teeth)?;
+        x.set_item("driven_teeth", m.driven_teeth)?;
+        x.set_item("frequency_hz", m.frequency_hz)?;
+        x.set_item("input_order", m.input_order)?;
+        x.set_item("pinion_torque_n_m", m.pinion_torque_n_m)?;
+        meshes.append(x)?;
+    }
+    d.set_item("meshes", meshes)
+}
+
+/// The dynamics of a gear train (docs/model.md §21.1) after each of `revs` input-shaft
+/// revolutions of wear (every stage at its own torque and speed): the train's kinematics, its
+/// natural frequencies [Hz] and per checkpoint the time [s], every shaft's angle [rad] and
+/// speed [rad/s], per mesh its DTE [m], force [N], stiffness [N/m] and contact-loss fraction,
+/// per stage its bearings' accelerations (driving gear x, y; driven gear x, y) [m/s²].
+/// `duration` [s] and `fs` [Hz] override the kept time and output rate.
+#[pyfunction]
+#[pyo3(signature = (scenario, revs, duration=None, fs=None))]
+fn simulate_train<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    revs: Vec<f64>,
+    duration: Option<f64>,
+    fs: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let t = valid_train(scenario).map_err(|e| to_py(py, e))?;
+    let opts = t.options(duration, fs);
+    let modes = t.modes().map_err(|e| to_py(py, e))?;
+    let runs = interruptible(py, |stop| {
+        let mut out = Vec::new();
+        for &rv in &revs {
+            match t.simulate_unless(rv, &opts, stop)? {
+                Some((_, r)) => out.push((rv, r)),
+                None => return Ok(None),
+            }
+        }
+        Ok(Some(out))
+    })?;
+    let d = PyDict::new(py);
+    put_kinematics(py, &d, &t)?;
+    d.set_item(
+        "natural_frequencies_hz",
+        modes
+            .iter()
+            .map(|m| m.frequency_hz)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
+    let cps = PyList::empty(py);
+    let mut warnings = Vec::new();
+    for (rv, r) in runs {
+        let cp = PyDict::new(py);
+        cp.set_item("revolutions", rv)?;
+        cp.set_item("sample_rate_hz", r.sample_rate_hz)?;
+        cp.set_item("time_s", r.time_s.into_pyarray(py))?;
+        let angles = PyList::empty(py);
+        for a in r.shaft_angle_rad {
+            angles.append(a.into_pyarray(py))?;
+        }
+        cp.set_item("shaft_angle_rad", angles)?;
+        let speeds = PyList::empty(py);
+        for w in r.shaft_speed_rad_s {
+            speeds.append(w.into_pyarray(py))?;
+        }
+        cp.set_item("shaft_speed_rad_s", speeds)?;
+        let meshes = PyList::empty(py);
+        for (i, m) in r.meshes.into_iter().enumerate() {
+            let x = PyDict::new(py);
+            x.set_item("stage", i + 1)?;
+            x.set_item("dte_m", m.dte_m.into_pyarray(py))?;
+            x.set_item("mesh_force_n", m.mesh_force_n.into_pyarray(py))?;
+            x.set_item("mesh_force_max_n", m.mesh_force_max_n)?;
+            x.set_item("k_mesh_n_per_m", m.k_mesh_n_per_m.into_pyarray(py))?;
+            x.set_item("contact_loss_fraction", m.contact_loss_fraction)?;
+            meshes.append(x)?;
+        }
+        cp.set_item("meshes", meshes)?;
+        let bearings = PyList::empty(py);
+        for (i, b) in r.bearings.into_iter().enumerate() {
+            let x = PyDict::new(py);
+            x.set_item("stage", i + 1)?;
+            x.set_item("pinion_x", b.pinion_x.into_pyarray(py))?;
+            x.set_item("pinion_y", b.pinion_y.into_pyarray(py))?;
+            x.set_item("gear_x", b.gear_x.into_pyarray(py))?;
+            x.set_item("gear_y", b.gear_y.into_pyarray(py))?;
+            bearings.append(x)?;
+        }
+        cp.set_item("bearings", bearings)?;
+        cps.append(cp)?;
+        for w in messages(&r.warnings) {
+            if !warnings.contains(&w) {
+                warnings.push(w);
+            }
+        }
+    }
+    d.set_item("checkpoints", cps)?;
+    d.set_item("warnings", warnings)?;
+    Ok(d)
+}
+
+/// Virtual-rig recordings of a gear train after each of `revs` input-shaft revolutions of
+/// wear: one per accelerometer, each a shaft (1-based or "input", "intermediate", "output":
+/// the bearing of that shaft's gear) or one weight per bearing (driving then driven gear of
+/// each stage), the tach on `tach_shaft`; the rig's other settings as `rig`'s (`length_revs`
+/// and `ppr` of the tach shaft; the record spans whole train periods). Each recording:
+/// `revolutions`, `accelerometer` (0-based), `vibration` [m/s²], `tach` [V], `sample_rate_hz`,
+/// `pulses_per_rev`, `mean_speed_rpm` (of the tach shaft), `noise_sigma`, `note`; the train,
+/// for `tsa(train=…, shaft=…)`.
+#[pyfunction]
+#[pyo3(signature = (scenario, revs, accelerometers=Vec::new(), tach_shaft="input", fs=50_000.0, length_revs=60.0, fluctuation=0.02, fluctuation_hz=1.0, snr_db=Some(10.0), ppr=1, seed=2009, housing=true))]
+#[allow(clippy::too_many_arguments)]
+fn rig_train<'py>(
+    py: Python<'py>,
+    scenario: &str,
+    revs: Vec<f64>,
+    accelerometers: Vec<Bound<'py, PyAny>>,
+    tach_shaft: &str,
+    fs: f64,
+    length_revs: f64,
+    fluctuation: f64,
+    fluctuation_hz: f64,
+    snr_db: Option<f64>,
+    ppr: usize,
+    seed: u64,
+    housing: bool,
+) -> PyResult<Bound<'py, PyList>> {
+    use gearwear_core::rig::TrainSensor;
+    let t = valid_train(scenario).map_err(|e| to_py(py, e))?;
+    let train = t.gear_train();
+    let n = t.stages().len();
+    let bad = |m: String| to_py(py, input(m));
+    let shaft = train
+        .shaft_index(tach_shaft)
+        .map_err(|e| bad(format!("tach_shaft: {e}")))?;
+    let mut sensors = Vec::new();
+    for a in &accelerometers {
+        if let Ok(w) = a.extract::<Vec<f64>>() {
+            if w.len() != 2 * n || w.iter().any(|x| !x.is_finite()) {
+                return Err(bad(format!(
+                    "accelerometer weights {w:?}: give {} finite weights (driving and driven gear of each of the {n} stages)",
+                    2 * n
+                )));
+            }
+            sensors.push(TrainSensor {
+                weights: w.chunks(2).map(|c| [c[0], c[1]]).collect(),
+                transfer: None,
+            });
+        } else {
+            let name = a
+                .str()
+                .map(|x| x.to_string())
+                .unwrap_or_else(|_| "?".into());
+            let k = train
+                .shaft_index(&name)
+                .map_err(|e| bad(format!("accelerometer: {e}")))?;
+            sensors.push(TrainSensor::on_shaft(k, n));
+        }
+    }
+    if sensors.is_empty() {
+        sensors.push(TrainSensor::on_shaft(1, n));
+    }
+    let settings = rig_settings(
+        fs,
+        length_revs,
+        fluctuation,
+        fluctuation_hz,
+        snr_db,
+        ppr,
+        "pinion",
+        seed,
+        housing,
+    )
+    .map_err(|e| to_py(py, e))?;
+    let records = interruptible(py, |stop| {
+        let mut out = Vec::new();
+        for &rv in &revs {
+            match t.rig_unless(rv, &sensors, shaft, &settings, stop)? {
+                Some((_, recs)) => out.push((rv, recs)),
+                None => return Ok(None),
+            }
+        }
+        Ok(Some(out))
+    })?;
+    let out = PyList::empty(py);
+    for (rv, recs) in records {
+        for (j, r) in recs.into_iter().enumerate() {
+            let d = PyDict::new(py);
+            d.set_item("revolutions", rv)?;
+            d.set_item("accelerometer", j)?;
+            d.set_item("train", train.to_string())?;
+            d.set_item("tach_shaft", shaft + 1)?;
+            d.set_item("sample_rate_hz", r.recording.sample_rate)?;
+            d.set_item("vibration", r.recording.vibration.into_pyarray(py))?;
+            d.set_item("tach", r.recording.tach.map(|t| t.into_pyarray(py)))?;
+            d.set_item("pulses_per_rev", r.pulses_per_rev)?;
+            d.set_item("mean_speed_rpm", r.mean_speed_rpm)?;
+            d.set_item("noise_sigma", r.noise_sigma)?;
+            d.set_item("note", r.note)?;
+            out.append(d)?;
+        }
+    }
+    Ok(out)
+}
+
 /// The native module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("InputError", m.py().get_type::<InputError>())?;
     m.add_function(wrap_pyfunction!(scenario_toml, m)?)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(stage_toml, m)?)?;
     m.add_function(wrap_pyfunction!(tvms, m)?)?;
     m.add_function(wrap_pyfunction!(wear, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(rig, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_train, m)?)?;
+    m.add_function(wrap_pyfunction!(rig_train, m)?)?;
     m.add_function(wrap_pyfunction!(tsa, m)?)?;
     m.add_function(wrap_pyfunction!(dataset, m)?)?;
     m.add_function(wrap_pyfunction!(map, m)?)?;

@@ -141,3 +141,47 @@ def test_diagnose_recovers_the_wear_coefficient_of_rig_records():
     recs = gw.rig(fast, revs=ages, snr_db=30, length_revs=40)
     d = gw.diagnose(s, [(r.vibration, r.sample_rate_hz, r.tach, a) for r, a in zip(recs, ages)])
     assert d.wear_coefficient / k0 == pytest.approx(1.5, rel=0.15), d.to_dict()
+
+
+def test_a_train_simulates_as_the_cli_and_its_record_averages_per_shaft(tmp_path):
+    """The SpectraQuest train: the kinematics and each mesh's mean force and DTE RMS equal the
+    CLI's on the same scenario (same core); a later stage's key is set as `stages[0].…`; the
+    rig's record with the tach on the intermediate shaft equals the CLI's file (to the digits
+    the CSV keeps) and averages on that shaft with both meshes at orders 80 and 48."""
+    s = gw.Scenario.preset("spectraquest-2-stage").with_values({"stages[0].shaft_stiffness": 3e5})
+    py = gw.simulate_train(s, revs=[0], duration=0.1)
+    key = ["--preset", "spectraquest-2-stage", "--set", "stages[0].shaft_stiffness=3e5"]
+    c = json.loads(cli("simulate", *key, "--revs", "0", "--duration", "0.1", "--json"))
+    assert py.train == c["train"] == "32:80,48:64"
+    assert [m["input_order"] for m in py.meshes] == [m["input_order"] for m in c["meshes"]]
+    assert [x["speed_rpm"] for x in py.shafts] == [x["speed_rpm"] for x in c["shafts"]]
+    cp = py.checkpoints[0]
+    assert len(cp.shaft_angle_rad) == 3 and len(cp.bearings) == 2
+    for m, q in zip(cp.meshes, c["checkpoints"][0]["meshes"]):
+        assert m["mesh_force_n"].shape == cp.time_s.shape
+        assert np.mean(m["mesh_force_n"]) == pytest.approx(q["mesh_force_mean_n"], rel=1e-12)
+        assert m["contact_loss_fraction"] == q["contact_loss_fraction"]
+    with pytest.raises(gw.InputError) as e:
+        s.with_values({"stages[0].shaft_stifness": 1e5})
+    assert "did you mean `stages[0].shaft_stiffness`" in str(e.value)
+
+    settings = dict(length_revs=20, fluctuation=0.0, snr_db=40)
+    rec = gw.rig_train(s, revs=[0], tach_shaft="intermediate", **settings)[0]
+    out = tmp_path / "train.csv"
+    cli("rig", *key, "--out", str(out), "--tach-shaft", "intermediate", "--length-revs", "20",
+        "--fluctuation", "0", "--snr-db", "40")
+    data = np.loadtxt(out, delimiter=",", skiprows=1, comments="#")
+    np.testing.assert_array_equal(rec.vibration, data[:, 1])
+    t = gw.tsa(rec.vibration, rec.sample_rate_hz, tach=rec.tach, train=rec.train, shaft=rec.tach_shaft)
+    assert [m["order"] for m in t.meshes] == [80.0, 48.0]
+    assert t.shafts[1]["speed_rpm"] == pytest.approx(720.0, abs=1.0)
+    with pytest.raises(gw.InputError, match="4 finite weights"):
+        gw.rig_train(s, accelerometers=[[1.0, 0.0]])
+    # one pair asked of a train names the way out; a stage as a pair runs at its own point
+    with pytest.raises(gw.InputError, match="simulate_train"):
+        gw.tvms(s)
+    st = gw.tvms(s.stage(2))
+    c2 = json.loads(cli("tvms", *key, "--stage", "2", "--json"))
+    np.testing.assert_array_equal(st.k_n_per_m, c2["mesh_stiffness"]["k_n_per_m"])
+    with pytest.raises(gw.InputError, match="stages 1 to 2"):
+        s.stage(3)

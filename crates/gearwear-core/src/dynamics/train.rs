@@ -241,6 +241,11 @@ pub struct MeshSeries {
     pub mu: Vec<f64>,
     /// Fraction of samples with a quasi-statically loaded pair out of contact [-].
     pub contact_loss_fraction: f64,
+    /// Angle of the mesh's driving gear [rad], the engagement position of its pairs.
+    pub driving_angle_rad: Vec<f64>,
+    /// Normal force of each tooth pair, as the one-stage model's
+    /// `DynamicsResult::pair_force_n` [N].
+    pub pair_force_n: Vec<[f64; MAX_PAIRS]>,
 }
 
 /// Accelerations of one stage's two gear bodies on their bearings [m/s²].
@@ -470,6 +475,8 @@ impl TrainRun {
                     m.mesh_force_n.push(v.mesh_force);
                     m.k_mesh_n_per_m.push(v.k_mesh);
                     m.mu.push(v.mu_eff);
+                    m.driving_angle_rad.push(s[driving(i)]);
+                    m.pair_force_n.push(v.pair_force);
                     let pk = &pks[i];
                     let lost_now = if p.stages[i].tables.constant_mesh_stiffness.is_some() {
                         v.pair_force[0] <= 0.0

@@ -22,5 +22,5 @@ pub use sweep::{
     SimulationReport, Sweep, SweepOptions, SweepProgress, SweepStatus, UNIT_STEPS, record_states,
     rig_sweep, rig_sweep_options, simulate_sweep,
 };
-pub use train::{TrainLife, TrainLifeEnd, TrainWear};
+pub use train::{TrainKinematics, TrainLife, TrainLifeEnd, TrainMesh, TrainShaft, TrainWear};
 pub use valid::{ValidScenario, ValidTrain, validate};

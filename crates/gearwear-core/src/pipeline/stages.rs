@@ -311,13 +311,33 @@ pub fn dynamic_pair_forces(
     let opts = dynamics_options(s, Some(2.0 * rev_s), Some(rate));
     let st = simulate_state(v, cp, &opts)?;
     let sig = &st.signals;
+    Ok(binned_pair_forces(
+        &sig.pinion_angle_rad,
+        &sig.pair_force_n,
+        v,
+        cp,
+        nodes,
+    ))
+}
+
+/// Mean pair force [N] at each of `nodes` engagement positions of worn state `cp` of the pair
+/// of `v` from a record of its driving gear's angle `angles` [rad] and its pairs' forces
+/// `pair_forces` [N] (the one-stage model's `pair_force_n`): each sample's pairs binned by
+/// their engagement angle; positions no sample fell on take their neighbours' mean.
+pub(crate) fn binned_pair_forces(
+    angles: &[f64],
+    pair_forces: &[[f64; crate::dynamics::MAX_PAIRS]],
+    v: &ValidScenario,
+    cp: &WearCheckpoint,
+    nodes: usize,
+) -> Vec<f64> {
     let period = v.pair().mesh_period();
-    let dtheta = period / f64::from(s.numerics.tvms_points.max(2));
+    let dtheta = period / f64::from(v.scenario().numerics.tvms_points.max(2));
     // the newest pair's engagement angle: in [θ₀, θ₀ + T), θ₀ ≤ 0 the first node's angle
     // (before the start of contact with extended contact, docs/model.md §4.1)
     let start = -(cp.contact.extended.as_ref().map_or(0, |x| x.before.len()) as f64) * dtheta;
     let (mut sum, mut cnt) = (vec![0.0; nodes], vec![0usize; nodes]);
-    for (th, f) in sig.pinion_angle_rad.iter().zip(&sig.pair_force_n) {
+    for (th, f) in angles.iter().zip(pair_forces) {
         let phase = (th - start).rem_euclid(period) + start;
         for (k, &fk) in f.iter().enumerate() {
             let a = (phase + k as f64 * period) / dtheta;
@@ -344,7 +364,7 @@ pub fn dynamic_pair_forces(
             };
         }
     }
-    Ok(out.into_iter().map(|f| f.unwrap_or(0.0)).collect())
+    out.into_iter().map(|f| f.unwrap_or(0.0)).collect()
 }
 
 /// A wear life as a resumable run (the app steps it in its background task): the wear of
@@ -449,6 +469,23 @@ impl WearLifeRun {
             Err(e) => return Err(e.into()),
         }
         Ok(self.done)
+    }
+
+    /// The run's wear simulation.
+    pub(crate) fn sim(&self) -> &WearSimulation {
+        &self.sim
+    }
+
+    /// The run's wear simulation, to set its loads from outside.
+    pub(crate) fn sim_mut(&mut self) -> &mut WearSimulation {
+        &mut self.sim
+    }
+
+    /// The run with its dynamic loads left to the caller (a train's dynamic-load wear sets
+    /// them from the train's dynamics, `ValidTrain::wear_life`): no dynamic updates of its own.
+    pub(crate) fn without_own_loads(mut self) -> Self {
+        self.loads = None;
+        self
     }
 
     /// Fraction done [-]: the larger of the depth's share of the limit and the revolutions'

@@ -4,8 +4,12 @@
 //! and tooth that reach the depth limit first. Revolutions of a train are input-shaft
 //! revolutions; stage i's pinion turns r_i = r · Π_{j<i} z_d,j/z_g,j times.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use super::error::GearwearError;
-use super::stages::{WearLife, problem_of};
+use super::stages::{
+    WearLife, WearLifeRun, binned_pair_forces, problem_of, with_validation_warnings,
+};
 use super::valid::{ValidScenario, ValidTrain};
 use crate::dynamics::{DynamicsOptions, TrainMode, TrainProblem, TrainResult, TrainRun};
 use crate::geometry::Member;
@@ -42,15 +46,99 @@ pub struct TrainLife {
     pub first: Option<TrainLifeEnd>,
 }
 
+/// A shaft of a train: its speed at the input's operating speed.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TrainShaft {
+    /// 0-based shaft (0: the input; k: the shaft of stage k's driven gear) [-].
+    pub shaft: usize,
+    /// Its name ("input", "intermediate", "output", or "shaft k").
+    pub name: String,
+    /// Its speed [rpm].
+    pub speed_rpm: f64,
+    /// Its speed over the input's, Π z_d/z_g of the stages before it [-].
+    pub ratio: f64,
+}
+
+/// A mesh of a train at the input's operating point.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TrainMesh {
+    /// 1-based stage [-].
+    pub stage: usize,
+    /// Teeth of its driving gear [-].
+    pub driving_teeth: u32,
+    /// Teeth of its driven gear [-].
+    pub driven_teeth: u32,
+    /// Mesh frequency z_d n_d / 60 [Hz].
+    pub frequency_hz: f64,
+    /// Mesh frequency in orders of the input shaft, z_d · ratio [-].
+    pub input_order: f64,
+    /// Torque on its driving gear, T_1 / ratio (lossless) [N·m].
+    pub pinion_torque_n_m: f64,
+}
+
+/// A train's kinematics: its shafts and meshes (docs/model.md §21).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TrainKinematics {
+    /// The train as the recording chain writes it, e.g. `32:80,48:64`.
+    pub train: String,
+    /// Every shaft, the input first.
+    pub shafts: Vec<TrainShaft>,
+    /// Every mesh, the input stage's first.
+    pub meshes: Vec<TrainMesh>,
+}
+
 impl ValidTrain {
+    /// The train's shafts and meshes at the input's speed and torque.
+    pub fn kinematics(&self) -> TrainKinematics {
+        let s = self.scenario();
+        let teeth = s.stage_teeth();
+        let train = s.gear_train();
+        let n_in = s.operating.speed_rpm;
+        let shafts = (0..=teeth.len())
+            .map(|k| {
+                let ratio = s.stage_speed_ratio(k);
+                TrainShaft {
+                    shaft: k,
+                    name: train.shaft_name(k),
+                    speed_rpm: n_in * ratio,
+                    ratio,
+                }
+            })
+            .collect();
+        let meshes = teeth
+            .iter()
+            .enumerate()
+            .map(|(i, [d, g])| {
+                let r = s.stage_speed_ratio(i);
+                TrainMesh {
+                    stage: i + 1,
+                    driving_teeth: *d,
+                    driven_teeth: *g,
+                    frequency_hz: f64::from(*d) * n_in * r / 60.0,
+                    input_order: f64::from(*d) * r,
+                    pinion_torque_n_m: s.operating.pinion_torque / r,
+                }
+            })
+            .collect();
+        TrainKinematics {
+            train: train.to_string(),
+            shafts,
+            meshes,
+        }
+    }
+
     /// Speed of stage `i`'s driving shaft over the input's [-].
     pub fn stage_ratio(&self, i: usize) -> f64 {
         self.scenario().stage_speed_ratio(i)
     }
 
     /// Every stage's wear with checkpoints at input-shaft `revolutions`, each stage at its own
-    /// torque and speed (quasi-static or dynamic-load, as the scenario's wear model says).
+    /// torque and speed: quasi-static, or with `wear.load_model = dynamic` every stage's loads
+    /// from the train's dynamics ([`ValidTrain::wear_runs_dynamic`]).
     pub fn wear_runs(&self, revolutions: &[f64]) -> Result<TrainWear, GearwearError> {
+        if self.is_dynamic_wear() {
+            return Ok(self.wear_runs_dynamic(revolutions)?.0);
+        }
         let mut stages = Vec::new();
         for (i, v) in self.stages().iter().enumerate() {
             let r = self.stage_ratio(i);
@@ -63,18 +151,179 @@ impl ValidTrain {
         })
     }
 
+    /// True when the scenario asks for dynamic-load wear.
+    fn is_dynamic_wear(&self) -> bool {
+        self.scenario().wear.load_model == crate::scenario::WearLoadModel::Dynamic
+    }
+
+    /// Dynamic-load wear of a train (docs/model.md §21.2; Ding & Kahraman 2007 for one pair):
+    /// the stages wear in step (the stage furthest behind in input revolutions takes the next
+    /// wear step), and before the first step and whenever a stage has taken
+    /// `wear.dynamic_update_steps` steps since, the **train** is simulated at every stage's
+    /// present worn state — each duty-cycle block at its torque and speed — and each stage's
+    /// Archard update takes its mesh's pair forces binned by engagement position, as one
+    /// stage's dynamic-load wear does from its own dynamics. Returns the wear and the number
+    /// of updates.
+    pub fn wear_runs_dynamic(
+        &self,
+        revolutions: &[f64],
+    ) -> Result<(TrainWear, usize), GearwearError> {
+        let mut sims = Vec::new();
+        for (i, v) in self.stages().iter().enumerate() {
+            let r = self.stage_ratio(i);
+            let own: Vec<f64> = revolutions.iter().map(|x| x * r).collect();
+            sims.push(WearSimulation::new(v.pair(), v.scenario(), &own)?);
+        }
+        let updates = self.run_dynamic(&mut sims)?;
+        let stages = sims
+            .into_iter()
+            .zip(self.stages())
+            .map(|(sim, v)| {
+                let mut r = sim.finish();
+                r.warnings.push(train_dynamic_wear_note(updates));
+                with_validation_warnings(v, r)
+            })
+            .collect();
+        Ok((
+            TrainWear {
+                revolutions: revolutions.to_vec(),
+                stages,
+            },
+            updates,
+        ))
+    }
+
+    /// The load cases of a train's dynamic-load wear: the train itself, or one train per
+    /// duty-cycle block at the block's input torque and speed.
+    fn dynamic_cases(&self) -> Result<Vec<ValidTrain>, GearwearError> {
+        let s = self.scenario();
+        if s.wear.duty_cycle.is_empty() {
+            return Ok(vec![self.clone()]);
+        }
+        let mut cases = Vec::new();
+        for block in &s.wear.duty_cycle {
+            let mut c = s.clone();
+            c.operating.pinion_torque = block.pinion_torque;
+            c.operating.speed_rpm = block.speed_rpm;
+            c.wear.duty_cycle.clear();
+            cases.push(c.validate_train()?);
+        }
+        Ok(cases)
+    }
+
+    /// Runs `units` (one wear run per stage) to their ends in step with the train's dynamic
+    /// loads ([`ValidTrain::wear_runs_dynamic`]); returns the number of dynamic updates.
+    fn run_dynamic<W: StageWear>(&self, units: &mut [W]) -> Result<usize, GearwearError> {
+        let every = (self.scenario().wear.dynamic_update_steps as usize).max(1);
+        let cases = self.dynamic_cases()?;
+        let ratios: Vec<f64> = (0..units.len()).map(|i| self.stage_ratio(i)).collect();
+        let input = |u: &W, i: usize| u.sim().revolutions() / ratios[i];
+        let mut done = vec![false; units.len()];
+        let mut since = vec![usize::MAX; units.len()];
+        let mut updates = 0;
+        while let Some(i) = (0..units.len())
+            .filter(|&i| !done[i])
+            .min_by(|&a, &b| input(&units[a], a).total_cmp(&input(&units[b], b)))
+        {
+            if since[i] >= every {
+                let forces = self.train_pair_forces(&cases, units, updates == 0)?;
+                for (u, f) in units.iter_mut().zip(forces) {
+                    u.sim_mut().set_load_override(Some(f));
+                }
+                since.fill(0);
+                updates += 1;
+            }
+            since[i] += 1;
+            done[i] = units[i].advance()?;
+        }
+        Ok(updates)
+    }
+
+    /// Every stage's mean pair force at each engagement node, per load case (per stage, per
+    /// case): the train of each case simulated at the stages' present worn states (`first`:
+    /// unworn) over its transient and two turns of its slowest driving shaft at the
+    /// integration rate, each mesh's pair forces binned by its driving gear's angle.
+    fn train_pair_forces<W: StageWear>(
+        &self,
+        cases: &[ValidTrain],
+        units: &[W],
+        first: bool,
+    ) -> Result<Vec<Vec<Vec<f64>>>, GearwearError> {
+        let n = units.len();
+        let mut out = vec![Vec::with_capacity(cases.len()); n];
+        for (b, case) in cases.iter().enumerate() {
+            let cps = units
+                .iter()
+                .zip(case.stages())
+                .map(|(u, v)| {
+                    if first {
+                        unworn(v)
+                    } else {
+                        Ok(u.sim().snapshot_at_block(b))
+                    }
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let problem = case.problem(&cps.iter().collect::<Vec<_>>())?;
+            let s0 = case.stages()[0].scenario();
+            let slowest = (0..n)
+                .map(|k| case.stage_ratio(k))
+                .fold(f64::INFINITY, f64::min);
+            let rev_s = 60.0 / s0.operating.speed_rpm;
+            let opts = case.options(
+                Some(2.0 * rev_s / slowest),
+                Some(1.0 / s0.numerics.time_step),
+            );
+            let mut run = TrainRun::new(problem, &opts)?;
+            while !run.advance(usize::MAX)? {}
+            let r = run.finish();
+            for (k, m) in r.meshes.iter().enumerate() {
+                out[k].push(binned_pair_forces(
+                    &m.driving_angle_rad,
+                    &m.pair_force_n,
+                    &case.stages()[k],
+                    &cps[k],
+                    units[k].sim().engagement_nodes(),
+                ));
+            }
+        }
+        Ok(out)
+    }
+
     /// The wear life of every stage to the depth `limit_m` [m], for at most `max_revolutions`
-    /// input-shaft revolutions, and the first stage (its gear and tooth) to reach it.
+    /// input-shaft revolutions, and the first stage (its gear and tooth) to reach it. With
+    /// dynamic-load wear the stages wear in step under the train's dynamic loads
+    /// ([`ValidTrain::wear_runs_dynamic`]), each until its own limit.
     pub fn wear_life(
         &self,
         limit_m: f64,
         max_revolutions: f64,
     ) -> Result<TrainLife, GearwearError> {
-        let mut stages = Vec::new();
+        let stages: Vec<WearLife> = if self.is_dynamic_wear() {
+            let mut runs = Vec::new();
+            for (i, v) in self.stages().iter().enumerate() {
+                let r = self.stage_ratio(i);
+                runs.push(
+                    WearLifeRun::new(v, &[], limit_m, max_revolutions * r)?.without_own_loads(),
+                );
+            }
+            let updates = self.run_dynamic(&mut runs)?;
+            runs.into_iter()
+                .map(|run| {
+                    let mut life = run.finish();
+                    life.wear.warnings.push(train_dynamic_wear_note(updates));
+                    life
+                })
+                .collect()
+        } else {
+            self.stages()
+                .iter()
+                .enumerate()
+                .map(|(i, v)| v.wear_life(&[], limit_m, max_revolutions * self.stage_ratio(i)))
+                .collect::<Result<_, _>>()?
+        };
         let mut first: Option<TrainLifeEnd> = None;
-        for (i, v) in self.stages().iter().enumerate() {
+        for (i, life) in stages.iter().enumerate() {
             let r = self.stage_ratio(i);
-            let life = v.wear_life(&[], limit_m, max_revolutions * r)?;
             if let Some(n) = life.life_revolutions {
                 let input = n / r;
                 if first.as_ref().is_none_or(|f| input < f.input_revolutions) {
@@ -92,7 +341,6 @@ impl ValidTrain {
                     });
                 }
             }
-            stages.push(life);
         }
         Ok(TrainLife { stages, first })
     }
@@ -163,14 +411,32 @@ impl ValidTrain {
         revolutions: f64,
         opts: &DynamicsOptions,
     ) -> Result<(TrainWear, TrainResult), GearwearError> {
+        self.simulate_unless(revolutions, opts, &AtomicBool::new(false))?
+            .ok_or_else(|| GearwearError::Failed("the run was stopped".into()))
+    }
+
+    /// [`ValidTrain::simulate`] that stops between slices of the dynamics once `stop` is set
+    /// (`None`: stopped; the wear before it runs to its end).
+    pub fn simulate_unless(
+        &self,
+        revolutions: f64,
+        opts: &DynamicsOptions,
+        stop: &AtomicBool,
+    ) -> Result<Option<(TrainWear, TrainResult)>, GearwearError> {
+        /// Integration steps between looks at `stop` [-].
+        const SLICE: usize = 20_000;
         let (wear, problem) = self.worn_problem(revolutions)?;
         let mut run = TrainRun::new(problem, opts)?;
-        while !run.advance(usize::MAX)? {}
+        while !run.advance(SLICE)? {
+            if stop.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
+        }
         let mut r = run.finish();
         for v in self.stages() {
             r.warnings.extend(v.warnings().iter().cloned());
         }
-        Ok((wear, r))
+        Ok(Some((wear, r)))
     }
 
     /// The virtual rig's recordings of the train after `revolutions` input-shaft revolutions
@@ -184,20 +450,86 @@ impl ValidTrain {
         tach_shaft: usize,
         settings: &crate::rig::RigSettings,
     ) -> Result<(TrainResult, Vec<crate::rig::RigRecording>), GearwearError> {
+        self.rig_unless(
+            revolutions,
+            sensors,
+            tach_shaft,
+            settings,
+            &AtomicBool::new(false),
+        )?
+        .ok_or_else(|| GearwearError::Failed("the run was stopped".into()))
+    }
+
+    /// [`ValidTrain::rig`] that stops between slices of the dynamics once `stop` is set
+    /// (`None`: stopped).
+    pub fn rig_unless(
+        &self,
+        revolutions: f64,
+        sensors: &[crate::rig::TrainSensor],
+        tach_shaft: usize,
+        settings: &crate::rig::RigSettings,
+        stop: &AtomicBool,
+    ) -> Result<Option<(TrainResult, Vec<crate::rig::RigRecording>)>, GearwearError> {
         let s = self.scenario();
         let opts = self.options(
             None,
             Some(s.numerics.output_rate.max(2.0 * settings.sample_rate_hz)),
         );
-        let (_, signals) = self.simulate(revolutions, &opts)?;
+        let Some((_, signals)) = self.simulate_unless(revolutions, &opts, stop)? else {
+            return Ok(None);
+        };
         let teeth = s.stage_teeth();
         let recs = crate::rig::record_train(&signals, &teeth, sensors, tach_shaft, settings)?;
-        Ok((signals, recs))
+        Ok(Some((signals, recs)))
     }
 
     /// The modes of the unworn train.
     pub fn modes(&self) -> Result<Vec<TrainMode>, GearwearError> {
         Ok(crate::dynamics::train_modes(&self.healthy_problem()?))
+    }
+}
+
+/// One stage's wear in a train's dynamic-load run: a wear run to checkpoints or a life run.
+trait StageWear {
+    /// Its wear simulation.
+    fn sim(&self) -> &WearSimulation;
+    /// Its wear simulation, to set the loads.
+    fn sim_mut(&mut self) -> &mut WearSimulation;
+    /// One wear step; true when the stage's run is over.
+    fn advance(&mut self) -> Result<bool, GearwearError>;
+}
+
+impl StageWear for WearSimulation {
+    fn sim(&self) -> &WearSimulation {
+        self
+    }
+    fn sim_mut(&mut self) -> &mut WearSimulation {
+        self
+    }
+    fn advance(&mut self) -> Result<bool, GearwearError> {
+        Ok(self.step()?)
+    }
+}
+
+impl StageWear for WearLifeRun {
+    fn sim(&self) -> &WearSimulation {
+        WearLifeRun::sim(self)
+    }
+    fn sim_mut(&mut self) -> &mut WearSimulation {
+        WearLifeRun::sim_mut(self)
+    }
+    fn advance(&mut self) -> Result<bool, GearwearError> {
+        self.step()
+    }
+}
+
+/// The note a train's dynamic-load wear leaves with every stage's result.
+fn train_dynamic_wear_note(updates: usize) -> crate::error::Warning {
+    crate::error::Warning {
+        kind: "dynamic_wear",
+        message: format!(
+            "dynamic-load wear from the train's dynamics: every stage's pair forces were simulated {updates} times (whenever a stage had taken wear.dynamic_update_steps steps)"
+        ),
     }
 }
 

@@ -37,6 +37,8 @@ __all__ = [
     "wear",
     "simulate",
     "rig",
+    "simulate_train",
+    "rig_train",
     "tsa",
     "dataset",
     "operating_map",
@@ -135,6 +137,13 @@ class Scenario:
         )
         return s
 
+    def stage(self, k: int) -> "Scenario":
+        """Stage ``k`` (1-based) of a gear train as a one-pair scenario at its own speed and
+        torque, for the one-pair functions (:func:`tvms`, :func:`wear`, :func:`simulate`, …)."""
+        s = object.__new__(Scenario)
+        s.toml = _core.scenario_toml(toml=_core.stage_toml(self.toml, int(k)))
+        return s
+
     def __repr__(self) -> str:
         first = next((l for l in self.toml.splitlines() if l.startswith("name")), "")
         return f"Scenario({first})"
@@ -191,6 +200,60 @@ def rig(
     fraction), ``fluctuation_hz`` (1), ``snr_db`` (10; None: no noise), ``ppr`` (1), ``shaft``
     ("pinion" or "gear"), ``seed`` (2009), ``housing`` (True)."""
     return [Result(d) for d in _core.rig(_toml(scenario), [float(r) for r in revs], **settings)]
+
+
+def simulate_train(
+    scenario: Union[Scenario, str, None],
+    revs: Sequence[float] = (0.0,),
+    duration: Optional[float] = None,
+    fs: Optional[float] = None,
+) -> Result:
+    """The dynamics of a gear train (a scenario with ``[[stages]]``, e.g. the preset
+    ``spectraquest-2-stage``; one stage is a train of one) after each of ``revs`` input-shaft
+    revolutions of wear: ``train`` ("32:80,48:64"), ``shafts`` (``shaft``, ``name``,
+    ``speed_rpm``, ``ratio``), ``meshes`` (``stage``, ``driving_teeth``, ``driven_teeth``,
+    ``frequency_hz``, ``input_order``, ``pinion_torque_n_m``), ``natural_frequencies_hz`` and
+    ``checkpoints``, each with ``time_s``, ``shaft_angle_rad`` and ``shaft_speed_rad_s`` (one
+    array per shaft, the input first), ``meshes`` (per stage ``dte_m``, ``mesh_force_n``,
+    ``k_mesh_n_per_m``, ``mesh_force_max_n``, ``contact_loss_fraction``) and ``bearings`` (per
+    stage ``pinion_x``, ``pinion_y``, ``gear_x``, ``gear_y`` [m/s²]). ``duration`` [s] and
+    ``fs`` [Hz] override the kept time and output rate. A later stage's keys are
+    ``stages[k].…`` in :meth:`Scenario.with_values` (k from 0 for the second stage)."""
+    return Result(
+        _core.simulate_train(_toml(scenario), [float(r) for r in revs], duration, fs)
+    )
+
+
+def rig_train(
+    scenario: Union[Scenario, str, None],
+    revs: Sequence[float] = (0.0,),
+    accelerometers: Sequence[Union[int, str, Sequence[float]]] = (),
+    tach_shaft: Union[int, str] = "input",
+    **settings: Any,
+) -> List[Result]:
+    """Virtual-rig recordings of a gear train after each of ``revs`` input-shaft revolutions
+    of wear, one per accelerometer: a shaft (1-based or "input", "intermediate", "output"; the
+    bearing of that shaft's gear, default the input shaft's) or one weight per bearing
+    (driving then driven gear of each stage). The tach is on ``tach_shaft``. Each recording:
+    ``vibration`` [m/s²], ``tach`` [V], ``sample_rate_hz``, ``mean_speed_rpm`` (of the tach
+    shaft), ``pulses_per_rev``, ``noise_sigma``, ``train`` and ``tach_shaft`` (1-based) for
+    ``tsa(train=rec.train, shaft=rec.tach_shaft)``, ``revolutions``, ``accelerometer``
+    (0-based) and ``note`` (set when the record could not span whole train periods). Settings
+    as :func:`rig`'s (``length_revs`` and ``ppr`` of the tach shaft), without ``shaft``."""
+    sensors = [
+        a if isinstance(a, str) else str(a) if isinstance(a, int) else [float(x) for x in a]
+        for a in accelerometers
+    ]
+    return [
+        Result(d)
+        for d in _core.rig_train(
+            _toml(scenario),
+            [float(r) for r in revs],
+            sensors,
+            str(tach_shaft),
+            **settings,
+        )
+    ]
 
 
 def _array(a: Optional[Iterable[float]]) -> Optional[np.ndarray]:

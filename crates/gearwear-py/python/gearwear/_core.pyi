@@ -1,6 +1,6 @@
 """Type stubs of the native module (the package's functions wrap these)."""
 
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -11,6 +11,7 @@ def scenario_toml(
     preset: Optional[str] = ..., toml: Optional[str] = ..., set: Sequence[Tuple[str, str]] = ...
 ) -> str: ...
 def presets() -> List[Tuple[str, str]]: ...
+def stage_toml(toml: str, k: int) -> str: ...
 def tvms(scenario: str, points: Optional[int] = ...) -> Dict[str, Any]: ...
 def wear(scenario: str, revs: Sequence[float]) -> Dict[str, Any]: ...
 def simulate(
@@ -26,6 +27,23 @@ def rig(
     snr_db: Optional[float] = ...,
     ppr: int = ...,
     shaft: str = ...,
+    seed: int = ...,
+    housing: bool = ...,
+) -> List[Dict[str, Any]]: ...
+def simulate_train(
+    scenario: str, revs: Sequence[float], duration: Optional[float] = ..., fs: Optional[float] = ...
+) -> Dict[str, Any]: ...
+def rig_train(
+    scenario: str,
+    revs: Sequence[float],
+    accelerometers: Sequence[Union[str, Sequence[float]]] = ...,
+    tach_shaft: str = ...,
+    fs: float = ...,
+    length_revs: float = ...,
+    fluctuation: float = ...,
+    fluctuation_hz: float = ...,
+    snr_db: Optional[float] = ...,
+    ppr: int = ...,
     seed: int = ...,
     housing: bool = ...,
 ) -> List[Dict[str, Any]]: ...
