@@ -222,33 +222,12 @@ fn train_rig(
             .shaft_index(v)
             .map_err(|e| bad(format!("--tach-shaft: {e}")))?,
     };
-    let mut sensors = Vec::new();
-    for a in accelerometers {
-        if a.contains(',') {
-            let w: Vec<f64> = a
-                .split(',')
-                .map(|x| x.trim().parse::<f64>())
-                .collect::<Result<_, _>>()
-                .map_err(|_| bad(format!("--accelerometer `{a}`: weights must be numbers")))?;
-            if w.len() != 2 * n || w.iter().any(|x| !x.is_finite()) {
-                return Err(bad(format!(
-                    "--accelerometer `{a}`: give {} finite weights (driving and driven gear of each of the {n} stages)",
-                    2 * n
-                )));
-            }
-            sensors.push(TrainSensor {
-                weights: w.chunks(2).map(|c| [c[0], c[1]]).collect(),
-                transfer: None,
-            });
-        } else {
-            let k = train
-                .shaft_index(a)
-                .map_err(|e| bad(format!("--accelerometer: {e}")))?;
-            sensors.push(TrainSensor::on_shaft(k, n));
-        }
-    }
+    let mut sensors = accelerometers
+        .iter()
+        .map(|a| TrainSensor::parse(a, &train).map_err(|e| bad(format!("--accelerometer {e}"))))
+        .collect::<Result<Vec<_>, _>>()?;
     if sensors.is_empty() {
-        sensors.push(TrainSensor::on_shaft(1, n));
+        sensors.push(TrainSensor::default_for(n));
     }
     let mut text = String::new();
     for rv in revs {

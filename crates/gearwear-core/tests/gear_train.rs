@@ -351,6 +351,12 @@ fn a_later_stage_is_set_by_its_key() {
         e.contains("did you mean `stages[0].shaft_stiffness`?"),
         "{e}"
     );
+    s.stages[0].tooth_errors.pitch_pinion = vec![0.0; 47];
+    let e = s
+        .set("stages[0].tooth_errors.pitch_pinion", "1e-6")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("holds a list"), "{e}");
     let e = s.set("stages[0].gear", "3").unwrap_err().to_string();
     assert!(e.contains("unknown scenario key"), "{e}");
     assert!(matches!(

@@ -91,12 +91,13 @@ fn valid(toml: &str) -> Result<(Scenario, ValidScenario), GearwearError> {
 /// Stage `k` (1-based) of the scenario `toml` as a one-pair scenario at its operating point:
 /// its full TOML.
 #[pyfunction]
-fn stage_toml(py: Python<'_>, toml: &str, k: usize) -> PyResult<String> {
+fn stage_toml(py: Python<'_>, toml: &str, k: i64) -> PyResult<String> {
     let build = || -> Result<String, GearwearError> {
         let s = Scenario::from_toml_str(toml)?;
         let n = s.stage_count();
-        let st = k
-            .checked_sub(1)
+        let st = usize::try_from(k)
+            .ok()
+            .and_then(|k| k.checked_sub(1))
             .and_then(|i| s.stage_scenario(i))
             .ok_or_else(|| input(format!("stage {k}: the scenario has stages 1 to {n}")))?;
         Ok(st.to_toml_string())
@@ -880,6 +881,7 @@ fn simulate_train<'py>(
     fs: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let t = valid_train(scenario).map_err(|e| to_py(py, e))?;
+    let revs = gearwear_core::wear::checked_checkpoints(&revs).map_err(|e| to_py(py, e.into()))?;
     let opts = t.options(duration, fs);
     let modes = t.modes().map_err(|e| to_py(py, e))?;
     let runs = interruptible(py, |stop| {
@@ -982,6 +984,7 @@ fn rig_train<'py>(
 ) -> PyResult<Bound<'py, PyList>> {
     use gearwear_core::rig::TrainSensor;
     let t = valid_train(scenario).map_err(|e| to_py(py, e))?;
+    let revs = gearwear_core::wear::checked_checkpoints(&revs).map_err(|e| to_py(py, e.into()))?;
     let train = t.gear_train();
     let n = t.stages().len();
     let bad = |m: String| to_py(py, input(m));
@@ -990,30 +993,21 @@ fn rig_train<'py>(
         .map_err(|e| bad(format!("tach_shaft: {e}")))?;
     let mut sensors = Vec::new();
     for a in &accelerometers {
-        if let Ok(w) = a.extract::<Vec<f64>>() {
-            if w.len() != 2 * n || w.iter().any(|x| !x.is_finite()) {
-                return Err(bad(format!(
-                    "accelerometer weights {w:?}: give {} finite weights (driving and driven gear of each of the {n} stages)",
-                    2 * n
-                )));
+        let sensor = match a.extract::<Vec<f64>>() {
+            Ok(w) => TrainSensor::from_weights(&w, n)
+                .map_err(|e| bad(format!("accelerometer weights {w:?}: {e}")))?,
+            Err(_) => {
+                let name = a
+                    .str()
+                    .map(|x| x.to_string())
+                    .unwrap_or_else(|_| "?".into());
+                TrainSensor::parse(&name, &train).map_err(|e| bad(format!("accelerometer: {e}")))?
             }
-            sensors.push(TrainSensor {
-                weights: w.chunks(2).map(|c| [c[0], c[1]]).collect(),
-                transfer: None,
-            });
-        } else {
-            let name = a
-                .str()
-                .map(|x| x.to_string())
-                .unwrap_or_else(|_| "?".into());
-            let k = train
-                .shaft_index(&name)
-                .map_err(|e| bad(format!("accelerometer: {e}")))?;
-            sensors.push(TrainSensor::on_shaft(k, n));
-        }
+        };
+        sensors.push(sensor);
     }
     if sensors.is_empty() {
-        sensors.push(TrainSensor::on_shaft(1, n));
+        sensors.push(TrainSensor::default_for(n));
     }
     let settings = rig_settings(
         fs,

@@ -177,6 +177,10 @@ def test_a_train_simulates_as_the_cli_and_its_record_averages_per_shaft(tmp_path
     assert t.shafts[1]["speed_rpm"] == pytest.approx(720.0, abs=1.0)
     with pytest.raises(gw.InputError, match="4 finite weights"):
         gw.rig_train(s, accelerometers=[[1.0, 0.0]])
+    with pytest.raises(gw.InputError, match="give a shaft"):
+        gw.rig_train(s, accelerometers=[2.5])
+    with pytest.raises(gw.InputError):
+        gw.simulate_train(s, revs=[-1.0])
     # one pair asked of a train names the way out; a stage as a pair runs at its own point
     with pytest.raises(gw.InputError, match="simulate_train"):
         gw.tvms(s)

@@ -256,15 +256,10 @@ impl DynamicLoads {
                 self.cases = if v.scenario().wear.duty_cycle.is_empty() {
                     vec![v.clone()]
                 } else {
-                    let mut cases = Vec::new();
-                    for block in &v.scenario().wear.duty_cycle {
-                        let mut s = v.scenario().clone();
-                        s.operating.pinion_torque = block.pinion_torque;
-                        s.operating.speed_rpm = block.speed_rpm;
-                        s.wear.duty_cycle.clear();
-                        cases.push(s.validate()?);
-                    }
-                    cases
+                    duty_scenarios(v.scenario())
+                        .iter()
+                        .map(|s| Ok(s.validate()?))
+                        .collect::<Result<_, GearwearError>>()?
                 };
             }
             let nodes = sim.engagement_nodes();
@@ -285,6 +280,22 @@ impl DynamicLoads {
         self.since += 1;
         Ok(())
     }
+}
+
+/// One scenario per duty-cycle block of `s`, each at the block's torque and speed with no duty
+/// cycle of its own: the load cases of dynamic-load wear (one stage or a train).
+pub(crate) fn duty_scenarios(s: &Scenario) -> Vec<Scenario> {
+    s.wear
+        .duty_cycle
+        .iter()
+        .map(|block| {
+            let mut c = s.clone();
+            c.operating.pinion_torque = block.pinion_torque;
+            c.operating.speed_rpm = block.speed_rpm;
+            c.wear.duty_cycle.clear();
+            c
+        })
+        .collect()
 }
 
 /// The note a dynamic-load wear run leaves with its result.

@@ -7,8 +7,16 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::error::GearwearError;
+
+/// Integration steps between looks at a stop flag [-].
+const SLICE: usize = 20_000;
+
+/// The error of a run stopped where the caller gave no stop flag (cannot happen).
+fn stopped() -> GearwearError {
+    GearwearError::Failed("the run was stopped".into())
+}
 use super::stages::{
-    WearLife, WearLifeRun, binned_pair_forces, problem_of, with_validation_warnings,
+    WearLife, WearLifeRun, binned_pair_forces, duty_scenarios, problem_of, with_validation_warnings,
 };
 use super::valid::{ValidScenario, ValidTrain};
 use crate::dynamics::{DynamicsOptions, TrainMode, TrainProblem, TrainResult, TrainRun};
@@ -136,19 +144,35 @@ impl ValidTrain {
     /// torque and speed: quasi-static, or with `wear.load_model = dynamic` every stage's loads
     /// from the train's dynamics ([`ValidTrain::wear_runs_dynamic`]).
     pub fn wear_runs(&self, revolutions: &[f64]) -> Result<TrainWear, GearwearError> {
+        self.wear_runs_unless(revolutions, &AtomicBool::new(false))?
+            .ok_or_else(stopped)
+    }
+
+    /// [`ValidTrain::wear_runs`] that stops once `stop` is set (`None`: stopped): between the
+    /// stages' wear runs, between dynamic-load wear steps and inside their train simulations.
+    pub fn wear_runs_unless(
+        &self,
+        revolutions: &[f64],
+        stop: &AtomicBool,
+    ) -> Result<Option<TrainWear>, GearwearError> {
         if self.is_dynamic_wear() {
-            return Ok(self.wear_runs_dynamic(revolutions)?.0);
+            return Ok(self
+                .wear_runs_dynamic_unless(revolutions, stop)?
+                .map(|(w, _)| w));
         }
         let mut stages = Vec::new();
         for (i, v) in self.stages().iter().enumerate() {
+            if stop.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
             let r = self.stage_ratio(i);
             let own: Vec<f64> = revolutions.iter().map(|x| x * r).collect();
             stages.push(v.wear_run(&own)?);
         }
-        Ok(TrainWear {
+        Ok(Some(TrainWear {
             revolutions: revolutions.to_vec(),
             stages,
-        })
+        }))
     }
 
     /// True when the scenario asks for dynamic-load wear.
@@ -168,13 +192,25 @@ impl ValidTrain {
         &self,
         revolutions: &[f64],
     ) -> Result<(TrainWear, usize), GearwearError> {
+        self.wear_runs_dynamic_unless(revolutions, &AtomicBool::new(false))?
+            .ok_or_else(stopped)
+    }
+
+    /// [`ValidTrain::wear_runs_dynamic`] that stops once `stop` is set (`None`: stopped).
+    fn wear_runs_dynamic_unless(
+        &self,
+        revolutions: &[f64],
+        stop: &AtomicBool,
+    ) -> Result<Option<(TrainWear, usize)>, GearwearError> {
         let mut sims = Vec::new();
         for (i, v) in self.stages().iter().enumerate() {
             let r = self.stage_ratio(i);
             let own: Vec<f64> = revolutions.iter().map(|x| x * r).collect();
             sims.push(WearSimulation::new(v.pair(), v.scenario(), &own)?);
         }
-        let updates = self.run_dynamic(&mut sims)?;
+        let Some(updates) = self.run_dynamic(&mut sims, stop)? else {
+            return Ok(None);
+        };
         let stages = sims
             .into_iter()
             .zip(self.stages())
@@ -184,36 +220,34 @@ impl ValidTrain {
                 with_validation_warnings(v, r)
             })
             .collect();
-        Ok((
+        Ok(Some((
             TrainWear {
                 revolutions: revolutions.to_vec(),
                 stages,
             },
             updates,
-        ))
+        )))
     }
 
     /// The load cases of a train's dynamic-load wear: the train itself, or one train per
     /// duty-cycle block at the block's input torque and speed.
     fn dynamic_cases(&self) -> Result<Vec<ValidTrain>, GearwearError> {
-        let s = self.scenario();
-        if s.wear.duty_cycle.is_empty() {
+        if self.scenario().wear.duty_cycle.is_empty() {
             return Ok(vec![self.clone()]);
         }
-        let mut cases = Vec::new();
-        for block in &s.wear.duty_cycle {
-            let mut c = s.clone();
-            c.operating.pinion_torque = block.pinion_torque;
-            c.operating.speed_rpm = block.speed_rpm;
-            c.wear.duty_cycle.clear();
-            cases.push(c.validate_train()?);
-        }
-        Ok(cases)
+        duty_scenarios(self.scenario())
+            .iter()
+            .map(|c| Ok(c.validate_train()?))
+            .collect()
     }
 
     /// Runs `units` (one wear run per stage) to their ends in step with the train's dynamic
     /// loads ([`ValidTrain::wear_runs_dynamic`]); returns the number of dynamic updates.
-    fn run_dynamic<W: StageWear>(&self, units: &mut [W]) -> Result<usize, GearwearError> {
+    fn run_dynamic<W: StageWear>(
+        &self,
+        units: &mut [W],
+        stop: &AtomicBool,
+    ) -> Result<Option<usize>, GearwearError> {
         let every = (self.scenario().wear.dynamic_update_steps as usize).max(1);
         let cases = self.dynamic_cases()?;
         let ratios: Vec<f64> = (0..units.len()).map(|i| self.stage_ratio(i)).collect();
@@ -225,8 +259,14 @@ impl ValidTrain {
             .filter(|&i| !done[i])
             .min_by(|&a, &b| input(&units[a], a).total_cmp(&input(&units[b], b)))
         {
+            if stop.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
             if since[i] >= every {
-                let forces = self.train_pair_forces(&cases, units, updates == 0)?;
+                let Some(forces) = self.train_pair_forces(&cases, units, updates == 0, stop)?
+                else {
+                    return Ok(None);
+                };
                 for (u, f) in units.iter_mut().zip(forces) {
                     u.sim_mut().set_load_override(Some(f));
                 }
@@ -236,7 +276,7 @@ impl ValidTrain {
             since[i] += 1;
             done[i] = units[i].advance()?;
         }
-        Ok(updates)
+        Ok(Some(updates))
     }
 
     /// Every stage's mean pair force at each engagement node, per load case (per stage, per
@@ -248,7 +288,8 @@ impl ValidTrain {
         cases: &[ValidTrain],
         units: &[W],
         first: bool,
-    ) -> Result<Vec<Vec<Vec<f64>>>, GearwearError> {
+        stop: &AtomicBool,
+    ) -> Result<Option<Vec<Vec<Vec<f64>>>>, GearwearError> {
         let n = units.len();
         let mut out = vec![Vec::with_capacity(cases.len()); n];
         for (b, case) in cases.iter().enumerate() {
@@ -274,7 +315,11 @@ impl ValidTrain {
                 Some(1.0 / s0.numerics.time_step),
             );
             let mut run = TrainRun::new(problem, &opts)?;
-            while !run.advance(usize::MAX)? {}
+            while !run.advance(SLICE)? {
+                if stop.load(Ordering::Relaxed) {
+                    return Ok(None);
+                }
+            }
             let r = run.finish();
             for (k, m) in r.meshes.iter().enumerate() {
                 out[k].push(binned_pair_forces(
@@ -286,7 +331,7 @@ impl ValidTrain {
                 ));
             }
         }
-        Ok(out)
+        Ok(Some(out))
     }
 
     /// The wear life of every stage to the depth `limit_m` [m], for at most `max_revolutions`
@@ -306,7 +351,9 @@ impl ValidTrain {
                     WearLifeRun::new(v, &[], limit_m, max_revolutions * r)?.without_own_loads(),
                 );
             }
-            let updates = self.run_dynamic(&mut runs)?;
+            let updates = self
+                .run_dynamic(&mut runs, &AtomicBool::new(false))?
+                .ok_or_else(stopped)?;
             runs.into_iter()
                 .map(|run| {
                     let mut life = run.finish();
@@ -386,14 +433,26 @@ impl ValidTrain {
         &self,
         revolutions: f64,
     ) -> Result<(TrainWear, TrainProblem), GearwearError> {
+        self.worn_problem_unless(revolutions, &AtomicBool::new(false))?
+            .ok_or_else(stopped)
+    }
+
+    /// [`ValidTrain::worn_problem`] whose wear stops once `stop` is set (`None`: stopped).
+    fn worn_problem_unless(
+        &self,
+        revolutions: f64,
+        stop: &AtomicBool,
+    ) -> Result<Option<(TrainWear, TrainProblem)>, GearwearError> {
         if revolutions <= 0.0 {
             let wear = TrainWear {
                 revolutions: vec![0.0],
                 stages: Vec::new(),
             };
-            return Ok((wear, self.healthy_problem()?));
+            return Ok(Some((wear, self.healthy_problem()?)));
         }
-        let wear = self.wear_runs(&[revolutions])?;
+        let Some(wear) = self.wear_runs_unless(&[revolutions], stop)? else {
+            return Ok(None);
+        };
         let cps: Vec<&WearCheckpoint> = wear
             .stages
             .iter()
@@ -401,7 +460,7 @@ impl ValidTrain {
             .collect::<Option<Vec<_>>>()
             .ok_or_else(|| GearwearError::Failed("a stage's wear run gave no checkpoint".into()))?;
         let problem = self.problem(&cps)?;
-        Ok((wear, problem))
+        Ok(Some((wear, problem)))
     }
 
     /// Simulates the train at the stages' worn states after `revolutions` input-shaft
@@ -412,20 +471,20 @@ impl ValidTrain {
         opts: &DynamicsOptions,
     ) -> Result<(TrainWear, TrainResult), GearwearError> {
         self.simulate_unless(revolutions, opts, &AtomicBool::new(false))?
-            .ok_or_else(|| GearwearError::Failed("the run was stopped".into()))
+            .ok_or_else(stopped)
     }
 
-    /// [`ValidTrain::simulate`] that stops between slices of the dynamics once `stop` is set
-    /// (`None`: stopped; the wear before it runs to its end).
+    /// [`ValidTrain::simulate`] that stops once `stop` is set (`None`: stopped): in the wear
+    /// before it ([`ValidTrain::wear_runs_unless`]) or between slices of the dynamics.
     pub fn simulate_unless(
         &self,
         revolutions: f64,
         opts: &DynamicsOptions,
         stop: &AtomicBool,
     ) -> Result<Option<(TrainWear, TrainResult)>, GearwearError> {
-        /// Integration steps between looks at `stop` [-].
-        const SLICE: usize = 20_000;
-        let (wear, problem) = self.worn_problem(revolutions)?;
+        let Some((wear, problem)) = self.worn_problem_unless(revolutions, stop)? else {
+            return Ok(None);
+        };
         let mut run = TrainRun::new(problem, opts)?;
         while !run.advance(SLICE)? {
             if stop.load(Ordering::Relaxed) {
@@ -457,7 +516,7 @@ impl ValidTrain {
             settings,
             &AtomicBool::new(false),
         )?
-        .ok_or_else(|| GearwearError::Failed("the run was stopped".into()))
+        .ok_or_else(stopped)
     }
 
     /// [`ValidTrain::rig`] that stops between slices of the dynamics once `stop` is set

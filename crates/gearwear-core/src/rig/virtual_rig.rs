@@ -651,6 +651,43 @@ impl TrainSensor {
             transfer: None,
         }
     }
+
+    /// The default sensor of an `n`-stage train's rig: on the second shaft's bearing (the
+    /// first stage's driven gear, with the second stage's driving gear: both meshes of a
+    /// two-stage train).
+    pub fn default_for(n: usize) -> Self {
+        Self::on_shaft(1, n)
+    }
+
+    /// A sensor weighting the bearings by `w` [-]: driving then driven gear of each of the
+    /// `n` stages (2n finite numbers).
+    pub fn from_weights(w: &[f64], n: usize) -> Result<Self, String> {
+        if w.len() != 2 * n || w.iter().any(|x| !x.is_finite()) {
+            return Err(format!(
+                "give {} finite weights (driving and driven gear of each of the {n} stages)",
+                2 * n
+            ));
+        }
+        Ok(Self {
+            weights: w.chunks(2).map(|c| [c[0], c[1]]).collect(),
+            transfer: None,
+        })
+    }
+
+    /// A sensor from its text: a shaft of `train` (1-based number or input / intermediate /
+    /// output: [`Self::on_shaft`]) or comma-separated bearing weights ([`Self::from_weights`]).
+    pub fn parse(spec: &str, train: &crate::signal::train::GearTrain) -> Result<Self, String> {
+        let n = train.stages.len();
+        if spec.contains(',') {
+            let w: Vec<f64> = spec
+                .split(',')
+                .map(|x| x.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|_| format!("`{spec}`: weights must be numbers"))?;
+            return Self::from_weights(&w, n).map_err(|e| format!("`{spec}`: {e}"));
+        }
+        Ok(Self::on_shaft(train.shaft_index(spec)?, n))
+    }
 }
 
 /// Input-shaft revolutions after which every shaft of a train with `teeth` ([z_d, z_g] per

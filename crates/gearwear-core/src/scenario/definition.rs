@@ -1039,6 +1039,13 @@ fn set_leaf(
     if slot.is_table() {
         return Err(unknown());
     }
+    if slot.is_array() {
+        return Err(ScenarioError::BadValue {
+            key: path.to_string(),
+            value: value.to_string(),
+            expected: "a single value, but this key holds a list (faults, explicit pitch errors): write it in the scenario file".into(),
+        });
+    }
     *slot = parse_value_like(slot, value).ok_or_else(|| ScenarioError::BadValue {
         key: path.to_string(),
         value: value.to_string(),

@@ -21,6 +21,7 @@ core names one, the scenario key in ``field``. Long runs release the GIL and sto
 from __future__ import annotations
 
 import json
+import numbers
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -233,17 +234,31 @@ def rig_train(
 ) -> List[Result]:
     """Virtual-rig recordings of a gear train after each of ``revs`` input-shaft revolutions
     of wear, one per accelerometer: a shaft (1-based or "input", "intermediate", "output"; the
-    bearing of that shaft's gear, default the input shaft's) or one weight per bearing
+    bearing of that shaft's gear; default the second shaft's, which carries a gear of each of
+    the first two meshes) or one weight per bearing
     (driving then driven gear of each stage). The tach is on ``tach_shaft``. Each recording:
     ``vibration`` [m/s²], ``tach`` [V], ``sample_rate_hz``, ``mean_speed_rpm`` (of the tach
     shaft), ``pulses_per_rev``, ``noise_sigma``, ``train`` and ``tach_shaft`` (1-based) for
     ``tsa(train=rec.train, shaft=rec.tach_shaft)``, ``revolutions``, ``accelerometer``
     (0-based) and ``note`` (set when the record could not span whole train periods). Settings
     as :func:`rig`'s (``length_revs`` and ``ppr`` of the tach shaft), without ``shaft``."""
-    sensors = [
-        a if isinstance(a, str) else str(a) if isinstance(a, int) else [float(x) for x in a]
-        for a in accelerometers
-    ]
+    sensors: List[Union[str, List[float]]] = []
+    for a in accelerometers:
+        if isinstance(a, str) and "," in a:
+            a = a.split(",")  # weights as the CLI writes them
+        if isinstance(a, bool) or not isinstance(a, (str, numbers.Integral, Iterable)):
+            raise InputError(
+                f"accelerometer {a!r}: give a shaft (1-based number or a name) or one weight per bearing"
+            )
+        if isinstance(a, str):
+            sensors.append(a)
+        elif isinstance(a, numbers.Integral):
+            sensors.append(str(int(a)))
+        else:
+            try:
+                sensors.append([float(x) for x in a])
+            except (TypeError, ValueError):
+                raise InputError(f"accelerometer weights {a!r}: must be numbers") from None
     return [
         Result(d)
         for d in _core.rig_train(
