@@ -17,11 +17,7 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
     let Args { input } = a;
     input.load().map_err(GearwearError::from).and_then(|s| {
         // a gear train is checked stage by stage and printed whole
-        if s.stages.is_empty() {
-            gearwear_core::validate(&s)?;
-        } else {
-            s.validate_train()?;
-        }
+        s.validate_whole()?;
         Ok(s.to_toml_string())
     })
 }

@@ -326,39 +326,34 @@ fn a_later_stage_is_set_by_its_key() {
     s.set("stages[0].gear.module", "-1").unwrap();
     let e = s.validate_train().unwrap_err().to_string();
     assert!(e.contains("stages[0].gear.module"), "{e}");
-    // no such stage, a mistyped key, a wrong kind of value
-    let e = s
-        .set("stages[1].gear.module", "0.002")
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("stages[0], the only stage after the first"),
-        "{e}"
-    );
-    let e = s
-        .set("stages[x].gear.module", "0.002")
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("stages[0], the only stage after the first"),
-        "{e}"
-    );
-    let e = s
-        .set("stages[0].shaft_stifness", "1e5")
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("did you mean `stages[0].shaft_stiffness`?"),
-        "{e}"
-    );
+    // no such stage, a mistyped key, a list, a table, each refused with what would do
     s.stages[0].tooth_errors.pitch_pinion = vec![0.0; 47];
-    let e = s
-        .set("stages[0].tooth_errors.pitch_pinion", "1e-6")
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("holds a list"), "{e}");
-    let e = s.set("stages[0].gear", "3").unwrap_err().to_string();
-    assert!(e.contains("unknown scenario key"), "{e}");
+    for (key, value, says) in [
+        (
+            "stages[1].gear.module",
+            "0.002",
+            "stages[0], the only stage after the first",
+        ),
+        (
+            "stages[x].gear.module",
+            "0.002",
+            "stages[0], the only stage after the first",
+        ),
+        (
+            "stages[0].shaft_stifness",
+            "1e5",
+            "did you mean `stages[0].shaft_stiffness`?",
+        ),
+        (
+            "stages[0].tooth_errors.pitch_pinion",
+            "1e-6",
+            "holds a list",
+        ),
+        ("stages[0].gear", "3", "unknown scenario key"),
+    ] {
+        let e = s.set(key, value).unwrap_err().to_string();
+        assert!(e.contains(says), "{key}: {e}");
+    }
     assert!(matches!(
         s.set("stages[0].gear.teeth_pinion", "many"),
         Err(gearwear_core::ScenarioError::BadValue { .. })

@@ -125,11 +125,7 @@ fn scenario_toml(
         for (k, v) in &set {
             s.set(k.trim(), v)?;
         }
-        if s.stages.is_empty() {
-            s.validate()?;
-        } else {
-            s.validate_train()?;
-        }
+        s.validate_whole()?;
         Ok(s.to_toml_string())
     };
     build().map_err(|e| to_py(py, e))

@@ -7,6 +7,13 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::error::GearwearError;
+use super::stages::{
+    WearLife, WearLifeRun, binned_pair_forces, duty_scenarios, problem_of, with_validation_warnings,
+};
+use super::valid::{ValidScenario, ValidTrain};
+use crate::dynamics::{DynamicsOptions, TrainMode, TrainProblem, TrainResult, TrainRun};
+use crate::geometry::Member;
+use crate::wear::{WearCheckpoint, WearResult, WearSimulation};
 
 /// Integration steps between looks at a stop flag [-].
 const SLICE: usize = 20_000;
@@ -15,13 +22,19 @@ const SLICE: usize = 20_000;
 fn stopped() -> GearwearError {
     GearwearError::Failed("the run was stopped".into())
 }
-use super::stages::{
-    WearLife, WearLifeRun, binned_pair_forces, duty_scenarios, problem_of, with_validation_warnings,
-};
-use super::valid::{ValidScenario, ValidTrain};
-use crate::dynamics::{DynamicsOptions, TrainMode, TrainProblem, TrainResult, TrainRun};
-use crate::geometry::Member;
-use crate::wear::{WearCheckpoint, WearResult, WearSimulation};
+
+/// Runs `run` to its end in slices, `None` once `stop` is set.
+fn finish_unless(
+    mut run: TrainRun,
+    stop: &AtomicBool,
+) -> Result<Option<TrainResult>, GearwearError> {
+    while !run.advance(SLICE)? {
+        if stop.load(Ordering::Relaxed) {
+            return Ok(None);
+        }
+    }
+    Ok(Some(run.finish()))
+}
 
 /// The wear of every stage of a train at the same input-shaft revolutions.
 #[derive(Debug, Clone, PartialEq)]
@@ -140,6 +153,12 @@ impl ValidTrain {
         self.scenario().stage_speed_ratio(i)
     }
 
+    /// Input-shaft `revolutions` as revolutions of stage `i`'s pinion [-].
+    fn stage_revolutions(&self, i: usize, revolutions: &[f64]) -> Vec<f64> {
+        let r = self.stage_ratio(i);
+        revolutions.iter().map(|x| x * r).collect()
+    }
+
     /// Every stage's wear with checkpoints at input-shaft `revolutions`, each stage at its own
     /// torque and speed: quasi-static, or with `wear.load_model = dynamic` every stage's loads
     /// from the train's dynamics ([`ValidTrain::wear_runs_dynamic`]).
@@ -165,9 +184,7 @@ impl ValidTrain {
             if stop.load(Ordering::Relaxed) {
                 return Ok(None);
             }
-            let r = self.stage_ratio(i);
-            let own: Vec<f64> = revolutions.iter().map(|x| x * r).collect();
-            stages.push(v.wear_run(&own)?);
+            stages.push(v.wear_run(&self.stage_revolutions(i, revolutions))?);
         }
         Ok(Some(TrainWear {
             revolutions: revolutions.to_vec(),
@@ -204,8 +221,7 @@ impl ValidTrain {
     ) -> Result<Option<(TrainWear, usize)>, GearwearError> {
         let mut sims = Vec::new();
         for (i, v) in self.stages().iter().enumerate() {
-            let r = self.stage_ratio(i);
-            let own: Vec<f64> = revolutions.iter().map(|x| x * r).collect();
+            let own = self.stage_revolutions(i, revolutions);
             sims.push(WearSimulation::new(v.pair(), v.scenario(), &own)?);
         }
         let Some(updates) = self.run_dynamic(&mut sims, stop)? else {
@@ -314,13 +330,9 @@ impl ValidTrain {
                 Some(2.0 * rev_s / slowest),
                 Some(1.0 / s0.numerics.time_step),
             );
-            let mut run = TrainRun::new(problem, &opts)?;
-            while !run.advance(SLICE)? {
-                if stop.load(Ordering::Relaxed) {
-                    return Ok(None);
-                }
-            }
-            let r = run.finish();
+            let Some(r) = finish_unless(TrainRun::new(problem, &opts)?, stop)? else {
+                return Ok(None);
+            };
             for (k, m) in r.meshes.iter().enumerate() {
                 out[k].push(binned_pair_forces(
                     &m.driving_angle_rad,
@@ -485,13 +497,9 @@ impl ValidTrain {
         let Some((wear, problem)) = self.worn_problem_unless(revolutions, stop)? else {
             return Ok(None);
         };
-        let mut run = TrainRun::new(problem, opts)?;
-        while !run.advance(SLICE)? {
-            if stop.load(Ordering::Relaxed) {
-                return Ok(None);
-            }
-        }
-        let mut r = run.finish();
+        let Some(mut r) = finish_unless(TrainRun::new(problem, opts)?, stop)? else {
+            return Ok(None);
+        };
         for v in self.stages() {
             r.warnings.extend(v.warnings().iter().cloned());
         }

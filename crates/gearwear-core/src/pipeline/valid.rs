@@ -138,6 +138,17 @@ impl ValidTrain {
 }
 
 impl Scenario {
+    /// Validates the scenario as it runs: a single pair as a pair ([`Scenario::validate`]), a
+    /// train stage by stage ([`Scenario::validate_train`]) — what a command that prints or
+    /// keeps the whole scenario checks.
+    pub fn validate_whole(&self) -> Result<(), ScenarioError> {
+        if self.stages.is_empty() {
+            self.validate().map(|_| ())
+        } else {
+            self.validate_train().map(|_| ())
+        }
+    }
+
     /// Checks every rule of the train and of each stage (a stage's problems named
     /// `stages[k].…`) and validates every stage at its operating point. A one-stage scenario
     /// is a train of one.

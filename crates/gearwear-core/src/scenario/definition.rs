@@ -890,11 +890,7 @@ impl Scenario {
         let mut root =
             toml::Value::try_from(&*self).map_err(|e| ScenarioError::Parse(e.to_string()))?;
         set_leaf(&mut root, path, path, value, unknown)?;
-        *self = Scenario::deserialize(root).map_err(|e| ScenarioError::BadValue {
-            key: path.to_string(),
-            value: value.to_string(),
-            expected: e.message().to_string(),
-        })?;
+        *self = read_back(root, path, value)?;
         Ok(())
     }
 
@@ -933,12 +929,7 @@ impl Scenario {
             )
         };
         set_leaf(&mut root, path, key, value, unknown)?;
-        self.stages[k] =
-            super::train::Stage::deserialize(root).map_err(|e| ScenarioError::BadValue {
-                key: path.to_string(),
-                value: value.to_string(),
-                expected: e.message().to_string(),
-            })?;
+        self.stages[k] = read_back(root, path, value)?;
         Ok(())
     }
 
@@ -1052,6 +1043,20 @@ fn set_leaf(
         expected: type_name(slot),
     })?;
     Ok(())
+}
+
+/// `root` with the value `value` set at `path` ([`set_leaf`]) read back as a `T`, its
+/// complaint (a value out of a choice's options, …) as the value's error.
+fn read_back<T: serde::de::DeserializeOwned>(
+    root: toml::Value,
+    path: &str,
+    value: &str,
+) -> Result<T, ScenarioError> {
+    T::deserialize(root).map_err(|e| ScenarioError::BadValue {
+        key: path.to_string(),
+        value: value.to_string(),
+        expected: e.message().to_string(),
+    })
 }
 
 /// The dotted keys of every number, word and flag under `v` (tables walked, arrays left out).
