@@ -56,7 +56,7 @@ fn malformed_files_name_the_line() {
     assert!(e.to_string().contains("does not increase"), "{e}");
     assert_eq!(
         read_csv("".as_bytes(), &LAYOUT).unwrap_err(),
-        RecordingError::Empty
+        RecordingError::EmptyFile
     );
     assert_eq!(
         read_csv("# only a comment\n".as_bytes(), &LAYOUT).unwrap_err(),
@@ -194,8 +194,10 @@ mod formats {
     fn malformed_wav_and_phm_files() {
         let e = read_wav(&b"RIFF\x10\x00\x00\x00WAVEjunk"[..], 0, None).unwrap_err();
         assert!(e.to_string().starts_with("WAV:"), "{e}");
-        let e = read_wav(&b""[..], 0, None).unwrap_err();
-        assert!(e.to_string().starts_with("WAV:"), "{e}");
+        assert_eq!(
+            read_wav(&b""[..], 0, None).unwrap_err(),
+            RecordingError::EmptyFile
+        );
         let mut buf = std::io::Cursor::new(Vec::new());
         write_wav(
             &mut buf,
@@ -242,4 +244,145 @@ mod formats {
         .unwrap();
         assert_eq!(back, rec);
     }
+}
+
+/// An empty file is called empty by every reader (it used to be "no header line" when a column
+/// was named, a WAV error for a WAV); a file of only comments and blank lines holds no data.
+#[test]
+fn an_empty_file_is_called_empty() {
+    use gearwear_core::io::recording::{Column, read_csv_header, read_wav};
+    let e = read_csv_header(&b""[..]).unwrap_err();
+    assert_eq!(e, RecordingError::EmptyFile);
+    assert!(e.to_string().contains("the file is empty"), "{e}");
+    assert!(!e.to_string().contains("header"), "{e}");
+    assert_eq!(
+        read_csv_header(&b"# a comment\n\n"[..]).unwrap_err(),
+        RecordingError::Empty
+    );
+    let e = read_csv(&b""[..], &LAYOUT).unwrap_err();
+    assert!(e.to_string().contains("the file is empty"), "{e}");
+    let e = read_wav(&b""[..], 0, None).unwrap_err();
+    assert!(e.to_string().contains("the file is empty"), "{e}");
+    // a file with data and no header still asks for the column's number
+    assert_eq!(read_csv_header(&b"0,1\n"[..]).unwrap(), None);
+    let e = Column::Name("time_s".into()).resolve(None).unwrap_err();
+    assert!(e.to_string().contains("no header line"), "{e}");
+}
+
+/// A UTF-8 byte-order mark before the header (Excel's "CSV UTF-8") is read as if it were not
+/// there: the first column keeps its name and the file loads as without the mark; a UTF-16
+/// file is named as such.
+#[test]
+fn a_byte_order_mark_is_ignored() {
+    use gearwear_core::io::recording::{Column, read_csv_header};
+    let body: String = (0..200)
+        .map(|i| {
+            format!(
+                "{},{},{}\n",
+                i as f64 / 1000.0,
+                (i as f64 * 0.3).sin(),
+                i % 2
+            )
+        })
+        .collect();
+    let plain = format!("time_s,vibration,tach\n{body}");
+    let bom = format!("\u{feff}{plain}");
+    assert!(bom.as_bytes().starts_with(b"\xEF\xBB\xBF"));
+    let h = read_csv_header(bom.as_bytes()).unwrap().unwrap();
+    assert_eq!(h, ["time_s", "vibration", "tach"]);
+    assert_eq!(
+        Column::Name("time_s".into()).resolve(Some(&h)).unwrap(),
+        0,
+        "{h:?}"
+    );
+    let a = read_csv(plain.as_bytes(), &LAYOUT).unwrap();
+    let b = read_csv(bom.as_bytes(), &LAYOUT).unwrap();
+    assert_eq!(a, b);
+    // a mark before data (no header) too
+    let b = read_csv(format!("\u{feff}{body}").as_bytes(), &LAYOUT).unwrap();
+    assert_eq!(a, b);
+    let mut utf16 = vec![0xFF, 0xFE];
+    for c in "time_s,vibration\n0,1\n".encode_utf16() {
+        utf16.extend_from_slice(&c.to_le_bytes());
+    }
+    let e = read_csv(&utf16[..], &LAYOUT).unwrap_err();
+    assert!(e.to_string().contains("UTF-16"), "{e}");
+}
+
+/// A constant or non-finite vibration signal is named as such: by the core's check (how many
+/// samples, the first index; "constant: all N samples equal X") and by the readers, which
+/// refuse it with the column or channel.
+#[test]
+fn a_constant_or_non_finite_vibration_is_named() {
+    use gearwear_core::io::recording::{Recording, read_wav};
+    use gearwear_core::signal::check_vibration;
+    let e = check_vibration(&[0.0; 100]).unwrap_err().to_string();
+    assert!(
+        e.contains("constant") && e.contains("all 100 samples equal 0"),
+        "{e}"
+    );
+    let e = check_vibration(&[2.5, 2.5, 2.5]).unwrap_err().to_string();
+    assert!(e.contains("equal 2.5"), "{e}");
+    let mut x: Vec<f64> = (0..50).map(|i| (i as f64).sin()).collect();
+    x[7] = f64::NAN;
+    x[20] = f64::INFINITY;
+    let e = check_vibration(&x).unwrap_err().to_string();
+    assert!(
+        e.contains("2 of 50") && e.contains("not finite") && e.contains("index 7"),
+        "{e}"
+    );
+    assert!(check_vibration(&[0.0, 1e-12]).is_ok());
+    assert!(check_vibration(&[]).is_ok());
+    // the CSV reader
+    let text: String = (0..100)
+        .map(|i| format!("{},0,{}\n", i as f64 / 1000.0, i % 2))
+        .collect();
+    let e = read_csv(text.as_bytes(), &LAYOUT).unwrap_err().to_string();
+    assert!(
+        e.contains("constant") && e.contains("vibration column 1"),
+        "{e}"
+    );
+    // the WAV reader: all-zero integer PCM
+    let spec = hound::WavSpec {
+        channels: 1,
+        sample_rate: 1000,
+        bits_per_sample: 16,
+        sample_format: hound::SampleFormat::Int,
+    };
+    let mut buf = std::io::Cursor::new(Vec::new());
+    {
+        let mut w = hound::WavWriter::new(&mut buf, spec).unwrap();
+        for _ in 0..100 {
+            w.write_sample(0i16).unwrap();
+        }
+        w.finalize().unwrap();
+    }
+    let e = read_wav(std::io::Cursor::new(buf.into_inner()), 0, None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("constant") && e.contains("vibration channel 0"),
+        "{e}"
+    );
+    // a record's own check: the sample rate, the tach's length, then the vibration
+    let rec = |fs: f64, n_tach: usize, vib: Vec<f64>| Recording {
+        sample_rate: fs,
+        start_time: 0.0,
+        vibration: vib,
+        tach: Some(vec![0.0; n_tach]),
+    };
+    let vib: Vec<f64> = (0..1000).map(|i| (i as f64 * 0.1).sin()).collect();
+    assert!(rec(1000.0, 1000, vib.clone()).check().is_ok());
+    let e = rec(0.0, 1000, vib.clone()).check().unwrap_err().to_string();
+    assert!(e.contains("sample rate") && e.contains("> 0"), "{e}");
+    let e = rec(1000.0, 10, vib).check().unwrap_err().to_string();
+    assert!(
+        e.contains("tach has 10 samples") && e.contains("vibration 1000"),
+        "{e}"
+    );
+    let e = rec(1000.0, 1000, vec![0.0; 1000])
+        .check()
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("constant"), "{e}");
 }

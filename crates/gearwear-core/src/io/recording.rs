@@ -2,7 +2,8 @@
 //! the file), streaming so a large file is read once, with errors that give the line number.
 //!
 //! * [`read_csv`]: delimited text (comma or semicolon, else runs of spaces and tabs; `#` lines
-//!   are comments; only the first line may be a header). Columns are chosen by 0-based index. The sample rate is either given or taken
+//!   are comments; only the first line may be a header; a UTF-8 byte-order mark before it is
+//!   ignored). Columns are chosen by 0-based index. The sample rate is either given or taken
 //!   from a time column (mean spacing; a non-increasing time is an error). A header line is
 //!   detected when its chosen columns are not numbers. The fields are unquoted numbers, so the
 //!   reader splits lines itself (the csv crate cannot express runs of spaces as one separator,
@@ -13,6 +14,9 @@
 //! * [`read_wav`] (hound): PCM integer (scaled to ±1) or float WAV, mono or multichannel, with
 //!   the vibration and tach channels chosen by index.
 //! * [`write_csv`], [`write_wav`]: the same layouts written back (time, vibration, tach).
+//!
+//! Every reader refuses an empty file ([`RecordingError::EmptyFile`]) and a vibration signal
+//! no analysis can use: non-finite or constant ([`crate::signal::check_vibration`]).
 
 use std::io::{BufRead, Read, Seek, Write};
 
@@ -30,6 +34,9 @@ pub enum RecordingError {
     /// Nothing usable in the file.
     #[error("the recording holds no data rows")]
     Empty,
+    /// The file has no bytes at all.
+    #[error("the file is empty (0 bytes)")]
+    EmptyFile,
     /// Bad column or rate settings.
     #[error("{0}")]
     Settings(String),
@@ -103,6 +110,30 @@ fn pick<'a>(
     }
 }
 
+/// The UTF-8 byte-order mark some editors (Excel's "CSV UTF-8") write before the first line.
+const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
+
+/// The first line of a file without its UTF-8 byte-order mark (read as if it were not there);
+/// an error for a UTF-16 file, which is not text this reader can split.
+fn strip_bom(line: &mut Vec<u8>) -> Result<(), RecordingError> {
+    if line.starts_with(UTF8_BOM) {
+        line.drain(..UTF8_BOM.len());
+    } else if line.starts_with(b"\xFF\xFE") || line.starts_with(b"\xFE\xFF") {
+        return Err(RecordingError::Settings(
+            "the file is UTF-16 text (its byte-order mark says so): save it as UTF-8 or plain CSV"
+                .into(),
+        ));
+    }
+    Ok(())
+}
+
+/// `rec`'s vibration checked as [`crate::signal::check_vibration`] does, the column named.
+fn usable(rec: Recording, what: &str) -> Result<Recording, RecordingError> {
+    crate::signal::check_vibration(&rec.vibration)
+        .map_err(|e| RecordingError::Settings(format!("{e} ({what})")))?;
+    Ok(rec)
+}
+
 fn number(f: &[u8]) -> Option<f64> {
     std::str::from_utf8(f).ok()?.parse::<f64>().ok()
 }
@@ -154,14 +185,21 @@ impl Column {
 
 /// The header of a delimited text recording: the names of its first line that is not blank
 /// or a `#` comment, when that line is a header (its first field is not a number, as
-/// [`read_csv`] decides); `None` when the file starts with data.
+/// [`read_csv`] decides); `None` when the file starts with data. A UTF-8 byte-order mark
+/// before the first line is ignored; an empty file is [`RecordingError::EmptyFile`], one of
+/// only blank and comment lines [`RecordingError::Empty`].
 pub fn read_csv_header<R: Read>(input: R) -> Result<Option<Vec<String>>, RecordingError> {
     let rd = std::io::BufReader::new(input);
+    let mut bytes = 0usize;
     for (i, line) in rd.split(b'\n').enumerate() {
-        let line = line.map_err(|e| RecordingError::Bad {
+        let mut line = line.map_err(|e| RecordingError::Bad {
             line: i + 1,
             message: e.to_string(),
         })?;
+        bytes += line.len() + 1;
+        if i == 0 {
+            strip_bom(&mut line)?;
+        }
         let s = trim(&line);
         if s.is_empty() || s[0] == b'#' {
             continue;
@@ -185,7 +223,11 @@ pub fn read_csv_header<R: Read>(input: R) -> Result<Option<Vec<String>>, Recordi
         };
         return Ok(Some(fields.into_iter().map(name).collect()));
     }
-    Ok(None)
+    Err(if bytes == 0 {
+        RecordingError::EmptyFile
+    } else {
+        RecordingError::Empty
+    })
 }
 
 /// Reads a delimited text recording (see the module docs).
@@ -231,9 +273,15 @@ pub fn read_csv<R: Read>(input: R, layout: &CsvLayout) -> Result<Recording, Reco
                 message: e.to_string(),
             })?;
         if n == 0 {
+            if line_no == 0 {
+                return Err(RecordingError::EmptyFile);
+            }
             break;
         }
         line_no += 1;
+        if line_no == 1 {
+            strip_bom(&mut line)?;
+        }
         let s = trim(&line);
         if s.is_empty() || s[0] == b'#' {
             continue;
@@ -323,7 +371,7 @@ pub fn read_csv<R: Read>(input: R, layout: &CsvLayout) -> Result<Recording, Reco
         None => (times.len() - 1) as f64 / (times[times.len() - 1] - times[0]),
     };
     rec.start_time = times.first().copied().unwrap_or(0.0);
-    Ok(rec)
+    usable(rec, &format!("vibration column {}", layout.vib_col))
 }
 
 /// Sample rate of the PHM 2009 gearbox data: 200 kHz / 3 [Hz].
@@ -365,7 +413,15 @@ pub fn read_wav<R: Read>(
     tach_channel: Option<usize>,
 ) -> Result<Recording, RecordingError> {
     let wav_err = |e: hound::Error| RecordingError::Settings(format!("WAV: {e}"));
-    let mut rd = hound::WavReader::new(std::io::BufReader::new(input)).map_err(wav_err)?;
+    let mut input = std::io::BufReader::new(input);
+    if input
+        .fill_buf()
+        .map_err(|e| wav_err(hound::Error::IoError(e)))?
+        .is_empty()
+    {
+        return Err(RecordingError::EmptyFile);
+    }
+    let mut rd = hound::WavReader::new(input).map_err(wav_err)?;
     let spec = rd.spec();
     let ch = spec.channels as usize;
     for (what, c) in [("vibration", Some(vib_channel)), ("tach", tach_channel)] {
@@ -429,7 +485,7 @@ pub fn read_wav<R: Read>(
             "WAV ends inside a frame: channels of unequal length".into(),
         ));
     }
-    Ok(rec)
+    usable(rec, &format!("vibration channel {vib_channel}"))
 }
 
 /// Writes `time,vibration,tach` rows (a header line first; no tach column without a tach).

@@ -11,4 +11,4 @@ pub mod tacholess;
 pub mod train;
 pub mod tsa;
 
-pub use recording::Recording;
+pub use recording::{Recording, check_vibration};
