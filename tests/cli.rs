@@ -1144,3 +1144,113 @@ fn a_gear_train_through_simulate_wear_rig_and_tsa() {
     assert!(err.contains("--duration ≥"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A file of `name` in this run's temporary directory holding `bytes`: its path.
+fn temp_file(name: &str, bytes: &[u8]) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("gearwear-cli-{}-files", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, bytes).unwrap();
+    p
+}
+
+/// An empty file is called empty (it was "the file has no header line" with named columns),
+/// with the columns named or numbered.
+#[test]
+fn tsa_calls_an_empty_file_empty() {
+    let empty = temp_file("empty.csv", b"");
+    let e = empty.to_str().unwrap();
+    for cols in [
+        ["--time-col", "time_s", "--vib-col", "vibration"],
+        ["--time-col", "0", "--vib-col", "1"],
+    ] {
+        let mut args = vec![
+            "tsa",
+            "--input",
+            e,
+            "--teeth",
+            "19",
+            "--nominal-rpm",
+            "1500",
+        ];
+        args.extend(cols);
+        let (code, _, err) = gearwear(&args);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("the file is empty"), "{err}");
+        assert!(!err.contains("header"), "{err}");
+    }
+}
+
+/// An all-zero record is called constant (it was a complaint about the mesh harmonics or the
+/// tach), and the column is named.
+#[test]
+fn tsa_calls_a_constant_record_constant() {
+    use std::fmt::Write as _;
+    let mut csv = String::from("time_s,vibration,tach_v\n");
+    for i in 0..40_000 {
+        let t = i as f64 / 20_000.0;
+        let tach = if (t * 25.0).fract() < 0.5 { 5.0 } else { 0.0 };
+        let _ = writeln!(csv, "{t},0,{tach}");
+    }
+    let p = temp_file("zeros.csv", csv.as_bytes());
+    let p = p.to_str().unwrap();
+    for source in [&["--tach-col", "2"][..], &["--nominal-rpm", "1500"][..]] {
+        let mut args = vec![
+            "tsa",
+            "--input",
+            p,
+            "--time-col",
+            "0",
+            "--vib-col",
+            "1",
+            "--teeth",
+            "19",
+        ];
+        args.extend(source);
+        let (code, _, err) = gearwear(&args);
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.contains("constant") && err.contains("all 40000 samples equal 0"),
+            "{err}"
+        );
+        assert!(err.contains("vibration column 1"), "{err}");
+        assert!(!err.contains("mesh harmonic"), "{err}");
+    }
+}
+
+/// A UTF-8 byte-order mark before the header (Excel's "CSV UTF-8") is ignored: the columns are
+/// found by name and the average equals the one of the file without the mark (it was "no
+/// column `time_s` … it has: time_s").
+#[test]
+fn tsa_reads_a_csv_with_a_byte_order_mark() {
+    let (rec, pulses) = synthetic_record("bom", 0.0, 1);
+    let mut bytes = b"\xEF\xBB\xBF".to_vec();
+    bytes.extend(std::fs::read(&rec).unwrap());
+    let bom = temp_file("bom.csv", &bytes);
+    let p = pulses.to_str().unwrap();
+    let args = |input: &str| {
+        tsa_json(&[
+            "--input",
+            input,
+            "--pulses",
+            p,
+            "--time-col",
+            "time_s",
+            "--vib-col",
+            "vibration",
+            "--teeth",
+            "19",
+        ])
+    };
+    let plain = args(rec.to_str().unwrap());
+    let marked = args(bom.to_str().unwrap());
+    assert!(
+        plain["mesh_harmonics"][0].as_f64().unwrap() > 0.5,
+        "{plain}"
+    );
+    assert_eq!(plain["mesh_harmonics"], marked["mesh_harmonics"]);
+    assert_eq!(
+        plain["revolutions_averaged"],
+        marked["revolutions_averaged"]
+    );
+}
