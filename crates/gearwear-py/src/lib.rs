@@ -62,19 +62,74 @@ fn to_py(py: Python<'_>, e: GearwearError) -> PyErr {
         e => e,
     };
     if e.is_input_error() {
-        let err = InputError::new_err(e.to_string());
+        let err = InputError::new_err(python_words(&e.to_string()));
         let field = field_of(&e);
         // the attribute is set on the instance; a failure to set it leaves the message
         let _ = err.value(py).setattr("field", field);
         err
     } else {
-        PyRuntimeError::new_err(e.to_string())
+        PyRuntimeError::new_err(python_words(&e.to_string()))
     }
 }
 
-/// The messages of the core's warnings, for a result's `warnings` list.
+/// The CLI's flags the core's messages may name, with the keyword argument of the Python
+/// functions that sets the same thing.
+const FLAG_KEYWORDS: &[(&str, &str)] = &[
+    ("band-limit", "band_limit="),
+    ("fs", "fs="),
+    ("nominal-rpm", "nominal_rpm="),
+    ("ppr", "ppr="),
+    ("pulses", "pulses="),
+    ("samples-per-rev", "samples_per_rev="),
+    ("shaft", "shaft="),
+    ("speed-shaft", "speed_shaft="),
+    ("tach-col", "tach="),
+    ("tacho-band", "tacho_band="),
+    ("tacho-harmonic", "tacho_harmonic="),
+    ("tacho-mesh", "tacho_mesh="),
+    ("tacho-search-pct", "tacho_search_pct="),
+    ("teeth", "teeth="),
+    ("train", "train="),
+];
+
+/// `msg` with each CLI flag of [`FLAG_KEYWORDS`] (a whole `--word`, and `--word VALUE` as
+/// `word=VALUE`) written as its Python keyword argument; other text as it is.
+fn python_words(msg: &str) -> String {
+    let mut out = String::with_capacity(msg.len());
+    let mut rest = msg;
+    while let Some(i) = rest.find("--") {
+        out.push_str(&rest[..i]);
+        let after = &rest[i + 2..];
+        let len = after
+            .find(|c: char| !(c.is_ascii_lowercase() || c == '-'))
+            .unwrap_or(after.len());
+        let flag = after[..len].trim_end_matches('-');
+        match FLAG_KEYWORDS.iter().find(|(f, _)| *f == flag) {
+            Some((_, kw)) => {
+                out.push_str(kw);
+                rest = &after[flag.len()..];
+                // `--flag 1500` reads `flag=1500`
+                if let Some(v) = rest.strip_prefix(' ')
+                    && v.starts_with(|c: char| c.is_ascii_digit() || c == '-' || c == '.')
+                    && !v.starts_with("--")
+                {
+                    rest = v;
+                }
+            }
+            None => {
+                out.push_str("--");
+                rest = after;
+            }
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+/// The messages of the core's warnings, for a result's `warnings` list (the CLI's flags they
+/// name written as the Python keywords, [`python_words`]).
 fn messages(w: &[gearwear_core::Warning]) -> Vec<String> {
-    w.iter().map(|w| w.message.clone()).collect()
+    w.iter().map(|w| python_words(&w.message)).collect()
 }
 
 fn input(msg: impl Into<String>) -> GearwearError {
@@ -466,9 +521,11 @@ fn vec_of(a: &PyReadonlyArray1<'_, f64>) -> Vec<f64> {
 /// ("32:80,48:64"), the averaged shaft `shaft` (1-based or a name) and the shaft of the nominal
 /// speed `speed_shaft`. Returns the average, its order spectrum and difference signal (unit of
 /// the signal), the mesh harmonics, the indicators, every shaft's speed, every mesh's order and
-/// the tacholess estimate's quality.
+/// the tacholess estimate's quality. The tacholess options (`tacho_mesh` 1-based, `tacho_harmonic`,
+/// `tacho_band` [orders], `tacho_search_pct` [%]) and `band_limit` (a fraction of the sample
+/// rate, "none", or None for the default) are the CLI's `--tacho-…` and `--band-limit`.
 #[pyfunction]
-#[pyo3(signature = (vibration, fs, tach=None, pulses=None, ppr=1, teeth=None, train=None, shaft=None, speed_shaft=None, nominal_rpm=None, samples_per_rev=None))]
+#[pyo3(signature = (vibration, fs, tach=None, pulses=None, ppr=1, teeth=None, train=None, shaft=None, speed_shaft=None, nominal_rpm=None, samples_per_rev=None, tacho_mesh=None, tacho_harmonic=None, tacho_band=None, tacho_search_pct=3.0, band_limit=None))]
 #[allow(clippy::too_many_arguments)]
 fn tsa<'py>(
     py: Python<'py>,
@@ -483,20 +540,74 @@ fn tsa<'py>(
     speed_shaft: Option<&str>,
     nominal_rpm: Option<f64>,
     samples_per_rev: Option<usize>,
+    tacho_mesh: Option<usize>,
+    tacho_harmonic: Option<u32>,
+    tacho_band: Option<f64>,
+    tacho_search_pct: f64,
+    band_limit: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let bad = |m: String| to_py(py, input(m));
+    let train: GearTrain = match (train, teeth) {
+        (Some(t), Some(z)) => {
+            return Err(bad(format!(
+                "teeth={z} and train={t:?}: give one, not both (teeth= is the gear on the averaged shaft of a one-stage train, train= every stage's teeth)"
+            )));
+        }
+        (Some(t), None) => t
+            .parse()
+            .map_err(|e: String| bad(format!("train={t:?}: {e}")))?,
+        (None, Some(z)) => GearTrain::gear(z),
+        (None, None) => return Err(bad("give teeth= or train=".into())),
+    };
+    train.check().map_err(|e| bad(format!("train: {e}")))?;
+    if !(fs.is_finite() && fs > 0.0) {
+        return Err(bad(format!(
+            "fs={fs}: the sample rate must be a finite number > 0 Hz"
+        )));
+    }
     let rec = Recording {
         sample_rate: fs,
         start_time: 0.0,
         vibration: vec_of(&vibration),
         tach: tach.as_ref().map(vec_of),
     };
+    if rec.vibration.is_empty() {
+        return Err(bad("vibration: the array is empty".into()));
+    }
     let pulse_times = pulses.as_ref().map(vec_of);
-    let train: GearTrain = match (train, teeth) {
-        (Some(t), _) => t
-            .parse()
-            .map_err(|e: String| to_py(py, input(format!("train: {e}"))))?,
-        (None, Some(z)) => GearTrain::gear(z),
-        (None, None) => return Err(to_py(py, input("give teeth or train"))),
+    if let Some(m) = tacho_mesh
+        && (m == 0 || m > train.stages.len())
+    {
+        return Err(bad(format!(
+            "tacho_mesh={m}: the train has {} stage{} (1 to {})",
+            train.stages.len(),
+            if train.stages.len() == 1 { "" } else { "s" },
+            train.stages.len()
+        )));
+    }
+    if !(tacho_search_pct.is_finite() && tacho_search_pct > 0.0 && tacho_search_pct <= 30.0) {
+        return Err(bad(format!(
+            "tacho_search_pct={tacho_search_pct}: give a range in (0, 30] %"
+        )));
+    }
+    let band_limit_default = band_limit.is_none();
+    let band_limit = match &band_limit {
+        None => TsaSettings::default().band_limit,
+        Some(b) => match b.extract::<f64>() {
+            Ok(v) if !b.is_instance_of::<pyo3::types::PyBool>() => Some(v),
+            _ if b
+                .extract::<String>()
+                .is_ok_and(|t| t.trim().eq_ignore_ascii_case("none")) =>
+            {
+                None
+            }
+            _ => {
+                return Err(bad(format!(
+                    "band_limit={}: give a fraction of the sample rate in (0, 0.5], \"none\", or None for the default",
+                    b.repr().map_or_else(|_| "?".into(), |r| r.to_string())
+                )));
+            }
+        },
     };
     let index = |what: &str, v: Option<&str>| -> PyResult<usize> {
         v.map_or(Ok(0), |v| {
@@ -512,27 +623,32 @@ fn tsa<'py>(
         shaft,
         speed_shaft,
         nominal_rpm,
-        tacho: TachoOptions::default(),
+        tacho: TachoOptions {
+            mesh: tacho_mesh.map(|m| m - 1),
+            harmonic: tacho_harmonic,
+            band_orders: tacho_band,
+            search: tacho_search_pct / 100.0,
+        },
         tsa: TsaSettings {
             samples_per_rev,
+            band_limit,
+            band_limit_raise: band_limit_default,
             ..TsaSettings::default()
         },
     };
+    let source = AngleSource::choose(
+        pulse_times.as_deref(),
+        rec.tach.is_some(),
+        nominal_rpm.is_some(),
+        ppr,
+    )
+    .ok_or_else(|| {
+        bad("no tach and no pulses: give tach=, pulses=, or nominal_rpm= for the tacholess estimate".into())
+    })?;
+    // the signal itself last: the arguments' own mistakes first
+    rec.check().map_err(|e| bad(e.to_string()))?;
     let a = py
-        .detach(|| {
-            let source = AngleSource::choose(
-                pulse_times.as_deref(),
-                rec.tach.is_some(),
-                nominal_rpm.is_some(),
-                ppr,
-            )
-            .ok_or_else(|| {
-                input(
-                    "no tach and no pulses: give tach=, pulses=, or nominal_rpm= for the tacholess estimate",
-                )
-            })?;
-            analyse_recording(&rec, source, &settings, None).map_err(GearwearError::from)
-        })
+        .detach(|| analyse_recording(&rec, source, &settings, None).map_err(GearwearError::from))
         .map_err(|e| to_py(py, e))?;
     let r = a.tsa;
     let d = PyDict::new(py);
@@ -794,6 +910,10 @@ fn diagnose(
     let teeth = s.gear.teeth_pinion;
     let settings = AnalysisSettings::gear(teeth);
     let names: Vec<String> = (1..=recs.len()).map(|i| format!("record {i}")).collect();
+    for ((rec, _), name) in recs.iter().zip(&names) {
+        rec.check()
+            .map_err(|e| to_py(py, input(format!("{name}: {e}"))))?;
+    }
     let obs = py
         .detach(|| -> Result<_, GearwearError> {
             let mut obs = Vec::new();

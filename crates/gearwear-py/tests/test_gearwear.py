@@ -189,3 +189,123 @@ def test_a_train_simulates_as_the_cli_and_its_record_averages_per_shaft(tmp_path
     np.testing.assert_array_equal(st.k_n_per_m, c2["mesh_stiffness"]["k_n_per_m"])
     with pytest.raises(gw.InputError, match="stages 1 to 2"):
         s.stage(3)
+
+
+def _shaft_record(seconds=4.0, fs=20_000.0, rev_s=25.0, teeth=19):
+    """A 19-tooth shaft at 25 rev/s: mesh harmonics 1, 0.4, 0.2 and a once-a-revolution tach
+    (5 V square wave)."""
+    t = np.arange(int(seconds * fs)) / fs
+    a = 2 * np.pi * rev_s * t
+    x = np.sin(teeth * a) + 0.4 * np.sin(2 * teeth * a) + 0.2 * np.sin(3 * teeth * a)
+    tach = np.where((rev_s * t) % 1.0 < 0.5, 5.0, 0.0)
+    return x, fs, tach
+
+
+def test_tsa_calls_a_constant_or_non_finite_signal_so():
+    x, fs, tach = _shaft_record()
+    assert gw.tsa(x, fs, tach=tach, teeth=19).mesh_harmonics[0] == pytest.approx(1.0, rel=0.02)
+    for kw in [dict(tach=tach), dict(nominal_rpm=1500.0)]:
+        with pytest.raises(gw.InputError) as e:
+            gw.tsa(np.zeros_like(x), fs, teeth=19, **kw)
+        m = str(e.value)
+        assert "constant" in m and f"all {len(x)} samples equal 0" in m, m
+        assert "mesh harmonic" not in m, m
+        bad = x.copy()
+        bad[[5, 9, 11]] = np.nan
+        with pytest.raises(gw.InputError) as e:
+            gw.tsa(bad, fs, teeth=19, **kw)
+        m = str(e.value)
+        assert "3 of" in m and "not finite" in m and "index 5" in m, m
+        with pytest.raises(gw.InputError, match="not finite"):
+            gw.tsa(np.full(len(x), np.nan), fs, teeth=19, **kw)
+
+
+def test_tsa_names_a_tach_of_another_length():
+    x, fs, tach = _shaft_record(seconds=5.0)
+    assert len(x) == 100_000
+    with pytest.raises(gw.InputError) as e:
+        gw.tsa(x, fs, tach=tach[:10], teeth=19)
+    m = str(e.value)
+    assert "tach has 10 samples" in m and "vibration 100000" in m, m
+    assert "constant" not in m, m
+
+
+def test_tsa_names_the_sample_rate():
+    x, _, tach = _shaft_record()
+    for fs in [0.0, -1.0, float("nan")]:
+        for kw in [dict(tach=tach), dict(nominal_rpm=1500.0)]:
+            with pytest.raises(gw.InputError) as e:
+                gw.tsa(x, fs, teeth=19, **kw)
+            m = str(e.value)
+            assert m.startswith("fs=") and "sample rate" in m, m
+            assert "nominal" not in m, m
+
+
+def test_python_messages_name_the_keywords_not_the_cli_flags():
+    """The core's messages that name a CLI flag read as the Python keyword; the keywords they
+    name exist (band_limit, the tacholess options)."""
+    x, fs, tach = _shaft_record()
+    # an explicit band limit below the 3× harmonic (1425 Hz at 20 kHz: 0.071) cuts it
+    r = gw.tsa(x, fs, tach=tach, teeth=19, band_limit=0.05)
+    cuts = [w for w in r.warnings if "band limit" in w]
+    assert cuts and all("band_limit=" in w and "--" not in w for w in cuts), r.warnings
+    assert r.mesh_harmonics[2] < 0.9 * 0.2
+    # the default raises the limit: no cut, the harmonic whole
+    d = gw.tsa(x, fs, tach=tach, teeth=19)
+    assert not [w for w in d.warnings if "band limit" in w], d.warnings
+    assert d.mesh_harmonics[2] == pytest.approx(0.2, rel=0.02)
+    assert gw.tsa(x, fs, tach=tach, teeth=19, band_limit="none").mesh_harmonics[2] == (
+        pytest.approx(0.2, rel=0.02)
+    )
+    with pytest.raises(gw.InputError, match="band_limit="):
+        gw.tsa(x, fs, tach=tach, teeth=19, band_limit="low")
+    t = gw.tsa(x, fs, teeth=19, nominal_rpm=1500.0 * 1.01, tacho_harmonic=1, tacho_search_pct=5)
+    assert t.speed_rpm["mean"] == pytest.approx(1500.0, rel=1e-3)
+    for kw, word in [(dict(tacho_search_pct=50), "tacho_search_pct=50"),
+                     (dict(tacho_mesh=2), "tacho_mesh=2")]:
+        with pytest.raises(gw.InputError) as e:
+            gw.tsa(x, fs, teeth=19, nominal_rpm=1500.0, **kw)
+        assert word in str(e.value) and "--" not in str(e.value), str(e.value)
+
+
+def test_revolutions_must_be_a_sequence_of_numbers():
+    s = gw.Scenario.preset()
+    for f in [gw.wear, gw.simulate, gw.rig]:
+        with pytest.raises(gw.InputError) as e:
+            f(s, "1e6")
+        assert "revs='1e6'" in str(e.value) and "string" in str(e.value), str(e.value)
+        with pytest.raises(gw.InputError, match=r"revs=1000000\.0: give a sequence"):
+            f(s, 1e6)
+        with pytest.raises(gw.InputError, match=r"revs\[1\]='2e6'"):
+            f(s, [0, "2e6"])
+    with pytest.raises(gw.InputError, match="speeds_rpm='1000'"):
+        gw.operating_map(s, "1000")
+    # numbers of any kind still do
+    assert [c.revolutions for c in gw.wear(s, np.array([0, 1e6])).checkpoints] == [0.0, 1e6]
+    assert [c.revolutions for c in gw.wear(s, (np.int64(0), 5e5)).checkpoints] == [0.0, 5e5]
+
+
+def test_diagnose_says_what_shape_a_record_has():
+    s = gw.Scenario.preset()
+    rec = gw.Result({"vibration": np.ones(10), "sample_rate_hz": 1000.0, "tach": np.ones(10)})
+    with pytest.raises(gw.InputError) as e:
+        gw.diagnose(s, [(rec, 1e6)])
+    m = str(e.value)
+    assert "records[0]" in m and "tuple of 4" in m and "got a tuple of 2" in m, m
+    assert "r.sample_rate_hz" in m, m
+    with pytest.raises(gw.InputError, match=r"records\[1\]: give a tuple of 4.*got a Result"):
+        gw.diagnose(s, [(np.ones(10), 1000.0, np.ones(10), 0.0), rec])
+    with pytest.raises(gw.InputError, match=r"records\[0\] age: give a number"):
+        gw.diagnose(s, [(np.ones(10), 1000.0, np.ones(10), "1e6")])
+
+
+def test_tsa_refuses_teeth_and_train_together():
+    x, fs, tach = _shaft_record()
+    with pytest.raises(gw.InputError) as e:
+        gw.tsa(x, fs, tach=tach, teeth=19, train="32:80")
+    m = str(e.value)
+    assert "teeth=19" in m and 'train="32:80"' in m, m
+    assert "not both" in m, m
+    # either alone is accepted
+    assert gw.tsa(x, fs, tach=tach, teeth=19).meshes[0]["order"] == 19.0
+    assert gw.tsa(x, fs, tach=tach, train="19:80").meshes[0]["order"] == 19.0

@@ -150,6 +150,33 @@ class Scenario:
         return f"Scenario({first})"
 
 
+def _numbers(name: str, v: Any) -> List[float]:
+    """``v`` as a list of floats: a sequence (list, tuple, NumPy array, range) of real numbers;
+    anything else (a string, a single number, a dict, bools) raises :class:`InputError` naming
+    the argument ``name``."""
+    example = f"e.g. {name}=[0, 1e6]"
+    if isinstance(v, (str, bytes)):
+        raise InputError(f"{name}={v!r}: give a sequence of numbers, not a string ({example})")
+    if isinstance(v, numbers.Number) or isinstance(v, Mapping) or not isinstance(v, Iterable):
+        raise InputError(f"{name}={v!r}: give a sequence of numbers ({example})")
+    if isinstance(v, np.ndarray) and v.ndim != 1:
+        raise InputError(f"{name}: give a 1-D sequence of numbers, not an array of shape {v.shape}")
+    out = []
+    for i, x in enumerate(v):
+        if isinstance(x, (bool, np.bool_)) or not isinstance(x, numbers.Real):
+            raise InputError(f"{name}[{i}]={x!r}: give a number ({example})")
+        out.append(float(x))
+    return out
+
+
+def _real(name: str, x: Any) -> float:
+    """``x`` as a float; a string, a bool or anything but a real number raises
+    :class:`InputError` naming ``name``."""
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, numbers.Real):
+        raise InputError(f"{name}: give a number, not {x!r}")
+    return float(x)
+
+
 def _toml(s: Union[Scenario, str, None]) -> str:
     if s is None:
         return Scenario.preset().toml
@@ -172,7 +199,7 @@ def wear(scenario: Union[Scenario, str, None], revs: Sequence[float]) -> Result:
     """Archard wear at the pinion revolutions ``revs``: ``checkpoints``, each with
     ``pinion`` and ``gear`` flanks (``radius_m``, ``depth_m``, ``max_depth_m`` [m]), the worn
     mesh stiffness ``k_n_per_m`` over ``angle_rad``, its mean, the static TE [m]."""
-    return Result(_core.wear(_toml(scenario), [float(r) for r in revs]))
+    return Result(_core.wear(_toml(scenario), _numbers("revs", revs)))
 
 
 def simulate(
@@ -187,7 +214,7 @@ def simulate(
     ``harmonics_gear_y`` (1×–5×) [m/s²], ``rms_gear_y``, and the Hann-window amplitude
     spectrum of ÿ_g, ``spectrum_gear_y`` [m/s²] at ``spectrum_frequency_hz`` [Hz]. ``duration`` [s] and ``fs`` [Hz]
     override the kept time and output rate."""
-    return Result(_core.simulate(_toml(scenario), [float(r) for r in revs], duration, fs))
+    return Result(_core.simulate(_toml(scenario), _numbers("revs", revs), duration, fs))
 
 
 def rig(
@@ -200,7 +227,7 @@ def rig(
     Settings (keywords): ``fs`` [Hz] (50 000), ``length_revs`` (60), ``fluctuation`` (0.02 peak
     fraction), ``fluctuation_hz`` (1), ``snr_db`` (10; None: no noise), ``ppr`` (1), ``shaft``
     ("pinion" or "gear"), ``seed`` (2009), ``housing`` (True)."""
-    return [Result(d) for d in _core.rig(_toml(scenario), [float(r) for r in revs], **settings)]
+    return [Result(d) for d in _core.rig(_toml(scenario), _numbers("revs", revs), **settings)]
 
 
 def simulate_train(
@@ -221,7 +248,7 @@ def simulate_train(
     ``fs`` [Hz] override the kept time and output rate. A later stage's keys are
     ``stages[k].…`` in :meth:`Scenario.with_values` (k from 0 for the second stage)."""
     return Result(
-        _core.simulate_train(_toml(scenario), [float(r) for r in revs], duration, fs)
+        _core.simulate_train(_toml(scenario), _numbers("revs", revs), duration, fs)
     )
 
 
@@ -263,7 +290,7 @@ def rig_train(
         Result(d)
         for d in _core.rig_train(
             _toml(scenario),
-            [float(r) for r in revs],
+            _numbers("revs", revs),
             sensors,
             str(tach_shaft),
             **settings,
@@ -271,10 +298,20 @@ def rig_train(
     ]
 
 
-def _array(a: Optional[Iterable[float]]) -> Optional[np.ndarray]:
+def _array(a: Optional[Iterable[float]], name: str = "array") -> Optional[np.ndarray]:
+    """``a`` as a contiguous 1-D float64 array (None stays None); a string, a single number, or
+    anything NumPy cannot read as numbers raises :class:`InputError` naming ``name``."""
     if a is None:
         return None
-    return np.ascontiguousarray(a, dtype=np.float64)
+    if isinstance(a, (str, bytes)):
+        raise InputError(f"{name}: give an array of samples, not a string")
+    try:
+        x = np.ascontiguousarray(a, dtype=np.float64)
+    except (TypeError, ValueError) as e:
+        raise InputError(f"{name}: not an array of numbers ({e})") from None
+    if x.ndim != 1:
+        raise InputError(f"{name}: give a 1-D array of samples, not one of shape {x.shape}")
+    return x
 
 
 def tsa(
@@ -289,6 +326,11 @@ def tsa(
     speed_shaft: Union[int, str, None] = None,
     nominal_rpm: Optional[float] = None,
     samples_per_rev: Optional[int] = None,
+    tacho_mesh: Optional[int] = None,
+    tacho_harmonic: Optional[int] = None,
+    tacho_band: Optional[float] = None,
+    tacho_search_pct: float = 3.0,
+    band_limit: Union[float, str, None] = None,
 ) -> Result:
     """Time synchronous averaging of ``vibration`` sampled at ``fs`` [Hz]: the shaft angle from
     the ``tach`` waveform (``ppr`` pulses a revolution), from ``pulses`` (times [s] from the
@@ -297,13 +339,18 @@ def tsa(
     (1-based or "input", "intermediate", "output"). Returns ``average``, ``orders``,
     ``difference``, ``mesh_harmonics``, ``indicators`` (RMS, peak, crest factor, kurtosis, FM0,
     FM4, M6A, M8A, NA4, energy ratio, sideband level), ``speed_rpm``, ``shafts``, ``meshes``
-    and ``tacholess`` (its line SNR and phase residual)."""
+    and ``tacholess`` (its line SNR and phase residual). Give ``teeth`` or ``train``, not both.
+    Without a tach: ``tacho_mesh`` (1-based stage whose line is followed), ``tacho_harmonic``,
+    ``tacho_band`` (half-width in orders) and ``tacho_search_pct`` (range around the nominal
+    speed, 3 %). ``band_limit``: the band limit before resampling as a fraction of the sample
+    rate (kept as given), ``"none"``, or None for the default (raised where it would cut a
+    harmonic the report uses)."""
     return Result(
         _core.tsa(
-            _array(vibration),
+            _array(vibration, "vibration"),
             float(fs),
-            _array(tach),
-            _array(pulses),
+            _array(tach, "tach"),
+            _array(pulses, "pulses"),
             ppr,
             teeth,
             train,
@@ -311,6 +358,11 @@ def tsa(
             None if speed_shaft is None else str(speed_shaft),
             nominal_rpm,
             samples_per_rev,
+            tacho_mesh,
+            tacho_harmonic,
+            tacho_band,
+            float(tacho_search_pct),
+            band_limit,
         )
     )
 
@@ -330,7 +382,7 @@ def dataset(
     a pandas DataFrame (pandas must be installed). Rig settings: ``fs`` (20 000 Hz),
     ``length_revs`` (20), ``snr_db`` (20), ``seed``."""
     axes = [(k, [_text(v) for v in vals]) for k, vals in grid.items()]
-    rows = _core.dataset(_toml(scenario), axes, [float(r) for r in revs], **settings)
+    rows = _core.dataset(_toml(scenario), axes, _numbers("revs", revs), **settings)
     if as_frame:
         try:
             import pandas as pd
@@ -362,7 +414,13 @@ def operating_map(
     scenario's) at the wear state ``revs``: ``points`` (each ``speed_rpm``,
     ``pinion_torque``, ``dynamic_factor``, ``dte_rms_m``, mesh harmonics, contact loss),
     ``resonances`` and, with ``sweep="both"``, ``points_down``; on all cores."""
-    text = _core.map(_toml(scenario), [float(x) for x in speeds_rpm], [float(x) for x in torques], float(revs), sweep)
+    text = _core.map(
+        _toml(scenario),
+        _numbers("speeds_rpm", speeds_rpm),
+        _numbers("torques", torques),
+        float(revs),
+        sweep,
+    )
     return Result(_arrays(json.loads(text)))
 
 
@@ -377,6 +435,31 @@ def diagnose(
     (vibration, sample rate [Hz], tach [V], age [pinion revolutions]) — e.g. from :func:`rig`.
     Returns the fit as the CLI's ``diagnose`` (``wear_coefficient``, its interval, ``life_revolutions``
     to ``limit_depth_m`` [m], the residuals)."""
-    recs = [(_array(v), float(fs), _array(t), float(age)) for v, fs, t, age in records]
+    if isinstance(records, (str, bytes, Mapping)) or not isinstance(records, Iterable):
+        raise InputError(
+            f"records={records!r}: give a list of (vibration, sample rate [Hz], tach, age) tuples"
+        )
+    recs = []
+    for i, r in enumerate(records):
+        if isinstance(r, Result) or isinstance(r, (str, bytes)) or not isinstance(r, Sequence) or len(r) != 4:
+            got = (
+                f"a tuple of {len(r)}"
+                if isinstance(r, Sequence) and not isinstance(r, (str, bytes, Result))
+                else f"a {type(r).__name__}"
+            )
+            raise InputError(
+                f"records[{i}]: give a tuple of 4, (vibration, sample rate [Hz], tach, age "
+                f"[pinion revolutions]), e.g. (r.vibration, r.sample_rate_hz, r.tach, age) of a "
+                f"rig record r; got {got}"
+            )
+        v, fs, t, age = r
+        recs.append(
+            (
+                _array(v, f"records[{i}] vibration"),
+                _real(f"records[{i}] sample rate", fs),
+                _array(t, f"records[{i}] tach"),
+                _real(f"records[{i}] age", age),
+            )
+        )
     text = _core.diagnose(_toml(scenario), recs, ppr, unknown_gain, limit_depth_m)
     return Result(_arrays(json.loads(text)))

@@ -59,6 +59,11 @@ def tsa(
     speed_shaft: Optional[str] = ...,
     nominal_rpm: Optional[float] = ...,
     samples_per_rev: Optional[int] = ...,
+    tacho_mesh: Optional[int] = ...,
+    tacho_harmonic: Optional[int] = ...,
+    tacho_band: Optional[float] = ...,
+    tacho_search_pct: float = ...,
+    band_limit: Union[float, str, None] = ...,
 ) -> Dict[str, Any]: ...
 def dataset(
     scenario: str,
