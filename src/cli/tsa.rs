@@ -46,6 +46,11 @@ pub struct TsaArgs {
     /// ±3 % of it (docs/model.md §8.3); with a tach or pulses it is checked against them.
     #[arg(long)]
     nominal_rpm: Option<f64>,
+    /// Without a tach and without --nominal-rpm: search the record's speed within LOW:HIGH
+    /// [rpm] of the --speed-shaft (e.g. 600:4000). The candidates are printed with their comb
+    /// scores; two too close to call are refused (docs/model.md §8.5).
+    #[arg(long, conflicts_with = "nominal_rpm")]
+    speed_range: Option<String>,
     /// Tach pulses per revolution of the averaged shaft (PHM 2009: 10; otherwise 1).
     #[arg(long)]
     ppr: Option<usize>,
@@ -327,15 +332,36 @@ pub(super) fn tsa_report(
     } else {
         1
     });
+    let speed_range_rpm = match a.speed_range.as_deref() {
+        None => None,
+        Some(v) => {
+            let parsed = v.split_once(':').and_then(|(lo, hi)| {
+                Some((
+                    lo.trim().parse::<f64>().ok()?,
+                    hi.trim().parse::<f64>().ok()?,
+                ))
+            });
+            match parsed {
+                Some((lo, hi)) if lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo => {
+                    Some((lo, hi))
+                }
+                _ => {
+                    return Err(bad(format!(
+                        "--speed-range {v}: give LOW:HIGH in rpm with 0 < LOW < HIGH, e.g. 600:4000"
+                    )));
+                }
+            }
+        }
+    };
     let source = AngleSource::choose(
         pulse_list.as_deref(),
         rec.tach.is_some(),
-        a.nominal_rpm.is_some(),
+        a.nominal_rpm.is_some() || speed_range_rpm.is_some(),
         ppr,
     )
     .ok_or_else(|| {
         bad(format!(
-            "{}: no tach column and no pulse file: give --tach-col, --pulses, or --nominal-rpm for the tacholess estimate",
+            "{}: no tach column and no pulse file: give --tach-col, --pulses, or --nominal-rpm (or --speed-range) for the tacholess estimate",
             input.display()
         ))
     })?;
@@ -344,6 +370,7 @@ pub(super) fn tsa_report(
         shaft,
         speed_shaft,
         nominal_rpm: a.nominal_rpm,
+        speed_range_rpm,
         tacho: TachoOptions {
             mesh: a.tacho_mesh.map(|m| m - 1),
             harmonic: a.tacho_harmonic,
@@ -460,6 +487,28 @@ fn tsa_output(
                     q.nominal_rpm,
                     q.speed_shaft,
                     q.speed_shaft_rpm
+                );
+                let searched = q.speed_candidates.iter().any(|c| c.ratio == 0.0);
+                let list: Vec<String> = q
+                    .speed_candidates
+                    .iter()
+                    .map(|c| {
+                        if searched {
+                            format!("{:.1} rpm {:.1}", c.rpm, c.score)
+                        } else {
+                            format!("{}× {:.1}", (c.ratio * 100.0).round() / 100.0, c.score)
+                        }
+                    })
+                    .collect();
+                let _ = writeln!(
+                    t,
+                    "{} (comb scores; docs/model.md §8.5): {}",
+                    if searched {
+                        "speed searched, candidates"
+                    } else {
+                        "speed against its multiples"
+                    },
+                    list.join(", ")
                 );
             }
             None => {

@@ -378,6 +378,7 @@ pub(super) fn analyse_recording(
         shaft,
         speed_shaft: 0,
         nominal_rpm: (!o.file_tach).then_some(o.nominal_rpm),
+        speed_range_rpm: None,
         tacho: TachoOptions::default(),
         tsa: tsa_settings(
             o,

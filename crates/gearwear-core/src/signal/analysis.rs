@@ -11,7 +11,9 @@
 use super::Recording;
 use super::indicators::{Na4Baseline, rms};
 use super::report::{TsaReport, TsaSettings, analyse};
-use super::tacholess::{TachoEstimate, TachoLess, line_snr_db, tacholess_pulses};
+use super::tacholess::{
+    TachoEstimate, TachoLess, line_snr_db, pick_speed, speed_search, tacholess_pulses,
+};
 use super::train::GearTrain;
 use super::tsa::TsaError;
 
@@ -86,9 +88,13 @@ pub struct AnalysisSettings {
     pub shaft: usize,
     /// 0-based shaft whose nominal speed is given [-].
     pub speed_shaft: usize,
-    /// Nominal speed of `speed_shaft` [rpm]: needed without a tach, checked against the
-    /// measured speed with one.
+    /// Nominal speed of `speed_shaft` [rpm]: needed without a tach (or `speed_range_rpm`),
+    /// checked against the measured speed with one.
     pub nominal_rpm: Option<f64>,
+    /// Without a tach or a nominal: the range of `speed_shaft`'s speed searched for the
+    /// record's speed (low, high) [rpm] ([`speed_search`], [`pick_speed`]).
+    #[serde(default)]
+    pub speed_range_rpm: Option<(f64, f64)>,
     /// Tacholess overrides.
     pub tacho: TachoOptions,
     /// The TSA chain's settings; `teeth`, `pulses_per_rev` and `other_mesh_order` are set from
@@ -104,6 +110,7 @@ impl AnalysisSettings {
             shaft: 0,
             speed_shaft: 0,
             nominal_rpm: None,
+            speed_range_rpm: None,
             tacho: TachoOptions::default(),
             tsa: TsaSettings {
                 teeth,
@@ -245,17 +252,34 @@ pub fn analyse_recording(
             Some(&shifted)
         }
         AngleSource::TachoLess => {
-            let nominal = s.nominal_rpm.ok_or_else(|| {
-                TsaError::NoTach(
-                    "no tach: give the nominal speed of a shaft for the tacholess estimate".into(),
-                )
-            })?;
+            let (nominal, searched) = match (s.nominal_rpm, s.speed_range_rpm) {
+                (Some(n), _) => (n, None),
+                (None, Some((lo, hi))) => {
+                    let c = speed_search(
+                        &rec.vibration,
+                        rec.sample_rate,
+                        train,
+                        s.speed_shaft,
+                        lo,
+                        hi,
+                    )?;
+                    (pick_speed(&c)?, Some(c))
+                }
+                (None, None) => {
+                    return Err(TsaError::NoTach(
+                        "no tach: give the nominal speed of a shaft (or a speed range to search) for the tacholess estimate".into(),
+                    ));
+                }
+            };
             let mut t = TachoLess::for_train(nominal, train.clone(), s.speed_shaft, s.shaft);
             t.mesh = s.tacho.mesh;
             t.harmonic = s.tacho.harmonic;
             t.band_orders = s.tacho.band_orders;
             t.search = s.tacho.search;
-            let e = tacholess_pulses(&rec.vibration, rec.sample_rate, &t)?;
+            let mut e = tacholess_pulses(&rec.vibration, rec.sample_rate, &t)?;
+            if let Some(c) = searched {
+                e.speed_candidates = c;
+            }
             settings.pulses_per_rev = e.pulses_per_rev;
             shifted = e.pulses.clone();
             tacho = Some(e);
@@ -304,22 +328,13 @@ pub fn analyse_recording(
     if pulses.is_none() {
         speed_check(tsa.speed_rpm.mean)?;
     }
-    // with a tach or pulses: is there a mesh line where they put it?
-    if tacho.is_none() {
-        let f_avg = tsa.speed_rpm.mean / 60.0;
-        let freqs: Vec<f64> = (1..=3).map(|h| f64::from(h * z) * f_avg).collect();
-        let snr = line_snr_db(&rec.vibration, rec.sample_rate, &freqs, 0.25 * f_avg);
-        if snr.is_finite() && snr < 6.0 {
-            tsa.warnings.push(crate::error::Warning {
-                kind: "no_mesh_line",
-                message: format!(
-                    "the tach puts the averaged shaft at {:.1} rpm and its mesh (order {z}) at {:.0} Hz, but the record holds no line there ({snr:.1} dB over the floor at best of 1×–3×): check the pulses per revolution ({}) and the teeth",
-                    tsa.speed_rpm.mean,
-                    freqs[0],
-                    settings.pulses_per_rev
-                ),
-            });
-        }
+    // with a tach or pulses: do they contradict the record? Only when the mesh lines stand
+    // clearly at a multiple of where the pulses put them — a healthy mesh simply weaker than
+    // the noise is no contradiction
+    if tacho.is_none()
+        && let Some(w) = pulses_contradict(rec, tsa.speed_rpm.mean, z, settings.pulses_per_rev)
+    {
+        tsa.warnings.push(w);
     }
     let avg_rpm = tsa.speed_rpm.mean;
     let f1 = avg_rpm / 60.0 / r[s.shaft];
@@ -361,5 +376,49 @@ pub fn analyse_recording(
         meshes,
         tacho,
         difference_rms,
+    })
+}
+
+/// The warning that the pulses contradict the record: the averaged shaft's mesh (order `z`) at
+/// `avg_rpm` [rpm] stands under 6 dB over the floor at all of 1×–3×, while the same harmonics
+/// at a multiple k of it (k in [`super::tacholess::HYPOTHESES`]) stand 12 dB or more — a wrong
+/// pulses-per-revolution or tooth count. `None` when the lines are where the pulses put them,
+/// or nowhere (a record whose mesh is below its noise).
+fn pulses_contradict(
+    rec: &Recording,
+    avg_rpm: f64,
+    z: u32,
+    ppr: usize,
+) -> Option<crate::error::Warning> {
+    let f_avg = avg_rpm / 60.0;
+    let snr_at = |k: f64| {
+        let freqs: Vec<f64> = (1..=3).map(|h| k * f64::from(h * z) * f_avg).collect();
+        line_snr_db(
+            &rec.vibration,
+            rec.sample_rate,
+            &freqs,
+            0.25 * f_avg * k.min(1.0),
+        )
+    };
+    let here = snr_at(1.0);
+    if !here.is_finite() || here >= 6.0 {
+        return None;
+    }
+    let (k, there) = super::tacholess::HYPOTHESES
+        .iter()
+        .filter(|&&k| k != 1.0)
+        .map(|&k| (k, snr_at(k)))
+        .filter(|(_, v)| v.is_finite())
+        .fold(
+            (1.0, f64::NEG_INFINITY),
+            |a, b| if b.1 > a.1 { b } else { a },
+        );
+    (there >= 12.0).then(|| crate::error::Warning {
+        kind: "no_mesh_line",
+        message: format!(
+            "the tach puts the averaged shaft at {avg_rpm:.1} rpm and its mesh (order {z}) at {:.0} Hz, where the record holds no line ({here:.1} dB over the floor at best of 1×–3×), but the same harmonics stand {there:.1} dB at {:.3}× that speed: check the pulses per revolution ({ppr}) and the teeth",
+            f64::from(z) * f_avg,
+            k
+        ),
     })
 }

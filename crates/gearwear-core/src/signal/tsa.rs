@@ -47,6 +47,15 @@ pub enum TsaError {
     /// No tach signal to take pulses from.
     #[error("{0}")]
     NoTach(String),
+    /// The record's speed is not the one assumed (a nominal clearly beaten by a multiple of
+    /// it), or a speed search cannot tell its candidates apart.
+    #[error("{message}")]
+    WrongSpeed {
+        /// What is wrong and what would do.
+        message: String,
+        /// The speeds [rpm] the record supports, best first.
+        candidates_rpm: Vec<f64>,
+    },
     /// Fewer pulses than one whole revolution needs.
     #[error("found {found} tach pulses; at least {needed} are needed for one whole revolution")]
     TooFewPulses {
