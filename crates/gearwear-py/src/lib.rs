@@ -623,6 +623,7 @@ fn tsa<'py>(
         shaft,
         speed_shaft,
         nominal_rpm,
+        speed_range_rpm: None,
         tacho: TachoOptions {
             mesh: tacho_mesh.map(|m| m - 1),
             harmonic: tacho_harmonic,

@@ -190,6 +190,7 @@ pub fn analyse_recording(
     s: &AnalysisSettings,
     baseline: Option<&mut Na4Baseline>,
 ) -> Result<RecordingAnalysis, TsaError> {
+    rec.check()?;
     let train = &s.train;
     train.check().map_err(TsaError::NoTach)?;
     let n_shafts = train.shafts();

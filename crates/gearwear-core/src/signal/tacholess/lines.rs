@@ -108,7 +108,7 @@ impl Floors {
     /// The floor at `f` [Hz] (nearest grid point; 0 outside the table or where the ring is
     /// too narrow to tell) [unit of the spectrum].
     pub(super) fn at(&self, f: f64) -> f64 {
-        if !(f >= self.lo) {
+        if f.is_nan() || f < self.lo {
             return 0.0;
         }
         let i = ((f / self.lo).ln() / self.ln_step).round() as usize;
