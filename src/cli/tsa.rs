@@ -442,6 +442,7 @@ fn tsa_output(
             "pulses": r.pulses,
             "pulses_per_rev": an.settings.pulses_per_rev,
             "mesh_harmonics": r.mesh_harmonics,
+            "mesh_harmonics_sigma": r.mesh_harmonics_sigma,
             "indicators": r.indicators,
             "difference_rms": an.difference_rms,
             "speed_rpm": r.speed_rpm,
@@ -555,10 +556,20 @@ fn tsa_output(
         if let Some(b) = r.band_limit {
             let _ = writeln!(t, "band limit {b:.4} [of the sample rate]");
         }
+        let pm = |h: usize| {
+            let v = r.mesh_harmonics[h];
+            match r.mesh_harmonics_sigma.get(h).copied().flatten() {
+                Some(s) => format!("{v:.5} ± {s:.5}"),
+                None => format!("{v:.5}"),
+            }
+        };
         let _ = writeln!(
             t,
-            "mesh harmonics (order {}) 1x {:.5} 2x {:.5} 3x {:.5} [{unit}]",
-            an.settings.teeth, r.mesh_harmonics[0], r.mesh_harmonics[1], r.mesh_harmonics[2],
+            "mesh harmonics (order {}) 1x {} 2x {} 3x {} [{unit}] (± the standard error from the spread over blocks of revolutions)",
+            an.settings.teeth,
+            pm(0),
+            pm(1),
+            pm(2),
         );
         for (name, v) in r.indicators.table() {
             let u = match name {

@@ -568,3 +568,80 @@ fn tacholess_band_excludes_another_shafts_sidebands() {
         "±0.5 orders: {wide:?}"
     );
 }
+
+/// The standard error of the mesh harmonics (docs/model.md §8.5) against the spread over
+/// independent noise seeds of one record (an independent estimate: 40 averages of the same
+/// signal in new noise): mesh orders 19, 38, 57 of amplitudes 1, 0.4, 0.2 in white noise of
+/// σ = 3 over 120 revolutions (the SNR of one sample −7 dB, the harmonics' own several σ
+/// over their error), exact pulses, the default chain. The reported σ of each harmonic (the
+/// mean over the seeds) is within a factor 1.5 of the seeds' standard deviation of that
+/// harmonic, and the truth lies within ±3 reported σ of 38 of 40 averages at least.
+#[test]
+fn mesh_harmonics_sigma_matches_the_spread_over_noise_seeds() {
+    use gearwear_core::io::recording::Recording;
+    use gearwear_core::signal::report::{TsaSettings, analyse};
+    let fs = 10_240.0;
+    let rev_hz = 20.0;
+    let revs = 120;
+    let n = (revs as f64 / rev_hz * fs) as usize + 10;
+    let truth = [1.0, 0.4, 0.2];
+    let pulses: Vec<f64> = (0..=revs).map(|k| k as f64 / rev_hz).collect();
+    let seeds = 40;
+    let mut values = vec![Vec::new(); 3];
+    let mut sigmas = vec![Vec::new(); 3];
+    for seed in 0..seeds {
+        let mut g = normal(100 + seed);
+        let x: Vec<f64> = (0..n)
+            .map(|i| {
+                let ph = rev_hz * i as f64 / fs;
+                (1..=3)
+                    .map(|h| truth[h - 1] * (TAU * 19.0 * h as f64 * ph + 0.4 * h as f64).sin())
+                    .sum::<f64>()
+                    + 3.0 * g()
+            })
+            .collect();
+        let rec = Recording {
+            start_time: 0.0,
+            sample_rate: fs,
+            vibration: x,
+            tach: None,
+        };
+        let r = analyse(
+            &rec,
+            Some(&pulses),
+            &TsaSettings {
+                teeth: 19,
+                ..TsaSettings::default()
+            },
+            None,
+        )
+        .unwrap();
+        for h in 0..3 {
+            values[h].push(r.mesh_harmonics[h]);
+            sigmas[h].push(r.mesh_harmonics_sigma[h].expect("16 blocks"));
+        }
+    }
+    for h in 0..3 {
+        let mean = values[h].iter().sum::<f64>() / seeds as f64;
+        let spread =
+            (values[h].iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (seeds - 1) as f64).sqrt();
+        let sigma = sigmas[h].iter().sum::<f64>() / seeds as f64;
+        let inside = values[h]
+            .iter()
+            .zip(&sigmas[h])
+            .filter(|(v, s)| (*v - truth[h]).abs() <= 3.0 * *s)
+            .count();
+        println!(
+            "{}×: mean {mean:.4} (truth {}), spread over seeds {spread:.4}, reported σ {sigma:.4} (ratio {:.2}), truth within 3σ in {inside} of {seeds}",
+            h + 1,
+            truth[h],
+            sigma / spread
+        );
+        assert!(
+            sigma / spread < 1.5 && spread / sigma < 1.5,
+            "{}×: σ {sigma} against spread {spread}",
+            h + 1
+        );
+        assert!(inside >= 38, "{}×: {inside}", h + 1);
+    }
+}

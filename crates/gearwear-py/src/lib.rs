@@ -660,7 +660,13 @@ fn tsa<'py>(
     sp.set_item("min", r.speed_rpm.min)?;
     sp.set_item("max", r.speed_rpm.max)?;
     d.set_item("speed_rpm", sp)?;
+    let sigma: Vec<f64> = r
+        .mesh_harmonics_sigma
+        .iter()
+        .map(|s| s.unwrap_or(f64::NAN))
+        .collect();
     d.set_item("mesh_harmonics", r.mesh_harmonics.into_pyarray(py))?;
+    d.set_item("mesh_harmonics_sigma", sigma.into_pyarray(py))?;
     let ind = PyDict::new(py);
     for (name, v) in r.indicators.table() {
         ind.set_item(name, v)?;

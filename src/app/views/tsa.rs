@@ -801,15 +801,15 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
         };
     ui.label(
         RichText::new(format!(
-            "M = {} revolutions × {} samples · {:.1} rpm (min {:.1}, max {:.1}) · TSA mesh harmonics 1× {:.4} · 2× {:.4} · 3× {:.4}",
+            "M = {} revolutions × {} samples · {:.1} rpm (min {:.1}, max {:.1}) · TSA mesh harmonics 1× {} · 2× {} · 3× {}",
             r.revolutions_averaged,
             r.samples_per_rev,
             r.speed_rpm.mean,
             r.speed_rpm.min,
             r.speed_rpm.max,
-            r.mesh_harmonics[0],
-            r.mesh_harmonics[1],
-            r.mesh_harmonics[2],
+            with_sigma(r, 0),
+            with_sigma(r, 1),
+            with_sigma(r, 2),
         ))
         .strong(),
     );
@@ -1337,4 +1337,13 @@ fn floor_plot(ui: &mut Ui, floor: &[(usize, f64)], unit: &str, hgt: f32) {
                     .radius(3.0),
             );
         });
+}
+
+/// Mesh harmonic `h` (0-based) of a report with its standard error, `0.1234 ± 0.0012`.
+fn with_sigma(r: &TsaReport, h: usize) -> String {
+    let v = r.mesh_harmonics.get(h).copied().unwrap_or(0.0);
+    match r.mesh_harmonics_sigma.get(h).copied().flatten() {
+        Some(s) => format!("{v:.4} ± {s:.4}"),
+        None => format!("{v:.4}"),
+    }
 }

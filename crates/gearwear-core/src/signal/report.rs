@@ -8,8 +8,8 @@ use crate::signal::Recording;
 use crate::signal::indicators::{Indicators, Na4Baseline};
 use crate::signal::tsa::{
     DecomposeSettings, Decomposition, Interpolation, PulsePhase, Resampling, TsaError,
-    average_of_revolutions, decompose, mesh_harmonics, order_spectrum, pulse_times,
-    resampled_revolutions, speed_from_pulses, synchronous_average,
+    average_of_revolutions, block_standard_error, decompose, mesh_harmonics, order_spectrum,
+    pulse_times, resampled_revolutions, speed_from_pulses, synchronous_average,
 };
 
 /// Settings of the TSA chain.
@@ -144,6 +144,10 @@ pub struct TsaReport {
     pub orders: Vec<f64>,
     /// Amplitudes at 1×, 2×, 3× mesh order [unit of the signal].
     pub mesh_harmonics: Vec<f64>,
+    /// Standard errors of `mesh_harmonics` from the spread over blocks of revolutions (see
+    /// [`crate::signal::tsa::block_standard_error`]); `None` each with fewer than 4 blocks
+    /// [unit of the signal].
+    pub mesh_harmonics_sigma: Vec<Option<f64>>,
     /// Regular, residual and difference signals.
     pub parts: Decomposition,
     /// Condition indicators.
@@ -387,6 +391,9 @@ pub fn analyse(
         average: r.average,
         overlay,
         orders,
+        mesh_harmonics_sigma: (1..=3)
+            .map(|h| block_standard_error(&r.blocks, h * z))
+            .collect(),
         mesh_harmonics: harmonics,
         parts,
         indicators,

@@ -107,6 +107,11 @@ pub struct TsaResult {
     pub revolutions: usize,
     /// Samples per revolution N_s [-].
     pub samples_per_rev: usize,
+    /// Averages of contiguous blocks of the averaged revolutions, for the average's standard
+    /// error ([`block_standard_error`]): (revolutions in the block, its average) [-, unit of
+    /// the signal]; at most [`MAX_BLOCKS`] blocks, one when fewer than 4 revolutions.
+    #[serde(skip)]
+    pub blocks: Vec<(usize, Vec<f64>)>,
     /// Mean shaft speed over the averaged revolutions [rev/s].
     pub mean_speed_rev_s: f64,
 }
@@ -607,18 +612,87 @@ pub fn synchronous_average(
     }
     let (p, whole) = usable_pulses(x.len(), fs, pulses, ppr)?;
     let m = max_revs.map_or(whole, |r| r.min(whole)).max(1);
-    let mut avg = chunked_sum(0..m, samples_per_rev, |k, a| {
-        resample_revolution(x, fs, &p, ppr, k, how, |j, v| a[j] += v, samples_per_rev)
-    });
+    // contiguous blocks (at most 2^21 samples held), each summed in chunks; the average is
+    // the sum of the blocks' sums
+    let count = if m < 4 {
+        1
+    } else {
+        m.min(MAX_BLOCKS).min((1 << 21) / samples_per_rev).max(1)
+    };
+    let mut avg = vec![0.0; samples_per_rev];
+    let mut blocks = Vec::with_capacity(count);
+    for b in 0..count {
+        let range = b * m / count..(b + 1) * m / count;
+        let len = range.len();
+        let sum = chunked_sum(range, samples_per_rev, |k, a| {
+            resample_revolution(x, fs, &p, ppr, k, how, |j, v| a[j] += v, samples_per_rev)
+        });
+        for (a, v) in avg.iter_mut().zip(&sum) {
+            *a += v;
+        }
+        blocks.push((len, sum.iter().map(|v| v / len.max(1) as f64).collect()));
+    }
     for a in &mut avg {
         *a /= m as f64;
     }
     Ok(TsaResult {
         average: avg,
+        blocks,
         revolutions: m,
         samples_per_rev,
         mean_speed_rev_s: m as f64 / (p[m * ppr] - p[0]),
     })
+}
+
+/// Most blocks a synchronous average keeps for its standard error [-].
+pub const MAX_BLOCKS: usize = 16;
+
+/// Standard error of the amplitude of order `order` of the average of `blocks` (see
+/// [`TsaResult::blocks`]) [unit of the signal]: each block's complex order value projected on
+/// the phase of the whole average's (the part of the noise that moves the amplitude), the
+/// spread of the projections over the blocks (weighted by their revolutions) over √(B − 1)
+/// (docs/model.md §8.5; physics reference §26: block standard error). `None` with fewer than
+/// 4 blocks.
+pub fn block_standard_error(blocks: &[(usize, Vec<f64>)], order: usize) -> Option<f64> {
+    if blocks.len() < 4 {
+        return None;
+    }
+    let value = |a: &[f64]| {
+        let n = a.len() as f64;
+        let (mut re, mut im) = (0.0, 0.0);
+        for (j, v) in a.iter().enumerate() {
+            let ph = -std::f64::consts::TAU * (order * j % a.len()) as f64 / n;
+            re += v * ph.cos();
+            im += v * ph.sin();
+        }
+        (2.0 * re / n, 2.0 * im / n)
+    };
+    let vals: Vec<(f64, (f64, f64))> = blocks.iter().map(|(m, a)| (*m as f64, value(a))).collect();
+    let total: f64 = vals.iter().map(|v| v.0).sum();
+    let (re, im) = vals
+        .iter()
+        .fold((0.0, 0.0), |s, (w, (r, i))| (s.0 + w * r, s.1 + w * i));
+    let (re, im) = (re / total, im / total);
+    let norm = re.hypot(im);
+    let (ur, ui) = if norm > 0.0 {
+        (re / norm, im / norm)
+    } else {
+        (1.0, 0.0)
+    };
+    let proj: Vec<(f64, f64)> = vals
+        .iter()
+        .map(|(w, (r, i))| (*w, r * ur + i * ui))
+        .collect();
+    let mean = proj.iter().map(|(w, p)| w * p).sum::<f64>() / total;
+    // variance of one revolution's projection, from the blocks: Σ w (p − p̄)² / (B − 1) is the
+    // variance of a block of the mean size times that size
+    let b = proj.len() as f64;
+    let var_rev = proj
+        .iter()
+        .map(|(w, p)| w * (p - mean) * (p - mean))
+        .sum::<f64>()
+        / (b - 1.0);
+    Some((var_rev / total).sqrt())
 }
 
 /// Amplitude of shaft order `order` in one averaged revolution: 2|X_order|/N_s (single DFT
