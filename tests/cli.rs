@@ -836,7 +836,10 @@ fn tsa_refuses_contradictory_inputs_and_keeps_one_clock() {
         "19",
     ]);
     let w = v["warnings"].to_string();
-    assert!(w.contains("no line there"), "{w}");
+    assert!(
+        w.contains("pulses_contradict") && w.contains("record's lines fit"),
+        "{w}"
+    );
     let (code, _, err) = gearwear(&[
         "tsa",
         "--input",

@@ -12,7 +12,7 @@ use super::Recording;
 use super::indicators::{Na4Baseline, rms};
 use super::report::{TsaReport, TsaSettings, analyse};
 use super::tacholess::{
-    TachoEstimate, TachoLess, line_snr_db, pick_speed, speed_search, tacholess_pulses,
+    DECISIVE_SCORE, TachoEstimate, TachoLess, pick_speed, speed_search, tacholess_pulses,
 };
 use super::train::GearTrain;
 use super::tsa::TsaError;
@@ -333,7 +333,13 @@ pub fn analyse_recording(
     // clearly at a multiple of where the pulses put them — a healthy mesh simply weaker than
     // the noise is no contradiction
     if tacho.is_none()
-        && let Some(w) = pulses_contradict(rec, tsa.speed_rpm.mean, z, settings.pulses_per_rev)
+        && let Some(w) = pulses_contradict(
+            rec,
+            train,
+            s.shaft,
+            tsa.speed_rpm.mean,
+            settings.pulses_per_rev,
+        )
     {
         tsa.warnings.push(w);
     }
@@ -380,46 +386,51 @@ pub fn analyse_recording(
     })
 }
 
-/// The warning that the pulses contradict the record: the averaged shaft's mesh (order `z`) at
-/// `avg_rpm` [rpm] stands under 6 dB over the floor at all of 1×–3×, while the same harmonics
-/// at a multiple k of it (k in [`super::tacholess::HYPOTHESES`]) stand 12 dB or more — a wrong
-/// pulses-per-revolution or tooth count. `None` when the lines are where the pulses put them,
-/// or nowhere (a record whose mesh is below its noise).
+/// The warning that the pulses contradict the record (docs/model.md §8.5): the comb of the
+/// train's lines ([`super::tacholess::speed_scores`]) at a multiple k of the pulses' speed —
+/// k in [`super::tacholess::HYPOTHESES`], or 1/z or z for a pulse a tooth read as one a
+/// revolution and the reverse — scores [`DECISIVE_SCORE`] or more and beats the comb at the
+/// pulses' speed by as much. `None` otherwise: a mesh line weaker than the noise, a tone of
+/// no shaft, is no contradiction.
 fn pulses_contradict(
     rec: &Recording,
+    train: &GearTrain,
+    shaft: usize,
     avg_rpm: f64,
-    z: u32,
     ppr: usize,
 ) -> Option<crate::error::Warning> {
-    let f_avg = avg_rpm / 60.0;
-    let snr_at = |k: f64| {
-        let freqs: Vec<f64> = (1..=3).map(|h| k * f64::from(h * z) * f_avg).collect();
-        line_snr_db(
-            &rec.vibration,
-            rec.sample_rate,
-            &freqs,
-            0.25 * f_avg * k.min(1.0),
-        )
-    };
-    let here = snr_at(1.0);
-    if !here.is_finite() || here >= 6.0 {
-        return None;
+    let z = train
+        .synchronous_orders(shaft)
+        .first()
+        .copied()
+        .unwrap_or(1)
+        .max(1);
+    let mut ratios = super::tacholess::HYPOTHESES.to_vec();
+    if z > 1 {
+        ratios.extend([1.0 / f64::from(z), f64::from(z)]);
     }
-    let (k, there) = super::tacholess::HYPOTHESES
+    let c = super::tacholess::speed_scores(
+        &rec.vibration,
+        rec.sample_rate,
+        train,
+        shaft,
+        avg_rpm,
+        &ratios,
+    );
+    let here = c.first()?.score;
+    let best = c[1..]
         .iter()
-        .filter(|&&k| k != 1.0)
-        .map(|&k| (k, snr_at(k)))
-        .filter(|(_, v)| v.is_finite())
-        .fold(
-            (1.0, f64::NEG_INFINITY),
-            |a, b| if b.1 > a.1 { b } else { a },
-        );
-    (there >= 12.0).then(|| crate::error::Warning {
-        kind: "no_mesh_line",
+        .copied()
+        .fold(c[0], |a, b| if b.score > a.score { b } else { a });
+    (best.ratio != 1.0 && best.score >= DECISIVE_SCORE && best.score - here >= DECISIVE_SCORE).then(|| crate::error::Warning {
+        kind: "pulses_contradict",
         message: format!(
-            "the tach puts the averaged shaft at {avg_rpm:.1} rpm and its mesh (order {z}) at {:.0} Hz, where the record holds no line ({here:.1} dB over the floor at best of 1×–3×), but the same harmonics stand {there:.1} dB at {:.3}× that speed: check the pulses per revolution ({ppr}) and the teeth",
-            f64::from(z) * f_avg,
-            k
+            "the pulses put the {} shaft at {avg_rpm:.1} rpm ({ppr} a revolution), but the record's lines fit {:.1} rpm ({:.3}× that; comb score {:.1} against {:.1}): check the pulses per revolution and the teeth",
+            train.shaft_name(shaft),
+            best.rpm,
+            best.ratio,
+            best.score,
+            here
         ),
     })
 }

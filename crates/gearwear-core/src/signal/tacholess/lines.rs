@@ -139,3 +139,42 @@ pub fn line_snr_db(x: &[f64], fs: f64, freqs: &[f64], resolution_hz: f64) -> f64
         })
         .fold(f64::NEG_INFINITY, f64::max)
 }
+
+/// The strongest line of `x` sampled at `fs` [Hz] between `lo_hz` and 0.45 × the sample rate,
+/// at a resolution of `resolution_hz` or finer (the first 2²⁰ samples at most): its frequency
+/// (interpolated between bins by a parabola through the log amplitudes) [Hz] and its SNR
+/// over the floor ring of ±10–20 % [dB]; `None` for a record too short or without a floor.
+pub fn strongest_line(x: &[f64], fs: f64, lo_hz: f64, resolution_hz: f64) -> Option<(f64, f64)> {
+    let x = &x[..x.len().min(1 << 20)];
+    if x.len() < 64 || !(fs > 0.0) {
+        return None;
+    }
+    let spec = Welch::of(x, fs, Welch::length_for(fs, resolution_hz, x.len()));
+    let lo = ((lo_hz / spec.df).ceil() as usize).max(2);
+    let hi = ((0.45 * fs / spec.df) as usize).min(spec.amp.len() - 2);
+    let floors = Floors::of(&spec, 0.1, lo as f64 * spec.df, hi as f64 * spec.df);
+    let (mut best, mut best_snr) = (0usize, 0.0f64);
+    for k in lo..hi {
+        let a = spec.amp[k];
+        if a < spec.amp[k - 1] || a < spec.amp[k + 1] {
+            continue;
+        }
+        let fl = floors.at(k as f64 * spec.df);
+        if fl > 0.0 && a / fl > best_snr {
+            best_snr = a / fl;
+            best = k;
+        }
+    }
+    if best == 0 {
+        return None;
+    }
+    let ln = |k: usize| spec.amp[k].max(1e-300).ln();
+    let (a, b, c) = (ln(best - 1), ln(best), ln(best + 1));
+    let den = a - 2.0 * b + c;
+    let shift = if den < 0.0 {
+        (0.5 * (a - c) / den).clamp(-0.5, 0.5)
+    } else {
+        0.0
+    };
+    Some(((best as f64 + shift) * spec.df, 20.0 * best_snr.log10()))
+}

@@ -23,7 +23,7 @@ mod lines;
 mod ridge;
 mod speed;
 
-pub use lines::line_snr_db;
+pub use lines::{line_snr_db, strongest_line};
 pub use speed::{DECISIVE_SCORE, HYPOTHESES, SpeedCandidate};
 
 use super::train::GearTrain;
@@ -429,6 +429,47 @@ pub fn speed_search(
         hi,
         60.0 * r[speed_shaft],
     ))
+}
+
+/// The comb scores of record `x` sampled at `fs` [Hz] at speed `rpm` of shaft `shaft` of
+/// `train` and at each multiple `ratios` of it (within ±0.5 %), the given speed first (ratio
+/// 1): whether a tach's speed is the one the record's lines support ([`speed`]).
+pub fn speed_scores(
+    x: &[f64],
+    fs: f64,
+    train: &GearTrain,
+    shaft: usize,
+    rpm: f64,
+    ratios: &[f64],
+) -> Vec<SpeedCandidate> {
+    let r = train.ratios();
+    if train.check().is_err() || shaft >= r.len() || !(fs > 0.0 && rpm > 0.0) || x.len() < 64 {
+        return Vec::new();
+    }
+    let f1 = rpm / 60.0 / r[shaft];
+    let low = ratios.iter().copied().fold(1.0, f64::min);
+    let slowest = r.iter().copied().fold(f64::INFINITY, f64::min) * f1 * low;
+    let limit = 0.45 * fs;
+    let comb = speed::full_comb(train, limit / (0.99 * low * f1));
+    let mesh0 = f64::from(train.stages[0].driver_teeth);
+    let spec = long_spectrum(
+        x,
+        fs,
+        slowest,
+        0.9 * slowest,
+        0.13f64.max(4.0 / mesh0).min(0.3),
+    );
+    std::iter::once(1.0)
+        .chain(ratios.iter().copied().filter(|&k| k != 1.0))
+        .map(|k| {
+            let (f, score) = speed::best_in(&spec, &comb, k * f1 * 0.995, k * f1 * 1.005);
+            SpeedCandidate {
+                rpm: f * 60.0 * r[shaft],
+                ratio: k,
+                score,
+            }
+        })
+        .collect()
 }
 
 /// The speed [rpm] of the best of `cands` (best first, as [`speed_search`] gives them),
