@@ -48,7 +48,7 @@ pub struct TsaArgs {
     nominal_rpm: Option<f64>,
     /// Without a tach and without --nominal-rpm: search the record's speed within LOW:HIGH
     /// [rpm] of the --speed-shaft (e.g. 600:4000). The candidates are printed with their comb
-    /// scores; two too close to call are refused (docs/model.md §8.5).
+    /// scores; two too close to call are refused (docs/model.md §8.6).
     #[arg(long, conflicts_with = "nominal_rpm")]
     speed_range: Option<String>,
     /// Tach pulses per revolution of the averaged shaft (PHM 2009: 10; otherwise 1).
@@ -503,7 +503,7 @@ fn tsa_output(
                     .collect();
                 let _ = writeln!(
                     t,
-                    "{} (comb scores; docs/model.md §8.5): {}",
+                    "{} (comb scores; docs/model.md §8.6): {}",
                     if searched {
                         "speed searched, candidates"
                     } else {

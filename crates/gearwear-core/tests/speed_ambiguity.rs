@@ -1,4 +1,4 @@
-//! A nominal speed that is a multiple off (docs/model.md §8.5): on the real SpectraQuest
+//! A nominal speed that is a multiple off (docs/model.md §8.6): on the real SpectraQuest
 //! records (`../shared/real-gear-data/gfd/`, two stages 32:80, 48:64) and on a simulated record
 //! of one pair, the tacholess estimate never answers with a wrong speed: a nominal of ⅓, ½, ⅔,
 //! 1.5, 2 or 3 × the true speed is refused (naming the speed the record supports) or, where

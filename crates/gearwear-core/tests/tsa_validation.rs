@@ -569,7 +569,7 @@ fn tacholess_band_excludes_another_shafts_sidebands() {
     );
 }
 
-/// The standard error of the mesh harmonics (docs/model.md §8.5) against the spread over
+/// The standard error of the mesh harmonics (docs/model.md §8.6) against the spread over
 /// independent noise seeds of one record (an independent estimate: 40 averages of the same
 /// signal in new noise): mesh orders 19, 38, 57 of amplitudes 1, 0.4, 0.2 in white noise of
 /// σ = 3 over 120 revolutions (the SNR of one sample −7 dB, the harmonics' own several σ

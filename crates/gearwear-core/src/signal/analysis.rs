@@ -386,7 +386,7 @@ pub fn analyse_recording(
     })
 }
 
-/// The warning that the pulses contradict the record (docs/model.md §8.5): the comb of the
+/// The warning that the pulses contradict the record (docs/model.md §8.6): the comb of the
 /// train's lines ([`super::tacholess::speed_scores`]) at a multiple k of the pulses' speed —
 /// k in [`super::tacholess::HYPOTHESES`], or 1/z or z for a pulse a tooth read as one a
 /// revolution and the reverse — scores [`DECISIVE_SCORE`] or more and beats the comb at the

@@ -651,7 +651,7 @@ pub const MAX_BLOCKS: usize = 16;
 /// [`TsaResult::blocks`]) [unit of the signal]: each block's complex order value projected on
 /// the phase of the whole average's (the part of the noise that moves the amplitude), the
 /// spread of the projections over the blocks (weighted by their revolutions) over √(B − 1)
-/// (docs/model.md §8.5; physics reference §26: block standard error). `None` with fewer than
+/// (docs/model.md §8.6; physics reference §26: block standard error). `None` with fewer than
 /// 4 blocks.
 pub fn block_standard_error(blocks: &[(usize, Vec<f64>)], order: usize) -> Option<f64> {
     if blocks.len() < 4 {

@@ -1,5 +1,5 @@
 //! Shaft angle without a tachometer, from the phase of one mesh line of a gear train
-//! (docs/model.md §8.3, §8.5; phase demodulation after Bonnardot, El Badaoui, Randall,
+//! (docs/model.md §8.3, §8.6; phase demodulation after Bonnardot, El Badaoui, Randall,
 //! Danière & Guillet 2005, MSSP 19:766–785; the ridge seed after the multi-step approach of
 //! Combet & Gelman 2007, MSSP 21:2590–2606). [`tacholess_pulses`] runs these stages:
 //!

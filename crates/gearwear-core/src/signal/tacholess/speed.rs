@@ -1,4 +1,4 @@
-//! The mean speed of a record without a tach (docs/model.md §8.3, §8.5): where the train's
+//! The mean speed of a record without a tach (docs/model.md §8.3, §8.6): where the train's
 //! lines stand in the long spectrum.
 //!
 //! * **Near the nominal** ([`mean_speed`]): the comb of mesh harmonics 1–3 of every stage,
