@@ -807,6 +807,64 @@ fn tsa_view_reads_a_real_recording_without_a_tach() {
     h.get_by_label_contains("the train 32:80,48:64");
 }
 
+/// The same real recording with a nominal speed twice the true one (docs/model.md §8.6): the
+/// TSA view shows the refusal naming the record's speed and offers it as a button; a click
+/// takes it as the nominal and the average follows at 1795 rpm. Skipped with a note when the
+/// data are absent (required by .ci/run).
+#[test]
+fn tsa_view_offers_the_records_speed_when_the_nominal_is_refused() {
+    let f = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/real-gear-data/gfd/b30hz50_a1.csv"
+    );
+    let Ok(bytes) = std::fs::read(f) else {
+        assert!(
+            std::env::var("GEARWEAR_REQUIRE_REAL_DATA").map_or(true, |v| v != "1"),
+            "GEARWEAR_REQUIRE_REAL_DATA=1 but {f} is missing"
+        );
+        eprintln!("note: {f} not found: test on real data skipped");
+        return;
+    };
+    let mut app = GearwearApp::default();
+    app.view.tab = gearwear::app::Tab::Tsa;
+    {
+        let o = &mut app.view.tsa.options;
+        o.source = gearwear::app::TsaSource::File;
+        o.file_tach = false;
+        o.file_train = "32:80,48:64".into();
+        o.nominal_rpm = 3600.0;
+        o.csv_cols = [0, 1, 2];
+    }
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1600.0, 1000.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    h.state_mut()
+        .file_arrived("b30hz50_a1.csv".into(), Ok(bytes));
+    settle(&mut h);
+    let rep = h.state().view.tsa.cache.report.clone().expect("a report");
+    let e = rep.expect_err("a nominal 2× too high is refused");
+    assert!(e.contains("not the nominal 3600 rpm"), "{e}");
+    h.get_by_label_contains("Search 300");
+    h.get_by_label("1795 rpm").click();
+    settle(&mut h);
+    assert!((h.state().view.tsa.options.nominal_rpm / 1795.0 - 1.0).abs() < 1e-3);
+    let r = h
+        .state()
+        .view
+        .tsa
+        .cache
+        .report
+        .clone()
+        .expect("a report")
+        .expect("analysed");
+    assert!(
+        (r.speed_rpm.mean / 1795.0 - 1.0).abs() < 3e-3,
+        "{}",
+        r.speed_rpm.mean
+    );
+    h.get_by_label_contains("line SNR");
+}
+
 /// A fault's row names its fields (depth, angle) and its remove button is a word the default
 /// fonts can draw (the ✕ glyph was a missing-glyph box); clicking it removes the fault.
 #[test]

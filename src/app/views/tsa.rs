@@ -89,6 +89,9 @@ pub struct TsaOptions {
     pub file_tach: bool,
     /// File without a tach: nominal speed of the input shaft [rpm].
     pub nominal_rpm: f64,
+    /// File without a tach: search the input shaft's speed over [`SPEED_SEARCH_RPM`] instead
+    /// of taking the nominal (docs/model.md §8.6).
+    pub search_speed: bool,
     /// File: the recorded gear train (`32:80,48:64`; empty for one gear of `file_teeth`).
     pub file_train: String,
     /// File: the averaged shaft, 1-based (1 = input) [-].
@@ -122,12 +125,16 @@ impl Default for TsaOptions {
             wav_channels: [0, 1],
             file_tach: true,
             nominal_rpm: 1500.0,
+            search_speed: false,
             file_train: String::new(),
             file_shaft: 1,
             show_difference: false,
         }
     }
 }
+
+/// The input shaft's speeds searched with `search_speed` [rpm].
+pub const SPEED_SEARCH_RPM: (f64, f64) = (300.0, 6000.0);
 
 /// A recording the user opened.
 #[derive(Debug, Clone)]
@@ -189,6 +196,9 @@ pub struct FileAnalysis {
 pub struct TsaOutput {
     /// Report of the selected record, or the message why there is none.
     pub report: Option<Result<TsaReport, String>>,
+    /// The speeds [rpm] an opened recording's lines support when its nominal speed was refused
+    /// (best first), offered as buttons.
+    pub speed_candidates: Vec<f64>,
     /// Shafts, meshes and tach quality of an opened recording.
     pub file: Option<FileAnalysis>,
     /// Noise floor of the average against M.
@@ -225,6 +235,7 @@ impl Step for TsaWork {
                 let r = run.finish();
                 Some(TsaOutput {
                     report: r.selected.map(|r| r.map_err(|e| e.to_string())),
+                    speed_candidates: Vec::new(),
                     file: None,
                     floor: r.floor,
                     trend: r.trend,
@@ -244,6 +255,8 @@ pub struct TsaCache {
     jobs: Keyed<CacheKey, TsaWork>,
     /// Report of the selected record, or the message why there is none.
     pub report: Option<Result<TsaReport, String>>,
+    /// See [`TsaOutput::speed_candidates`] [rpm].
+    pub speed_candidates: Vec<f64>,
     /// Shafts, meshes and tach quality of an opened recording.
     pub file_analysis: Option<FileAnalysis>,
     /// Noise floor of the average against M.
@@ -294,6 +307,7 @@ impl TsaCache {
 
     fn take(&mut self, out: TsaOutput) {
         self.report = out.report;
+        self.speed_candidates = out.speed_candidates;
         self.file_analysis = out.file;
         self.floor = out.floor;
         self.trend = out.trend;
@@ -354,8 +368,18 @@ pub(super) fn analyse_recording(
     f: &LoadedFile,
     o: &TsaOptions,
 ) -> Result<(Recording, RecordingAnalysis), String> {
-    let rec = load_file(f, o)?;
-    let train = file_train(o).map_err(|e| format!("{}: {e}", f.name))?;
+    analyse_recording_or_speeds(f, o).map_err(|e| e.0)
+}
+
+/// [`analyse_recording`], with the speeds [rpm] the record supports beside the message when
+/// its nominal speed was refused (docs/model.md §8.6).
+fn analyse_recording_or_speeds(
+    f: &LoadedFile,
+    o: &TsaOptions,
+) -> Result<(Recording, RecordingAnalysis), (String, Vec<f64>)> {
+    let plain = |e: String| (e, Vec::new());
+    let rec = load_file(f, o).map_err(plain)?;
+    let train = file_train(o).map_err(|e| plain(format!("{}: {e}", f.name)))?;
     let shaft = o.file_shaft.clamp(1, train.shafts()) - 1;
     let teeth = train.synchronous_orders(shaft)[0];
     let phm = is_phm09(&f.name);
@@ -365,20 +389,20 @@ pub(super) fn analyse_recording(
     } else {
         o.file_ppr
     };
-    let nominal = o.nominal_rpm.is_finite() && o.nominal_rpm > 0.0;
+    let nominal = (o.nominal_rpm.is_finite() && o.nominal_rpm > 0.0) || o.search_speed;
     let source =
         AngleSource::choose(None, rec.tach.is_some(), nominal, per_rev).ok_or_else(|| {
-            format!(
+            plain(format!(
                 "{}: no tach: give the nominal speed of the input shaft",
                 f.name
-            )
+            ))
         })?;
     let settings = AnalysisSettings {
         train,
         shaft,
         speed_shaft: 0,
-        nominal_rpm: (!o.file_tach).then_some(o.nominal_rpm),
-        speed_range_rpm: None,
+        nominal_rpm: (!o.file_tach && !o.search_speed).then_some(o.nominal_rpm),
+        speed_range_rpm: (!o.file_tach && o.search_speed).then_some(SPEED_SEARCH_RPM),
         tacho: TachoOptions::default(),
         tsa: tsa_settings(
             o,
@@ -391,7 +415,15 @@ pub(super) fn analyse_recording(
         ),
     };
     let a = gearwear_core::signal::analysis::analyse_recording(&rec, source, &settings, None)
-        .map_err(|e| format!("{}: {e}", f.name))?;
+        .map_err(|e| {
+            let speeds = match &e {
+                gearwear_core::signal::tsa::TsaError::WrongSpeed { candidates_rpm, .. } => {
+                    candidates_rpm.clone()
+                }
+                _ => Vec::new(),
+            };
+            (format!("{}: {e}", f.name), speeds)
+        })?;
     Ok((rec, a))
 }
 
@@ -438,7 +470,12 @@ pub(super) fn tsa_settings(o: &TsaOptions, pulses_per_rev: usize, teeth: u32) ->
 fn analyse_file(f: &LoadedFile, o: &TsaOptions) -> TsaOutput {
     let mut floor = Vec::new();
     let mut file = None;
-    let report = analyse_recording(f, o).map(|(rec, a)| {
+    let mut speed_candidates = Vec::new();
+    let report = analyse_recording_or_speeds(f, o).map_err(|(e, speeds)| {
+        speed_candidates = speeds;
+        e
+    });
+    let report = report.map(|(rec, a)| {
         floor = report_noise_floor(&rec, &a.tsa, &a.settings).unwrap_or_default();
         file = Some(FileAnalysis {
             shafts: a.shafts,
@@ -450,6 +487,7 @@ fn analyse_file(f: &LoadedFile, o: &TsaOptions) -> TsaOutput {
     });
     TsaOutput {
         report: Some(report),
+        speed_candidates,
         file,
         floor,
         trend: Vec::new(),
@@ -741,7 +779,12 @@ fn file_grid(ui: &mut Ui, o: &mut TsaOptions) {
                     .speed(5.0)
                     .suffix(" rpm"),
             )
-            .on_hover_text("Nominal speed of the input shaft, for the estimate without a tach (searched within ±3 %)");
+            .on_hover_text("Nominal speed of the input shaft, for the estimate without a tach (searched within ±3 %; refused when the record's lines fit a multiple of it better)");
+            ui.add_enabled(!o.file_tach, egui::Checkbox::new(&mut o.search_speed, "search"))
+                .on_hover_text(format!(
+                    "Find the input shaft's speed in the record between {:.0} and {:.0} rpm instead of taking the nominal (docs/model.md §8.6)",
+                    SPEED_SEARCH_RPM.0, SPEED_SEARCH_RPM.1
+                ));
             ui.end_row();
             ui.label("CSV columns");
             indices(ui, &mut o.csv_cols, &["time", "vibration", "tach"], "CSV column");
@@ -783,6 +826,9 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
         Ok(r) => r,
         Err(e) => {
             ui.label(RichText::new(e).color(Color32::from_rgb(0xe0, 0x40, 0x40)));
+            if o.source == TsaSource::File && !o.file_tach {
+                speed_buttons(ui, &cache.speed_candidates, o);
+            }
             return;
         }
     };
@@ -1346,4 +1392,34 @@ fn with_sigma(r: &TsaReport, h: usize) -> String {
         Some(s) => format!("{v:.4} ± {s:.4}"),
         None => format!("{v:.4}"),
     }
+}
+
+/// The speeds the record supports as buttons: a click takes one as the nominal.
+fn speed_buttons(ui: &mut Ui, speeds: &[f64], o: &mut TsaOptions) {
+    ui.horizontal_wrapped(|ui| {
+        if !speeds.is_empty() {
+            ui.label("The record's lines fit:");
+            for &v in speeds {
+                if ui
+                    .button(format!("{v:.0} rpm"))
+                    .on_hover_text("Take this speed as the nominal input speed")
+                    .clicked()
+                {
+                    o.nominal_rpm = v;
+                    o.search_speed = false;
+                }
+            }
+        }
+        if !o.search_speed
+            && ui
+                .button(format!(
+                    "Search {:.0}–{:.0} rpm",
+                    SPEED_SEARCH_RPM.0, SPEED_SEARCH_RPM.1
+                ))
+                .on_hover_text("Find the input shaft's speed in the record (docs/model.md §8.6)")
+                .clicked()
+        {
+            o.search_speed = true;
+        }
+    });
 }
