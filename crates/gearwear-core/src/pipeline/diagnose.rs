@@ -87,11 +87,26 @@ pub struct Diagnosis {
     pub data: usize,
     /// Residuals per recording and harmonic.
     pub residuals: Vec<Residual>,
+    /// Degrees of freedom of χ²: data less the fitted parameters (k, and a gain per harmonic
+    /// when fitted) [-].
+    pub dof: usize,
+    /// Factor the interval's χ² rise was scaled by: χ²/dof when that exceeds 1 (the σ scaled
+    /// by its square root), else 1 [-].
+    pub interval_scale: f64,
     /// Whether the data tell k apart.
     pub identifiable: bool,
     /// Why not, when they do not.
     pub not_identifiable_because: Option<String>,
+    /// What makes the result doubtful (a poor fit: χ²/dof above [`CHI2_PER_DOF_WARN`]).
+    pub warnings: Vec<crate::error::Warning>,
 }
+
+/// χ²/dof above which the fit is reported as poor and its interval widened by √(χ²/dof).
+pub const CHI2_PER_DOF_WARN: f64 = 2.0;
+
+/// Points of the logarithmic grid of k [-] (0.2 % steps over the default range's 80-fold
+/// span at 4·10⁶ revolutions, well within a typical ±2 % interval).
+pub const GRID_POINTS: usize = 2001;
 
 /// The model trend: revolutions at k₀ [-], harmonics 1×–3× [m/s²], largest depth [m].
 #[derive(Debug, Clone, PartialEq)]
@@ -125,6 +140,32 @@ impl ModelTrend {
         max_revolutions: f64,
         points: usize,
     ) -> Result<Sweep, GearwearError> {
+        Self::sweep_for_records(v, max_revolutions, points, None)
+    }
+
+    /// The trend of `v` for recordings sampled at `record_rate_hz` (see
+    /// [`ModelTrend::sweep_for_records`]).
+    pub fn new_for_records(
+        v: &ValidScenario,
+        max_revolutions: f64,
+        points: usize,
+        record_rate_hz: Option<f64>,
+    ) -> Result<Self, GearwearError> {
+        let r = Self::sweep_for_records(v, max_revolutions, points, record_rate_hz)?
+            .finish_fastest()?;
+        Ok(Self::from_report(v.scenario().wear.coefficient, &r))
+    }
+
+    /// [`ModelTrend::sweep`] with the dynamics' output at the rate the virtual rig simulates
+    /// for recordings at `record_rate_hz` (at least twice that rate, as
+    /// [`super::rig_sweep_options`]; `None`: the scenario's output rate), so that the trend's
+    /// harmonics are those of the simulation a rig record at that rate is made of.
+    pub fn sweep_for_records(
+        v: &ValidScenario,
+        max_revolutions: f64,
+        points: usize,
+        record_rate_hz: Option<f64>,
+    ) -> Result<Sweep, GearwearError> {
         let n = points.max(3);
         let revs: Vec<f64> = (0..n)
             .map(|i| max_revolutions * i as f64 / (n - 1) as f64)
@@ -133,6 +174,8 @@ impl ModelTrend {
             v,
             &SweepOptions {
                 revolutions: revs,
+                output_rate_hz: record_rate_hz
+                    .map(|f| v.scenario().numerics.output_rate.max(2.0 * f)),
                 ..SweepOptions::default()
             },
         )
@@ -185,10 +228,43 @@ impl ModelTrend {
         Some(lerp(y[i - 1], y[i], w))
     }
 
+    /// The harmonics at `n` revolutions at k₀: a cubic (Catmull–Rom on the trend's equal
+    /// steps, one-sided at its ends) through the tabulated ages (None beyond the trend). The
+    /// harmonics bend over the steps of the trend (a 3·10⁵-revolution step of the default CLI
+    /// trend: linear interpolation 0.8 % off at 1× between the nodes); the cubic follows.
     fn harmonics_at(&self, n: f64) -> Option<[f64; 3]> {
-        self.at(n, &self.harmonics, |a, b, w| {
-            [0, 1, 2].map(|h| a[h] + w * (b[h] - a[h]))
-        })
+        let r = &self.revolutions;
+        let m = r.len();
+        if !(n >= r[0] && n <= r[m - 1]) {
+            return None;
+        }
+        if m < 3 {
+            return self.at(n, &self.harmonics, |a, b, w| {
+                [0, 1, 2].map(|h| a[h] + w * (b[h] - a[h]))
+            });
+        }
+        let i = r.partition_point(|&x| x <= n).clamp(1, m - 1);
+        let w = (n - r[i - 1]) / (r[i] - r[i - 1]);
+        let y = &self.harmonics;
+        let (p1, p2) = (y[i - 1], y[i]);
+        // a neighbour beyond an end: the reflected one (2p₁ − p₂, a straight continuation)
+        let p0 = if i >= 2 {
+            y[i - 2]
+        } else {
+            [0, 1, 2].map(|h| 2.0 * p1[h] - p2[h])
+        };
+        let p3 = if i + 1 < m {
+            y[i + 1]
+        } else {
+            [0, 1, 2].map(|h| 2.0 * p2[h] - p1[h])
+        };
+        let (w2, w3) = (w * w, w * w * w);
+        Some([0, 1, 2].map(|h| {
+            0.5 * (2.0 * p1[h]
+                + (p2[h] - p0[h]) * w
+                + (2.0 * p0[h] - 5.0 * p1[h] + 4.0 * p2[h] - p3[h]) * w2
+                + (3.0 * p1[h] - p0[h] - 3.0 * p2[h] + p3[h]) * w3)
+        }))
     }
 
     fn depth_at(&self, n: f64) -> Option<f64> {
@@ -235,8 +311,9 @@ pub fn fit_wear(
             "diagnose: the model trend is too short for the recordings' ages".into(),
         ));
     }
-    let grid: Vec<f64> = (0..=400)
-        .map(|i| k_lo * (k_hi / k_lo).powf(f64::from(i) / 400.0))
+    let steps = (GRID_POINTS - 1) as f64;
+    let grid: Vec<f64> = (0..GRID_POINTS)
+        .map(|i| k_lo * (k_hi / k_lo).powf(i as f64 / steps))
         .collect();
     // χ² and gains at one k
     let eval = |k: f64| -> Option<(f64, [f64; 3])> {
@@ -244,24 +321,16 @@ pub fn fit_wear(
             .iter()
             .map(|b| trend.harmonics_at(b.revolutions * k / k0))
             .collect::<Option<_>>()?;
-        let mut gains = o.gains;
-        if o.unknown_gain {
-            for (h, g) in gains.iter_mut().enumerate() {
-                let (mut num, mut den) = (0.0, 0.0);
-                for (b, m) in obs.iter().zip(&model) {
-                    let w = 1.0 / (b.sigma[h] * b.sigma[h]);
-                    num += w * b.harmonics[h] * m[h];
-                    den += w * m[h] * m[h];
-                }
-                *g = if den > 0.0 { num / den } else { 1.0 };
-            }
-        }
+        let gains = fitted_gains(obs, &model, o);
         let chi2 = obs
             .iter()
             .zip(&model)
             .map(|(b, m)| {
                 (0..3)
-                    .map(|h| ((b.harmonics[h] - gains[h] * m[h]) / b.sigma[h]).powi(2))
+                    .map(|h| {
+                        ((b.harmonics[h] - expected(gains[h] * m[h], b.sigma[h])) / b.sigma[h])
+                            .powi(2)
+                    })
                     .sum::<f64>()
             })
             .sum();
@@ -271,26 +340,41 @@ pub fn fit_wear(
         .iter()
         .filter_map(|&k| eval(k).map(|(c, g)| (k, c, g)))
         .collect();
-    let (k, chi2, gains) = curve
+    let (i_min, &(k, chi2, gains)) = curve
         .iter()
-        .copied()
-        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .enumerate()
+        .min_by(|a, b| a.1.1.total_cmp(&b.1.1))
         .ok_or_else(|| GearwearError::Failed("diagnose: no k could be evaluated".into()))?;
-    let within: Vec<f64> = curve
-        .iter()
-        .filter(|c| c.1 <= chi2 + 2.71)
-        .map(|c| c.0)
-        .collect();
-    let interval = (
-        within.iter().copied().fold(f64::INFINITY, f64::min),
-        within.iter().copied().fold(0.0, f64::max),
-    );
-    let at_edge = interval.0 <= grid[0] * 1.0001 || interval.1 >= grid[grid.len() - 1] * 0.9999;
+    let data = 3 * obs.len();
+    let dof = data.saturating_sub(1 + if o.unknown_gain { 3 } else { 0 });
+    let per_dof = if dof > 0 { chi2 / dof as f64 } else { f64::NAN };
+    let mut warnings = Vec::new();
+    if per_dof > CHI2_PER_DOF_WARN {
+        warnings.push(crate::error::Warning {
+            kind: "diagnose_poor_fit",
+            message: format!(
+                "diagnose: χ² {chi2:.1} for {dof} degrees of freedom (χ²/dof {per_dof:.1}): the model does not explain the recordings within their noise, so the 90 % interval of k was widened by √(χ²/dof) = {:.2}; {}",
+                per_dof.sqrt(),
+                if o.unknown_gain {
+                    "the model's trend itself differs from the data's (another operating point, scenario or sensor position?)"
+                } else {
+                    "the likely cause is a transfer path or sensor other than the one assumed (the model's harmonics scaled by the wrong gains): try the unknown-gain fit (--unknown-gain) or the recordings' own transfer path (--transfer)"
+                }
+            ),
+        });
+    }
+    // the σ scaled by √(χ²/dof) when χ² exceeds its degrees of freedom (the Particle Data
+    // Group's scale factor), i.e. the χ² rise of the interval by χ²/dof
+    let interval_scale = if per_dof > 1.0 { per_dof } else { 1.0 };
+    let rise = 2.71 * interval_scale;
+    let interval = interval_of(&curve, i_min, chi2 + rise);
+    let (g_lo, g_hi) = (grid[0], grid[grid.len() - 1]);
+    let at_edge = interval.0 <= g_lo * 1.0001 || interval.1 >= g_hi * 0.9999;
     let identifiable: Result<(), String> = if obs.len() < 2 {
         Err("one recording: its harmonics can be matched at several ages, so k is not determined (give recordings at two or more ages)".into())
     } else if at_edge {
         Err(format!(
-            "the 90 % interval of k reaches the end of the search range ({:.2e} to {:.2e} m²/N): the trend is flatter than the data's noise",
+            "the 90 % interval of k ({:.2e} to {:.2e} m²/N) reaches the end of the search range ({g_lo:.2e} to {g_hi:.2e} m²/N): the data do not pin k there (a trend flatter than the data's noise, or k outside the range the model trend covers)",
             interval.0, interval.1
         ))
     } else {
@@ -309,7 +393,7 @@ pub fn fit_wear(
         .zip(&model)
         .flat_map(|(b, m)| {
             (0..3).map(move |h| {
-                let r = b.harmonics[h] - gains[h] * m[h];
+                let r = b.harmonics[h] - expected(gains[h] * m[h], b.sigma[h]);
                 Residual {
                     revolutions: b.revolutions,
                     harmonic: h as u32 + 1,
@@ -340,16 +424,83 @@ pub fn fit_wear(
         limit_depth_m: o.limit_depth_m,
         life_revolutions: life,
         chi2,
-        data: 3 * obs.len(),
+        data,
         residuals,
+        dof,
+        interval_scale,
         identifiable: identifiable.is_ok(),
         not_identifiable_because: identifiable.err(),
+        warnings,
     })
 }
 
+/// The gains of the fit at one k: the known ones, or (unknown gain) each harmonic's weighted
+/// least-squares gain of the data on `model`.
+fn fitted_gains(obs: &[Observation], model: &[[f64; 3]], o: &DiagnoseOptions) -> [f64; 3] {
+    let mut gains = o.gains;
+    if o.unknown_gain {
+        for (h, g) in gains.iter_mut().enumerate() {
+            let (mut num, mut den) = (0.0, 0.0);
+            for (b, m) in obs.iter().zip(model) {
+                let w = 1.0 / (b.sigma[h] * b.sigma[h]);
+                num += w * b.harmonics[h] * m[h];
+                den += w * m[h] * m[h];
+            }
+            *g = if den > 0.0 { num / den } else { 1.0 };
+        }
+    }
+    gains
+}
+
+/// The amplitude a harmonic of amplitude `a` is expected to read with complex noise whose part
+/// in phase with it has standard deviation `sigma`: |a + n| is biased up, to first order
+/// √(a² + σ²) (the Rice mean a + σ²/(2a) for a ≫ σ) [m/s²].
+fn expected(a: f64, sigma: f64) -> f64 {
+    a.hypot(sigma)
+}
+
+/// The 90 % interval: where χ² stays below `level` around the minimum `i_min` of `curve`
+/// (k, χ², gains), its ends interpolated (linearly in log k) between the grid points where χ²
+/// crosses the level; a grid end where it does not.
+fn interval_of(curve: &[(f64, f64, [f64; 3])], i_min: usize, level: f64) -> (f64, f64) {
+    let cross = |a: &(f64, f64, [f64; 3]), b: &(f64, f64, [f64; 3])| {
+        let w = ((level - a.1) / (b.1 - a.1)).clamp(0.0, 1.0);
+        (a.0.ln() + w * (b.0.ln() - a.0.ln())).exp()
+    };
+    // the outermost crossings (χ² may dip again away from the minimum: the interval holds it)
+    let lo = (0..=i_min)
+        .find(|&i| curve[i].1 <= level)
+        .map_or(curve[0].0, |i| {
+            if i == 0 {
+                curve[0].0
+            } else {
+                cross(&curve[i - 1], &curve[i])
+            }
+        });
+    let last = curve.len() - 1;
+    let hi = (i_min..=last)
+        .rev()
+        .find(|&i| curve[i].1 <= level)
+        .map_or(curve[last].0, |i| {
+            if i == last {
+                curve[last].0
+            } else {
+                cross(&curve[i + 1], &curve[i])
+            }
+        });
+    (lo, hi)
+}
+
+/// Real degrees of freedom of the noise estimate at one mesh harmonic: the 11 complex order
+/// amplitudes around h·z of [`harmonic_noise`](crate::signal::report::harmonic_noise) [-].
+pub const NOISE_DOF: f64 = 22.0;
+
 /// The uncertainty of a report's TSA mesh harmonics 1×–3× [m/s²]: the noise at each mesh
 /// order ([`harmonic_noise`](crate::signal::report::harmonic_noise), from the two half-averages),
-/// and at least 2 % of the amplitude for what the model does not reproduce.
+/// and at least 2 % of the amplitude for what the model does not reproduce. The noise's
+/// variance is estimated from [`NOISE_DOF`] degrees of freedom, so its inverse (the weight of
+/// the fit) is too large by ν/(ν − 2) on average (an inverse χ²): the variance is scaled by
+/// that factor (1.1), which makes the weights unbiased.
 pub fn harmonic_sigma(
     rec: &crate::io::recording::Recording,
     report: &crate::signal::report::TsaReport,
@@ -358,8 +509,9 @@ pub fn harmonic_sigma(
     let noise = crate::signal::report::harmonic_noise(rec, report, settings)
         .map_err(|e| GearwearError::Input(e.to_string()))?;
     let a = &report.mesh_harmonics;
+    let unbiased = (NOISE_DOF / (NOISE_DOF - 2.0)).sqrt();
     Ok([0, 1, 2].map(|h| {
-        noise[h]
+        (unbiased * noise[h])
             .max(0.02 * a.get(h).copied().unwrap_or(0.0))
             .max(1e-12)
     }))

@@ -387,7 +387,12 @@ pub fn rig_sweep_options(
 }
 
 /// The virtual rig's recording of every state of `report` (a sweep of `v` made with
-/// [`rig_sweep_options`]; see [`crate::rig`]).
+/// [`rig_sweep_options`]; see [`crate::rig`]): state i's noise from stream i of the seed
+/// ([`crate::rig::record_with_noise_stream`]; the first state's is the seed's own), so that
+/// recordings at different ages have independent noise, as recordings made at different
+/// times do (before, every state had the same noise sequence, scaled to its SNR: its errors
+/// at the mesh harmonics were correlated from age to age, which a fit over the ages cannot
+/// know, docs/model.md §20).
 pub fn record_states(
     v: &ValidScenario,
     report: &SimulationReport,
@@ -397,7 +402,15 @@ pub fn record_states(
     report
         .states
         .iter()
-        .map(|st| Ok(crate::rig::record(&st.signals, teeth, rig)?))
+        .zip(0u64..)
+        .map(|(st, i)| {
+            Ok(crate::rig::record_with_noise_stream(
+                &st.signals,
+                teeth,
+                rig,
+                i,
+            )?)
+        })
         .collect()
 }
 

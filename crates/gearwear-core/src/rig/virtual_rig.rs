@@ -209,6 +209,8 @@ pub struct RigRecording {
     pub mean_speed_rpm: f64,
     /// Noise standard deviation added [m/s²].
     pub noise_sigma: f64,
+    /// RMS of the sensor signal before tones and noise, the SNR's reference [m/s²].
+    pub signal_rms: f64,
     /// The tach shaft's angle at the start of the recording's first tach pulse edge (a
     /// trigger on the edge adds the shaft's turn during `tach_rise_s`), in the dynamics' frame
     /// (pinion angle θ_p of the simulated signals; the gear's θ_p·z₁/z₂), reduced to [0, 2π)
@@ -415,6 +417,19 @@ pub fn record(
     teeth: [u32; 2],
     settings: &RigSettings,
 ) -> Result<RigRecording, RigError> {
+    record_with_noise_stream(signals, teeth, settings, 0)
+}
+
+/// [`record`] with the noise drawn from stream `noise_stream` of the seed's generator (0: the
+/// seed's own, as [`record`]): the same speed profile and tones, independent noise — another
+/// recording of the same rig, e.g. each wear checkpoint of a series (recordings made at
+/// different ages do not share their noise).
+pub fn record_with_noise_stream(
+    signals: &crate::dynamics::DynamicsResult,
+    teeth: [u32; 2],
+    settings: &RigSettings,
+    noise_stream: u64,
+) -> Result<RigRecording, RigError> {
     check(settings)?;
     let x = match settings.channel {
         Channel::GearY => &signals.accel_gear_y,
@@ -431,7 +446,7 @@ pub fn record(
             time_s: &signals.time_s,
             sample_rate_hz: signals.sample_rate_hz,
             revolutions_per_s: signals.mean_pinion_revolutions_per_s().unwrap_or(0.0),
-            noise_stream: 0,
+            noise_stream,
         },
         TachShaft {
             ratio,
@@ -544,27 +559,9 @@ fn record_signal(
             "at most 2·10⁸ samples (fewer revolutions or a lower rate)",
         ));
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-    let profile = SpeedProfile::new(settings.fluctuation, duration, &mut rng);
+    let (mut rng, profile, tones) = generator(settings, duration, clean_rms, sim.noise_stream);
     let eps = settings.speed_fluctuation;
-    let tones: Vec<(f64, f64, f64)> = settings
-        .tones
-        .iter()
-        .map(|t| {
-            let ph = TAU * ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64);
-            (TAU * t.frequency_hz, t.relative_amplitude * clean_rms, ph)
-        })
-        .collect();
-    let sigma = settings.noise_sigma.unwrap_or_else(|| {
-        settings
-            .snr_db
-            .map_or(0.0, |snr| clean_rms / 10f64.powf(snr / 20.0))
-    });
-    let normal =
-        Normal::new(0.0, sigma.max(f64::MIN_POSITIVE)).map_err(|_| bad("SNR", sigma, "finite"))?;
-    if sim.noise_stream > 0 {
-        rng.set_stream(sim.noise_stream);
-    }
+    let sigma = noise_sigma(settings, clean_rms);
     let ppr = settings.pulses_per_rev as f64;
     let high = settings.tach_high_v;
     let rise = settings.tach_rise_s;
@@ -578,9 +575,6 @@ fn record_signal(
         let mut v = periodic_cubic(&table, u) - mean;
         for (w, a, ph) in &tones {
             v += a * (w * t + ph).sin();
-        }
-        if sigma > 0.0 {
-            v += normal.sample(&mut rng);
         }
         vib.push(v);
         // tach: pulse phase ψ (starting half a pulse in, on the low part)
@@ -596,6 +590,9 @@ fn record_signal(
         };
         tach.push(high * level);
     }
+    // the noise, sample by sample after the signal (the generator draws nothing else from
+    // here on, so a recording and its noise-free twin plus `add_noise` are the same numbers)
+    add_noise(&mut vib, sigma, &mut rng)?;
     Ok(RigRecording {
         recording: Recording {
             start_time: 0.0,
@@ -607,6 +604,7 @@ fn record_signal(
         shaft_teeth: on.teeth,
         mean_speed_rpm: shaft_omega0 * 60.0 / TAU,
         noise_sigma: sigma,
+        signal_rms: clean_rms,
         // the table starts at the first simulated sample's angle; the tach's first rising
         // edge is half a pulse pitch in (ψ = 1 above)
         first_pulse_shaft_angle_rad: (angle[0] * ratio + std::f64::consts::PI / ppr)
@@ -618,6 +616,80 @@ fn record_signal(
             )
         }),
     })
+}
+
+/// The rig's random generator of a recording of `duration` seconds: seeded, its speed profile
+/// and tone phases drawn (tones relative to `clean_rms`), then switched to the noise's stream.
+#[allow(
+    clippy::type_complexity,
+    reason = "a private triple of what the generator gives"
+)]
+fn generator(
+    settings: &RigSettings,
+    duration: f64,
+    clean_rms: f64,
+    noise_stream: u64,
+) -> (ChaCha8Rng, SpeedProfile, Vec<(f64, f64, f64)>) {
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    let profile = SpeedProfile::new(settings.fluctuation, duration, &mut rng);
+    let tones: Vec<(f64, f64, f64)> = settings
+        .tones
+        .iter()
+        .map(|t| {
+            let ph = TAU * ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64);
+            (TAU * t.frequency_hz, t.relative_amplitude * clean_rms, ph)
+        })
+        .collect();
+    if noise_stream > 0 {
+        rng.set_stream(noise_stream);
+    }
+    (rng, profile, tones)
+}
+
+/// The noise standard deviation of `settings` for a signal of RMS `clean_rms` [m/s²].
+fn noise_sigma(settings: &RigSettings, clean_rms: f64) -> f64 {
+    settings.noise_sigma.unwrap_or_else(|| {
+        settings
+            .snr_db
+            .map_or(0.0, |snr| clean_rms / 10f64.powf(snr / 20.0))
+    })
+}
+
+/// Adds Gaussian noise of standard deviation `sigma` to `vib`, sample by sample from `rng`.
+fn add_noise(vib: &mut [f64], sigma: f64, rng: &mut ChaCha8Rng) -> Result<(), RigError> {
+    if sigma > 0.0 {
+        let normal = Normal::new(0.0, sigma).map_err(|_| bad("SNR", sigma, "finite"))?;
+        for v in vib.iter_mut() {
+            *v += normal.sample(rng);
+        }
+    } else if !sigma.is_finite() {
+        return Err(bad("SNR", sigma, "finite"));
+    }
+    Ok(())
+}
+
+/// A pair's recording `clean`, made by [`record`] / [`record_with_noise_stream`] with no noise
+/// (`snr_db` and `noise_sigma` `None`), with the noise `settings` give it (their SNR or σ,
+/// their seed) from stream `noise_stream`: the same numbers as
+/// [`record_with_noise_stream`] with `settings` and that stream (the signal, tach, speed
+/// profile and tones depend on the seed and the settings only, the noise comes last), at the
+/// cost of the noise alone — many noise seeds on one simulated and recorded signal. `settings`
+/// must be those of `clean` but for the noise and the seed (not checked; the seed must not
+/// change a random speed profile's or tones' draws: only with a sine fluctuation and no
+/// tones is a new seed a new noise alone).
+pub fn with_noise(
+    clean: &RigRecording,
+    settings: &RigSettings,
+    noise_stream: u64,
+) -> Result<RigRecording, RigError> {
+    check(settings)?;
+    let duration = settings.revolutions * 60.0 / clean.mean_speed_rpm.max(f64::MIN_POSITIVE);
+    let (mut rng, _, _) = generator(settings, duration, clean.signal_rms, noise_stream);
+    let sigma = noise_sigma(settings, clean.signal_rms);
+    let mut out = clean.clone();
+    add_noise(&mut out.recording.vibration, sigma, &mut rng)?;
+    out.noise_sigma = sigma;
+    Ok(out)
 }
 
 /// An accelerometer of a gear train's rig (docs/model.md §21.1): it sums every bearing's
