@@ -82,6 +82,7 @@ const FLAG_KEYWORDS: &[(&str, &str)] = &[
     ("pulses", "pulses="),
     ("samples-per-rev", "samples_per_rev="),
     ("shaft", "shaft="),
+    ("speed-range", "speed_range="),
     ("speed-shaft", "speed_shaft="),
     ("tach-col", "tach="),
     ("tacho-band", "tacho_band="),
@@ -523,9 +524,10 @@ fn vec_of(a: &PyReadonlyArray1<'_, f64>) -> Vec<f64> {
 /// the signal), the mesh harmonics, the indicators, every shaft's speed, every mesh's order and
 /// the tacholess estimate's quality. The tacholess options (`tacho_mesh` 1-based, `tacho_harmonic`,
 /// `tacho_band` [orders], `tacho_search_pct` [%]) and `band_limit` (a fraction of the sample
-/// rate, "none", or None for the default) are the CLI's `--tacho-…` and `--band-limit`.
+/// rate, "none", or None for the default) are the CLI's `--tacho-…` and `--band-limit`;
+/// `speed_range` (low, high) [rpm] searches the speed without a nominal (`--speed-range`).
 #[pyfunction]
-#[pyo3(signature = (vibration, fs, tach=None, pulses=None, ppr=1, teeth=None, train=None, shaft=None, speed_shaft=None, nominal_rpm=None, samples_per_rev=None, tacho_mesh=None, tacho_harmonic=None, tacho_band=None, tacho_search_pct=3.0, band_limit=None))]
+#[pyo3(signature = (vibration, fs, tach=None, pulses=None, ppr=1, teeth=None, train=None, shaft=None, speed_shaft=None, nominal_rpm=None, samples_per_rev=None, tacho_mesh=None, tacho_harmonic=None, tacho_band=None, tacho_search_pct=3.0, band_limit=None, speed_range=None))]
 #[allow(clippy::too_many_arguments)]
 fn tsa<'py>(
     py: Python<'py>,
@@ -545,8 +547,21 @@ fn tsa<'py>(
     tacho_band: Option<f64>,
     tacho_search_pct: f64,
     band_limit: Option<Bound<'py, PyAny>>,
+    speed_range: Option<(f64, f64)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let bad = |m: String| to_py(py, input(m));
+    if let Some((lo, hi)) = speed_range {
+        if nominal_rpm.is_some() {
+            return Err(bad(format!(
+                "nominal_rpm= and speed_range=({lo}, {hi}): give one, not both (speed_range= searches the speed when it is not known)"
+            )));
+        }
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
+            return Err(bad(format!(
+                "speed_range=({lo}, {hi}): give (low, high) in rpm with 0 < low < high, e.g. (600, 4000)"
+            )));
+        }
+    }
     let train: GearTrain = match (train, teeth) {
         (Some(t), Some(z)) => {
             return Err(bad(format!(
@@ -623,7 +638,7 @@ fn tsa<'py>(
         shaft,
         speed_shaft,
         nominal_rpm,
-        speed_range_rpm: None,
+        speed_range_rpm: speed_range,
         tacho: TachoOptions {
             mesh: tacho_mesh.map(|m| m - 1),
             harmonic: tacho_harmonic,
@@ -640,11 +655,11 @@ fn tsa<'py>(
     let source = AngleSource::choose(
         pulse_times.as_deref(),
         rec.tach.is_some(),
-        nominal_rpm.is_some(),
+        nominal_rpm.is_some() || speed_range.is_some(),
         ppr,
     )
     .ok_or_else(|| {
-        bad("no tach and no pulses: give tach=, pulses=, or nominal_rpm= for the tacholess estimate".into())
+        bad("no tach and no pulses: give tach=, pulses=, or nominal_rpm= (or speed_range=) for the tacholess estimate".into())
     })?;
     // the signal itself last: the arguments' own mistakes first
     rec.check().map_err(|e| bad(e.to_string()))?;
@@ -706,6 +721,15 @@ fn tsa<'py>(
             x.set_item("carrier_hz", t.carrier_hz)?;
             x.set_item("band_orders", t.band_orders)?;
             x.set_item("mean_rpm", t.mean_rpm)?;
+            let c = PyList::empty(py);
+            for k in &t.speed_candidates {
+                let e = PyDict::new(py);
+                e.set_item("rpm", k.rpm)?;
+                e.set_item("ratio", k.ratio)?;
+                e.set_item("score", k.score)?;
+                c.append(e)?;
+            }
+            x.set_item("speed_candidates", c)?;
             d.set_item("tacholess", x)?;
         }
         None => d.set_item("tacholess", py.None())?,

@@ -309,3 +309,32 @@ def test_tsa_refuses_teeth_and_train_together():
     # either alone is accepted
     assert gw.tsa(x, fs, tach=tach, teeth=19).meshes[0]["order"] == 19.0
     assert gw.tsa(x, fs, tach=tach, train="19:80").meshes[0]["order"] == 19.0
+
+
+REAL = ROOT.parent / "shared" / "real-gear-data" / "gfd" / "b30hz50_a1.csv"
+
+
+def _real_record():
+    if not REAL.exists():
+        if os.environ.get("GEARWEAR_REQUIRE_REAL_DATA") == "1":
+            pytest.fail(f"GEARWEAR_REQUIRE_REAL_DATA=1 but {REAL} is missing")
+        pytest.skip(f"{REAL} not found")
+    d = np.loadtxt(REAL, delimiter=",", skiprows=2)
+    return d[:, 1], 1.0 / (d[1, 0] - d[0, 0])
+
+
+def test_tsa_refuses_a_nominal_twice_the_speed_and_searches_it():
+    x, fs = _real_record()
+    with pytest.raises(gw.InputError) as e:
+        gw.tsa(x, fs, train="32:80,48:64", nominal_rpm=3600)
+    m = str(e.value)
+    assert "not the nominal 3600 rpm" in m and "1795 rpm" in m, m
+    assert "speed_range=" in m and "--" not in m, m
+    r = gw.tsa(x, fs, train="32:80,48:64", speed_range=(600, 4000))
+    assert abs(r.speed_rpm["mean"] / 1795.0 - 1) < 3e-3, r.speed_rpm
+    assert r.tacholess["speed_candidates"][0]["rpm"] == pytest.approx(1795, rel=3e-3)
+    s = np.asarray(r.mesh_harmonics_sigma)
+    assert s.shape == (3,) and np.all(np.isfinite(s)) and np.all(s > 0), s
+    assert np.all(s < 0.2 * np.asarray(r.mesh_harmonics)), (s, r.mesh_harmonics)
+    with pytest.raises(gw.InputError, match="give one, not both"):
+        gw.tsa(x, fs, train="32:80,48:64", nominal_rpm=1800, speed_range=(600, 4000))

@@ -183,7 +183,10 @@ pub struct RecordingAnalysis {
 }
 
 /// Analyses `rec` as `s` says, the shaft angle from `source` (see the module docs); `baseline`
-/// carries NA4's running baseline across a series of records.
+/// carries NA4's running baseline across a series of records. The stages: the settings
+/// ([`check_settings`]), the angle ([`angle`]), its agreement with the kinematics
+/// ([`check_speed`]), the TSA chain ([`analyse`]), the pulses against the record
+/// ([`pulses_contradict`]), every shaft and mesh ([`shafts_and_meshes`]).
 pub fn analyse_recording(
     rec: &Recording,
     source: AngleSource<'_>,
@@ -191,6 +194,54 @@ pub fn analyse_recording(
     baseline: Option<&mut Na4Baseline>,
 ) -> Result<RecordingAnalysis, TsaError> {
     rec.check()?;
+    check_settings(s)?;
+    let orders = s.train.synchronous_orders(s.shaft);
+    let mut settings = TsaSettings {
+        teeth: orders[0],
+        other_mesh_order: orders.get(1).copied(),
+        ..s.tsa.clone()
+    };
+    let (pulses, tacho) = angle(rec, source, s, &mut settings)?;
+    if let Some(p) = &pulses {
+        let ppr = settings.pulses_per_rev.max(1);
+        let mut spans: Vec<f64> = p.windows(ppr + 1).map(|w| w[ppr] - w[0]).collect();
+        if !spans.is_empty() {
+            let m = spans.len() / 2;
+            spans.select_nth_unstable_by(m, f64::total_cmp);
+            if spans[m] > 0.0 {
+                check_speed(rec, s, &settings, tacho.is_some(), 60.0 / spans[m])?;
+            }
+        }
+    }
+    let mut tsa = analyse(rec, pulses.as_deref(), &settings, baseline)?;
+    if pulses.is_none() {
+        check_speed(rec, s, &settings, false, tsa.speed_rpm.mean)?;
+    }
+    if tacho.is_none()
+        && let Some(w) = pulses_contradict(
+            rec,
+            &s.train,
+            s.shaft,
+            tsa.speed_rpm.mean,
+            settings.pulses_per_rev,
+        )
+    {
+        tsa.warnings.push(w);
+    }
+    let (shafts, meshes) = shafts_and_meshes(&s.train, s.shaft, &tsa, settings.block_revolutions);
+    let difference_rms = rms(&tsa.parts.difference);
+    Ok(RecordingAnalysis {
+        tsa,
+        settings,
+        shafts,
+        meshes,
+        tacho,
+        difference_rms,
+    })
+}
+
+/// The settings' train, shafts and nominal speed.
+fn check_settings(s: &AnalysisSettings) -> Result<(), TsaError> {
     let train = &s.train;
     train.check().map_err(TsaError::NoTach)?;
     let n_shafts = train.shafts();
@@ -212,16 +263,19 @@ pub fn analyse_recording(
             allowed: "> 0 rpm",
         });
     }
-    let orders = train.synchronous_orders(s.shaft);
-    let z = orders[0];
-    let mut settings = TsaSettings {
-        teeth: z,
-        other_mesh_order: orders.get(1).copied(),
-        ..s.tsa.clone()
-    };
-    let mut tacho = None;
-    let shifted: Vec<f64>;
-    let pulses: Option<&[f64]> = match source {
+    Ok(())
+}
+
+/// The shaft angle of `rec` from `source`: the pulse times from the record's first sample
+/// (`None`: the TSA takes them from the tach waveform) and the tacholess estimate when there
+/// was one; sets the pulses per revolution of `settings`.
+fn angle(
+    rec: &Recording,
+    source: AngleSource<'_>,
+    s: &AnalysisSettings,
+    settings: &mut TsaSettings,
+) -> Result<(Option<Vec<f64>>, Option<TachoEstimate>), TsaError> {
+    match source {
         AngleSource::Tach { per_rev } => {
             if rec.tach.is_none() {
                 return Err(TsaError::NoTach(
@@ -229,7 +283,7 @@ pub fn analyse_recording(
                 ));
             }
             settings.pulses_per_rev = per_rev;
-            None
+            Ok((None, None))
         }
         AngleSource::Pulses { times, per_rev } => {
             let t_end = rec.start_time + (rec.vibration.len().max(1) - 1) as f64 / rec.sample_rate;
@@ -248,115 +302,113 @@ pub fn analyse_recording(
                     times[times.len() - 1]
                 )));
             }
-            shifted = times.iter().map(|t| t - rec.start_time).collect();
             settings.pulses_per_rev = per_rev;
-            Some(&shifted)
+            Ok((
+                Some(times.iter().map(|t| t - rec.start_time).collect()),
+                None,
+            ))
         }
         AngleSource::TachoLess => {
-            let (nominal, searched) = match (s.nominal_rpm, s.speed_range_rpm) {
-                (Some(n), _) => (n, None),
-                (None, Some((lo, hi))) => {
-                    let c = speed_search(
-                        &rec.vibration,
-                        rec.sample_rate,
-                        train,
-                        s.speed_shaft,
-                        lo,
-                        hi,
-                    )?;
-                    (pick_speed(&c)?, Some(c))
-                }
-                (None, None) => {
-                    return Err(TsaError::NoTach(
-                        "no tach: give the nominal speed of a shaft (or a speed range to search) for the tacholess estimate".into(),
-                    ));
-                }
-            };
-            let mut t = TachoLess::for_train(nominal, train.clone(), s.speed_shaft, s.shaft);
-            t.mesh = s.tacho.mesh;
-            t.harmonic = s.tacho.harmonic;
-            t.band_orders = s.tacho.band_orders;
-            t.search = s.tacho.search;
-            let mut e = tacholess_pulses(&rec.vibration, rec.sample_rate, &t)?;
-            if let Some(c) = searched {
-                e.speed_candidates = c;
-            }
+            let e = tacholess(rec, s)?;
             settings.pulses_per_rev = e.pulses_per_rev;
-            shifted = e.pulses.clone();
-            tacho = Some(e);
-            Some(&shifted)
+            Ok((Some(e.pulses.clone()), Some(e)))
+        }
+    }
+}
+
+/// The tacholess estimate of `rec` at the settings' nominal speed, or at the speed found in
+/// their range ([`speed_search`], [`pick_speed`]; its candidates then in the estimate).
+fn tacholess(rec: &Recording, s: &AnalysisSettings) -> Result<TachoEstimate, TsaError> {
+    let (nominal, searched) = match (s.nominal_rpm, s.speed_range_rpm) {
+        (Some(n), _) => (n, None),
+        (None, Some((lo, hi))) => {
+            let c = speed_search(
+                &rec.vibration,
+                rec.sample_rate,
+                &s.train,
+                s.speed_shaft,
+                lo,
+                hi,
+            )?;
+            (pick_speed(&c)?, Some(c))
+        }
+        (None, None) => {
+            return Err(TsaError::NoTach(
+                "no tach: give the nominal speed of a shaft (or a speed range to search) for the tacholess estimate".into(),
+            ));
         }
     };
-    let r = train.ratios();
-    // the pulses must agree with the kinematics before anything is averaged
-    let speed_check = |avg_rpm: f64| -> Result<(), TsaError> {
-        let mesh_hz = f64::from(z) * avg_rpm / 60.0;
-        if mesh_hz >= 0.5 * rec.sample_rate {
+    let mut t = TachoLess::for_train(nominal, s.train.clone(), s.speed_shaft, s.shaft);
+    t.mesh = s.tacho.mesh;
+    t.harmonic = s.tacho.harmonic;
+    t.band_orders = s.tacho.band_orders;
+    t.search = s.tacho.search;
+    let mut e = tacholess_pulses(&rec.vibration, rec.sample_rate, &t)?;
+    if let Some(c) = searched {
+        e.speed_candidates = c;
+    }
+    Ok(e)
+}
+
+/// The pulses' speed of the averaged shaft `avg_rpm` [rpm] against the kinematics: its mesh
+/// below the Nyquist frequency, and (for pulses not from the tacholess estimate) the speed
+/// shaft within 10 % of a nominal given.
+fn check_speed(
+    rec: &Recording,
+    s: &AnalysisSettings,
+    settings: &TsaSettings,
+    tacholess: bool,
+    avg_rpm: f64,
+) -> Result<(), TsaError> {
+    let z = settings.teeth;
+    let r = s.train.ratios();
+    let mesh_hz = f64::from(z) * avg_rpm / 60.0;
+    if mesh_hz >= 0.5 * rec.sample_rate {
+        return Err(TsaError::NoTach(format!(
+            "the pulses give the averaged shaft {avg_rpm:.1} rpm with {} pulses a revolution, which puts its mesh (order {z}) at {mesh_hz:.0} Hz, above the Nyquist frequency {:.0} Hz: check the pulses per revolution",
+            settings.pulses_per_rev,
+            0.5 * rec.sample_rate
+        )));
+    }
+    if let Some(nominal) = s.nominal_rpm
+        && !tacholess
+    {
+        let given = avg_rpm / r[s.shaft] * r[s.speed_shaft];
+        if (given / nominal - 1.0).abs() > 0.1 {
             return Err(TsaError::NoTach(format!(
-                "the pulses give the averaged shaft {avg_rpm:.1} rpm with {} pulses a revolution, which puts its mesh (order {z}) at {mesh_hz:.0} Hz, above the Nyquist frequency {:.0} Hz: check the pulses per revolution",
+                "the pulses give the {} shaft {given:.1} rpm ({} pulses a revolution) but its nominal speed is {nominal:.1} rpm: check the pulses per revolution (a ratio of {:.2}) or the nominal speed",
+                s.train.shaft_name(s.speed_shaft),
                 settings.pulses_per_rev,
-                0.5 * rec.sample_rate
+                given / nominal
             )));
         }
-        if let Some(nominal) = s.nominal_rpm
-            && tacho.is_none()
-        {
-            let given = avg_rpm / r[s.shaft] * r[s.speed_shaft];
-            if (given / nominal - 1.0).abs() > 0.1 {
-                return Err(TsaError::NoTach(format!(
-                    "the pulses give the {} shaft {given:.1} rpm ({} pulses a revolution) but its nominal speed is {nominal:.1} rpm: check the pulses per revolution (a ratio of {:.2}) or the nominal speed",
-                    train.shaft_name(s.speed_shaft),
-                    settings.pulses_per_rev,
-                    given / nominal
-                )));
-            }
-        }
-        Ok(())
-    };
-    if let Some(p) = pulses {
-        let ppr = settings.pulses_per_rev.max(1);
-        let spans: Vec<f64> = p.windows(ppr + 1).map(|w| w[ppr] - w[0]).collect();
-        if !spans.is_empty() {
-            let mut sorted = spans.clone();
-            let m = sorted.len() / 2;
-            sorted.select_nth_unstable_by(m, f64::total_cmp);
-            if sorted[m] > 0.0 {
-                speed_check(60.0 / sorted[m])?;
-            }
-        }
     }
-    let mut tsa = analyse(rec, pulses, &settings, baseline)?;
-    if pulses.is_none() {
-        speed_check(tsa.speed_rpm.mean)?;
-    }
-    // with a tach or pulses: do they contradict the record? Only when the mesh lines stand
-    // clearly at a multiple of where the pulses put them — a healthy mesh simply weaker than
-    // the noise is no contradiction
-    if tacho.is_none()
-        && let Some(w) = pulses_contradict(
-            rec,
-            train,
-            s.shaft,
-            tsa.speed_rpm.mean,
-            settings.pulses_per_rev,
-        )
-    {
-        tsa.warnings.push(w);
-    }
-    let avg_rpm = tsa.speed_rpm.mean;
-    let f1 = avg_rpm / 60.0 / r[s.shaft];
-    let shafts = (0..n_shafts)
+    Ok(())
+}
+
+/// Every shaft of `train` with its speed and every mesh with its frequency, order and (when
+/// synchronous with averaged shaft `shaft`) harmonics 1×–3× in the report `tsa` of blocks of
+/// `block` revolutions.
+fn shafts_and_meshes(
+    train: &GearTrain,
+    shaft: usize,
+    tsa: &TsaReport,
+    block: usize,
+) -> (Vec<ShaftLine>, Vec<MeshLine>) {
+    let r = train.ratios();
+    let f1 = tsa.speed_rpm.mean / 60.0 / r[shaft];
+    let shafts = (0..train.shafts())
         .map(|i| ShaftLine {
             name: train.shaft_name(i),
             speed_rpm: f1 * r[i] * 60.0,
             ratio: r[i],
-            order: r[i] / r[s.shaft],
-            averaged: i == s.shaft,
+            order: r[i] / r[shaft],
+            averaged: i == shaft,
         })
         .collect();
-    let block = settings.block_revolutions.max(1);
+    let block = block.max(1);
     let meshes = train
-        .meshes_on(s.shaft)
+        .meshes_on(shaft)
         .into_iter()
         .map(|m| {
             let st = train.stages[m.stage];
@@ -375,15 +427,7 @@ pub fn analyse_recording(
             }
         })
         .collect();
-    let difference_rms = rms(&tsa.parts.difference);
-    Ok(RecordingAnalysis {
-        tsa,
-        settings,
-        shafts,
-        meshes,
-        tacho,
-        difference_rms,
-    })
+    (shafts, meshes)
 }
 
 /// The warning that the pulses contradict the record (docs/model.md §8.6): the comb of the

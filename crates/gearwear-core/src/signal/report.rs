@@ -165,7 +165,10 @@ pub struct TsaReport {
 
 /// Runs the TSA chain on `rec`, with the tach pulses taken from `pulses` when given, else
 /// detected in the recording's tach waveform; `baseline` carries NA4's running baseline
-/// across a sequence of records.
+/// across a sequence of records. The stages: the pulses ([`pulses_of`]), the samples per
+/// period ([`samples_per_period`]), the band limit ([`band_limit_stage`]), the average with
+/// its blocks, the order spectrum, decomposition, harmonics with their standard errors and
+/// indicators, the speed ([`speed_stats`]).
 pub fn analyse(
     rec: &Recording,
     pulses: Option<&[f64]>,
@@ -194,9 +197,120 @@ pub fn analyse(
             allowed: "above 6 × teeth (third mesh harmonic below the Nyquist order)",
         });
     }
-    let detected;
-    let p: &[f64] = match (pulses, &rec.tach) {
-        (Some(p), _) => p,
+    let p = pulses_of(rec, pulses, settings, &mut warnings)?;
+    let p: &[f64] = &p;
+    ns = samples_per_period(rec, p, ppr, ns, ns_given.is_some(), &mut warnings);
+    let (vibration, applied) = band_limit_stage(rec, p, ppr, z, settings, &mut warnings)?;
+    let vibration: &[f64] = &vibration;
+    let r = synchronous_average(
+        vibration,
+        rec.sample_rate,
+        p,
+        ppr,
+        ns,
+        settings.max_revolutions,
+        settings.resampling(),
+    )?;
+    if r.revolutions < 10 {
+        warnings.push(Warning {
+            kind: "few_revolutions",
+            message: format!(
+                "only {} revolutions averaged: asynchronous noise is reduced by just 1/√{} (docs/model.md §8 suggests M ≥ 30)",
+                r.revolutions, r.revolutions
+            ),
+        });
+    }
+    let overlay = resampled_revolutions(
+        vibration,
+        rec.sample_rate,
+        p,
+        ppr,
+        ns,
+        settings.overlay,
+        settings.resampling(),
+    )?;
+    let orders = order_spectrum(&r.average);
+    let harmonics = mesh_harmonics(&orders, z, 3);
+    let parts = decompose(
+        &r.average,
+        &DecomposeSettings {
+            mesh_order: z,
+            other_mesh_order: settings.other_mesh_order.map(|o| o as usize * block),
+            shaft_orders: settings.shaft_orders,
+            sideband_orders: settings.sideband_orders,
+        },
+    )?;
+    let indicators = Indicators::of(&r.average, &parts, &orders, &harmonics, z, baseline);
+    let (trace, min, max) = speed_stats(
+        p,
+        settings.pulses_per_rev,
+        r.revolutions * block,
+        &mut warnings,
+    );
+    Ok(TsaReport {
+        revolutions_averaged: r.revolutions * block,
+        samples_per_rev: ns,
+        block_revolutions: block,
+        pulses: p.len(),
+        pulse_times: p.to_vec(),
+        average: r.average,
+        overlay,
+        orders,
+        mesh_harmonics_sigma: (1..=3)
+            .map(|h| block_standard_error(&r.blocks, h * z))
+            .collect(),
+        mesh_harmonics: harmonics,
+        parts,
+        indicators,
+        speed_rpm: SpeedStats {
+            mean: r.mean_speed_rev_s * 60.0 * block as f64,
+            min,
+            max,
+        },
+        speed_trace: trace,
+        band_limit: applied,
+        warnings,
+    })
+}
+
+/// The last stage of [`analyse`]: the speed of each of the first `revs` revolutions of pulses
+/// `p` (`ppr` a revolution) as (time [s], speed [rpm]), the lowest and the highest [rpm], with a
+/// warning when they differ by more than 20 %.
+fn speed_stats(
+    p: &[f64],
+    ppr: usize,
+    revs: usize,
+    warnings: &mut Vec<Warning>,
+) -> (Vec<(f64, f64)>, f64, f64) {
+    let trace: Vec<(f64, f64)> = speed_from_pulses(p, ppr).into_iter().take(revs).collect();
+    let (min, max) = trace
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &(_, v)| {
+            (a.min(v), b.max(v))
+        });
+    let spread = if min > 0.0 { max / min - 1.0 } else { 0.0 };
+    if spread > 0.2 {
+        warnings.push(Warning {
+            kind: "speed_spread",
+            message: format!(
+                "shaft speed varies by {:.0} % over the averaged revolutions: orders are exact but the response itself changes with speed",
+                100.0 * spread
+            ),
+        });
+    }
+    (trace, min, max)
+}
+
+/// Stage 1 of [`analyse`]: the pulses given, else those detected in the recording's tach
+/// waveform (thresholds at 30 % / 70 % of its range unless set, with a note).
+fn pulses_of<'a>(
+    rec: &Recording,
+    pulses: Option<&'a [f64]>,
+    settings: &TsaSettings,
+    warnings: &mut Vec<Warning>,
+) -> Result<std::borrow::Cow<'a, [f64]>, TsaError> {
+    match (pulses, &rec.tach) {
+        (Some(p), _) => Ok(std::borrow::Cow::Borrowed(p)),
         (None, Some(tach)) => {
             let (low, high) = match settings.thresholds {
                 Some(t) => t,
@@ -222,24 +336,42 @@ pub fn analyse(
                     t
                 }
             };
-            detected = pulse_times(tach, rec.sample_rate, low, high)?;
-            &detected
+            Ok(std::borrow::Cow::Owned(pulse_times(
+                tach,
+                rec.sample_rate,
+                low,
+                high,
+            )?))
         }
         (None, None) => {
             return Err(TsaError::NoTach(
                 "no tach: give a tach channel or a pulse-time file".into(),
             ));
         }
-    };
+    }
+}
+
+/// Stage 2 of [`analyse`]: samples per averaged period — the default raised to the power of
+/// two at or above the samples the record holds per period (resampling to fewer folds the
+/// orders above N_s/2 onto lower ones: angle-domain aliasing); a given one kept, with a warning.
+fn samples_per_period(
+    rec: &Recording,
+    p: &[f64],
+    ppr: usize,
+    ns: usize,
+    given: bool,
+    warnings: &mut Vec<Warning>,
+) -> usize {
+    let mut ns = ns;
     // samples the record holds per revolution: resampling to fewer folds the orders above
     // N_s/2 onto lower ones (angle-domain aliasing), so the default covers the record
     if p.len() > ppr {
         let per_rev =
             (p[p.len() - 1] - p[0]) / ((p.len() - 1) as f64 / ppr as f64) * rec.sample_rate;
         if per_rev.is_finite() && per_rev > ns as f64 {
-            match ns_given {
-                None => ns = (per_rev.ceil() as usize).next_power_of_two().min(1 << 18),
-                Some(_) => warnings.push(Warning {
+            match given {
+                false => ns = (per_rev.ceil() as usize).next_power_of_two().min(1 << 18),
+                true => warnings.push(Warning {
                     kind: "angle_aliasing",
                     message: format!(
                         "{ns} samples per revolution is below the record's {per_rev:.0}: orders above {} fold onto lower orders (leave samples per revolution to its default, or low-pass the record)",
@@ -249,6 +381,23 @@ pub fn analyse(
             }
         }
     }
+    ns
+}
+
+/// Stage 3 of [`analyse`]: the band limit before resampling (docs/model.md §8.2), raised where
+/// it would cut a harmonic the report uses (3× the highest mesh order `z` or the other mesh's,
+/// and their sidebands, at the fastest averaged period of `p`), with a warning for each
+/// harmonic it cuts or that lies above the Nyquist frequency: the signal to resample and the
+/// limit applied (fraction of the sample rate).
+fn band_limit_stage<'a>(
+    rec: &'a Recording,
+    p: &[f64],
+    ppr: usize,
+    z: usize,
+    settings: &TsaSettings,
+    warnings: &mut Vec<Warning>,
+) -> Result<(std::borrow::Cow<'a, [f64]>, Option<f64>), TsaError> {
+    let block = settings.block_revolutions;
     // the highest order the report reads: 3× the highest mesh order and its sidebands, at the
     // fastest averaged period; the band limit must pass it (docs/model.md §8.2)
     let z_top = settings
@@ -261,9 +410,7 @@ pub fn analyse(
         .map(|w| 1.0 / (w[ppr] - w[0]))
         .filter(|v| v.is_finite())
         .fold(0.0f64, f64::max); // periods per second
-    let limited;
-    let mut applied = None;
-    let vibration: &[f64] = match settings.band_limit {
+    match settings.band_limit {
         Some(frac) => {
             if !(frac.is_finite() && frac > 0.0 && frac <= 0.5) {
                 return Err(TsaError::BadSetting {
@@ -318,94 +465,13 @@ pub fn analyse(
                     });
                 }
             }
-            applied = Some(used);
-            limited = band_limited(&rec.vibration, used);
-            &limited
+            Ok((
+                std::borrow::Cow::Owned(band_limited(&rec.vibration, used)),
+                Some(used),
+            ))
         }
-        None => &rec.vibration,
-    };
-    let r = synchronous_average(
-        vibration,
-        rec.sample_rate,
-        p,
-        ppr,
-        ns,
-        settings.max_revolutions,
-        settings.resampling(),
-    )?;
-    if r.revolutions < 10 {
-        warnings.push(Warning {
-            kind: "few_revolutions",
-            message: format!(
-                "only {} revolutions averaged: asynchronous noise is reduced by just 1/√{} (docs/model.md §8 suggests M ≥ 30)",
-                r.revolutions, r.revolutions
-            ),
-        });
+        None => Ok((std::borrow::Cow::Borrowed(&rec.vibration[..]), None)),
     }
-    let overlay = resampled_revolutions(
-        vibration,
-        rec.sample_rate,
-        p,
-        ppr,
-        ns,
-        settings.overlay,
-        settings.resampling(),
-    )?;
-    let orders = order_spectrum(&r.average);
-    let harmonics = mesh_harmonics(&orders, z, 3);
-    let parts = decompose(
-        &r.average,
-        &DecomposeSettings {
-            mesh_order: z,
-            other_mesh_order: settings.other_mesh_order.map(|o| o as usize * block),
-            shaft_orders: settings.shaft_orders,
-            sideband_orders: settings.sideband_orders,
-        },
-    )?;
-    let indicators = Indicators::of(&r.average, &parts, &orders, &harmonics, z, baseline);
-    let trace: Vec<(f64, f64)> = speed_from_pulses(p, settings.pulses_per_rev)
-        .into_iter()
-        .take(r.revolutions * block)
-        .collect();
-    let (min, max) = trace
-        .iter()
-        .fold((f64::INFINITY, 0.0f64), |(a, b), &(_, v)| {
-            (a.min(v), b.max(v))
-        });
-    let spread = if min > 0.0 { max / min - 1.0 } else { 0.0 };
-    if spread > 0.2 {
-        warnings.push(Warning {
-            kind: "speed_spread",
-            message: format!(
-                "shaft speed varies by {:.0} % over the averaged revolutions: orders are exact but the response itself changes with speed",
-                100.0 * spread
-            ),
-        });
-    }
-    Ok(TsaReport {
-        revolutions_averaged: r.revolutions * block,
-        samples_per_rev: ns,
-        block_revolutions: block,
-        pulses: p.len(),
-        pulse_times: p.to_vec(),
-        average: r.average,
-        overlay,
-        orders,
-        mesh_harmonics_sigma: (1..=3)
-            .map(|h| block_standard_error(&r.blocks, h * z))
-            .collect(),
-        mesh_harmonics: harmonics,
-        parts,
-        indicators,
-        speed_rpm: SpeedStats {
-            mean: r.mean_speed_rev_s * 60.0 * block as f64,
-            min,
-            max,
-        },
-        speed_trace: trace,
-        band_limit: applied,
-        warnings,
-    })
 }
 
 /// [`noise_floor_vs_m`] of the recording a report was made from, at the report's own pulses and

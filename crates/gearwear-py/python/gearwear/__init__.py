@@ -331,6 +331,7 @@ def tsa(
     tacho_band: Optional[float] = None,
     tacho_search_pct: float = 3.0,
     band_limit: Union[float, str, None] = None,
+    speed_range: Optional[Tuple[float, float]] = None,
 ) -> Result:
     """Time synchronous averaging of ``vibration`` sampled at ``fs`` [Hz]: the shaft angle from
     the ``tach`` waveform (``ppr`` pulses a revolution), from ``pulses`` (times [s] from the
@@ -344,7 +345,11 @@ def tsa(
     ``tacho_band`` (half-width in orders) and ``tacho_search_pct`` (range around the nominal
     speed, 3 %). ``band_limit``: the band limit before resampling as a fraction of the sample
     rate (kept as given), ``"none"``, or None for the default (raised where it would cut a
-    harmonic the report uses)."""
+    harmonic the report uses). ``speed_range`` (low, high) [rpm]: without a tach and without a
+    nominal, the speed searched in the record (refused when two candidates are too close to
+    call). A nominal a multiple off (½, 2, …) is refused naming the speed the record supports.
+    ``mesh_harmonics_sigma`` holds the standard errors of ``mesh_harmonics`` (NaN with fewer
+    than 4 revolutions); ``tacholess["speed_candidates"]`` the speeds scored."""
     return Result(
         _core.tsa(
             _array(vibration, "vibration"),
@@ -363,6 +368,7 @@ def tsa(
             tacho_band,
             float(tacho_search_pct),
             band_limit,
+            None if speed_range is None else (float(speed_range[0]), float(speed_range[1])),
         )
     )
 

@@ -64,6 +64,7 @@ def tsa(
     tacho_band: Optional[float] = ...,
     tacho_search_pct: float = ...,
     band_limit: Union[float, str, None] = ...,
+    speed_range: Optional[Tuple[float, float]] = ...,
 ) -> Dict[str, Any]: ...
 def dataset(
     scenario: str,
