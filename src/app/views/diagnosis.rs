@@ -362,6 +362,12 @@ impl Step for DiagnosisWork {
                             "{name}: give its age in pinion revolutions, or in hours with h (e.g. 1e6 or 120h)"
                         )),
                         Some(n) => analyse_recording(&e.file, &self.tsa).and_then(|(rec, a)| {
+                            // every later record follows the first one's mesh line
+                            if let Some(t) = &a.tacho
+                                && self.tsa.follow.is_none()
+                            {
+                                self.tsa.follow = Some((t.stage, t.harmonic));
+                            }
                             let o = observe(&name, n, &rec, &a.tsa, &a.settings)
                                 .map_err(|e| e.to_string())?;
                             Ok((o, a.tsa.speed_rpm.mean))

@@ -92,6 +92,11 @@ pub struct TsaOptions {
     /// File without a tach: search the input shaft's speed over [`SPEED_SEARCH_RPM`] instead
     /// of taking the nominal (docs/model.md §8.6).
     pub search_speed: bool,
+    /// File without a tach: the mesh line (0-based stage, harmonic) every record of a series
+    /// follows — the first record's choice, so a series does not trend on the estimator
+    /// (docs/model.md §8.6); `None`: each record's best.
+    #[serde(skip)]
+    pub follow: Option<(usize, u32)>,
     /// File: the recorded gear train (`32:80,48:64`; empty for one gear of `file_teeth`).
     pub file_train: String,
     /// File: the averaged shaft, 1-based (1 = input) [-].
@@ -126,6 +131,7 @@ impl Default for TsaOptions {
             file_tach: true,
             nominal_rpm: 1500.0,
             search_speed: false,
+            follow: None,
             file_train: String::new(),
             file_shaft: 1,
             show_difference: false,
@@ -403,7 +409,11 @@ fn analyse_recording_or_speeds(
         speed_shaft: 0,
         nominal_rpm: (!o.file_tach && !o.search_speed).then_some(o.nominal_rpm),
         speed_range_rpm: (!o.file_tach && o.search_speed).then_some(SPEED_SEARCH_RPM),
-        tacho: TachoOptions::default(),
+        tacho: TachoOptions {
+            mesh: o.follow.map(|f| f.0),
+            harmonic: o.follow.map(|f| f.1),
+            ..TachoOptions::default()
+        },
         tsa: tsa_settings(
             o,
             if phm {
