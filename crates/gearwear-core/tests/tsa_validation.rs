@@ -645,3 +645,89 @@ fn mesh_harmonics_sigma_matches_the_spread_over_noise_seeds() {
         assert!(inside >= 38, "{}×: {inside}", h + 1);
     }
 }
+
+/// Self-coherence of the followed line (docs/model.md §8.6; physics reference §26), measured on
+/// a record with known amplitudes: mesh orders 19, 38, 57 of 1, 0.4, 0.4 whose phases each
+/// wander independently and slowly (0.25 rad RMS, a few tenths of a hertz: what a real line's
+/// load and its sidebands do), so each line alone is coherent with the shaft to
+/// exp(−σ²/2) = 0.969 of its amplitude: the TSA under the true angle (exact pulses) keeps
+/// that within 1 %. Following line h makes that line coherent (its full amplitude within 1 %)
+/// and imprints its wander, scaled by k/h, on every other line k: the analytic limit
+/// A_k·exp(−σ²(1 + (k/h)²)/2) within 10 % (following 1×, 3× keeps 0.73 of its amplitude).
+/// Printed for the note.
+#[test]
+fn the_followed_line_is_made_coherent_the_others_lose_some() {
+    use gearwear_core::signal::tacholess::{TachoLess, tacholess_pulses};
+    let fs = 20_000.0;
+    let f0 = 25.0;
+    let n = (12.0 * fs) as usize;
+    let amps = [1.0, 0.4, 0.4];
+    // slow independent phase wanders: sums of a few low sines with random phases, RMS 0.25 rad
+    let mut g = normal(21);
+    let wander: Vec<Vec<(f64, f64)>> = (0..3)
+        .map(|_| {
+            (0..6)
+                .map(|k| (0.1 + 0.07 * k as f64, TAU * g().abs().fract()))
+                .collect()
+        })
+        .collect();
+    let sigma = 0.25;
+    let phi = |h: usize, t: f64| {
+        let w = &wander[h];
+        sigma
+            * (2.0 / w.len() as f64).sqrt()
+            * w.iter().map(|(f, p)| (TAU * f * t + p).sin()).sum::<f64>()
+    };
+    let mut noise = normal(22);
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = i as f64 / fs;
+            let a = TAU * f0 * t;
+            (0..3)
+                .map(|h| amps[h] * (19.0 * (h + 1) as f64 * a + phi(h, t)).sin())
+                .sum::<f64>()
+                + 0.05 * noise()
+        })
+        .collect();
+    let truth: Vec<f64> = (1..(12.0 * f0) as usize).map(|k| k as f64 / f0).collect();
+    let how = Resampling {
+        interpolation: Interpolation::Cubic,
+        pulse_phase: PulsePhase::Cubic,
+    };
+    let harmonics = |p: &[f64], ppr: usize| {
+        let avg = synchronous_average(&x, fs, p, ppr, 1024, None, how)
+            .unwrap()
+            .average;
+        [19, 38, 57].map(|o| order_amplitude(&avg, o))
+    };
+    let reference = harmonics(&truth, 1);
+    println!("true angle: {reference:.4?} (each line alone 0.969 of 1, 0.4, 0.4)");
+    for k in 0..3 {
+        assert!((reference[k] / (amps[k] * (-sigma * sigma / 2.0f64).exp()) - 1.0).abs() < 0.01);
+    }
+    for h in 1..=3u32 {
+        let mut set = TachoLess::at_nominal(1500.0, 19);
+        set.harmonic = Some(h);
+        let e = tacholess_pulses(&x, fs, &set).unwrap();
+        let got = harmonics(&e.pulses, 19);
+        println!(
+            "following {h}×: {got:.4?} (phase residual {:.3} rad)",
+            e.phase_residual_rad
+        );
+        for k in 0..3 {
+            let ratio = (k + 1) as f64 / f64::from(h);
+            let followed = k + 1 == h as usize;
+            let want = if followed {
+                amps[k]
+            } else {
+                amps[k] * (-sigma * sigma * (1.0 + ratio * ratio) / 2.0).exp()
+            };
+            let tol = if followed { 0.01 } else { 0.1 };
+            assert!(
+                (got[k] / want - 1.0).abs() < tol,
+                "{}× following {h}×: {got:?}, want {want}",
+                k + 1
+            );
+        }
+    }
+}
