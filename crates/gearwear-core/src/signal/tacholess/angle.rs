@@ -137,3 +137,36 @@ pub(super) fn pulses(theta: &[f64], fs: f64, step: f64, lo: f64, hi: f64) -> Vec
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A line of order 19 on an angle that runs 1 % fast and wobbles: one refinement brings
+    /// the angle onto the line's within 10⁻³ rad of the shaft, and the pulses of a linear angle
+    /// are uniform.
+    #[test]
+    fn refinement_follows_the_line_and_pulses_are_uniform() {
+        let fs = 5000.0;
+        let n = 50_000;
+        let true_angle = |i: usize| TAU * 10.0 * i as f64 / fs;
+        let x: Vec<f64> = (0..n).map(|i| (19.0 * true_angle(i)).cos()).collect();
+        let guess: Vec<f64> = (0..n)
+            .map(|i| 1.01 * true_angle(i) + 0.002 * (0.3 * true_angle(i)).sin())
+            .collect();
+        let (theta, _) = refine(&x, &guess, 19.0, 0.5).unwrap();
+        // compare the increments (the angle's offset is arbitrary) over the interior
+        let (a, b) = (n / 4, 3 * n / 4);
+        let d = (theta[b] - theta[a]) - (true_angle(b) - true_angle(a));
+        assert!(d.abs() < 1e-3, "{d}");
+        let lin: Vec<f64> = (0..1000).map(|i| i as f64 * 0.01).collect();
+        let p = pulses(&lin, 100.0, 0.5, 0.25, 9.0);
+        assert_eq!(p.len(), 18);
+        assert!(p.windows(2).all(|w| (w[1] - w[0] - 0.5).abs() < 1e-9));
+        let z: Vec<Complex<f64>> = (0..100)
+            .map(|k| Complex::from_polar(1.0, 0.3 * k as f64))
+            .collect();
+        let u = unwrapped(&z);
+        assert!((u[99] - 0.3 * 99.0).abs() < 1e-9);
+    }
+}

@@ -123,3 +123,39 @@ pub(super) fn choose(cands: &[Candidate], s: &TachoLess) -> Result<Candidate, Ts
     }
     Ok(c)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cand(h: u32, snr: f64, score: f64) -> Candidate {
+        Candidate {
+            stage: 0,
+            h,
+            snr,
+            band: 1.0,
+            score,
+        }
+    }
+
+    /// The lowest harmonic within 6 dB of the best score is followed; a record whose best
+    /// line stands under the least SNR is refused as having none.
+    #[test]
+    fn the_lowest_strong_harmonic_is_followed() {
+        let s = TachoLess::at_nominal(1500.0, 19);
+        let c = choose(
+            &[
+                cand(1, 20.0, 10.0),
+                cand(2, 40.0, 18.0),
+                cand(3, 40.0, 40.0),
+            ],
+            &s,
+        )
+        .unwrap();
+        assert_eq!(c.h, 3, "1× and 2× more than 6 dB under 3×'s score");
+        let c = choose(&[cand(1, 20.0, 25.0), cand(2, 40.0, 40.0)], &s).unwrap();
+        assert_eq!(c.h, 1);
+        let e = choose(&[cand(1, 2.0, 2.0)], &s).unwrap_err().to_string();
+        assert!(e.contains("no mesh line near the nominal speed"), "{e}");
+    }
+}

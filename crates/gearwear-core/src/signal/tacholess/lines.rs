@@ -178,3 +178,49 @@ pub fn strongest_line(x: &[f64], fs: f64, lo_hz: f64, resolution_hz: f64) -> Opt
     };
     Some(((best as f64 + shift) * spec.df, 20.0 * best_snr.log10()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    fn tone(fs: f64, f: f64, a: f64, n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|i| a * (TAU * f * i as f64 / fs).sin())
+            .collect()
+    }
+
+    /// A sine on a bin reads its amplitude (Hann, coherent gain removed) within 1 %.
+    #[test]
+    fn welch_reads_a_sines_amplitude() {
+        let (fs, len) = (8192.0, 1024);
+        let x = tone(fs, 1000.0, 2.5, 16 * len);
+        let w = Welch::of(&x, fs, len);
+        assert!((w.at(1000.0) / 2.5 - 1.0).abs() < 0.01, "{}", w.at(1000.0));
+        assert!(w.at(3000.0) < 1e-6);
+    }
+
+    /// The tabulated floor is the ring's median at its grid points, and 0 where the ring is
+    /// too narrow; the strongest line of a tone in noise is found at its frequency.
+    #[test]
+    fn floors_and_the_strongest_line() {
+        let fs = 8192.0;
+        let mut state = 1u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let x: Vec<f64> = tone(fs, 1234.5, 1.0, 1 << 16)
+            .into_iter()
+            .map(|v| v + 0.5 * rnd())
+            .collect();
+        let w = Welch::of(&x, fs, 4096);
+        let f = Floors::of(&w, 0.1, 100.0, 3000.0);
+        assert_eq!(f.at(100.0), w.floor(100.0, 0.1));
+        assert_eq!(f.at(50.0), 0.0);
+        let (hz, snr) = strongest_line(&x, fs, 50.0, 2.0).unwrap();
+        assert!((hz - 1234.5).abs() < 0.5 && snr > 30.0, "{hz} {snr}");
+    }
+}

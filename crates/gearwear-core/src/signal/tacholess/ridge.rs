@@ -178,3 +178,22 @@ pub(super) fn first_angle(ridge: &Ridge, n: usize, fs: f64) -> Vec<f64> {
     }
     theta
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A single-frame slip is taken out by the running median; a constant ridge integrates to
+    /// 2π f t.
+    #[test]
+    fn median_and_first_angle() {
+        let v = [1.0, 1.0, 9.0, 1.0, 1.0, 1.0];
+        assert!(median5(&v).iter().all(|&m| m == 1.0));
+        let ridge = Ridge {
+            times: vec![0.0, 1.0],
+            speed: vec![2.0, 2.0],
+        };
+        let theta = first_angle(&ridge, 101, 100.0);
+        assert!((theta[100] - TAU * 2.0).abs() < 1e-9, "{}", theta[100]);
+    }
+}

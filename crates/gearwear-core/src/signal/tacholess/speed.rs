@@ -241,3 +241,78 @@ pub(super) fn mean_speed(welch: &Welch, lines: &[NominalLine], search: f64) -> f
     }
     best
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    /// One gear of 19 teeth: its mesh harmonics at weight 1, shaft harmonics 1–8 and the
+    /// first sidebands of 1×–3× at half weight, each order once.
+    #[test]
+    fn the_full_comb_of_one_gear() {
+        let comb = full_comb(&GearTrain::gear(19), 100.0);
+        let w = |o: f64| {
+            comb.iter()
+                .find(|l| (l.order - o).abs() < 1e-9)
+                .map(|l| l.weight)
+        };
+        for o in [19.0, 38.0, 57.0, 76.0, 95.0] {
+            assert_eq!(w(o), Some(1.0), "{o}");
+        }
+        for o in [1.0, 8.0, 18.0, 20.0, 56.0, 58.0] {
+            assert_eq!(w(o), Some(0.5), "{o}");
+        }
+        assert_eq!(w(9.0), None);
+        assert_eq!(w(75.0), None, "sidebands of 1×–3× only");
+        for (i, a) in comb.iter().enumerate() {
+            assert!(
+                comb[i + 1..]
+                    .iter()
+                    .all(|b| (a.order - b.order).abs() > 1e-6)
+            );
+        }
+    }
+
+    /// On a record of a 19-tooth gear at 25 rev/s (mesh harmonics 1–4 and shaft sidebands),
+    /// the true speed outscores half and twice it by more than the decisive score, and the
+    /// range search finds it first.
+    #[test]
+    fn the_true_speed_outscores_its_multiples() {
+        let (fs, f1) = (20_000.0, 25.0);
+        let mut state = 7u64;
+        let mut noise = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let x: Vec<f64> = (0..(8.0 * fs) as usize)
+            .map(|i| {
+                let a = TAU * f1 * i as f64 / fs;
+                let mut v = 0.3 * a.sin();
+                for h in 1..=4 {
+                    let m = 19.0 * h as f64;
+                    v += (m * a).sin() / h as f64
+                        + 0.1 * ((m + 1.0) * a).sin()
+                        + 0.1 * ((m - 1.0) * a).sin();
+                }
+                v + 0.2 * noise()
+            })
+            .collect();
+        let welch = Welch::of(&x, fs, 8192);
+        let spec = Spectrum {
+            floors: Floors::of(&welch, 0.13, 5.0, 9000.0),
+            welch,
+            limit_hz: 9000.0,
+        };
+        let comb = full_comb(&GearTrain::gear(19), 9000.0 / (f1 / 3.0));
+        let c = hypotheses(&spec, &comb, f1, 0.03, 60.0);
+        let score = |k: f64| c.iter().find(|c| c.ratio == k).unwrap().score;
+        assert!(score(1.0) > score(0.5) + DECISIVE_SCORE, "{c:?}");
+        assert!(score(1.0) > score(2.0) + DECISIVE_SCORE, "{c:?}");
+        let r = search_range(&spec, &comb, 10.0, 60.0, 60.0);
+        assert!((r[0].rpm / 1500.0 - 1.0).abs() < 3e-3, "{r:?}");
+        assert!(r[0].score > r[1].score + DECISIVE_SCORE, "{r:?}");
+    }
+}
