@@ -637,6 +637,102 @@ fn diagnose_refuses_bad_ages() {
     assert!(err.contains("soon"), "{err}");
 }
 
+/// `diagnose` fits the chain the recordings were made through: rig records (defaults, 20 dB)
+/// of the default pair (k = 5e-17) at 0–3·10⁶ revolutions, fitted as given (`--transfer
+/// housing`, the rig's default): the housing's |T·S| as the gains, identifiable, no warning of
+/// the fit, the interval holding the true k (measured 0.978 k, 90 % 0.948–1.009 k, χ² 10.3 for
+/// 11 degrees of freedom). Fitted with `--transfer none` (the bare bearing acceleration, what
+/// `diagnose` assumed before): χ²/dof above 2 (measured 23), a warning on standard error naming
+/// `--unknown-gain`, the interval widened by √(χ²/dof).
+#[test]
+fn diagnose_fits_the_recordings_chain_and_warns_of_a_wrong_one() {
+    let dir = std::env::temp_dir().join(format!("gearwear-diagnose-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("r.csv");
+    let (code, said, err) = gearwear(&[
+        "rig",
+        "--revs",
+        "0,1e6,2e6,3e6",
+        "--snr-db",
+        "20",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let recs: Vec<String> = ["0", "1000000", "2000000", "3000000"]
+        .iter()
+        .zip(["0", "1e6", "2e6", "3e6"])
+        .map(|(f, n)| format!("{}@{n}", dir.join(format!("r-{f}.csv")).display()))
+        .collect();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["diagnose"];
+        for r in &recs {
+            args.extend(["--record", r.as_str()]);
+        }
+        args.extend([
+            "--time-col",
+            "0",
+            "--vib-col",
+            "1",
+            "--tach-col",
+            "2",
+            "--teeth",
+            "19",
+        ]);
+        args.extend(extra);
+        let (code, out, err) = gearwear(&args);
+        assert_eq!(code, 0, "{err}");
+        (
+            serde_json::from_str::<serde_json::Value>(&out).unwrap(),
+            err,
+        )
+    };
+    let k_true = 5e-17;
+    let interval = |v: &serde_json::Value| {
+        let i = v["wear_coefficient_interval"].as_array().unwrap();
+        (i[0].as_f64().unwrap(), i[1].as_f64().unwrap())
+    };
+    let (v, err) = run(&[]);
+    assert_eq!(v["transfer"], "housing");
+    let rig = gearwear_core::rig::RigSettings::default();
+    // the mesh frequency at the records' speed ("…, 1499.4 rpm tach shaft …")
+    let rpm: f64 = said
+        .split(" rpm tach shaft")
+        .next()
+        .and_then(|t| t.rsplit(' ').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("no speed in {said}"));
+    let fm = 19.0 * rpm / 60.0;
+    for h in 0..3 {
+        let g = v["gains"][h].as_f64().unwrap();
+        let want = rig.gain_at((h + 1) as f64 * fm);
+        // diagnose takes the records' own mean speed: the 2.4 cycles of the 1 Hz fluctuation in
+        // a record move it from the rig's mean (measured 0.22 % in the 3× gain)
+        assert!(
+            (g / want - 1.0).abs() < 5e-3,
+            "{}×: gain {g} vs {want}",
+            h + 1
+        );
+    }
+    assert!(v["identifiable"].as_bool().unwrap(), "{v}");
+    assert!(!err.contains("warning: diagnose"), "{err}");
+    assert!(v["warnings"].as_array().unwrap().is_empty(), "{v}");
+    let (lo, hi) = interval(&v);
+    assert!(lo <= k_true && k_true <= hi, "{lo:e}–{hi:e}");
+    let (bare, err) = run(&["--transfer", "none"]);
+    let per_dof = bare["chi2"].as_f64().unwrap() / bare["dof"].as_f64().unwrap();
+    assert!(per_dof > 2.0, "χ²/dof {per_dof}");
+    assert!((bare["interval_scale"].as_f64().unwrap() / per_dof - 1.0).abs() < 1e-9);
+    assert!(
+        err.contains("warning: diagnose") && err.contains("--unknown-gain"),
+        "{err}"
+    );
+    assert_eq!(bare["warnings"][0]["kind"], "diagnose_poor_fit");
+    let (blo, bhi) = interval(&bare);
+    assert!((bhi / blo).ln() > 2.0 * (hi / lo).ln(), "{blo:e}–{bhi:e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// `gearwear --open FILE` with a scenario file that is missing or not a scenario, or a
 /// recording that is missing, exits 2 naming it (before any window opens).
 #[test]

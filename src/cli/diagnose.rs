@@ -20,6 +20,13 @@ pub struct Args {
     /// Fit a gain per harmonic (data behind an unknown transfer path).
     #[arg(long)]
     pub unknown_gain: bool,
+    /// The chain between bearing and sensor the recordings were made through, as `rig
+    /// --transfer`: `housing` (the rig's default: generic housing, general-purpose
+    /// accelerometer), `none` (the bearing acceleration itself) or a CSV file of a measured
+    /// FRF; its gain |T·S| at the mesh harmonics scales the model's (not used with
+    /// --unknown-gain). Real recordings behind an unknown path: --unknown-gain.
+    #[arg(long, default_value = "housing")]
+    pub transfer: String,
     /// Depth limit of the life [m] (default 20 µm, an assumption).
     #[arg(long, default_value_t = 20e-6)]
     pub limit_depth: f64,
@@ -34,13 +41,14 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
         input,
         records,
         unknown_gain,
+        transfer,
         limit_depth,
         tsa,
     } = a;
     input
         .load()
         .map_err(GearwearError::from)
-        .and_then(|s| run_diagnose(&s, &records, unknown_gain, limit_depth, &tsa))
+        .and_then(|s| run_diagnose(&s, &records, unknown_gain, &transfer, limit_depth, &tsa))
 }
 
 /// `gearwear diagnose`: TSA of every recording, the model trend once, the fit.
@@ -48,6 +56,7 @@ fn run_diagnose(
     s: &Scenario,
     records: &[String],
     unknown_gain: bool,
+    transfer: &str,
     limit_depth: f64,
     a: &TsaArgs,
 ) -> Result<String, GearwearError> {
@@ -55,8 +64,13 @@ fn run_diagnose(
         DiagnoseOptions, ModelTrend, check_recordings, fit_wear, observe, parse_age, trend_span,
     };
     let v = s.validate()?;
+    let chain = super::rig::rig_chain(transfer)?;
     let mut obs = Vec::new();
     let mut items = Vec::new();
+    // mesh frequency [Hz] and sample rate [Hz] of each recording, and the TSA's warnings
+    let mut mesh_hz = Vec::new();
+    let mut rates = Vec::new();
+    let mut tsa_warnings = Vec::new();
     for r in records {
         let (file, age) = r.rsplit_once('@').ok_or_else(|| {
             GearwearError::Input(format!(
@@ -72,6 +86,14 @@ fn run_diagnose(
         let (rec, an) = tsa_report(a, path)?;
         obs.push(observe(file, revs, &rec, &an.tsa, &an.settings)?);
         items.push((file, revs, an.tsa.speed_rpm.mean));
+        mesh_hz.push(an.tsa.speed_rpm.mean / 60.0 * f64::from(an.settings.teeth));
+        rates.push(rec.sample_rate);
+        tsa_warnings.extend(
+            an.tsa
+                .warnings
+                .iter()
+                .map(|w| format!("{file}: {}", w.message)),
+        );
     }
     check_recordings(&items).map_err(|(i, m)| {
         GearwearError::Input(if m.contains("ages must increase") {
@@ -84,18 +106,36 @@ fn run_diagnose(
         })
     })?;
     let last = obs.iter().map(|o| o.revolutions).fold(0.0, f64::max);
+    // the chain's gain at the mesh harmonics of the recordings' mean mesh frequency
+    let fm = mesh_hz.iter().sum::<f64>() / mesh_hz.len().max(1) as f64;
     let o = DiagnoseOptions {
         unknown_gain,
+        gains: [1.0, 2.0, 3.0].map(|h: f64| chain.gain_at(h * fm)),
         limit_depth_m: limit_depth,
         ..DiagnoseOptions::default()
     };
-    // the trend to 4× the last age at the scenario's k₀ covers k up to 4 k₀
-    let trend = ModelTrend::new(&v, trend_span(last), o.trend_points)?;
+    // the trend to 4× the last age at the scenario's k₀ covers k up to 4 k₀, its dynamics
+    // output at the rate the rig simulates for records at the recordings' rate
+    let rate = rates.iter().copied().fold(0.0, f64::max);
+    let trend = ModelTrend::new_for_records(&v, trend_span(last), o.trend_points, Some(rate))?;
     let d = fit_wear(&trend, &obs, &o)?;
     let hours = d.life_revolutions.map(|n| n / 60.0 / s.operating.speed_rpm);
     let mut out = serde_json::to_value(&d).unwrap_or_default();
     out["life_hours"] = json!(hours);
     out["recordings"] = json!(records);
     out["observations"] = json!(obs);
-    Ok(serde_json::to_string_pretty(&out).unwrap_or_default() + "\n")
+    out["transfer"] = json!(if unknown_gain {
+        "fitted (--unknown-gain)"
+    } else {
+        transfer
+    });
+    let mut text = serde_json::to_string_pretty(&out).unwrap_or_default() + "\n";
+    // the fit's warnings, and the recordings' TSA notes as `tsa` prints them, on standard error
+    for w in &d.warnings {
+        text.push_str(&format!("warning: {}\n", w.message));
+    }
+    for w in tsa_warnings {
+        text.push_str(&format!("note: {w}\n"));
+    }
+    Ok(text)
 }

@@ -123,19 +123,7 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
             snr_db: snr_db.is_finite().then_some(snr_db),
             tones: tone_list,
             seed,
-            ..match transfer.as_str() {
-                "none" => RigSettings::default().direct(),
-                "housing" => RigSettings::default(),
-                path => {
-                    let text = std::fs::read_to_string(path)
-                        .map_err(|e| GearwearError::io(IoAction::Read, path, &e))?;
-                    RigSettings {
-                        transfer: gearwear_core::io::frf::read_frf_csv(&text)
-                            .map_err(|e| bad(format!("--transfer {path}: {e}")))?,
-                        ..RigSettings::default()
-                    }
-                }
-            }
+            ..rig_chain(&transfer)?
         };
         // the recordings come in the sweep's order: sorted, each revolution count once
         let revs = gearwear_core::wear::checked_checkpoints(&revs)?;
@@ -173,6 +161,26 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
             ));
         }
         Ok(text)
+    })
+}
+
+/// The rig's default settings with the chain `--transfer` names between bearing and sensor:
+/// `housing` (the default rig), `none` ([`RigSettings::direct`]) or a CSV file of a measured
+/// FRF in place of the housing (`rig` and `diagnose`).
+pub(super) fn rig_chain(transfer: &str) -> Result<gearwear_core::rig::RigSettings, GearwearError> {
+    use gearwear_core::rig::RigSettings;
+    Ok(match transfer {
+        "none" => RigSettings::default().direct(),
+        "housing" => RigSettings::default(),
+        path => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| GearwearError::io(IoAction::Read, path, &e))?;
+            RigSettings {
+                transfer: gearwear_core::io::frf::read_frf_csv(&text)
+                    .map_err(|e| GearwearError::Input(format!("--transfer {path}: {e}")))?,
+                ..RigSettings::default()
+            }
+        }
     })
 }
 
