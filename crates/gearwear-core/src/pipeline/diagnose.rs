@@ -6,10 +6,13 @@
 //! k·p·s·ΔN, and p and s depend on the current profile), so one model trend of the mesh
 //! harmonics over N at the scenario's own k₀, tabulated once, gives the trend for any k by
 //! rescaling the axis: A_h(N; k) = A_h(N·k/k₀; k₀). The fit minimises
-//! χ²(k) = Σ_i Σ_h ((a_ih − g_h A_h(N_i k/k₀)) / σ_ih)² over a logarithmic grid of k, with
-//! σ_ih the noise of recording i's average at the mesh orders and g_h = 1, or (unknown gain, for data
-//! behind an unknown transfer path) the least-squares gain of each harmonic at that k. The
-//! interval is where χ² stays within 2.71 of its minimum (90 % for one parameter).
+//! χ²(k) = Σ_i Σ_h ((a_ih − E_ih) / σ_ih)², E_ih = √((g_h A_h(N_i k/k₀))² + σ_ih²) (the amplitude
+//! a harmonic reads with noise), over a logarithmic grid of k, with σ_ih the noise of recording
+//! i's average at the mesh orders and g_h the known gains of the chain between the model's
+//! bearing acceleration and the data (a rig's |T·S|), or (unknown gain, for data behind an
+//! unknown transfer path) the least-squares gain of each harmonic at that k. The interval is
+//! where χ² stays within 2.71·S² of its minimum (90 % for one parameter), S² = χ²/dof when that
+//! exceeds 1; above [`CHI2_PER_DOF_WARN`] the fit also warns (docs/model.md §20).
 
 use super::{GearwearError, Sweep, SweepOptions, ValidScenario};
 
