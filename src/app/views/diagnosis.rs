@@ -326,21 +326,23 @@ impl Step for DiagnosisWork {
                     let name = format!("rig at {} rev", super::readable(revs));
                     let rig = rig_settings(&self.tsa);
                     let teeth = [self.v.pair().pinion.teeth, self.v.pair().gear.teeth];
-                    let outcome = gearwear_core::rig::record(&st.signals, teeth, &rig)
-                        .map_err(|e| e.to_string())
-                        .and_then(|rr| {
-                            let set = tsa_settings(&self.tsa, rr.pulses_per_rev, rr.shaft_teeth);
-                            let rep = gearwear_core::signal::report::analyse(
-                                &rr.recording,
-                                None,
-                                &set,
-                                None,
-                            )
-                            .map_err(|e| e.to_string())?;
-                            let o = observe(&name, revs, &rr.recording, &rep, &set)
+                    // each age its own noise stream, as `rig --revs` records a series
+                    let outcome = gearwear_core::rig::record_with_noise_stream(
+                        &st.signals,
+                        teeth,
+                        &rig,
+                        i as u64,
+                    )
+                    .map_err(|e| e.to_string())
+                    .and_then(|rr| {
+                        let set = tsa_settings(&self.tsa, rr.pulses_per_rev, rr.shaft_teeth);
+                        let rep =
+                            gearwear_core::signal::report::analyse(&rr.recording, None, &set, None)
                                 .map_err(|e| e.to_string())?;
-                            Ok((o, rep.speed_rpm.mean))
-                        });
+                        let o = observe(&name, revs, &rr.recording, &rep, &set)
+                            .map_err(|e| e.to_string())?;
+                        Ok((o, rep.speed_rpm.mean))
+                    });
                     self.out.entries.push(EntryResult {
                         name,
                         revolutions: revs,
@@ -617,6 +619,10 @@ impl DiagnosisView {
                 Some(why) => {
                     ui.label(RichText::new(format!("not identifiable: {why}")).color(BAD));
                 }
+            }
+            // a poor fit: the interval widened, the likely cause named
+            for w in &d.warnings {
+                ui.label(RichText::new(&w.message).color(BAD));
             }
         } else if let Some(Err(e)) = &c.out.diagnosis {
             // nothing to fit yet is a state, not an error; while a newer fit is computed the
