@@ -81,8 +81,10 @@ def tvms_vs_ross(gw, lines):
 # (b) dynamics against SciPy solve_ivp
 
 
-def make_rhs(p):
-    """The right-hand side of gearwear's DynamicsProblem::rhs, transcribed term by term."""
+def make_rhs(p, broken=False):
+    """The right-hand side of gearwear's DynamicsProblem::rhs, transcribed term by term
+    (`broken`: with the mesh damping left out, to show the comparison fails on a wrong
+    transcription)."""
     if p["constant_mesh_stiffness_n_per_m"] is not None:
         raise SystemExit("peer run expects the time-varying mesh stiffness")
     rbp, rbg = p["base_radius_m"]
@@ -91,6 +93,8 @@ def make_rhs(p):
     last = len(nodes) - 1
     inv_dtheta, period, inv_period = pk["inv_dtheta"], pk["period"], pk["inv_period"]
     engagement, cscale = pk["engagement"], pk["damping_per_stiffness"]
+    if broken:
+        cscale = 0.0
     ijm, ijp, ijg, ijl = pk["inv_inertia"]
     imp, img = pk["inv_mass"]
     tl = pk["load_torque"]
@@ -148,11 +152,18 @@ def make_rhs(p):
     return rhs, rbp, rbg
 
 
-def dynamics_vs_scipy(gw, lines, quick):
+# A peer converges to the reference when its error at its tightest tolerance is below this [-].
+CONVERGED = 1e-3
+
+
+def dynamics_vs_scipy(gw, lines, quick, broken=False):
+    """Returns whether SciPy RK45 converged to the reference (error < CONVERGED at its
+    tightest tolerance). The transcription has no extended tooth contact (docs/model.md §4.1),
+    so the scenario's `contact.extended` is off for both."""
     from scipy.integrate import solve_ivp
 
     duration, fs = (0.02, 20_000.0) if quick else (0.05, 20_000.0)
-    common = ["--duration", str(duration), "--fs", str(fs)]
+    common = ["--duration", str(duration), "--fs", str(fs), "--set", "contact.extended=false"]
     base = run_json([gw, "integrate", "--problem", "--repeats", "1"] + common)
     dt0 = base["time_step_s"]
     t_eval = np.asarray(base["time_s"])
@@ -178,7 +189,7 @@ def dynamics_vs_scipy(gw, lines, quick):
         rows.append(("gearwear RK4", f"Δt = {dt:.3g} s", r["wall_ms"], err(r["dte_m"]), f"{r['steps']} steps"))
 
     p = base["problem"]
-    rhs, rbp, rbg = make_rhs(p)
+    rhs, rbp, rbg = make_rhs(p, broken)
     y0 = np.asarray(p["initial_state"])
     typical = np.array([1.0] * 4 + [1e-6] * 4 + [100.0] * 4 + [1e-2] * 4)
     tols = [1e-3, 1e-4, 1e-5, 1e-6] if quick else [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
@@ -200,7 +211,10 @@ def dynamics_vs_scipy(gw, lines, quick):
                 break
 
     lines.append("## (b) 8-DOF dynamics: gearwear RK4 vs SciPy solve_ivp on the same equations\n")
-    lines.append(f"Default scenario, {duration} s from static equilibrium, DTE sampled at {fs:.0f} Hz. "
+    converged = tightest == tightest and tightest < CONVERGED
+    lines.append(f"Default scenario with `contact.extended = false` (the transcription has no extended "
+                 f"tooth contact), {duration} s from static equilibrium, DTE sampled at {fs:.0f} Hz"
+                 f"{' — with the mesh damping left out of the transcription (--broken)' if broken else ''}. "
                  "SciPy integrates the right-hand side transcribed from `DynamicsProblem::rhs` with the packed "
                  "tables exported by `gearwear integrate --problem` (atol = rtol × typical magnitude per state). "
                  f"Error: RMS of (DTE − reference) / RMS of the reference's fluctuation; reference gearwear at "
@@ -211,6 +225,11 @@ def dynamics_vs_scipy(gw, lines, quick):
     for name, setting, ms, e, note in rows:
         lines.append(f"| {name} | {setting} | {ms:.1f} | {e:.2e} | {note} |")
     lines.append("")
+    if not converged:
+        lines.append(f"**SciPy RK45 does not converge to the reference: error {tightest:.2e} at its tightest "
+                     f"tolerance (≥ {CONVERGED:g}). The transcription and gearwear solve different equations; "
+                     "no speed at equal error is reported.**\n")
+        return False
     gw = sorted((e, ms) for name, _, ms, e, _ in rows if name == "gearwear RK4" and e == e)
 
     def gw_time_at(err_target):
@@ -233,6 +252,7 @@ def dynamics_vs_scipy(gw, lines, quick):
             t, note = gw_time_at(e)
             lines.append(f"| {name} {setting} | {e:.2e} | {ms:.0f} | {t:.2f}{note} | {ms / t:.0f}× |")
     lines.append("")
+    return True
 
 
 # ---------------------------------------------------------------------------------------------
@@ -309,18 +329,25 @@ def main():
     ap.add_argument("--gearwear", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--broken", action="store_true",
+                    help="leave the mesh damping out of the SciPy transcription: the run must fail")
+    ap.add_argument("--only-dynamics", action="store_true", help="run (b) alone")
     a = ap.parse_args()
     out = Path(a.out)
     lines = ["# gearwear peer comparison\n"]
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
     lines.append(f"Machine: {cpu}, {len(open('/proc/cpuinfo').read().split('processor')) - 1} logical cores; "
                  f"NumPy {np.__version__}.\n")
-    tvms_vs_ross(a.gearwear, lines)
-    dynamics_vs_scipy(a.gearwear, lines, a.quick)
-    tsa_vs_numpy(a.gearwear, lines, out)
+    if not a.only_dynamics:
+        tvms_vs_ross(a.gearwear, lines)
+    ok = dynamics_vs_scipy(a.gearwear, lines, a.quick, a.broken)
+    if not a.only_dynamics:
+        tsa_vs_numpy(a.gearwear, lines, out)
     text = "\n".join(lines)
     (out / "report.md").write_text(text)
     print(text)
+    if not ok:
+        raise SystemExit("peer comparison failed: SciPy does not converge to gearwear's reference")
 
 
 if __name__ == "__main__":

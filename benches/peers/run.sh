@@ -5,9 +5,10 @@
 # error against a fine-step reference, (c) TSA against a NumPy implementation of the same
 # resampling and averaging. Python packages go into a virtual environment under
 # target/peers/venv made by this script. Not part of CI (it downloads from PyPI and runs for
-# several minutes). Writes target/peers/report.md and prints it.
+# several minutes). Writes target/peers/report.md and prints it; exits non-zero when SciPy does
+# not converge to the reference (error ≥ 1e-3 at its tightest tolerance).
 #
-# Usage: benches/peers/run.sh [--quick]
+# Usage: benches/peers/run.sh [--quick] [--only-dynamics] [--broken]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 out=target/peers

@@ -762,7 +762,56 @@ pub const PRESETS: &[Preset] = &[
         name: "spectraquest-2-stage",
         build: super::train::preset_spectraquest,
     },
+    Preset {
+        name: "fzg-c",
+        build: preset_fzg_c,
+    },
 ];
+
+/// Pinion torques of the FZG load stages KS1–KS12 [N·m] (DIN ISO 14635-1, FZG test rig,
+/// a = 91.5 mm; the A/8.3/90 scuffing test and the DGMK 377 slow-speed wear test use them).
+pub const FZG_LOAD_STAGES_NM: [f64; 12] = [
+    3.3, 13.7, 35.3, 60.8, 94.1, 135.3, 183.4, 239.3, 302.0, 372.6, 450.1, 534.5,
+];
+
+/// Preset `fzg-c`: the FZG type C test gears (docs/model.md §11).
+fn preset_fzg_c() -> Scenario {
+    let mut s = Scenario {
+        name: "fzg-c".into(),
+        source: "FZG type C test gears (DIN ISO 14635-1; FZG/DGMK/FVA scuffing and wear tests): z 16/24, m 4.5 mm, α 20°, x 0.1817/0.1715, a_w 91.5 mm, d_a 82.46/118.36 mm (the tips shortened to the standard clearance), b 14 mm, steel E 206 GPa, ν 0.3, ρ 7830 kg/m³, no profile modification; load stage KS7 (183.4 N·m pinion torque) at 2170 rpm (8.3 m/s, the A/8.3/90 test), the 12 load stages FZG_LOAD_STAGES_NM. Assumed: FVA reference oil 3 (ISO VG 100) at 90 °C, η 0.0115 Pa·s; composite roughness Rq 0.5 µm (Ra 0.3 µm each flank); bores half the root radius; masses and inertias of solid discs of the pitch radius; the default pair's shafts, bearings and damping".into(),
+        ..Scenario::default()
+    };
+    let g = &mut s.gear;
+    g.teeth_pinion = 16;
+    g.teeth_gear = 24;
+    g.module = 4.5e-3;
+    g.pressure_angle_deg = 20.0;
+    g.face_width = 0.014;
+    g.addendum_coeff = 1.0;
+    g.profile_shift_pinion = 0.1817;
+    g.profile_shift_gear = 0.1715;
+    g.tip_shortening = TipShortening::Shortened;
+    // root radius r − m (h_a* + c* − x); the bore half of it (assumed)
+    let root = |z: f64, x: f64| 0.5 * 4.5e-3 * z - 4.5e-3 * (1.0 + g.clearance_coeff - x);
+    g.bore_radius_pinion = 0.5 * root(16.0, 0.1817);
+    g.bore_radius_gear = 0.5 * root(24.0, 0.1715);
+    s.modification = ModificationParams::default();
+    s.material.youngs_modulus = 2.06e11;
+    s.material.poisson_ratio = 0.3;
+    s.material.density = 7830.0;
+    s.operating.speed_rpm = 2170.0;
+    s.operating.pinion_torque = FZG_LOAD_STAGES_NM[6];
+    s.lubricant.viscosity = 0.0115;
+    s.lubricant.roughness_rms = 0.5e-6;
+    let (w, rho) = (s.gear.face_width, s.material.density);
+    let (mp, jp) = disc_mass_inertia(rho, 0.5 * 4.5e-3 * 16.0, s.gear.bore_radius_pinion, w);
+    let (mg, jg) = disc_mass_inertia(rho, 0.5 * 4.5e-3 * 24.0, s.gear.bore_radius_gear, w);
+    s.system.mass_pinion = mp;
+    s.system.inertia_pinion = jp;
+    s.system.mass_gear = mg;
+    s.system.inertia_gear = jg;
+    s
+}
 
 /// Preset `bgu-17-38`: the pair of the PHM-BGU open gear-vibration model (docs/model.md §11).
 fn preset_bgu_17_38() -> Scenario {

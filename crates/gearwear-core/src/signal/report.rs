@@ -343,11 +343,9 @@ fn pulses_of<'a>(
                 high,
             )?))
         }
-        (None, None) => {
-            return Err(TsaError::NoTach(
-                "no tach: give a tach channel or a pulse-time file".into(),
-            ));
-        }
+        (None, None) => Err(TsaError::NoTach(
+            "no tach: give a tach channel or a pulse-time file".into(),
+        )),
     }
 }
 

@@ -146,7 +146,7 @@ pub fn line_snr_db(x: &[f64], fs: f64, freqs: &[f64], resolution_hz: f64) -> f64
 /// over the floor ring of ±10–20 % [dB]; `None` for a record too short or without a floor.
 pub fn strongest_line(x: &[f64], fs: f64, lo_hz: f64, resolution_hz: f64) -> Option<(f64, f64)> {
     let x = &x[..x.len().min(1 << 20)];
-    if x.len() < 64 || !(fs > 0.0) {
+    if x.len() < 64 || fs.is_nan() || fs <= 0.0 {
         return None;
     }
     let spec = Welch::of(x, fs, Welch::length_for(fs, resolution_hz, x.len()));
