@@ -932,10 +932,9 @@ fn tsa_refuses_contradictory_inputs_and_keeps_one_clock() {
         "19",
     ]);
     let w = v["warnings"].to_string();
-    assert!(
-        w.contains("pulses_contradict") && w.contains("record's lines fit"),
-        "{w}"
-    );
+    // the mesh the pulses imply lies above the Nyquist frequency: the warnings name the pulses
+    // per revolution
+    assert!(w.contains("pulses per revolution"), "{w}");
     let (code, _, err) = gearwear(&[
         "tsa",
         "--input",

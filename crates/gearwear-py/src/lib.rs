@@ -904,9 +904,11 @@ fn map(
 /// (vibration [unit of the signal], sample rate [Hz], tach [V], age [pinion revolutions]),
 /// averaged with `ppr` tach pulses a pinion revolution and the pinion's teeth; the wear
 /// coefficient is fitted to their 1×–3× against the model's trend (`unknown_gain`: a gain per
-/// harmonic), the life to `limit_depth_m` [m]. Returns the diagnosis as JSON text.
+/// harmonic), the life to `limit_depth_m` [m]. The model's harmonics pass the recording chain
+/// `transfer` ("housing": the rig's default housing and sensor, as `rig` records; "none": the
+/// bearing acceleration itself), as the CLI's `--transfer`. Returns the diagnosis as JSON text.
 #[pyfunction]
-#[pyo3(signature = (scenario, records, ppr=1, unknown_gain=false, limit_depth_m=20e-6))]
+#[pyo3(signature = (scenario, records, ppr=1, unknown_gain=false, limit_depth_m=20e-6, transfer="housing"))]
 fn diagnose(
     py: Python<'_>,
     scenario: &str,
@@ -919,9 +921,22 @@ fn diagnose(
     ppr: usize,
     unknown_gain: bool,
     limit_depth_m: f64,
+    transfer: &str,
 ) -> PyResult<String> {
     use gearwear_core::pipeline::diagnose::{
         DiagnoseOptions, ModelTrend, check_recordings, fit_wear, observe, trend_span,
+    };
+    let chain = match transfer {
+        "housing" => gearwear_core::rig::RigSettings::default(),
+        "none" => gearwear_core::rig::RigSettings::default().direct(),
+        other => {
+            return Err(to_py(
+                py,
+                input(format!(
+                    "transfer={other:?}: give \"housing\" (the rig's default chain) or \"none\""
+                )),
+            ));
+        }
     };
     let (s, v) = valid(scenario).map_err(|e| to_py(py, e))?;
     let recs: Vec<(Recording, f64)> = records
@@ -949,26 +964,31 @@ fn diagnose(
         .detach(|| -> Result<_, GearwearError> {
             let mut obs = Vec::new();
             let mut items = Vec::new();
+            let mut mesh_hz = 0.0;
             for ((rec, age), name) in recs.iter().zip(&names) {
                 let an =
                     analyse_recording(rec, AngleSource::Tach { per_rev: ppr }, &settings, None)
                         .map_err(|e| input(format!("{name}: {e}")))?;
                 obs.push(observe(name, *age, rec, &an.tsa, &an.settings)?);
                 items.push((name.as_str(), *age, an.tsa.speed_rpm.mean));
+                mesh_hz += an.tsa.speed_rpm.mean / 60.0 * f64::from(an.settings.teeth);
             }
             check_recordings(&items).map_err(|(_, m)| input(m))?;
-            Ok(obs)
+            Ok((obs, mesh_hz / recs.len().max(1) as f64))
         })
         .map_err(|e| to_py(py, e))?;
+    let (obs, fm) = obs;
     let last = obs.iter().map(|o| o.revolutions).fold(0.0, f64::max);
     let o = DiagnoseOptions {
         unknown_gain,
+        gains: [1.0, 2.0, 3.0].map(|h: f64| chain.gain_at(h * fm)),
         limit_depth_m,
         ..DiagnoseOptions::default()
     };
-    // the model's trend to 4× the last age (as the CLI), interruptible
-    let sweep =
-        ModelTrend::sweep(&v, trend_span(last), o.trend_points).map_err(|e| to_py(py, e))?;
+    // the model's trend to 4× the last age (as the CLI: at the records' rate), interruptible
+    let rate = recs.iter().map(|r| r.0.sample_rate).fold(0.0, f64::max);
+    let sweep = ModelTrend::sweep_for_records(&v, trend_span(last), o.trend_points, Some(rate))
+        .map_err(|e| to_py(py, e))?;
     let report = run_sweep(py, sweep)?;
     let trend = ModelTrend::from_report(s.wear.coefficient, &report);
     let d = py

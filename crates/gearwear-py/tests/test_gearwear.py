@@ -132,15 +132,24 @@ def test_operating_map_equals_the_cli():
 
 
 def test_diagnose_recovers_the_wear_coefficient_of_rig_records():
-    """Rig records of a pair wearing 1.5 times faster than the scenario says: the fit finds
-    k within 15 % of 1.5 k0 (the rig's noise and the trend's sampling)."""
+    """Rig records of a pair wearing 1.5 times faster than the scenario says, fitted through
+    the rig's own chain (the default transfer="housing"): k within 10 % of 1.5 k0 and its 90 %
+    interval holding it; through transfer="none" the bare bearing acceleration misfits and
+    warns."""
     s = gw.Scenario.preset().with_values({"numerics.analysis_revolutions": 8})
     k0 = 5e-17
     fast = s.with_values({"wear.coefficient": 1.5 * k0})
     ages = [0.0, 1e6, 2e6, 3e6]
     recs = gw.rig(fast, revs=ages, snr_db=30, length_revs=40)
-    d = gw.diagnose(s, [(r.vibration, r.sample_rate_hz, r.tach, a) for r, a in zip(recs, ages)])
-    assert d.wear_coefficient / k0 == pytest.approx(1.5, rel=0.15), d.to_dict()
+    records = [(r.vibration, r.sample_rate_hz, r.tach, a) for r, a in zip(recs, ages)]
+    d = gw.diagnose(s, records)
+    assert d.wear_coefficient / k0 == pytest.approx(1.5, rel=0.10), d.to_dict()
+    lo, hi = d.wear_coefficient_interval
+    assert lo <= 1.5 * k0 <= hi, d.to_dict()
+    bare = gw.diagnose(s, records, transfer="none")
+    assert bare.warnings, bare.to_dict()
+    with pytest.raises(gw.InputError, match="transfer="):
+        gw.diagnose(s, records, transfer="hous")
 
 
 def test_a_train_simulates_as_the_cli_and_its_record_averages_per_shaft(tmp_path):

@@ -436,11 +436,14 @@ def diagnose(
     ppr: int = 1,
     unknown_gain: bool = False,
     limit_depth_m: float = 20e-6,
+    transfer: str = "housing",
 ) -> Result:
     """The wear coefficient, present wear and life fitted to ``records`` of known ages: each
     (vibration, sample rate [Hz], tach [V], age [pinion revolutions]) — e.g. from :func:`rig`.
-    Returns the fit as the CLI's ``diagnose`` (``wear_coefficient``, its interval, ``life_revolutions``
-    to ``limit_depth_m`` [m], the residuals)."""
+    ``transfer``: the recording chain the model's harmonics pass ("housing", the rig's default,
+    or "none"), as the CLI's ``--transfer``. Returns the fit as the CLI's ``diagnose``
+    (``wear_coefficient``, its interval, ``life_revolutions`` to ``limit_depth_m`` [m], the
+    residuals, ``warnings``)."""
     if isinstance(records, (str, bytes, Mapping)) or not isinstance(records, Iterable):
         raise InputError(
             f"records={records!r}: give a list of (vibration, sample rate [Hz], tach, age) tuples"
@@ -467,5 +470,5 @@ def diagnose(
                 _real(f"records[{i}] age", age),
             )
         )
-    text = _core.diagnose(_toml(scenario), recs, ppr, unknown_gain, limit_depth_m)
+    text = _core.diagnose(_toml(scenario), recs, ppr, unknown_gain, limit_depth_m, transfer)
     return Result(_arrays(json.loads(text)))

@@ -88,4 +88,5 @@ def diagnose(
     ppr: int = ...,
     unknown_gain: bool = ...,
     limit_depth_m: float = ...,
+    transfer: str = ...,
 ) -> str: ...
