@@ -71,6 +71,7 @@ fn run_diagnose(
     let mut mesh_hz = Vec::new();
     let mut rates = Vec::new();
     let mut tsa_warnings = Vec::new();
+    let mut series = a.clone();
     for r in records {
         let (file, age) = r.rsplit_once('@').ok_or_else(|| {
             GearwearError::Input(format!(
@@ -83,7 +84,16 @@ fn run_diagnose(
             ))
         })?;
         let path = std::path::Path::new(file);
-        let (rec, an) = tsa_report(a, path)?;
+        let (rec, an) = tsa_report(&series, path)?;
+        // without a tach every later record follows the first one's mesh line, so the series
+        // trends on the gear, not on the estimator's choice (docs/model.md §8.6)
+        if let Some(t) = &an.tacho
+            && series.tacho_mesh.is_none()
+            && series.tacho_harmonic.is_none()
+        {
+            series.tacho_mesh = Some(t.stage + 1);
+            series.tacho_harmonic = Some(t.harmonic);
+        }
         obs.push(observe(file, revs, &rec, &an.tsa, &an.settings)?);
         items.push((file, revs, an.tsa.speed_rpm.mean));
         mesh_hz.push(an.tsa.speed_rpm.mean / 60.0 * f64::from(an.settings.teeth));

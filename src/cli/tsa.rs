@@ -10,7 +10,7 @@ use gearwear_core::io::recording::Column;
 use gearwear_core::pipeline::IoAction;
 
 /// Arguments of `gearwear tsa`.
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Args)]
 pub struct TsaArgs {
     /// Recording file (`tsa`; `diagnose` takes `--record FILE@AGE` instead).
     #[arg(long)]
@@ -70,11 +70,11 @@ pub struct TsaArgs {
     speed_shaft: Option<String>,
     /// Tacholess: the mesh (1-based stage) whose line is followed (default: the best).
     #[arg(long)]
-    tacho_mesh: Option<usize>,
+    pub(super) tacho_mesh: Option<usize>,
     /// Tacholess: the harmonic of that mesh followed (default: the lowest of the strong,
     /// isolated ones).
     #[arg(long)]
-    tacho_harmonic: Option<u32>,
+    pub(super) tacho_harmonic: Option<u32>,
     /// Tacholess: half-width of the demodulation band in orders of the averaged shaft
     /// (default: ±0.5, narrowed clear of the train's other strong lines).
     #[arg(long)]
