@@ -386,3 +386,63 @@ fn the_tsa_angle_zero_is_the_first_pulse_shaft_angle() {
         );
     }
 }
+
+/// The standard error of the mesh harmonics (docs/model.md §8.6) on one rig record against the
+/// spread over noise seeds (independent: the same simulated and recorded signal of the default
+/// pair, unworn, through the default housing and sensor with its 2 % speed fluctuation, given
+/// 30 noise seeds at 10 dB by `rig::with_noise`): the reported σ of 1×, 2×, 3× (the mean over the
+/// seeds) within a factor 1.5 of the seeds' standard deviation of each harmonic. Printed for the
+/// note.
+#[test]
+fn mesh_harmonics_sigma_matches_the_spread_over_noise_seeds_of_a_rig_record() {
+    use gearwear_core::pipeline::{Sweep, rig_sweep_options};
+    use gearwear_core::rig::{record_with_noise_stream, with_noise};
+    let s = Scenario::default();
+    let v = validate(&s).unwrap();
+    let rig = RigSettings::default();
+    let report = Sweep::new(&v, &rig_sweep_options(&s, &[0.0], &rig))
+        .unwrap()
+        .finish_fastest()
+        .unwrap();
+    let teeth = [s.gear.teeth_pinion, s.gear.teeth_gear];
+    let quiet = RigSettings {
+        snr_db: None,
+        ..rig.clone()
+    };
+    let clean = record_with_noise_stream(&report.states[0].signals, teeth, &quiet, 0).unwrap();
+    let set = TsaSettings {
+        teeth: 19,
+        ..TsaSettings::default()
+    };
+    let seeds = 30u64;
+    let (mut values, mut sigmas) = (vec![Vec::new(); 3], vec![Vec::new(); 3]);
+    for seed in 1..=seeds {
+        let noisy = RigSettings {
+            snr_db: Some(10.0),
+            seed,
+            ..rig.clone()
+        };
+        let r = with_noise(&clean, &noisy, 0).unwrap();
+        let rep = analyse(&r.recording, None, &set, None).unwrap();
+        for h in 0..3 {
+            values[h].push(rep.mesh_harmonics[h]);
+            sigmas[h].push(rep.mesh_harmonics_sigma[h].expect("60 revolutions"));
+        }
+    }
+    for h in 0..3 {
+        let n = seeds as f64;
+        let mean = values[h].iter().sum::<f64>() / n;
+        let spread = (values[h].iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        let sigma = sigmas[h].iter().sum::<f64>() / n;
+        println!(
+            "{}×: mean {mean:.4} m/s², spread over seeds {spread:.4}, reported σ {sigma:.4} (ratio {:.2})",
+            h + 1,
+            sigma / spread
+        );
+        assert!(
+            sigma / spread < 1.5 && spread / sigma < 1.5,
+            "{}×: σ {sigma} against the seeds' spread {spread}",
+            h + 1
+        );
+    }
+}
