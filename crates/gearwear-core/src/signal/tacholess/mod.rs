@@ -268,6 +268,13 @@ fn floor_ring(s: &TachoLess, k: &Kinematics) -> f64 {
         .min(0.3)
 }
 
+/// The floor ring of a train's lines for a search without a settings' nominal search range:
+/// [`floor_ring`] with the default search (3 %) and speed variation (10 %) [-].
+fn search_ring(train: &GearTrain) -> f64 {
+    let mesh0 = f64::from(train.stages[0].driver_teeth);
+    0.13f64.max(4.0 / mesh0).min(0.3)
+}
+
 /// The mesh harmonics 1–3 of every stage below the limit at the nominal speed, with floors.
 fn nominal_lines(
     spec: &speed::Spectrum,
@@ -413,8 +420,7 @@ pub fn speed_search(
     let slowest = r.iter().copied().fold(f64::INFINITY, f64::min) * lo;
     let limit = 0.45 * fs;
     let comb = speed::full_comb(train, limit / lo);
-    let mesh0 = f64::from(train.stages[0].driver_teeth);
-    let ring = 0.13f64.max(4.0 / mesh0).min(0.3);
+    let ring = search_ring(train);
     let spec = long_spectrum(x, fs, slowest, 0.9 * slowest, ring);
     if x.len() as f64 / fs * slowest < 8.0 {
         return Err(TsaError::NoTach(format!(
@@ -451,14 +457,7 @@ pub fn speed_scores(
     let slowest = r.iter().copied().fold(f64::INFINITY, f64::min) * f1 * low;
     let limit = 0.45 * fs;
     let comb = speed::full_comb(train, limit / (0.99 * low * f1));
-    let mesh0 = f64::from(train.stages[0].driver_teeth);
-    let spec = long_spectrum(
-        x,
-        fs,
-        slowest,
-        0.9 * slowest,
-        0.13f64.max(4.0 / mesh0).min(0.3),
-    );
+    let spec = long_spectrum(x, fs, slowest, 0.9 * slowest, search_ring(train));
     std::iter::once(1.0)
         .chain(ratios.iter().copied().filter(|&k| k != 1.0))
         .map(|k| {
