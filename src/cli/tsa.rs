@@ -15,12 +15,45 @@ pub struct TsaArgs {
     /// Recording file (`tsa`; `diagnose` takes `--record FILE@AGE` instead).
     #[arg(long)]
     input: Option<PathBuf>,
-    /// File format: csv (delimited text), phm09 (PHM 2009 gearbox, 3 columns, 66.67 kHz,
-    /// 10 pulses/rev), wav.
-    #[arg(long, default_value = "csv", value_parser = ["csv", "phm09", "wav"])]
+    /// File format: auto (by the extension .wav or .mat or the file's first bytes, else
+    /// csv), csv (delimited text), phm09 (PHM 2009 gearbox, 3 columns, 66.67 kHz, 10
+    /// pulses/rev), wav, mat (MATLAB level 5: -v6/-v7; v7.3 is refused with the conversion).
+    #[arg(long, default_value = "auto", value_parser = ["auto", "csv", "phm09", "wav", "mat"])]
     format: String,
+    /// CSV: column separator, one character (`,` `;` `|`, `tab`, `space`: runs of blanks);
+    /// default sniffed from the first line.
+    #[arg(long)]
+    delimiter: Option<String>,
+    /// CSV: decimal mark, `.` or `,`; default a point, or a comma recognised in a file not
+    /// separated by commas.
+    #[arg(long)]
+    decimal: Option<String>,
+    /// CSV: lines skipped before the header or the data (a logger's preamble).
+    #[arg(long, default_value_t = 0)]
+    skip_rows: usize,
+    /// CSV: a row with a missing value (empty, NaN, NA): fail (refuse the file, naming the
+    /// line) or skip (fill it by linear interpolation inside the record, drop it at its ends;
+    /// reported).
+    #[arg(long, default_value = "fail", value_parser = ["fail", "skip"])]
+    nan: String,
+    /// CSV: unit of the time column, s, ms or us (default: the unit its header names, e.g.
+    /// `time_ms`, else seconds; a rate below 100 Hz in seconds is refused, naming the rate in
+    /// ms and µs). Pulse times (--pulses) stay in seconds.
+    #[arg(long)]
+    time_unit: Option<String>,
+    /// MAT-file: the vibration variable (dotted for a struct field, e.g. `Data.vib`); default
+    /// the file's only real vector.
+    #[arg(long)]
+    vib_var: Option<String>,
+    /// MAT-file: the tach waveform variable.
+    #[arg(long)]
+    tach_var: Option<String>,
+    /// MAT-file: the scalar variable of the sample rate [Hz], e.g. `Head_1.SampFreq` (or give
+    /// --fs).
+    #[arg(long, conflicts_with = "fs")]
+    fs_var: Option<String>,
     /// Sample rate [Hz] for CSV without a time column (not with --time-col: the time column
-    /// sets the rate).
+    /// sets the rate) and for a MAT-file without --fs-var.
     #[arg(long, conflicts_with = "time_col")]
     fs: Option<f64>,
     /// CSV: column of the time [s], by 0-based number or header name. Its values are the
@@ -217,10 +250,7 @@ pub(super) fn tsa_report(
     ),
     GearwearError,
 > {
-    use gearwear_core::io::recording::{
-        CsvLayout, PHM09_PULSES_PER_REV, Phm09Channel, read_csv, read_csv_header, read_phm09,
-        read_wav,
-    };
+    use gearwear_core::io::recording::PHM09_PULSES_PER_REV;
     use gearwear_core::signal::analysis::{
         AnalysisSettings, AngleSource, TachoOptions, analyse_recording,
     };
@@ -262,44 +292,7 @@ pub(super) fn tsa_report(
             a.tacho_search_pct
         )));
     }
-    let open = || {
-        std::fs::File::open(input)
-            .map_err(|e| GearwearError::io(IoAction::Read, input.display(), &e))
-    };
-    let header = if a.format == "csv" {
-        read_csv_header(open()?).map_err(|e| bad(format!("{}: {e}", input.display())))?
-    } else {
-        None
-    };
-    let col = |c: &Column| {
-        c.resolve(header.as_deref())
-            .map_err(|e| bad(format!("{}: {e}", input.display())))
-    };
-    let vib_col = col(&a.vib_col)?;
-    let tach_col = a.tach_col.as_ref().map(&col).transpose()?;
-    let time_col = a.time_col.as_ref().map(&col).transpose()?;
-    let file = open()?;
-    let rec = match a.format.as_str() {
-        "phm09" => read_phm09(
-            file,
-            if a.phm_channel == "output" {
-                Phm09Channel::Output
-            } else {
-                Phm09Channel::Input
-            },
-        ),
-        "wav" => read_wav(file, vib_col, tach_col),
-        _ => read_csv(
-            file,
-            &CsvLayout {
-                time_col,
-                vib_col,
-                tach_col,
-                sample_rate: a.fs,
-            },
-        ),
-    }
-    .map_err(|e| bad(format!("{}: {e}", input.display())))?;
+    let (rec, read_notes) = read_input(a, input)?;
     let pulse_list = match &a.pulses {
         Some(path) => {
             let text = std::fs::read_to_string(path)
@@ -327,7 +320,7 @@ pub(super) fn tsa_report(
         }
         None => None,
     };
-    let ppr = a.ppr.unwrap_or(if a.format == "phm09" {
+    let ppr = a.ppr.unwrap_or(if format_of(a, input) == "phm09" {
         PHM09_PULSES_PER_REV
     } else {
         1
@@ -403,9 +396,145 @@ pub(super) fn tsa_report(
             ..TsaSettings::default()
         },
     };
-    let r = analyse_recording(&rec, source, &settings, None)
+    let mut r = analyse_recording(&rec, source, &settings, None)
         .map_err(|e| bad(format!("{}: {e}", input.display())))?;
+    r.tsa.warnings.extend(
+        read_notes
+            .into_iter()
+            .map(|message| gearwear_core::Warning {
+                kind: "read",
+                message,
+            }),
+    );
     Ok((rec, r))
+}
+
+/// The file format of `input`: `--format`, or for `auto` the extension (.wav, .mat) or the
+/// first bytes (a MAT-file's or a WAV's header), else delimited text.
+fn format_of(a: &TsaArgs, input: &std::path::Path) -> String {
+    if a.format != "auto" {
+        return a.format.clone();
+    }
+    let ext = input
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("wav") => return "wav".into(),
+        Some("mat") => return "mat".into(),
+        _ => {}
+    }
+    let mut head = [0u8; 20];
+    let n = std::fs::File::open(input)
+        .and_then(|mut f| std::io::Read::read(&mut f, &mut head))
+        .unwrap_or(0);
+    if gearwear_core::io::matlab::is_mat_file(&head[..n]) {
+        "mat".into()
+    } else if head[..n].starts_with(b"RIFF") {
+        "wav".into()
+    } else {
+        "csv".into()
+    }
+}
+
+/// The CSV dialect of `a`'s options.
+fn dialect(a: &TsaArgs) -> Result<gearwear_core::io::recording::Dialect, GearwearError> {
+    use gearwear_core::io::recording::{Dialect, NanPolicy};
+    let bad = GearwearError::Input;
+    let one_char = |flag: &str, v: &Option<String>| -> Result<Option<u8>, GearwearError> {
+        match v.as_deref() {
+            None => Ok(None),
+            Some("tab" | "\\t" | "\t") => Ok(Some(b'\t')),
+            Some("space" | " ") => Ok(Some(b' ')),
+            Some(c) if c.len() == 1 && c.is_ascii() => Ok(Some(c.as_bytes()[0])),
+            Some(c) => Err(bad(format!(
+                "{flag} `{c}`: give one character (, ; | tab space)"
+            ))),
+        }
+    };
+    Ok(Dialect {
+        delimiter: one_char("--delimiter", &a.delimiter)?,
+        decimal: one_char("--decimal", &a.decimal)?,
+        skip_rows: a.skip_rows,
+        nan: if a.nan == "skip" {
+            NanPolicy::Skip
+        } else {
+            NanPolicy::Fail
+        },
+        time_unit: a
+            .time_unit
+            .as_deref()
+            .map(str::parse)
+            .transpose()
+            .map_err(|e: String| bad(format!("--time-unit: {e}")))?,
+    })
+}
+
+/// Reads the recording `input` with the format and layout of `a`: the recording and the
+/// reader's notes.
+pub(super) fn read_input(
+    a: &TsaArgs,
+    input: &std::path::Path,
+) -> Result<(gearwear_core::signal::Recording, Vec<String>), GearwearError> {
+    use gearwear_core::io::matlab::{MatLayout, read_mat};
+    use gearwear_core::io::recording::{
+        CsvLayout, Phm09Channel, read_csv_dialect, read_csv_header_dialect, read_phm09, read_wav,
+    };
+    let bad = GearwearError::Input;
+    let in_file =
+        |e: gearwear_core::io::recording::RecordingError| bad(format!("{}: {e}", input.display()));
+    let open = || {
+        std::fs::File::open(input)
+            .map_err(|e| GearwearError::io(IoAction::Read, input.display(), &e))
+    };
+    let format = format_of(a, input);
+    let d = dialect(a)?;
+    let header = if format == "csv" {
+        read_csv_header_dialect(open()?, &d).map_err(in_file)?
+    } else {
+        None
+    };
+    let col = |c: &Column| c.resolve(header.as_deref()).map_err(in_file);
+    let vib_col = col(&a.vib_col)?;
+    let tach_col = a.tach_col.as_ref().map(&col).transpose()?;
+    let time_col = a.time_col.as_ref().map(&col).transpose()?;
+    match format.as_str() {
+        "mat" => {
+            let bytes = std::fs::read(input)
+                .map_err(|e| GearwearError::io(IoAction::Read, input.display(), &e))?;
+            let layout = MatLayout {
+                vib_var: a.vib_var.clone(),
+                tach_var: a.tach_var.clone(),
+                fs_var: a.fs_var.clone(),
+                sample_rate: a.fs,
+            };
+            read_mat(&bytes, &layout).map_err(in_file)
+        }
+        "phm09" => read_phm09(
+            open()?,
+            if a.phm_channel == "output" {
+                Phm09Channel::Output
+            } else {
+                Phm09Channel::Input
+            },
+        )
+        .map(|r| (r, Vec::new()))
+        .map_err(in_file),
+        "wav" => read_wav(open()?, vib_col, tach_col)
+            .map(|r| (r, Vec::new()))
+            .map_err(in_file),
+        _ => read_csv_dialect(
+            open()?,
+            &CsvLayout {
+                time_col,
+                vib_col,
+                tach_col,
+                sample_rate: a.fs,
+            },
+            &d,
+        )
+        .map_err(in_file),
+    }
 }
 
 /// `gearwear tsa`'s output of analysis `an`.

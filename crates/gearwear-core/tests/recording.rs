@@ -403,3 +403,108 @@ fn the_column_count_guesses_the_layout() {
         Err(RecordingError::EmptyFile)
     ));
 }
+
+/// The dialects of loggers and spreadsheets: a European Excel CSV (semicolons, decimal
+/// commas, a preamble), missing values skipped or refused by line, a time column in
+/// milliseconds named by its header, by the option, or refused with the rate it would give.
+#[test]
+fn csv_dialects_read_the_same_record() {
+    use gearwear_core::io::recording::{Dialect, NanPolicy, TimeUnit, read_csv_dialect};
+    let fs = 20_000.0;
+    let n = 400;
+    let x = |i: usize| (i as f64 * 0.37).sin() + 0.25 * (i as f64 * 0.05).cos();
+    let plain: String = std::iter::once("time_s,vibration,tach\n".to_string())
+        .chain((0..n).map(|i| format!("{},{},{}\n", i as f64 / fs, x(i), i % 2)))
+        .collect();
+    let want = read_csv(plain.as_bytes(), &LAYOUT).unwrap();
+    // Excel, German locale: a preamble, semicolons, decimal commas
+    let mut euro = String::from("Messung 12\nGerät: Logger 3\n");
+    euro.push_str("Zeit [s];Beschleunigung;Tacho\n");
+    for i in 0..n {
+        let row = format!("{};{};{}\n", i as f64 / fs, x(i), i % 2);
+        euro.push_str(&row.replace('.', ","));
+    }
+    let d = Dialect {
+        skip_rows: 2,
+        ..Dialect::default()
+    };
+    let (got, notes) = read_csv_dialect(euro.as_bytes(), &LAYOUT, &d).unwrap();
+    assert_eq!(got, want);
+    assert!(
+        notes.iter().any(|n| n.contains("decimal comma")),
+        "{notes:?}"
+    );
+    let given = Dialect {
+        skip_rows: 2,
+        delimiter: Some(b';'),
+        decimal: Some(b','),
+        ..Dialect::default()
+    };
+    assert_eq!(
+        read_csv_dialect(euro.as_bytes(), &LAYOUT, &given)
+            .unwrap()
+            .0,
+        want
+    );
+    // without the preamble skipped, its first line is refused as data, naming the option
+    let e = read_csv_dialect(euro.as_bytes(), &LAYOUT, &Dialect::default()).unwrap_err();
+    assert!(
+        e.to_string().contains("line 1") && e.to_string().contains("--skip-rows"),
+        "{e}"
+    );
+    // a separator that is also the decimal mark
+    let both = Dialect {
+        delimiter: Some(b','),
+        decimal: Some(b','),
+        ..Dialect::default()
+    };
+    assert!(read_csv_dialect(plain.as_bytes(), &LAYOUT, &both).is_err());
+
+    // one NaN row: refused on its line by default, filled with --nan skip
+    let mut lines: Vec<String> = plain.lines().map(str::to_string).collect();
+    let hole = 101; // data row 100
+    lines[hole] = format!("{},NaN,{}", 100.0 / fs, 0);
+    let holed = lines.join("\n") + "\n";
+    let e = read_csv(holed.as_bytes(), &LAYOUT).unwrap_err().to_string();
+    assert!(e.contains("line 102") && e.contains("--nan skip"), "{e}");
+    let skip = Dialect {
+        nan: NanPolicy::Skip,
+        ..Dialect::default()
+    };
+    let (got, notes) = read_csv_dialect(holed.as_bytes(), &LAYOUT, &skip).unwrap();
+    assert_eq!(got.vibration.len(), n);
+    assert!((got.sample_rate - fs).abs() < 1e-6 * fs);
+    let mid = 0.5 * (x(99) + x(101));
+    assert!(
+        (got.vibration[100] - mid).abs() < 1e-12,
+        "{}",
+        got.vibration[100]
+    );
+    assert_eq!(got.vibration[99], x(99));
+    assert!(notes.iter().any(|m| m.contains("line 102")), "{notes:?}");
+
+    // the time in milliseconds
+    let ms: String = std::iter::once("t,vibration,tach\n".to_string())
+        .chain((0..n).map(|i| format!("{},{},{}\n", i as f64 / fs * 1e3, x(i), i % 2)))
+        .collect();
+    let e = read_csv(ms.as_bytes(), &LAYOUT).unwrap_err().to_string();
+    assert!(
+        e.contains("20.0000 Hz if it counts seconds") && e.contains("20000.0 Hz (--time-unit ms)"),
+        "{e}"
+    );
+    let as_ms = Dialect {
+        time_unit: Some(TimeUnit::Milliseconds),
+        ..Dialect::default()
+    };
+    let got = read_csv_dialect(ms.as_bytes(), &LAYOUT, &as_ms).unwrap().0;
+    assert!(
+        (got.sample_rate - fs).abs() < 1e-6 * fs,
+        "{}",
+        got.sample_rate
+    );
+    assert_eq!(got.vibration, want.vibration);
+    let named = ms.replacen("t,", "time_ms,", 1);
+    let (got, notes) = read_csv_dialect(named.as_bytes(), &LAYOUT, &Dialect::default()).unwrap();
+    assert!((got.sample_rate - fs).abs() < 1e-6 * fs);
+    assert!(notes.iter().any(|m| m.contains("time_ms")), "{notes:?}");
+}

@@ -1,0 +1,189 @@
+//! MAT-files: the variables of a level-5 file written by the `matrw` crate (an independent
+//! writer) read back, struct fields by dotted names, a variable that occurs twice, every
+//! numeric class, the errors that list the variables, v7.3 refused with the conversion.
+
+use gearwear_core::io::matlab::{MatLayout, mat_variables, read_mat};
+use matrw::{MatFile, matvar, save_matfile_v7};
+
+fn signal(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| (i as f64 * 0.21).sin() + 0.1 * (i as f64 * 0.013).cos())
+        .collect()
+}
+
+fn written(m: MatFile, compress: bool) -> Vec<u8> {
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("gearwear-mat-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("m{k}.mat"));
+    save_matfile_v7(path.to_str().unwrap(), m, compress).unwrap();
+    let b = std::fs::read(&path).unwrap();
+    let _ = std::fs::remove_file(&path);
+    b
+}
+
+fn file(vib: &[f64], fs: f64, compress: bool) -> Vec<u8> {
+    let mut m = MatFile::new();
+    m.insert("vib", matvar!(vib.to_vec()));
+    m.insert("tach", matvar!(vec![0.0; vib.len()]));
+    m.insert("Head_1", matvar!({ SampFreq: fs, label: "rig" }));
+    written(m, compress)
+}
+
+#[test]
+fn variables_are_read_by_dotted_name_compressed_or_not() {
+    let x = signal(3000);
+    for compress in [false, true] {
+        let bytes = file(&x, 25_600.0, compress);
+        let layout = MatLayout {
+            vib_var: Some("vib".into()),
+            tach_var: Some("tach".into()),
+            fs_var: Some("Head_1.SampFreq".into()),
+            sample_rate: None,
+        };
+        let (rec, notes) = read_mat(&bytes, &layout).unwrap();
+        assert_eq!(rec.vibration, x, "compress {compress}");
+        assert_eq!(rec.sample_rate, 25_600.0);
+        assert_eq!(rec.tach.as_ref().map(Vec::len), Some(3000));
+        assert!(notes.is_empty(), "{notes:?}");
+        let names: Vec<String> = mat_variables(&bytes)
+            .unwrap()
+            .iter()
+            .map(|e| e.to_string())
+            .collect();
+        assert!(
+            names.contains(&"Head_1.SampFreq (1×1 double = 25600)".to_string()),
+            "{names:?}"
+        );
+    }
+}
+
+/// MATLAB's `load` keeps the last of two variables of one name: so does the reader.
+#[test]
+fn a_variable_written_twice_is_the_last_one() {
+    let first = file(&signal(500), 1000.0, false);
+    let later: Vec<f64> = signal(700).iter().map(|v| 2.0 * v).collect();
+    let second = file(&later, 2000.0, false);
+    let mut both = first.clone();
+    both.extend_from_slice(&second[128..]);
+    let layout = MatLayout {
+        vib_var: Some("vib".into()),
+        fs_var: Some("Head_1.SampFreq".into()),
+        ..MatLayout::default()
+    };
+    let (rec, _) = read_mat(&both, &layout).unwrap();
+    assert_eq!(rec.vibration, later);
+    assert_eq!(rec.sample_rate, 2000.0);
+    assert_eq!(
+        mat_variables(&both)
+            .unwrap()
+            .iter()
+            .filter(|e| e.name == "vib")
+            .count(),
+        1
+    );
+}
+
+#[test]
+fn every_numeric_class_reads_as_its_values() {
+    let x: Vec<i16> = (0..64).map(|i| (i * 37 % 101 - 50) as i16).collect();
+    let mut m = MatFile::new();
+    m.insert("counts", matvar!(x.clone()));
+    let f: Vec<f32> = (0..64).map(|i| i as f32 * 0.5).collect();
+    m.insert("volts", matvar!(f.clone()));
+    let bytes = written(m, false);
+    let rec = |name: &str| {
+        read_mat(
+            &bytes,
+            &MatLayout {
+                vib_var: Some(name.into()),
+                sample_rate: Some(100.0),
+                ..MatLayout::default()
+            },
+        )
+        .unwrap()
+        .0
+        .vibration
+    };
+    assert_eq!(
+        rec("counts"),
+        x.iter().map(|&v| f64::from(v)).collect::<Vec<_>>()
+    );
+    assert_eq!(
+        rec("volts"),
+        f.iter().map(|&v| f64::from(v)).collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn wrong_names_list_the_variables_and_v73_names_the_conversion() {
+    let bytes = file(&signal(300), 1000.0, false);
+    let e = read_mat(
+        &bytes,
+        &MatLayout {
+            vib_var: Some("vibration".into()),
+            sample_rate: Some(1000.0),
+            ..MatLayout::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("no variable `vibration`") && e.contains("vib (1×300 double)"),
+        "{e}"
+    );
+    // two long vectors: which one is the vibration must be said
+    let e = read_mat(
+        &bytes,
+        &MatLayout {
+            sample_rate: Some(1e3),
+            ..MatLayout::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("--vib-var"), "{e}");
+    // without a rate: the scalars are shown with their values
+    let e = read_mat(
+        &bytes,
+        &MatLayout {
+            vib_var: Some("vib".into()),
+            ..MatLayout::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("--fs-var") && e.contains("SampFreq (1×1 double = 1000)"),
+        "{e}"
+    );
+    let e = read_mat(
+        &bytes,
+        &MatLayout {
+            vib_var: Some("Head_1".into()),
+            sample_rate: Some(1e3),
+            ..MatLayout::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("struct, not a real numeric vector"), "{e}");
+    // a v7.3 header (HDF5 container)
+    let mut v73 = vec![b' '; 128];
+    v73[..19].copy_from_slice(b"MATLAB 7.3 MAT-file");
+    v73[124..128].copy_from_slice(&[0x00, 0x02, b'I', b'M']);
+    let e = read_mat(&v73, &MatLayout::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("v7.3") && e.contains("-v7") && e.contains("savemat"),
+        "{e}"
+    );
+    // damaged: a valid header, then garbage
+    let mut bad = bytes[..128].to_vec();
+    bad.extend_from_slice(&[0xAB; 64]);
+    assert!(read_mat(&bad, &MatLayout::default()).is_err());
+    assert!(read_mat(&bytes[..200], &MatLayout::default()).is_err());
+    assert!(read_mat(b"", &MatLayout::default()).is_err());
+}
