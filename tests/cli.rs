@@ -1432,3 +1432,211 @@ fn fields_show_masses_resolved_from_the_geometry_unless_set() {
         Some(0.75)
     );
 }
+
+/// A temporary folder of this test's own.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("gearwear-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The options that read tests/data's sample record as CSV (time, vibration, tach) and as
+/// MAT-file (vib, tach, Head_1.SampFreq).
+const SAMPLE_LAYOUT: [&str; 12] = [
+    "--time-col",
+    "0",
+    "--tach-col",
+    "2",
+    "--vib-var",
+    "vib",
+    "--tach-var",
+    "tach",
+    "--fs-var",
+    "Head_1.SampFreq",
+    "--teeth",
+    "19",
+];
+
+fn tsa_of(input: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["tsa", "--input", input, "--json"];
+    args.extend_from_slice(extra);
+    let (code, out, err) = gearwear(&args);
+    assert_eq!(code, 0, "{input}: {err}");
+    serde_json::from_str(&out).unwrap()
+}
+
+/// The MAT-file SciPy wrote from the sample CSV (tests/data/make_rig_sample_mat.py) averages
+/// to the same harmonics and indicators as the CSV.
+#[test]
+fn a_mat_file_written_by_scipy_averages_as_its_csv() {
+    let csv = tsa_of("tests/data/rig_sample.csv", &SAMPLE_LAYOUT);
+    let mat = tsa_of("tests/data/rig_sample.mat", &SAMPLE_LAYOUT);
+    for h in 0..3 {
+        let (a, b) = (
+            csv["mesh_harmonics"][h].as_f64().unwrap(),
+            mat["mesh_harmonics"][h].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() <= 1e-9 * a.abs(), "{h}: {a} {b}");
+    }
+    for k in ["rms", "kurtosis", "fm4", "na4"] {
+        let (a, b) = (
+            csv["indicators"][k].as_f64().unwrap(),
+            mat["indicators"][k].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() <= 1e-9 * a.abs(), "{k}: {a} {b}");
+    }
+    // a wrong variable name lists the file's variables with their sizes
+    let (code, _, err) = gearwear(&[
+        "tsa",
+        "--input",
+        "tests/data/rig_sample.mat",
+        "--vib-var",
+        "accel",
+        "--fs",
+        "20000",
+        "--teeth",
+        "19",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("no variable `accel`") && err.contains("vib (1×4803 double)"),
+        "{err}"
+    );
+}
+
+/// A European spreadsheet's CSV (a preamble, semicolons, decimal commas, the time in ms named
+/// by its header) reads with --skip-rows alone, and with every dialect option given, to the
+/// same average as the plain CSV.
+#[test]
+fn the_dialect_options_read_a_semicolon_decimal_comma_file() {
+    let dir = scratch("dialect");
+    let plain = std::fs::read_to_string("tests/data/rig_sample.csv").unwrap();
+    let mut euro = String::from("Messung 7;Gerät 3\nKanal;1\n");
+    euro.push_str("Zeit [ms];Beschleunigung;Tacho\n");
+    for l in plain.lines().skip(1) {
+        let f: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        let row = format!("{};{};{}\n", f[0] * 1e3, f[1], f[2]);
+        euro.push_str(&row.replace('.', ","));
+    }
+    let path = dir.join("euro.csv");
+    std::fs::write(&path, euro).unwrap();
+    let p = path.to_str().unwrap();
+    let want = tsa_of("tests/data/rig_sample.csv", &SAMPLE_LAYOUT);
+    let mut opts = SAMPLE_LAYOUT.to_vec();
+    opts.extend(["--skip-rows", "2"]);
+    let got = tsa_of(p, &opts);
+    opts.extend(["--delimiter", ";", "--decimal", ",", "--time-unit", "ms"]);
+    let given = tsa_of(p, &opts);
+    for v in [&got, &given] {
+        assert_eq!(v["mesh_harmonics"], want["mesh_harmonics"]);
+        assert_eq!(v["indicators"], want["indicators"]);
+    }
+    let notes = got["warnings"].to_string();
+    assert!(
+        notes.contains("decimal comma") && notes.contains("Zeit [ms]"),
+        "{notes}"
+    );
+    // without --skip-rows: the preamble is named, with the option
+    let (code, _, err) = gearwear(&["tsa", "--input", p, "--time-col", "0", "--teeth", "19"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("line 2") && err.contains("--skip-rows"),
+        "{err}"
+    );
+}
+
+/// A folder of good and bad CSV and MAT records: one result per file in file order (JSON
+/// lines with `file`, `error` for the bad), a summary CSV with units, exit code 2; the same
+/// folder without its bad files exits 0. A manifest of ages feeds `diagnose` with a glob.
+#[test]
+fn a_folder_of_mixed_records_gives_one_row_per_file_and_exit_2() {
+    let dir = scratch("batch");
+    std::fs::copy("tests/data/rig_sample.csv", dir.join("a.csv")).unwrap();
+    std::fs::copy("tests/data/rig_sample.mat", dir.join("b.mat")).unwrap();
+    std::fs::write(dir.join("c_bad.csv"), "t,v,k\n0,1,0\n0.001,x,0\n").unwrap();
+    std::fs::write(dir.join("d_bad.mat"), b"MATLAB 5.0 MAT-file, not really").unwrap();
+    let summary = dir.join("summary.csv");
+    let d = dir.to_str().unwrap();
+    let mut args = vec!["tsa", "--input", d, "--json", "--summary"];
+    args.push(summary.to_str().unwrap());
+    args.extend_from_slice(&SAMPLE_LAYOUT);
+    let (code, out, err) = gearwear(&args);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("2 of 4 files failed"), "{err}");
+    let rows: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let names: Vec<&str> = rows.iter().map(|r| r["file"].as_str().unwrap()).collect();
+    assert_eq!(rows.len(), 4, "{names:?}");
+    for (r, f) in rows
+        .iter()
+        .zip(["a.csv", "b.mat", "c_bad.csv", "d_bad.mat"])
+    {
+        assert!(r["file"].as_str().unwrap().ends_with(f), "{r}");
+    }
+    assert_eq!(rows[0]["mesh_harmonics"], rows[1]["mesh_harmonics"]);
+    assert!(
+        rows[2]["error"].as_str().unwrap().contains("line 3"),
+        "{}",
+        rows[2]
+    );
+    assert!(rows[3]["error"].is_string() && rows[3].get("mesh_harmonics").is_none());
+    let table = std::fs::read_to_string(&summary).unwrap();
+    let lines: Vec<&str> = table.lines().collect();
+    assert_eq!(lines.len(), 5, "{table}");
+    assert!(
+        lines[0].starts_with("file,speed_rpm [rpm],")
+            && lines[0].contains("mesh_1x [unit of the record]")
+            && lines[0].contains("kurtosis [-]")
+            && lines[0].ends_with(",error"),
+        "{}",
+        lines[0]
+    );
+    let one_x = |l: &str| l.split(',').nth(3).unwrap().parse::<f64>().unwrap();
+    assert_eq!(
+        one_x(lines[1]),
+        rows[0]["mesh_harmonics"][0].as_f64().unwrap()
+    );
+    assert!(lines[3].contains("line 3") && lines[3].split(',').nth(3) == Some(""));
+    // the good files alone (a glob): a text table, exit 0
+    let glob = format!("{d}/[ab].*");
+    let mut args = vec!["tsa", "--input", &glob];
+    args.extend_from_slice(&SAMPLE_LAYOUT);
+    let (code, out, err) = gearwear(&args);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        out.lines().filter(|l| l.contains("378.42")).count(),
+        2,
+        "{out}"
+    );
+    // diagnose: the ages from a manifest, the files by a glob (in age order, not name order)
+    std::fs::write(dir.join("ages.csv"), "file,age\nb.mat,2e6\na.csv,1e6\n").unwrap();
+    let manifest = dir.join("ages.csv");
+    let good = format!("{d}/[ab].*");
+    let mut args = vec!["diagnose", "--record", &good, "--manifest"];
+    args.push(manifest.to_str().unwrap());
+    args.extend_from_slice(&SAMPLE_LAYOUT);
+    let (code, out, err) = gearwear(&args);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let ages: Vec<f64> = v["observations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| o["revolutions"].as_f64().unwrap())
+        .collect();
+    assert_eq!(ages, [1e6, 2e6]);
+    // a file the glob matches that the manifest does not list is named
+    let all = format!("{d}/*.csv");
+    let mut args = vec!["diagnose", "--record", &all, "--manifest"];
+    args.push(manifest.to_str().unwrap());
+    args.extend_from_slice(&SAMPLE_LAYOUT);
+    let (code, _, err) = gearwear(&args);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("c_bad.csv") && err.contains("not in the manifest"),
+        "{err}"
+    );
+}

@@ -14,9 +14,17 @@ pub struct Args {
     /// Scenario of the pair (its wear coefficient is the fit's starting scale).
     #[command(flatten)]
     pub input: ScenarioArgs,
-    /// A recording and its age, e.g. `rec-1.csv@1e6` or `rec-1.csv@120h`; repeatable.
-    #[arg(long = "record", required = true)]
+    /// A recording and its age, e.g. `rec-1.csv@1e6` or `rec-1.csv@120h`; repeatable. With
+    /// --manifest also a folder or a quoted glob ("month-*.mat") whose ages the manifest
+    /// gives.
+    #[arg(long = "record", required_unless_present = "manifest")]
     pub records: Vec<String>,
+    /// CSV of the recordings' ages, `file,age` a line (paths from the manifest's folder; a
+    /// header line allowed; ages in revolutions, or hours with h). Alone: every recording it
+    /// lists; with --record GLOB: those the glob matches. The recordings are fitted in the
+    /// order of their ages.
+    #[arg(long)]
+    pub manifest: Option<std::path::PathBuf>,
     /// Fit a gain per harmonic (data behind an unknown transfer path).
     #[arg(long)]
     pub unknown_gain: bool,
@@ -40,15 +48,65 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
     let Args {
         input,
         records,
+        manifest,
         unknown_gain,
         transfer,
         limit_depth,
         tsa,
     } = a;
-    input
-        .load()
-        .map_err(GearwearError::from)
-        .and_then(|s| run_diagnose(&s, &records, unknown_gain, &transfer, limit_depth, &tsa))
+    let s = input.load().map_err(GearwearError::from)?;
+    let records = match &manifest {
+        None => records,
+        Some(m) => with_manifest(&records, m, s.operating.speed_rpm)?,
+    };
+    run_diagnose(&s, &records, unknown_gain, &transfer, limit_depth, &tsa)
+}
+
+/// The `FILE@AGE` list of `records` with the ages of `manifest`: each `--record` that is not
+/// `FILE@AGE` (a file, a folder or a glob) looked up in the manifest, or every recording of
+/// the manifest when none is given; sorted by age (`speed_rpm` [rpm] converts hours).
+fn with_manifest(
+    records: &[String],
+    manifest: &std::path::Path,
+    speed_rpm: f64,
+) -> Result<Vec<String>, GearwearError> {
+    use super::batch::{expand_inputs, read_manifest, same_file};
+    use gearwear_core::pipeline::diagnose::parse_age;
+    let listed = read_manifest(manifest)?;
+    let mut out: Vec<(String, String)> = Vec::new();
+    if records.is_empty() {
+        out = listed
+            .iter()
+            .map(|(f, a)| (f.display().to_string(), a.clone()))
+            .collect();
+    }
+    for r in records {
+        if let Some((file, age)) = r.rsplit_once('@')
+            && std::path::Path::new(file).is_file()
+        {
+            out.push((file.to_string(), age.to_string()));
+            continue;
+        }
+        let files = expand_inputs(&[std::path::PathBuf::from(r)])?;
+        // a glob over the folder may match the manifest itself
+        for f in files.into_iter().filter(|f| !same_file(f, manifest)) {
+            let age = listed
+                .iter()
+                .find(|(m, _)| same_file(m, &f))
+                .map(|(_, a)| a.clone())
+                .ok_or_else(|| {
+                    GearwearError::Input(format!(
+                        "{}: not in the manifest {} (give its age there, or FILE@AGE)",
+                        f.display(),
+                        manifest.display()
+                    ))
+                })?;
+            out.push((f.display().to_string(), age));
+        }
+    }
+    let revs = |a: &str| parse_age(a, speed_rpm).unwrap_or(f64::NAN);
+    out.sort_by(|x, y| revs(&x.1).total_cmp(&revs(&y.1)));
+    Ok(out.into_iter().map(|(f, a)| format!("{f}@{a}")).collect())
 }
 
 /// `gearwear diagnose`: TSA of every recording, the model trend once, the fit.

@@ -2,6 +2,7 @@
 //!
 //! Exit codes: 0 success, 2 invalid input (message on stderr), 1 failed run.
 
+mod batch;
 mod contact;
 mod diagnose;
 mod fields;
@@ -280,7 +281,29 @@ fn view_tab(name: &str) -> crate::app::Tab {
 
 /// Runs one command, writing results to `out` and messages to `err`; returns the exit code.
 pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
+    let ok = |t: String| (t, 0);
     let result = match command {
+        Command::Tsa(a) => tsa::command(&a),
+        other => run_one(other, err).map(ok),
+    };
+    match result {
+        Ok((text, code)) => {
+            if write_result(&text, out, err) {
+                code
+            } else {
+                1
+            }
+        }
+        Err(e) => {
+            let _ = writeln!(err, "error: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+/// Runs a command whose success exits 0: the text for standard output.
+fn run_one(command: Command, err: &mut dyn Write) -> Result<String, GearwearError> {
+    match command {
         Command::Tvms(a) => tvms::command(a),
         Command::Wear(a) => wear::command(a),
         Command::Map(a) => map::command(a),
@@ -291,16 +314,21 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
         Command::Sweep(a) => sweep::command(a, err),
         Command::Modes(a) => modes::command(a),
         Command::Friction(a) => friction::command(a),
-        Command::Tsa(a) => tsa::command(&a),
+        Command::Tsa(a) => tsa::command(&a).map(|(t, _)| t),
         Command::Rig(a) => rig::command(a),
         Command::Scenario(a) => scenario::command(a),
         Command::Presets => Ok(presets::command()),
         Command::Fields(a) => fields::command(a),
         Command::Integrate(a) => integrate::command(a),
         Command::Timing(a) => timing::command(a),
-    };
-    match result {
-        Ok(text) => {
+    }
+}
+
+/// Writes a command's text: results on `out`, its `warning:` and `note:` lines (and a JSON
+/// document's warnings) on `err`; false when `out` could not be written.
+fn write_result(text: &str, out: &mut dyn Write, err: &mut dyn Write) -> bool {
+    {
+        {
             // results on stdout, warnings and notes of a table on stderr (so a table or a
             // JSON document on stdout stays clean to parse or to pipe)
             let (mut keep, mut tell) = (String::with_capacity(text.len()), String::new());
@@ -322,14 +350,10 @@ pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
                 }
             }
             if out.write_all(keep.as_bytes()).is_err() {
-                return 1;
+                return false;
             }
             let _ = err.write_all(tell.as_bytes());
-            0
-        }
-        Err(e) => {
-            let _ = writeln!(err, "error: {e}");
-            e.exit_code()
+            true
         }
     }
 }

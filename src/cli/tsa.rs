@@ -12,9 +12,16 @@ use gearwear_core::pipeline::IoAction;
 /// Arguments of `gearwear tsa`.
 #[derive(Debug, Clone, Args)]
 pub struct TsaArgs {
-    /// Recording file (`tsa`; `diagnose` takes `--record FILE@AGE` instead).
+    /// Recording file(s) (`tsa`; `diagnose` takes `--record` instead): one file, several,
+    /// a folder (its files) or a quoted glob such as "recordings/*.mat". More than one file
+    /// gives one result per file (a table, or JSON lines with --json), computed on all cores;
+    /// exit code 2 when any file failed.
+    #[arg(long, num_args = 1..)]
+    pub(super) input: Vec<PathBuf>,
+    /// Batch: also write one row per file (speed, 1×–3×, indicators, units in the header)
+    /// to this CSV file.
     #[arg(long)]
-    input: Option<PathBuf>,
+    pub(super) summary: Option<PathBuf>,
     /// File format: auto (by the extension .wav or .mat or the file's first bytes, else
     /// csv), csv (delimited text), phm09 (PHM 2009 gearbox, 3 columns, 66.67 kHz, 10
     /// pulses/rev), wav, mat (MATLAB level 5: -v6/-v7; v7.3 is refused with the conversion).
@@ -143,21 +150,39 @@ pub struct TsaArgs {
     /// (docs/model.md §8.2).
     #[arg(long)]
     band_limit: Option<String>,
-    /// Print JSON.
+    /// Print JSON (a batch: one document a line, each with its `file`).
     #[arg(long)]
-    json: bool,
+    pub(super) json: bool,
     /// Also draw the record's amplitude spectrum (Hann window) in orders of the averaged
     /// shaft to this PNG, every mesh's harmonics 1×–3× and every shaft's order marked.
     #[arg(long)]
     spectrum_png: Option<std::path::PathBuf>,
 }
 
-/// Runs `gearwear tsa`: the text for standard output.
-pub(super) fn command(a: &TsaArgs) -> Result<String, GearwearError> {
-    let input = a
-        .input
-        .clone()
-        .ok_or_else(|| GearwearError::Input("tsa: give the recording with --input FILE".into()))?;
+/// Runs `gearwear tsa`: the text for standard output and the exit code (2 when a file of a
+/// batch failed).
+pub(super) fn command(a: &TsaArgs) -> Result<(String, i32), GearwearError> {
+    if a.input.is_empty() {
+        return Err(GearwearError::Input(
+            "tsa: give the recording with --input FILE (or a folder, a glob, several files)".into(),
+        ));
+    }
+    let files = super::batch::expand_inputs(&a.input)?;
+    let single = files.len() == 1 && a.input.len() == 1 && a.input[0].is_file();
+    if !single {
+        if a.spectrum_png.is_some() {
+            return Err(GearwearError::Input(
+                "--spectrum-png draws one recording: give one --input file".into(),
+            ));
+        }
+        return super::batch::tsa_batch(a, &files);
+    }
+    if a.summary.is_some() {
+        return Err(GearwearError::Input(
+            "--summary is written for a batch: give a folder, a glob or several files".into(),
+        ));
+    }
+    let input = files[0].clone();
     let (rec, r) = tsa_report(a, &input)?;
     if let Some(png) = &a.spectrum_png {
         let name = input
@@ -175,7 +200,7 @@ pub(super) fn command(a: &TsaArgs) -> Result<String, GearwearError> {
             GearwearError::io(gearwear_core::pipeline::IoAction::Write, png.display(), &e)
         })?;
     }
-    tsa_output(a, &r)
+    tsa_output(a, &input, &r).map(|t| (t, 0))
 }
 
 /// The record's amplitude spectrum in orders of the averaged shaft, with the train's meshes
@@ -537,32 +562,30 @@ pub(super) fn read_input(
     }
 }
 
-/// `gearwear tsa`'s output of analysis `an`.
-fn tsa_output(
+/// The unit printed with amplitudes.
+pub(super) fn unit_of(a: &TsaArgs) -> String {
+    a.unit
+        .clone()
+        .unwrap_or_else(|| "unit of the record".into())
+}
+
+/// `gearwear tsa --json`'s document of analysis `an`.
+pub(super) fn tsa_json(
     a: &TsaArgs,
     an: &gearwear_core::signal::analysis::RecordingAnalysis,
-) -> Result<String, GearwearError> {
+) -> serde_json::Value {
     let r = &an.tsa;
     let warnings: Vec<String> = r.warnings.iter().map(|w| w.message.clone()).collect();
-    let unit = a
-        .unit
-        .clone()
-        .unwrap_or_else(|| "unit of the record".into());
     let shaft = an.shafts.iter().find(|s| s.averaged);
-    let train = if a.train.is_some() {
-        Some(
-            an.meshes
-                .iter()
-                .map(|m| m.teeth())
-                .collect::<Vec<_>>()
-                .join(","),
-        )
-    } else {
-        None
-    };
-    if a.json {
-        let v = json!({
-            "unit": unit,
+    let train = a.train.is_some().then(|| {
+        an.meshes
+            .iter()
+            .map(|m| m.teeth())
+            .collect::<Vec<_>>()
+            .join(",")
+    });
+    json!({
+            "unit": unit_of(a),
             "train": train,
             "shaft": shaft.map(|s| s.name.clone()),
             "revolutions_averaged": r.revolutions_averaged,
@@ -580,19 +603,29 @@ fn tsa_output(
             "tacholess": an.tacho,
             "band_limit": r.band_limit,
             "warnings": warnings,
-        });
+    })
+}
+
+/// `gearwear tsa`'s output of analysis `an` of `input`.
+fn tsa_output(
+    a: &TsaArgs,
+    input: &std::path::Path,
+    an: &gearwear_core::signal::analysis::RecordingAnalysis,
+) -> Result<String, GearwearError> {
+    let r = &an.tsa;
+    let warnings: Vec<String> = r.warnings.iter().map(|w| w.message.clone()).collect();
+    let unit = unit_of(a);
+    let shaft = an.shafts.iter().find(|s| s.averaged);
+    if a.json {
         Ok(format!(
             "{}\n",
-            serde_json::to_string_pretty(&v).unwrap_or_default()
+            serde_json::to_string_pretty(&tsa_json(a, an)).unwrap_or_default()
         ))
     } else {
         use std::fmt::Write as _;
         let mut t = format!(
             "TSA of {}: {} revolutions × {} samples (averaged shaft: {}), speed {:.1} rpm (min {:.1}, max {:.1})\n",
-            a.input
-                .as_deref()
-                .unwrap_or(std::path::Path::new("-"))
-                .display(),
+            input.display(),
             r.revolutions_averaged,
             r.samples_per_rev,
             shaft.map_or("averaged".into(), |s| s.name.clone()),
