@@ -1357,3 +1357,33 @@ fn report_export_is_one_html_file_with_the_image_numbers_and_scenario() {
     assert_eq!(back, h.state().scenario);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A MAT-file dropped on the TSA view: its variables guessed from their names (vibration,
+/// tach, the sample rate in a struct), shown in the MAT row, and the average equal to the same
+/// record's CSV.
+#[test]
+fn tsa_view_reads_a_mat_file_with_its_variables_guessed() {
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/");
+    let mut app = GearwearApp::default();
+    app.view.tab = gearwear::app::Tab::Tsa;
+    app.view.tsa.options.source = gearwear::app::TsaSource::File;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1600.0, 1000.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    let csv = std::fs::read(format!("{data}rig_sample.csv")).unwrap();
+    h.state_mut().file_arrived("rig_sample.csv".into(), Ok(csv));
+    settle(&mut h);
+    let want = h.state().view.tsa.cache.report.clone().unwrap().unwrap();
+    let mat = std::fs::read(format!("{data}rig_sample.mat")).unwrap();
+    h.state_mut().file_arrived("rig_sample.mat".into(), Ok(mat));
+    settle(&mut h);
+    let o = &h.state().view.tsa.options;
+    assert_eq!(
+        o.mat_vars,
+        ["vib", "tach", "Head_1.SampFreq"].map(String::from)
+    );
+    assert!(o.file_tach);
+    let got = h.state().view.tsa.cache.report.clone().unwrap().unwrap();
+    assert_eq!(got.mesh_harmonics, want.mesh_harmonics);
+    h.get_by_label("MAT variables");
+}

@@ -71,7 +71,7 @@ pub fn save_as(
 pub fn open_dialog(ctx: &egui::Context, files: &PendingFiles, notices: &Notices) {
     let (ctx, files, notices) = (ctx.clone(), files.clone(), notices.clone());
     const TITLE: &str = "Open a scenario or a recording";
-    const KINDS: &[&str] = &["toml", "csv", "txt", "wav"];
+    const KINDS: &[&str] = &["toml", "csv", "txt", "wav", "mat"];
     #[cfg(not(target_arch = "wasm32"))]
     {
         let _ = std::thread::Builder::new()
@@ -80,15 +80,18 @@ pub fn open_dialog(ctx: &egui::Context, files: &PendingFiles, notices: &Notices)
                 let picked = rfd::FileDialog::new()
                     .set_title(TITLE)
                     .add_filter("Scenario or recording", KINDS)
-                    .pick_file();
-                if let Some(path) = picked {
-                    let name = path
-                        .file_name()
-                        .map_or_else(|| "file".into(), |n| n.to_string_lossy().into_owned());
-                    let read = std::fs::read(&path)
-                        .map_err(|e| format!("cannot read {}: {e}", path.display()));
-                    if let Ok(mut f) = files.lock() {
-                        f.push((name, read));
+                    .pick_files();
+                if let Some(paths) = picked {
+                    // several recordings at once: the Diagnosis view takes each as a record
+                    for path in paths {
+                        let name = path
+                            .file_name()
+                            .map_or_else(|| "file".into(), |n| n.to_string_lossy().into_owned());
+                        let read = std::fs::read(&path)
+                            .map_err(|e| format!("cannot read {}: {e}", path.display()));
+                        if let Ok(mut f) = files.lock() {
+                            f.push((name, read));
+                        }
                     }
                 } else if let Ok(mut n) = notices.lock() {
                     n.push(
@@ -107,9 +110,9 @@ pub fn open_dialog(ctx: &egui::Context, files: &PendingFiles, notices: &Notices)
         let picked = rfd::AsyncFileDialog::new()
             .set_title(TITLE)
             .add_filter("Scenario or recording", KINDS)
-            .pick_file()
+            .pick_files()
             .await;
-        if let Some(handle) = picked {
+        for handle in picked.into_iter().flatten() {
             let name = handle.file_name();
             let bytes = handle.read().await;
             if let Ok(mut f) = files.lock() {

@@ -187,3 +187,22 @@ fn wrong_names_list_the_variables_and_v73_names_the_conversion() {
     assert!(read_mat(&bytes[..200], &MatLayout::default()).is_err());
     assert!(read_mat(b"", &MatLayout::default()).is_err());
 }
+
+/// The layout guessed from the variables: the tach by its name, the vibration the other long
+/// vector, the sample rate a scalar named as one (in a struct too); nothing where nothing
+/// fits.
+#[test]
+fn the_layout_is_guessed_from_the_names() {
+    use gearwear_core::io::matlab::guess_layout;
+    let bytes = file(&signal(300), 1000.0, false);
+    let g = guess_layout(&mat_variables(&bytes).unwrap());
+    assert_eq!(g.vib_var.as_deref(), Some("vib"));
+    assert_eq!(g.tach_var.as_deref(), Some("tach"));
+    assert_eq!(g.fs_var.as_deref(), Some("Head_1.SampFreq"));
+    let mut m = MatFile::new();
+    m.insert("DE_time", matvar!(signal(400)));
+    m.insert("RPM", matvar!(1797.0));
+    let g = guess_layout(&mat_variables(&written(m, true)).unwrap());
+    assert_eq!(g.vib_var.as_deref(), Some("DE_time"));
+    assert_eq!((g.tach_var, g.fs_var), (None, None));
+}

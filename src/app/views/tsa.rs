@@ -84,6 +84,9 @@ pub struct TsaOptions {
     pub csv_cols: [usize; 3],
     /// File (WAV): 0-based channels of vibration and tach.
     pub wav_channels: [usize; 2],
+    /// File (MAT): the variables of the vibration, the tach and the sample rate [Hz] (dotted
+    /// names for struct fields; guessed from the file when it arrives).
+    pub mat_vars: [String; 3],
     /// File: the recording has a tach (off: the shaft angle is estimated from a mesh
     /// harmonic's phase at `nominal_rpm`, docs/model.md §8.3).
     pub file_tach: bool,
@@ -133,6 +136,7 @@ impl Default for TsaOptions {
             file_teeth: 19,
             csv_cols: [0, 1, 2],
             wav_channels: [0, 1],
+            mat_vars: Default::default(),
             file_tach: true,
             nominal_rpm: 1500.0,
             search_speed: false,
@@ -330,7 +334,16 @@ impl TsaCache {
 fn load_file(f: &LoadedFile, o: &TsaOptions) -> Result<Recording, String> {
     let lower = f.name.to_lowercase();
     let bytes = &f.bytes[..];
-    let r = if lower.ends_with(".wav") {
+    let r = if lower.ends_with(".mat") {
+        let name = |v: &String| (!v.trim().is_empty()).then(|| v.trim().to_string());
+        let layout = gearwear_core::io::matlab::MatLayout {
+            vib_var: name(&o.mat_vars[0]),
+            tach_var: name(&o.mat_vars[1]).filter(|_| o.file_tach),
+            fs_var: name(&o.mat_vars[2]),
+            sample_rate: None,
+        };
+        gearwear_core::io::matlab::read_mat(bytes, &layout).map(|(r, _)| r)
+    } else if lower.ends_with(".wav") {
         read_wav(
             bytes,
             o.wav_channels[0],
@@ -357,10 +370,10 @@ fn load_file(f: &LoadedFile, o: &TsaOptions) -> Result<Recording, String> {
     r.map_err(|e| format!("{}: {e}", f.name))
 }
 
-/// Whether a file of this name is read in the PHM 2009 layout (neither CSV nor WAV).
+/// Whether a file of this name is read in the PHM 2009 layout (neither CSV, WAV nor MAT).
 fn is_phm09(name: &str) -> bool {
     let lower = name.to_lowercase();
-    !(lower.ends_with(".wav") || lower.ends_with(".csv"))
+    ![".wav", ".csv", ".mat"].iter().any(|e| lower.ends_with(e))
 }
 
 /// The train of the file options: `file_train`, or one gear of `file_teeth`.
@@ -591,6 +604,18 @@ impl TsaView {
             }
         });
         let o = &mut self.options;
+        if lower.ends_with(".mat")
+            && let Some(vars) = read
+                .as_ref()
+                .ok()
+                .and_then(|b| gearwear_core::io::matlab::mat_variables(b).ok())
+        {
+            let g = gearwear_core::io::matlab::guess_layout(&vars);
+            o.file_tach = g.tach_var.is_some();
+            o.mat_vars = [g.vib_var, g.tach_var, g.fs_var].map(Option::unwrap_or_default);
+            o.nominal_pending = !o.file_tach;
+            o.follow = None;
+        }
         if let Some(n) = count {
             o.file_tach = n >= 3;
             if n >= 2 {
@@ -883,6 +908,20 @@ fn file_grid(ui: &mut Ui, o: &mut TsaOptions) {
             ui.label("WAV channels");
             indices(ui, &mut o.wav_channels, &["vibration", "tach"], "WAV channel");
             ui.end_row();
+            ui.label("MAT variables");
+            ui.horizontal(|ui| {
+                for (v, (name, hint)) in o.mat_vars.iter_mut().zip([
+                    ("vibration", "the vibration vector (empty: the file's only long vector)"),
+                    ("tach", "the tach waveform vector (used with the tach box ticked)"),
+                    ("rate", "the scalar of the sample rate in Hz, e.g. Head_1.SampFreq"),
+                ]) {
+                    let l = ui.label(name);
+                    ui.add(egui::TextEdit::singleline(v).desired_width(90.0))
+                        .labelled_by(l.id)
+                        .on_hover_text(format!("MAT-file variable of {hint}; struct fields by dotted name"));
+                }
+            });
+            ui.end_row();
         });
 }
 
@@ -912,7 +951,7 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
             _ if cache.is_computing() => "The TSA is being computed…",
             TsaSource::Rig => "No dynamics result yet.",
             TsaSource::File => {
-                "Drop a recording on the window: .csv (time, vibration, tach columns), .wav (vibration and tach channels) or a PHM 2009 text file (3 columns, 66.67 kHz, 10 pulses/rev)."
+                "Drop a recording on the window: .csv (time, vibration, tach columns), .wav (vibration and tach channels), .mat (MATLAB v5/v7: vibration, tach and sample-rate variables) or a PHM 2009 text file (3 columns, 66.67 kHz, 10 pulses/rev)."
             }
         });
         return;

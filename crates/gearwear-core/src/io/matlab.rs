@@ -338,3 +338,51 @@ pub fn read_mat(
     let rec = super::recording::usable(rec, &format!("variable `{vib_name}`"))?;
     Ok((rec, notes))
 }
+
+/// The layout guessed from a file's variables (what an app fills in when a file arrives, for
+/// the user to correct): the tach is a long vector whose name says tach, key, pulse or
+/// trigger; the vibration the other long vector (the only one, or the first of several); the
+/// sample rate a real scalar named fs, sf, rate, samp(ling)freq, sample(_)rate or
+/// sampling_rate (in any struct). `None` where nothing fits.
+pub fn guess_layout(entries: &[MatEntry]) -> MatLayout {
+    let leaf = |e: &MatEntry| {
+        e.name
+            .rsplit('.')
+            .next()
+            .unwrap_or_default()
+            .to_lowercase()
+            .replace('_', "")
+    };
+    let long: Vec<&MatEntry> = entries
+        .iter()
+        .filter(|e| {
+            e.dims.iter().filter(|&&n| n > 1).count() == 1
+                && e.dims.iter().product::<usize>() >= 16
+                && !matches!(e.class.as_str(), "char" | "struct" | "cell" | "sparse")
+        })
+        .collect();
+    let is_tach = |e: &MatEntry| {
+        let n = leaf(e);
+        ["tach", "key", "puls", "trigger", "trig"]
+            .iter()
+            .any(|w| n.contains(w))
+    };
+    let tach = long.iter().find(|e| is_tach(e)).map(|e| e.name.clone());
+    let vib = long.iter().find(|e| !is_tach(e)).map(|e| e.name.clone());
+    let fs_var = entries
+        .iter()
+        .filter(|e| e.scalar.is_some_and(|v| v > 0.0))
+        .find(|e| {
+            matches!(
+                leaf(e).as_str(),
+                "fs" | "sf" | "rate" | "sampfreq" | "samplingfreq" | "samplerate" | "samplingrate"
+            )
+        })
+        .map(|e| e.name.clone());
+    MatLayout {
+        vib_var: vib,
+        tach_var: tach,
+        fs_var,
+        sample_rate: None,
+    }
+}
