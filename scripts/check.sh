@@ -29,8 +29,10 @@ step "Python package (pip install, pytest)"
 # a virtual environment of its own; pip fetches maturin as the build backend, which builds the
 # extension in release into target/ beside the CLI just built (shared dependencies)
 [ -x target/pyvenv/bin/python ] || python3 -m venv target/pyvenv
-target/pyvenv/bin/pip install --quiet --disable-pip-version-check ./crates/gearwear-py pytest
-GEARWEAR_BIN="$PWD/target/release/gearwear" target/pyvenv/bin/python -m pytest -q crates/gearwear-py/tests
+# pandas and dask for the tests of the dataset's table, of Series input and of the dask example
+# (required here: GEARWEAR_REQUIRE_EXTRAS=1)
+target/pyvenv/bin/pip install --quiet --disable-pip-version-check ./crates/gearwear-py pytest pandas "dask[distributed]"
+GEARWEAR_REQUIRE_EXTRAS=1 GEARWEAR_BIN="$PWD/target/release/gearwear" target/pyvenv/bin/python -m pytest -q crates/gearwear-py/tests
 step "the chapter reproduced (release CLI)"; target/release/gearwear reproduce --out assets/reproduction
 step "trunk build --release"; trunk build --release --locked
 ls -l dist/gearwear_bg.wasm

@@ -16,7 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use gearwear_core::pipeline::{GearwearError, SimulationReport, ValidScenario, ValidTrain};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use gearwear_core::pipeline::{Sweep, SweepOptions, record_states, rig_sweep_options};
 use gearwear_core::rig::{RigSettings, Shaft};
@@ -242,13 +242,9 @@ fn tvms<'py>(py: Python<'py>, scenario: &str, points: Option<u32>) -> PyResult<B
 /// along each flank [m] at its radius [m] and the worn mesh stiffness [N/m].
 #[pyfunction]
 fn wear<'py>(py: Python<'py>, scenario: &str, revs: Vec<f64>) -> PyResult<Bound<'py, PyDict>> {
-    let toml = scenario.to_string();
-    let r = py
-        .detach(move || -> Result<_, GearwearError> {
-            let s = Scenario::from_toml_str(&toml)?;
-            gearwear_core::wear_run(&s, &revs)
-        })
-        .map_err(|e| to_py(py, e))?;
+    let (_, v) = valid(scenario).map_err(|e| to_py(py, e))?;
+    // Ctrl-C stops the run at its next wear step (KeyboardInterrupt)
+    let r = interruptible(py, |stop| v.wear_run_unless(&revs, stop))?;
     let cps = PyList::empty(py);
     for c in r.checkpoints {
         let cp = PyDict::new(py);
@@ -283,25 +279,64 @@ fn interruptible<T: Send>(
     py: Python<'_>,
     work: impl FnOnce(&AtomicBool) -> Result<Option<T>, GearwearError> + Send,
 ) -> PyResult<T> {
+    interruptible_with_progress(py, None, |stop, _| work(stop))
+}
+
+/// A Python callable told `(done, total)` as a long run goes.
+struct Progress {
+    callback: Py<PyAny>,
+    total: usize,
+}
+
+/// [`interruptible`] that also counts: `work` adds each finished unit to the counter it is
+/// given, and `progress`'s callable is called with `(done, total)` from this thread when the
+/// count changed (at most every [`SIGNAL_POLL`], and once at the end). An exception the
+/// callable raises stops the run as Ctrl-C does and is raised.
+fn interruptible_with_progress<T: Send>(
+    py: Python<'_>,
+    progress: Option<Progress>,
+    work: impl FnOnce(&AtomicBool, &AtomicUsize) -> Result<Option<T>, GearwearError> + Send,
+) -> PyResult<T> {
     let stop = AtomicBool::new(false);
+    let done = AtomicUsize::new(0);
     let outcome = py.detach(|| {
         std::thread::scope(|scope| {
             let (tx, rx) = std::sync::mpsc::channel();
-            let stop = &stop;
+            let (stop, done) = (&stop, &done);
             scope.spawn(move || {
-                let _ = tx.send(work(stop));
+                let _ = tx.send(work(stop, done));
             });
             let mut interrupted = None;
+            let mut told = 0usize;
+            let mut tell = |n: usize| -> PyResult<()> {
+                match &progress {
+                    Some(p) if n != told => {
+                        told = n;
+                        Python::attach(|py| p.callback.call1(py, (n, p.total)).map(|_| ()))
+                    }
+                    _ => Ok(()),
+                }
+            };
             loop {
                 match rx.recv_timeout(SIGNAL_POLL) {
-                    Ok(done) => return (done, interrupted),
-                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                    Ok(result) => {
                         if interrupted.is_none()
-                            && let Err(e) = Python::attach(|py| py.check_signals())
+                            && result.as_ref().is_ok_and(|r| r.is_some())
+                            && let Err(e) = tell(done.load(Ordering::Relaxed))
                         {
-                            // stop the worker at its next slice, then wait for it
-                            stop.store(true, Ordering::Relaxed);
                             interrupted = Some(e);
+                        }
+                        return (result, interrupted);
+                    }
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                        if interrupted.is_none() {
+                            let checked = Python::attach(|py| py.check_signals())
+                                .and_then(|()| tell(done.load(Ordering::Relaxed)));
+                            if let Err(e) = checked {
+                                // stop the worker at its next slice, then wait for it
+                                stop.store(true, Ordering::Relaxed);
+                                interrupted = Some(e);
+                            }
                         }
                     }
                     Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
@@ -746,9 +781,12 @@ fn tsa<'py>(
 /// recorded by the rig (settings as `rig`), the points on all cores with the GIL released.
 /// Each record: its labels (the grid's values, revolutions, the deepest wear of either flank
 /// [m], the first fault's kind and size, torque [N·m], speed [rpm]), the vibration [m/s²] and
-/// tach [V] at `fs`; a point whose scenario is invalid gives its message in `error`.
+/// tach [V] at `fs`; a point whose scenario is invalid gives its message in `error`; `point`
+/// its grid index. `progress(done, total)` is called as points finish; `shard` (i, n) runs
+/// only the points i, i + n, … of the grid (the same records as in the whole run: the seed
+/// is the grid's).
 #[pyfunction]
-#[pyo3(signature = (scenario, axes, revs, fs=20_000.0, length_revs=20.0, snr_db=Some(20.0), seed=2009))]
+#[pyo3(signature = (scenario, axes, revs, fs=20_000.0, length_revs=20.0, snr_db=Some(20.0), seed=2009, progress=None, shard=None))]
 #[allow(clippy::too_many_arguments)]
 fn dataset<'py>(
     py: Python<'py>,
@@ -759,6 +797,8 @@ fn dataset<'py>(
     length_revs: f64,
     snr_db: Option<f64>,
     seed: u64,
+    progress: Option<Py<PyAny>>,
+    shard: Option<(usize, usize)>,
 ) -> PyResult<Bound<'py, PyList>> {
     use rayon::prelude::*;
     let base = Scenario::from_toml_str(scenario).map_err(|e| to_py(py, e.into()))?;
@@ -798,13 +838,30 @@ fn dataset<'py>(
     let settings = rig_settings(fs, length_revs, 0.01, 1.0, snr_db, 1, "pinion", seed, true)
         .map_err(|e| to_py(py, e))?;
     type Point = (
+        usize,
         Vec<(String, String)>,
         Result<Vec<(f64, f64, Vec<f64>, Vec<f64>)>, String>,
         Scenario,
     );
+    // shard (i, n): the grid points i, i + n, i + 2n, … (0-based), each with the seed and
+    // labels it has in the whole grid, so the shards' records together are the whole run's
+    let (part, parts) = shard.unwrap_or((0, 1));
+    if parts == 0 || part >= parts {
+        return Err(to_py(
+            py,
+            input(format!(
+                "shard=({part}, {parts}): give (i, n) with 0 <= i < n"
+            )),
+        ));
+    }
+    let mine: Vec<usize> = (part..total).step_by(parts).collect();
+    let progress = progress.map(|callback| Progress {
+        callback,
+        total: mine.len(),
+    });
     // Ctrl-C: no new point starts (those running finish), then KeyboardInterrupt
-    let points: Vec<Point> = interruptible(py, |stop| {
-        Ok((0..total)
+    let points: Vec<Point> = interruptible_with_progress(py, progress, |stop, done| {
+        Ok(mine
             .into_par_iter()
             .map(|i| {
                 if stop.load(Ordering::Relaxed) {
@@ -842,13 +899,15 @@ fn dataset<'py>(
                         })
                         .collect())
                 })();
-                Some((set, run.map_err(|e| e.to_string()), s))
+                done.fetch_add(1, Ordering::Relaxed);
+                Some((i, set, run.map_err(|e| e.to_string()), s))
             })
             .collect::<Option<Vec<Point>>>())
     })?;
     let out = PyList::empty(py);
-    for (set, run, s) in points {
+    for (i, set, run, s) in points {
         let labels = |d: &Bound<'py, PyDict>| -> PyResult<()> {
+            d.set_item("point", i)?;
             for (k, v) in &set {
                 d.set_item(k, v)?;
             }
@@ -895,7 +954,7 @@ fn dataset<'py>(
 /// "independent", "up", "down" or "both". The points on all cores, the GIL released. Returns
 /// the map as JSON text (the Python package reads it).
 #[pyfunction]
-#[pyo3(signature = (scenario, speeds_rpm, torques=Vec::new(), revs=0.0, sweep="independent"))]
+#[pyo3(signature = (scenario, speeds_rpm, torques=Vec::new(), revs=0.0, sweep="independent", progress=None))]
 fn map(
     py: Python<'_>,
     scenario: &str,
@@ -903,6 +962,7 @@ fn map(
     torques: Vec<f64>,
     revs: f64,
     sweep: &str,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<String> {
     use gearwear_core::pipeline::map::{MapOptions, MapSweep, operating_map_parallel_unless};
     let (_, v) = valid(scenario).map_err(|e| to_py(py, e))?;
@@ -921,9 +981,20 @@ fn map(
         sweep,
         ..Default::default()
     };
+    let total = o.speeds_rpm.len()
+        * o.torques.len().max(1)
+        * if o.sweep == MapSweep::UpDown { 2 } else { 1 };
+    let progress = progress.map(|callback| Progress { callback, total });
     // Ctrl-C stops every lane at its next slice (KeyboardInterrupt)
-    let m = interruptible(py, |stop| {
-        operating_map_parallel_unless(&v, &o, || {}, stop)
+    let m = interruptible_with_progress(py, progress, |stop, done| {
+        operating_map_parallel_unless(
+            &v,
+            &o,
+            || {
+                done.fetch_add(1, Ordering::Relaxed);
+            },
+            stop,
+        )
     })?;
     serde_json::to_string(&m).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }

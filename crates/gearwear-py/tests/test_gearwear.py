@@ -410,3 +410,142 @@ def test_contact_equals_the_cli_and_warns_over_the_stress_limit():
 def test_version_is_the_clis():
     out = cli("--version").split()
     assert out[0] == "gearwear" and gw.__version__ == out[1], (out, gw.__version__)
+
+
+def test_ctrl_c_stops_a_wear_run():
+    """A dynamic-load wear run of about 25 s (500 steps, the dynamics every step) stops soon
+    after Ctrl-C with KeyboardInterrupt, at its next wear step."""
+    s = gw.Scenario.preset().with_values(
+        {
+            "wear.load_model": "dynamic",
+            "wear.dynamic_update_steps": 1,
+            "wear.max_revolution_step": 2e4,
+        }
+    )
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        gw.wear(s, revs=[0, 1e7])
+    assert time.perf_counter() - start < 10.0
+    timer.cancel()
+
+
+SMALL = {"length_revs": 6, "fs": 10_000}
+
+
+def _extra(module: str):
+    """An optional package the test needs: required where GEARWEAR_REQUIRE_EXTRAS=1 (the test
+    suite's run installs pandas and dask), else the test is skipped without it."""
+    import importlib
+
+    if os.environ.get("GEARWEAR_REQUIRE_EXTRAS") == "1":
+        return importlib.import_module(module)
+    return pytest.importorskip(module)
+
+
+def _small_base():
+    return gw.Scenario.preset().with_values({"numerics.analysis_revolutions": 4})
+
+
+def test_dataset_gives_a_matrix_labels_and_a_table():
+    """X is records × samples (the records cut to the shortest, so they stack), the labels
+    are arrays row for row with X (numbers as numbers), the table their frame; an invalid
+    combination is kept out of X and listed in errors; samples longer than a record raises."""
+    grid = {"operating.pinion_torque": [50, 100], "gear.teeth_pinion": [19, 23]}
+    d = gw.dataset(_small_base(), grid, revs=[0, 1e6], **SMALL)
+    assert isinstance(d, gw.Dataset) and isinstance(d, list)
+    ok = [r for r in d if r["error"] is None]
+    lengths = {r["vibration"].size for r in ok}
+    assert d.X.shape == (len(ok), min(lengths)) == (8, d.samples)
+    assert d.X.dtype == np.float64
+    np.testing.assert_array_equal(d.X[3], ok[3]["vibration"][: d.samples])
+    assert d.labels["operating.pinion_torque"].dtype == np.float64
+    np.testing.assert_array_equal(d.labels["operating.pinion_torque"], [50, 50, 50, 50, 100, 100, 100, 100])
+    np.testing.assert_array_equal(d.labels["revolutions"], [0, 1e6] * 4)
+    assert d.labels["fault_kind"].dtype == object
+    assert (d.labels["wear_depth_m"][1::2] > 0).all() and (d.labels["wear_depth_m"][::2] == 0).all()
+    assert d.errors == []
+    assert d.sample_rate_hz == 10_000
+    pd = _extra("pandas")
+    assert isinstance(d.table, pd.DataFrame)
+    assert list(d.table.columns[:2]) == ["operating.pinion_torque", "gear.teeth_pinion"]
+    assert len(d.table) == len(d.X)
+    with pytest.raises(gw.InputError, match="shortest record"):
+        gw.dataset(_small_base(), {"operating.pinion_torque": [50]}, samples=10**7, **SMALL)
+
+
+def test_progress_is_told_as_points_finish():
+    calls = []
+    d = gw.dataset(
+        _small_base(),
+        {"operating.pinion_torque": [40, 80, 120]},
+        progress=lambda done, total: calls.append((done, total)),
+        **SMALL,
+    )
+    assert len(d) == 3
+    assert calls and calls[-1] == (3, 3)
+    assert all(t == 3 for _, t in calls)
+    assert [c for c, _ in calls] == sorted({c for c, _ in calls})
+    calls.clear()
+    gw.operating_map(gw.Scenario.preset(), [500, 1000, 1500, 2000], progress=lambda d, t: calls.append((d, t)))
+    assert calls[-1] == (4, 4)
+    with pytest.raises(gw.InputError, match="callable"):
+        gw.operating_map(gw.Scenario.preset(), [500], progress=3)
+
+    def refuse(done, total):
+        raise RuntimeError("stop here")
+
+    # an exception in the callable stops the run and is raised
+    with pytest.raises(RuntimeError, match="stop here"):
+        gw.dataset(_small_base(), {"operating.pinion_torque": list(range(40, 200, 20))}, progress=refuse, **SMALL)
+
+
+def test_shards_together_are_the_whole_run():
+    grid = {"operating.pinion_torque": [40, 80, 120, 160, 200]}
+    whole = gw.dataset(_small_base(), grid, **SMALL)
+    parts = [gw.dataset(_small_base(), grid, shard=(i, 2), **SMALL) for i in range(2)]
+    assert [r["point"] for r in parts[0]] == [0, 2, 4]
+    assert [r["point"] for r in parts[1]] == [1, 3]
+    joined = sorted((r for p in parts for r in p), key=lambda r: r["point"])
+    for a, b in zip(joined, whole, strict=True):
+        assert a["operating.pinion_torque"] == b["operating.pinion_torque"]
+        np.testing.assert_array_equal(a["vibration"], b["vibration"])
+    for bad in [(2, 2), (0, 0), (-1, 3), "ab"]:
+        with pytest.raises(gw.InputError, match="shard"):
+            gw.dataset(_small_base(), grid, shard=bad, **SMALL)
+
+
+def test_tsa_takes_a_series_and_a_time_vector():
+    rec = gw.rig(gw.Scenario.preset(), revs=[0], fs=20_000, length_revs=20)[0]
+    want = gw.tsa(rec.vibration, rec.sample_rate_hz, tach=rec.tach, teeth=19)
+    t = 1.5 + np.arange(rec.vibration.size) / rec.sample_rate_hz
+    got = gw.tsa(rec.vibration, tach=rec.tach, teeth=19, time=t)
+    np.testing.assert_allclose(got.mesh_harmonics, want.mesh_harmonics, rtol=1e-9)
+    pd = _extra("pandas")
+    series = pd.Series(rec.vibration, index=t)
+    got = gw.tsa(series, tach=pd.Series(rec.tach), teeth=19)
+    np.testing.assert_allclose(got.mesh_harmonics, want.mesh_harmonics, rtol=1e-9)
+    got = gw.tsa(pd.Series(rec.vibration), rec.sample_rate_hz, tach=rec.tach, teeth=19)
+    np.testing.assert_allclose(got.mesh_harmonics, want.mesh_harmonics, rtol=1e-12)
+    with pytest.raises(gw.InputError, match="fs or time"):
+        gw.tsa(rec.vibration, 20_000, time=t, tach=rec.tach, teeth=19)
+    with pytest.raises(gw.InputError, match="time has"):
+        gw.tsa(rec.vibration, time=t[:-5], tach=rec.tach, teeth=19)
+    with pytest.raises(gw.InputError, match="must increase"):
+        gw.tsa(rec.vibration, time=t[::-1], tach=rec.tach, teeth=19)
+    with pytest.raises(gw.InputError, match="sample rate fs"):
+        gw.tsa(list(rec.vibration), tach=rec.tach, teeth=19)
+
+
+def test_the_dask_example_runs_the_grid_on_a_local_cluster():
+    """examples/dask_grid.py: three shards on a LocalCluster of two workers give the local
+    run's records, seed for seed (the example asserts it). Required where
+    GEARWEAR_REQUIRE_EXTRAS=1 (the test suite's run), else skipped without dask."""
+    import sys
+
+    _extra("distributed")
+    example = os.path.join(os.path.dirname(__file__), "..", "examples", "dask_grid.py")
+    p = subprocess.run([sys.executable, example], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-3000:]
+    assert "equal to the local run" in p.stdout

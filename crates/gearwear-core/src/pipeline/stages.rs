@@ -153,13 +153,32 @@ impl ValidScenario {
     /// Runs the wear simulation and records the worn states at `revolutions` (pinion
     /// revolutions). Validation warnings come first in the result's warnings.
     pub fn wear_run(&self, revolutions: &[f64]) -> Result<WearResult, GearwearError> {
+        let never = std::sync::atomic::AtomicBool::new(false);
+        self.wear_run_unless(revolutions, &never)
+            .map(|r| r.expect("a run without a stop finishes"))
+    }
+
+    /// [`Self::wear_run`] that stops at its next wear step once `stop` is set (`Ok(None)`):
+    /// what an interactive caller (Python's Ctrl-C) runs.
+    pub fn wear_run_unless(
+        &self,
+        revolutions: &[f64],
+        stop: &std::sync::atomic::AtomicBool,
+    ) -> Result<Option<WearResult>, GearwearError> {
+        use std::sync::atomic::Ordering;
         if self.scenario().wear.load_model == crate::scenario::WearLoadModel::Dynamic {
             let every = self.scenario().wear.dynamic_update_steps as usize;
-            return Ok(self.wear_run_dynamic(revolutions, every)?.0);
+            return Ok(self
+                .wear_run_dynamic_unless(revolutions, every, stop)?
+                .map(|r| r.0));
         }
         let mut sim = WearSimulation::new(self.pair(), self.scenario(), revolutions)?;
-        while !sim.step()? {}
-        Ok(with_validation_warnings(self, sim.finish()))
+        while !sim.step()? {
+            if stop.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
+        }
+        Ok(Some(with_validation_warnings(self, sim.finish())))
     }
 
     /// The tip relief proposed for the scenario's load, F_bt/(c_γα·b) with ISO 6336-1 c_γα
@@ -184,9 +203,24 @@ impl ValidScenario {
         revolutions: &[f64],
         update_every: usize,
     ) -> Result<(WearResult, usize), GearwearError> {
+        let never = std::sync::atomic::AtomicBool::new(false);
+        self.wear_run_dynamic_unless(revolutions, update_every, &never)
+            .map(|r| r.expect("a run without a stop finishes"))
+    }
+
+    /// [`Self::wear_run_dynamic`] that stops at its next wear step once `stop` is set.
+    pub fn wear_run_dynamic_unless(
+        &self,
+        revolutions: &[f64],
+        update_every: usize,
+        stop: &std::sync::atomic::AtomicBool,
+    ) -> Result<Option<(WearResult, usize)>, GearwearError> {
         let mut sim = WearSimulation::new(self.pair(), self.scenario(), revolutions)?;
         let mut loads = DynamicLoads::new(update_every);
         loop {
+            if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                return Ok(None);
+            }
             loads.before_step(self, &mut sim)?;
             if sim.step()? {
                 break;
@@ -195,7 +229,7 @@ impl ValidScenario {
         let updates = loads.updates;
         let mut r = sim.finish();
         r.warnings.push(dynamic_wear_note(updates));
-        Ok((with_validation_warnings(self, r), updates))
+        Ok(Some((with_validation_warnings(self, r), updates)))
     }
 
     /// Wear life (docs/model.md §18): runs the wear until the deepest point of any tooth

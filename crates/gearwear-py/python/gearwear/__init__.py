@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import json
 import numbers
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -46,6 +46,7 @@ __all__ = [
     "rig_train",
     "tsa",
     "dataset",
+    "Dataset",
     "operating_map",
     "contact",
     "diagnose",
@@ -319,9 +320,38 @@ def _array(a: Optional[Iterable[float]], name: str = "array") -> Optional[np.nda
     return x
 
 
+def _rate_and_time(
+    vibration: Any, fs: Optional[float], time: Optional[Iterable[float]]
+) -> Tuple[float, float]:
+    """The sample rate [Hz] and the first sample's time [s]: ``fs`` as given, else from the
+    ``time`` vector (or the numeric index of a pandas Series) by its mean step; a time that
+    does not increase raises :class:`InputError`."""
+    if fs is not None and time is not None:
+        raise InputError("give fs or time, not both: the time vector sets the sample rate")
+    if fs is not None:
+        return _real("fs", fs), 0.0
+    if time is None:
+        index = getattr(vibration, "index", None)
+        if index is not None and getattr(index, "dtype", None) is not None and index.dtype.kind in "fiu":
+            time = np.asarray(index, dtype=np.float64)
+        else:
+            raise InputError(
+                "give the sample rate fs [Hz] or the time vector time [s] (or a pandas Series "
+                "whose index is the time in s)"
+            )
+    t = _array(time, "time")
+    n = len(np.asarray(vibration))
+    if t.size != n:
+        raise InputError(f"time has {t.size} samples, the vibration {n}")
+    if t.size < 2 or not np.all(np.diff(t) > 0):
+        bad = int(np.argmax(np.diff(t) <= 0)) + 1 if t.size >= 2 else 0
+        raise InputError(f"time must increase; it does not at sample {bad}")
+    return (t.size - 1) / (t[-1] - t[0]), float(t[0])
+
+
 def tsa(
     vibration: Iterable[float],
-    fs: float,
+    fs: Optional[float] = None,
     tach: Optional[Iterable[float]] = None,
     pulses: Optional[Iterable[float]] = None,
     ppr: int = 1,
@@ -337,8 +367,11 @@ def tsa(
     tacho_search_pct: float = 3.0,
     band_limit: Union[float, str, None] = None,
     speed_range: Optional[Tuple[float, float]] = None,
+    time: Optional[Iterable[float]] = None,
 ) -> Result:
-    """Time synchronous averaging of ``vibration`` sampled at ``fs`` [Hz]: the shaft angle from
+    """Time synchronous averaging of ``vibration`` (a NumPy array, a list, a pandas Series)
+    sampled at ``fs`` [Hz], or at the rate of its ``time`` vector [s] (its mean step; a pandas
+    Series' numeric index serves when neither is given): the shaft angle from
     the ``tach`` waveform (``ppr`` pulses a revolution), from ``pulses`` (times [s] from the
     first sample), or without either from a mesh line near ``nominal_rpm``. ``teeth`` of the
     gear on the averaged shaft, or the ``train`` ("32:80,48:64") with the averaged ``shaft``
@@ -354,13 +387,16 @@ def tsa(
     nominal, the speed searched in the record (refused when two candidates are too close to
     call). A nominal a multiple off (½, 2, …) is refused naming the speed the record supports.
     ``mesh_harmonics_sigma`` holds the standard errors of ``mesh_harmonics`` (NaN with fewer
-    than 4 revolutions); ``tacholess["speed_candidates"]`` the speeds scored."""
+    than 4 revolutions); ``tacholess["speed_candidates"]`` the speeds scored. With ``time``,
+    ``pulses`` are on its clock."""
+    rate, t0 = _rate_and_time(vibration, fs, time)
+    p = _array(pulses, "pulses")
     return Result(
         _core.tsa(
             _array(vibration, "vibration"),
-            float(fs),
+            rate,
             _array(tach, "tach"),
-            _array(pulses, "pulses"),
+            None if p is None else p - t0,
             ppr,
             teeth,
             train,
@@ -378,24 +414,98 @@ def tsa(
     )
 
 
+class Dataset(list):
+    """The records of :func:`dataset` (a list of dicts, one a record) with the arrays a
+    machine-learning library takes:
+
+    * ``X``: records × samples [m/s²], the vibration of every record that ran, each cut to its
+      first ``samples`` samples (equal lengths by construction; the rig's records differ by a
+      few samples, as a revolution's duration varies with the speed fluctuation);
+    * ``labels``: a dict of one array a label (``revolutions``, ``wear_depth_m``,
+      ``fault_kind``, ``fault_size``, ``torque_nm``, ``speed_rpm`` and the grid's keys), row for
+      row with ``X``; numbers as numbers;
+    * ``table``: the labels as a pandas DataFrame when pandas is installed, else a list of
+      dicts;
+    * ``errors``: the records of grid points that could not run (with their ``error``);
+    * ``samples`` (the columns of ``X``) and ``sample_rate_hz``.
+    """
+
+    X: np.ndarray
+    labels: Dict[str, np.ndarray]
+    table: Any
+    errors: List[Dict[str, Any]]
+    samples: int
+    sample_rate_hz: float
+
+    def __init__(self, rows: List[Dict[str, Any]], label_keys: Sequence[str], samples: Optional[int]):
+        super().__init__(rows)
+        ok = [r for r in rows if r.get("error") is None]
+        self.errors = [r for r in rows if r.get("error") is not None]
+        shortest = min((r["vibration"].size for r in ok), default=0)
+        if samples is None:
+            samples = shortest
+        elif ok and samples > shortest:
+            raise InputError(
+                f"samples={samples}: the shortest record has {shortest} samples (a longer "
+                "length_revs gives longer records)"
+            )
+        self.samples = int(samples)
+        self.sample_rate_hz = float(ok[0]["sample_rate_hz"]) if ok else float("nan")
+        self.X = np.stack([r["vibration"][:samples] for r in ok]) if ok else np.zeros((0, samples))
+        self.labels = {}
+        for k in label_keys:
+            vals = [r[k] for r in ok]
+            numeric = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals)
+            self.labels[k] = np.asarray(vals, dtype=np.float64 if numeric else object)
+        rows_only = [{k: r[k] for k in label_keys} for r in ok]
+        try:
+            import pandas as pd
+
+            self.table = pd.DataFrame(rows_only, columns=list(label_keys))
+        except ImportError:
+            self.table = rows_only
+
+
 def dataset(
     scenario: Union[Scenario, str, None],
     grid: Mapping[str, Sequence[Value]],
     revs: Sequence[float] = (0.0,),
     as_frame: bool = False,
+    progress: Optional[Callable[[int, int], Any]] = None,
+    shard: Optional[Tuple[int, int]] = None,
+    samples: Optional[int] = None,
     **settings: Any,
-) -> Union[List[Dict[str, Any]], "Any"]:
+) -> Union[Dataset, "Any"]:
     """Labelled virtual-rig records for every combination of the values in ``grid`` (dotted
-    key → values) at the checkpoints ``revs``, computed on all cores: each record has the
-    grid's values, ``revolutions``, ``wear_depth_m`` (deepest of either flank), ``fault_kind``,
-    ``fault_size``, ``torque_nm``, ``speed_rpm``, ``sample_rate_hz``, ``vibration`` [m/s²],
-    ``tach`` [V], and ``error`` (None, or why the point could not run: a combination of values
-    that is invalid together; a bad key or value raises :class:`InputError` before any work).
-    The grid's labels are the values given (numbers stay numbers). ``as_frame=True`` gives
-    a pandas DataFrame (pandas must be installed). Rig settings: ``fs`` (20 000 Hz),
-    ``length_revs`` (20), ``snr_db`` (20), ``seed``."""
+    key → values) at the checkpoints ``revs``, computed on all cores: a :class:`Dataset`, the
+    list of records with ``X`` (records × samples), ``labels`` and ``table`` for machine
+    learning. Each record has ``point`` (its grid point's 0-based index, the last axis
+    fastest), the grid's values, ``revolutions``, ``wear_depth_m`` (deepest of
+    either flank), ``fault_kind``, ``fault_size``, ``torque_nm``, ``speed_rpm``,
+    ``sample_rate_hz``, ``vibration`` [m/s²], ``tach`` [V], and ``error`` (None, or why the
+    point could not run: a combination of values that is invalid together; a bad key or value
+    raises :class:`InputError` before any work). The grid's labels are the values given
+    (numbers stay numbers). ``progress(done, total)`` is called as grid points finish (from the
+    calling thread). ``shard=(i, n)``: only grid points i, i + n, i + 2n, … (0-based) — each
+    with its labels and seed as in the whole grid, so the shards of n machines together are
+    the records of one run. ``samples``: the columns of ``X`` (default the shortest record's
+    length). ``as_frame=True`` gives a pandas DataFrame of the records instead. Rig settings:
+    ``fs`` (20 000 Hz), ``length_revs`` (20), ``snr_db`` (20), ``seed``. Ctrl-C stops it
+    (``KeyboardInterrupt``)."""
+    if progress is not None and not callable(progress):
+        raise InputError("progress: give a callable taking (done, total)")
+    if shard is not None:
+        try:
+            i, n = (int(x) for x in shard)
+        except (TypeError, ValueError):
+            raise InputError(f"shard={shard!r}: give (i, n), two whole numbers") from None
+        if not 0 <= i < n:
+            raise InputError(f"shard={shard!r}: give (i, n) with 0 <= i < n")
+        shard = (i, n)
     axes = [(k, [_text(v) for v in vals]) for k, vals in grid.items()]
-    rows = _core.dataset(_toml(scenario), axes, _numbers("revs", revs), **settings)
+    rows = _core.dataset(
+        _toml(scenario), axes, _numbers("revs", revs), progress=progress, shard=shard, **settings
+    )
     # the grid's labels as the values given (numbers stay numbers), not their text
     given = {k: dict(zip(texts, grid[k])) for k, texts in axes}
     for r in rows:
@@ -408,7 +518,12 @@ def dataset(
         except ImportError as e:
             raise ImportError("dataset(as_frame=True) needs pandas: pip install pandas") from e
         return pd.DataFrame(rows)
-    return rows
+    keys = list(grid) + [
+        k
+        for k in ("revolutions", "wear_depth_m", "fault_kind", "fault_size", "torque_nm", "speed_rpm")
+        if k not in grid
+    ]
+    return Dataset(rows, keys, samples)
 
 
 def _arrays(v: Any) -> Any:
@@ -428,17 +543,23 @@ def operating_map(
     torques: Sequence[float] = (),
     revs: float = 0.0,
     sweep: str = "independent",
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Result:
     """The operating map over ``speeds_rpm`` [rpm] (and ``torques`` [N·m], default the
     scenario's) at the wear state ``revs``: ``points`` (each ``speed_rpm``,
     ``pinion_torque``, ``dynamic_factor``, ``dte_rms_m``, mesh harmonics, contact loss),
-    ``resonances`` and, with ``sweep="both"``, ``points_down``; on all cores."""
+    ``resonances`` and, with ``sweep="both"``, ``points_down``; on all cores.
+    ``progress(done, total)`` is called as points finish (from the calling thread). Ctrl-C
+    stops it (``KeyboardInterrupt``)."""
+    if progress is not None and not callable(progress):
+        raise InputError("progress: give a callable taking (done, total)")
     text = _core.map(
         _toml(scenario),
         _numbers("speeds_rpm", speeds_rpm),
         _numbers("torques", torques),
         float(revs),
         sweep,
+        progress,
     )
     return Result(_arrays(json.loads(text)))
 

@@ -1,6 +1,6 @@
 """Type stubs of the native module (the package's functions wrap these)."""
 
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -74,6 +74,8 @@ def dataset(
     length_revs: float = ...,
     snr_db: Optional[float] = ...,
     seed: int = ...,
+    progress: Optional[Callable[[int, int], Any]] = ...,
+    shard: Optional[Tuple[int, int]] = ...,
 ) -> List[Dict[str, Any]]: ...
 __version__: str
 
@@ -84,6 +86,7 @@ def map(
     torques: Sequence[float] = ...,
     revs: float = ...,
     sweep: str = ...,
+    progress: Optional[Callable[[int, int], Any]] = ...,
 ) -> str: ...
 def diagnose(
     scenario: str,
