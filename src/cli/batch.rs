@@ -9,7 +9,33 @@ use serde_json::json;
 use gearwear_core::GearwearError;
 use gearwear_core::pipeline::IoAction;
 
-use super::tsa::{TsaArgs, tsa_json, tsa_report, unit_of};
+use super::tsa::{TsaArgs, single, tsa_json, tsa_report, unit_of};
+
+/// Runs `gearwear tsa` on one file or a batch: the text for standard output and the exit code (2 when a file of a
+/// batch failed).
+pub(super) fn command(a: &TsaArgs) -> Result<(String, i32), GearwearError> {
+    if a.input.is_empty() {
+        return Err(GearwearError::Input(
+            "tsa: give the recording with --input FILE (or a folder, a glob, several files)".into(),
+        ));
+    }
+    let files = expand_inputs(&a.input)?;
+    let one = files.len() == 1 && a.input.len() == 1 && a.input[0].is_file();
+    if !one {
+        if a.spectrum_png.is_some() {
+            return Err(GearwearError::Input(
+                "--spectrum-png draws one recording: give one --input file".into(),
+            ));
+        }
+        return tsa_batch(a, &files);
+    }
+    if a.summary.is_some() {
+        return Err(GearwearError::Input(
+            "--summary is written for a batch: give a folder, a glob or several files".into(),
+        ));
+    }
+    single(a, &files[0]).map(|t| (t, 0))
+}
 
 /// Whether `s` holds a glob pattern's special characters.
 fn is_glob(s: &str) -> bool {

@@ -22,6 +22,7 @@ mod train;
 mod tsa;
 mod tvms;
 mod wear;
+mod wear_output;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -283,7 +284,7 @@ fn view_tab(name: &str) -> crate::app::Tab {
 pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     let ok = |t: String| (t, 0);
     let result = match command {
-        Command::Tsa(a) => tsa::command(&a),
+        Command::Tsa(a) => batch::command(&a),
         other => run_one(other, err).map(ok),
     };
     match result {
@@ -314,7 +315,7 @@ fn run_one(command: Command, err: &mut dyn Write) -> Result<String, GearwearErro
         Command::Sweep(a) => sweep::command(a, err),
         Command::Modes(a) => modes::command(a),
         Command::Friction(a) => friction::command(a),
-        Command::Tsa(a) => tsa::command(&a).map(|(t, _)| t),
+        Command::Tsa(a) => batch::command(&a).map(|(t, _)| t),
         Command::Rig(a) => rig::command(a),
         Command::Scenario(a) => scenario::command(a),
         Command::Presets => Ok(presets::command()),

@@ -321,7 +321,7 @@ pub(super) fn wear(
                 .enumerate()
                 .map(|(i, r)| {
                     let mut x: serde_json::Value =
-                        serde_json::from_str(&super::wear::wear_json(r)).unwrap_or_default();
+                        serde_json::from_str(&super::wear_output::wear_json(r)).unwrap_or_default();
                     x["stage"] = json!(i + 1);
                     x
                 })
@@ -341,7 +341,7 @@ pub(super) fn wear(
             st.operating.speed_rpm,
             st.operating.pinion_torque
         );
-        out += &super::wear::wear_table(&st, r);
+        out += &super::wear_output::wear_table(&st, r);
     }
     Ok(out)
 }

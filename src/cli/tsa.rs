@@ -156,34 +156,12 @@ pub struct TsaArgs {
     /// Also draw the record's amplitude spectrum (Hann window) in orders of the averaged
     /// shaft to this PNG, every mesh's harmonics 1×–3× and every shaft's order marked.
     #[arg(long)]
-    spectrum_png: Option<std::path::PathBuf>,
+    pub(super) spectrum_png: Option<std::path::PathBuf>,
 }
 
-/// Runs `gearwear tsa`: the text for standard output and the exit code (2 when a file of a
-/// batch failed).
-pub(super) fn command(a: &TsaArgs) -> Result<(String, i32), GearwearError> {
-    if a.input.is_empty() {
-        return Err(GearwearError::Input(
-            "tsa: give the recording with --input FILE (or a folder, a glob, several files)".into(),
-        ));
-    }
-    let files = super::batch::expand_inputs(&a.input)?;
-    let single = files.len() == 1 && a.input.len() == 1 && a.input[0].is_file();
-    if !single {
-        if a.spectrum_png.is_some() {
-            return Err(GearwearError::Input(
-                "--spectrum-png draws one recording: give one --input file".into(),
-            ));
-        }
-        return super::batch::tsa_batch(a, &files);
-    }
-    if a.summary.is_some() {
-        return Err(GearwearError::Input(
-            "--summary is written for a batch: give a folder, a glob or several files".into(),
-        ));
-    }
-    let input = files[0].clone();
-    let (rec, r) = tsa_report(a, &input)?;
+/// `gearwear tsa` on one recording `input`: the text for standard output.
+pub(super) fn single(a: &TsaArgs, input: &std::path::Path) -> Result<String, GearwearError> {
+    let (rec, r) = tsa_report(a, input)?;
     if let Some(png) = &a.spectrum_png {
         let name = input
             .file_name()
@@ -200,7 +178,7 @@ pub(super) fn command(a: &TsaArgs) -> Result<(String, i32), GearwearError> {
             GearwearError::io(gearwear_core::pipeline::IoAction::Write, png.display(), &e)
         })?;
     }
-    tsa_output(a, &input, &r).map(|t| (t, 0))
+    tsa_output(a, input, &r)
 }
 
 /// The record's amplitude spectrum in orders of the averaged shaft, with the train's meshes

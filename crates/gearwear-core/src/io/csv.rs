@@ -14,7 +14,49 @@
 
 use std::io::{BufRead, Read};
 
-use super::recording::{CsvLayout, Recording, RecordingError};
+pub use crate::signal::Recording;
+
+/// Errors reading a recording.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RecordingError {
+    /// Malformed content.
+    #[error("line {line}: {message}")]
+    Bad {
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// Nothing usable in the file.
+    #[error("the recording holds no data rows")]
+    Empty,
+    /// The file has no bytes at all.
+    #[error("the file is empty (0 bytes)")]
+    EmptyFile,
+    /// Bad column or rate settings.
+    #[error("{0}")]
+    Settings(String),
+}
+
+/// Which columns hold what.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CsvLayout {
+    /// Time column [s], if any.
+    pub time_col: Option<usize>,
+    /// Vibration column.
+    pub vib_col: usize,
+    /// Raw tach waveform column, if any.
+    pub tach_col: Option<usize>,
+    /// Sample rate [Hz] when there is no time column.
+    pub sample_rate: Option<f64>,
+}
+
+/// `rec`'s vibration checked as [`crate::signal::check_vibration`] does, the column named.
+pub(crate) fn usable(rec: Recording, what: &str) -> Result<Recording, RecordingError> {
+    crate::signal::check_vibration(&rec.vibration)
+        .map_err(|e| RecordingError::Settings(format!("{e} ({what})")))?;
+    Ok(rec)
+}
 
 /// What a row with a missing value (empty, `NaN`, `NA`, `-`, not finite) in a chosen column
 /// does.
@@ -633,7 +675,7 @@ pub fn read_csv_dialect<R: Read>(
         None => rec.sample_rate = layout.sample_rate.unwrap_or(1.0),
     }
     rec.vibration = vib;
-    let rec = super::recording::usable(rec, &format!("vibration column {}", layout.vib_col))?;
+    let rec = usable(rec, &format!("vibration column {}", layout.vib_col))?;
     Ok((rec, notes))
 }
 

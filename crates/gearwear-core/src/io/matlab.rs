@@ -8,7 +8,7 @@
 //! vibration is a real numeric vector (1×N or N×1, any numeric class, converted to `f64`); the
 //! sample rate a real scalar variable or a number given.
 
-use super::recording::{Recording, RecordingError};
+use super::csv::{Recording, RecordingError};
 
 /// Which variables hold what.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -335,7 +335,7 @@ pub fn read_mat(
         vibration,
         tach,
     };
-    let rec = super::recording::usable(rec, &format!("variable `{vib_name}`"))?;
+    let rec = super::csv::usable(rec, &format!("variable `{vib_name}`"))?;
     Ok((rec, notes))
 }
 

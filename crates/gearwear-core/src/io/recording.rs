@@ -20,53 +20,12 @@
 
 use std::io::{BufRead, Read, Seek, Write};
 
-/// Errors reading a recording.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum RecordingError {
-    /// Malformed content.
-    #[error("line {line}: {message}")]
-    Bad {
-        /// 1-based line number.
-        line: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// Nothing usable in the file.
-    #[error("the recording holds no data rows")]
-    Empty,
-    /// The file has no bytes at all.
-    #[error("the file is empty (0 bytes)")]
-    EmptyFile,
-    /// Bad column or rate settings.
-    #[error("{0}")]
-    Settings(String),
-}
-
-/// Which columns hold what.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CsvLayout {
-    /// Time column [s], if any.
-    pub time_col: Option<usize>,
-    /// Vibration column.
-    pub vib_col: usize,
-    /// Raw tach waveform column, if any.
-    pub tach_col: Option<usize>,
-    /// Sample rate [Hz] when there is no time column.
-    pub sample_rate: Option<f64>,
-}
-
+use super::csv::usable;
 pub use super::csv::{
-    Dialect, NanPolicy, SLOWEST_PLAUSIBLE_RATE_HZ, TimeUnit, csv_columns, read_csv,
-    read_csv_dialect, read_csv_header, read_csv_header_dialect,
+    CsvLayout, Dialect, NanPolicy, RecordingError, SLOWEST_PLAUSIBLE_RATE_HZ, TimeUnit,
+    csv_columns, read_csv, read_csv_dialect, read_csv_header, read_csv_header_dialect,
 };
 pub use crate::signal::Recording;
-
-/// `rec`'s vibration checked as [`crate::signal::check_vibration`] does, the column named.
-pub(crate) fn usable(rec: Recording, what: &str) -> Result<Recording, RecordingError> {
-    crate::signal::check_vibration(&rec.vibration)
-        .map_err(|e| RecordingError::Settings(format!("{e} ({what})")))?;
-    Ok(rec)
-}
 
 /// A CSV column (or WAV channel) chosen by 0-based index or by its header name.
 #[derive(Debug, Clone, PartialEq, Eq)]

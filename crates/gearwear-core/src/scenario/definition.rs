@@ -68,7 +68,7 @@ pub struct Scenario {
     /// The gear train's stages after this pair (format 2; empty: one stage; docs/model.md §21,
     /// [`super::train`]).
     #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub stages: Vec<super::train::Stage>,
+    pub stages: Vec<Stage>,
 }
 
 /// Contact model choices (docs/model.md §4.1).
@@ -797,126 +797,7 @@ impl Default for Scenario {
     }
 }
 
-/// A named preset.
-#[derive(Debug, Clone, Copy)]
-pub struct Preset {
-    /// Name used by `--preset` and the app's preset picker.
-    pub name: &'static str,
-    /// Builds the scenario.
-    pub build: fn() -> Scenario,
-}
-
-/// All presets, default first.
-pub const PRESETS: &[Preset] = &[
-    Preset {
-        name: "default",
-        build: Scenario::default,
-    },
-    Preset {
-        name: "bgu-17-38",
-        build: preset_bgu_17_38,
-    },
-    Preset {
-        name: "spectraquest-2-stage",
-        build: super::train::preset_spectraquest,
-    },
-    Preset {
-        name: "fzg-c",
-        build: preset_fzg_c,
-    },
-];
-
-/// Pinion torques of the FZG load stages KS1–KS12 [N·m] (DIN ISO 14635-1, FZG test rig,
-/// a = 91.5 mm; the A/8.3/90 scuffing test and the DGMK 377 slow-speed wear test use them).
-pub const FZG_LOAD_STAGES_NM: [f64; 12] = [
-    3.3, 13.7, 35.3, 60.8, 94.1, 135.3, 183.4, 239.3, 302.0, 372.6, 450.1, 534.5,
-];
-
-/// Preset `fzg-c`: the FZG type C test gears (docs/model.md §11).
-fn preset_fzg_c() -> Scenario {
-    let mut s = Scenario {
-        name: "fzg-c".into(),
-        source: "FZG type C test gears (DIN ISO 14635-1; FZG/DGMK/FVA scuffing and wear tests): z 16/24, m 4.5 mm, α 20°, x 0.1817/0.1715, a_w 91.5 mm, d_a 82.46/118.36 mm (the tips shortened to the standard clearance), b 14 mm, steel E 206 GPa, ν 0.3, ρ 7830 kg/m³, no profile modification; load stage KS7 (183.4 N·m pinion torque) at 2170 rpm (8.3 m/s, the A/8.3/90 test), the 12 load stages FZG_LOAD_STAGES_NM. Assumed: FVA reference oil 3 (ISO VG 100) at 90 °C, η 0.0115 Pa·s, pressure-viscosity α 1.6·10⁻⁸ 1/Pa; composite roughness Rq 0.5 µm (Ra 0.3 µm each flank); bores half the root radius; masses and inertias `auto` (body and teeth from the geometry, not published); the default pair's shafts, bearings and damping".into(),
-        ..Scenario::default()
-    };
-    let g = &mut s.gear;
-    g.teeth_pinion = 16;
-    g.teeth_gear = 24;
-    g.module = 4.5e-3;
-    g.pressure_angle_deg = 20.0;
-    g.face_width = 0.014;
-    g.addendum_coeff = 1.0;
-    g.profile_shift_pinion = 0.1817;
-    g.profile_shift_gear = 0.1715;
-    g.tip_shortening = TipShortening::Shortened;
-    // root radius r − m (h_a* + c* − x); the bore half of it (assumed)
-    let root = |z: f64, x: f64| 0.5 * 4.5e-3 * z - 4.5e-3 * (1.0 + g.clearance_coeff - x);
-    g.bore_radius_pinion = 0.5 * root(16.0, 0.1817);
-    g.bore_radius_gear = 0.5 * root(24.0, 0.1715);
-    s.modification = ModificationParams::default();
-    s.material.youngs_modulus = 2.06e11;
-    s.material.poisson_ratio = 0.3;
-    s.material.density = 7830.0;
-    s.operating.speed_rpm = 2170.0;
-    s.operating.pinion_torque = FZG_LOAD_STAGES_NM[6];
-    s.lubricant.viscosity = 0.0115;
-    // mineral ISO VG 100 at 90 °C: α ≈ 1.6·10⁻⁸ 1/Pa (assumed, as the viscosity)
-    s.lubricant.pressure_viscosity = 1.6e-8;
-    s.lubricant.roughness_rms = 0.5e-6;
-    // masses and inertias: `auto` (the default), the standard gives none
-    s
-}
-
-/// Preset `bgu-17-38`: the pair of the PHM-BGU open gear-vibration model (docs/model.md §11).
-fn preset_bgu_17_38() -> Scenario {
-    let mut s = Scenario {
-        name: "bgu-17-38".into(),
-        source: "PHM-BGU public spur-gear dynamic model (getParam.m, manuscript Table 2): 17/38, m 3 mm, W 15 mm, 40 Hz, 10 N·m output; tip relief off".into(),
-        ..Scenario::default()
-    };
-    s.gear.teeth_pinion = 17;
-    s.gear.teeth_gear = 38;
-    s.gear.module = 3.0e-3;
-    s.gear.face_width = 0.015;
-    s.gear.bore_radius_pinion = 0.010;
-    s.gear.bore_radius_gear = 0.010;
-    s.material.youngs_modulus = 2.10e11;
-    s.material.poisson_ratio = 0.3;
-    s.material.density = 7840.0;
-    s.operating.speed_rpm = 2400.0;
-    // 10 N·m on the output shaft, referred to the pinion by z1/z2.
-    s.operating.pinion_torque = 10.0 * 17.0 / 38.0;
-    // gear masses and inertias: `auto` (the default); PHM-BGU publishes none
-    s.system.inertia_motor = 4.5e-3;
-    s.system.inertia_load = 4.5e-3;
-    // Solid steel shafts R 10 mm, L 200 mm (input) and 600 mm (output): k = G·(π R⁴/2)/L.
-    let g = s.material.youngs_modulus / (2.0 * (1.0 + s.material.poisson_ratio));
-    let jpolar = std::f64::consts::PI * 0.010_f64.powi(4) / 2.0;
-    s.system.coupling_stiffness_input = g * jpolar / 0.200;
-    s.system.coupling_stiffness_output = g * jpolar / 0.600;
-    s.system.bearing_stiffness_pinion = 1.9e8;
-    s.system.bearing_stiffness_gear = 1.9e8;
-    s.system.mesh_damping_ratio = 0.05;
-    s
-}
-
 impl Scenario {
-    /// Looks a preset up by name.
-    pub fn preset(name: &str) -> Result<Scenario, ScenarioError> {
-        PRESETS
-            .iter()
-            .find(|p| p.name == name)
-            .map(|p| (p.build)())
-            .ok_or_else(|| ScenarioError::UnknownPreset {
-                name: name.to_string(),
-                known: PRESETS
-                    .iter()
-                    .map(|p| p.name)
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            })
-    }
-
     /// Parses a TOML scenario file. Unknown keys and wrong types are errors naming the key.
     /// Files of an older format version are migrated (see [`migrate`]); the result is in the
     /// current format.
@@ -959,200 +840,11 @@ impl Scenario {
         toml::to_string_pretty(self).unwrap_or_default()
     }
 
-    /// Sets one value by its dotted path (e.g. `gear.module = 0.004`), with the value parsed as
-    /// TOML (so `19`, `3.2e-3`, `"plane_strain"` and bare words `plane_strain` all work).
-    /// The key must be one of the field table ([`super::FIELDS`]) or `name` / `source`, or a
-    /// key of a later stage of a train, `stages[k].…` (k from 0, the second stage; the keys of
-    /// a `[[stages]]` table, e.g. `stages[0].gear.teeth_pinion`, `stages[0].shaft_stiffness`).
-    pub fn set(&mut self, path: &str, value: &str) -> Result<(), ScenarioError> {
-        if let Some(rest) = path.strip_prefix("stages[") {
-            return self.set_stage_value(path, rest, value);
-        }
-        let unknown = || {
-            ScenarioError::UnknownKey(
-                path.to_string(),
-                nearest_key(
-                    path,
-                    super::FIELDS
-                        .iter()
-                        .map(|f| f.key.to_string())
-                        .chain(["name".into(), "source".into()]),
-                ),
-            )
-        };
-        if super::fields::field(path).is_none() && !matches!(path, "name" | "source") {
-            return Err(unknown());
-        }
-        let mut root =
-            toml::Value::try_from(&*self).map_err(|e| ScenarioError::Parse(e.to_string()))?;
-        set_leaf(&mut root, path, path, value, unknown)?;
-        *self = read_back(root, path, value)?;
-        Ok(())
-    }
-
-    /// [`Scenario::set`] of `stages[k].key` (`rest` is `k].key`).
-    fn set_stage_value(
-        &mut self,
-        path: &str,
-        rest: &str,
-        value: &str,
-    ) -> Result<(), ScenarioError> {
-        let n = self.stages.len();
-        let bad_index = || ScenarioError::BadValue {
-            key: path.to_string(),
-            value: value.to_string(),
-            expected: if n == 0 {
-                "a key of a train's later stage, but this scenario is one stage (a `[[stages]]` table in its file adds one)".into()
-            } else if n == 1 {
-                "stages[0], the only stage after the first, then `.` and a key".into()
-            } else {
-                format!(
-                    "stages[0] to stages[{}] (the stages after the first), then `.` and a key",
-                    n - 1
-                )
-            },
-        };
-        let (index, key) = rest.split_once("].").ok_or_else(bad_index)?;
-        let k: usize = index.parse().map_err(|_| bad_index())?;
-        let stage = self.stages.get(k).ok_or_else(bad_index)?;
-        let mut root =
-            toml::Value::try_from(stage).map_err(|e| ScenarioError::Parse(e.to_string()))?;
-        let keys = super::train::Stage::keys();
-        let unknown = || {
-            ScenarioError::UnknownKey(
-                path.to_string(),
-                nearest_key(key, keys.iter().cloned()).map(|b| format!("stages[{k}].{b}")),
-            )
-        };
-        set_leaf(&mut root, path, key, value, unknown)?;
-        self.stages[k] = read_back(root, path, value)?;
-        Ok(())
-    }
-
     /// True when some tooth differs from the others (a fault, or pitch errors or runout), so
     /// the mesh tables carry per-tooth rows and the response repeats over the hunting period.
     pub fn has_tooth_faults(&self) -> bool {
         !self.faults.is_empty() || !self.tooth_errors.is_none()
     }
-
-    /// Checks every rule and returns every problem at once (empty when the scenario is valid).
-    ///
-    /// Geometric rules (undercut, interference, contact ratio, bore) are in
-    /// `GearPair::problems` (geometry); this adds the range checks of every
-    /// other field.
-    pub fn problems(&self) -> Vec<Problem> {
-        let mut p = super::fields::field_problems(self);
-        if p.iter().all(|x| !x.field.starts_with("gear.teeth")) {
-            let teeth = [self.gear.teeth_pinion, self.gear.teeth_gear];
-            for (i, f) in self.faults.iter().enumerate() {
-                p.extend(f.problems(i, teeth));
-            }
-            p.extend(self.tooth_errors.problems(teeth));
-        }
-        let d = &self.wear.duty_cycle;
-        for (i, b) in d.iter().enumerate() {
-            let key = |f: &str| format!("wear.duty_cycle[{i}].{f}");
-            if !(b.pinion_torque.is_finite() && b.pinion_torque > 0.0 && b.pinion_torque <= 1e7) {
-                p.push(Problem::new(
-                    &key("pinion_torque"),
-                    b.pinion_torque,
-                    "in (0, 1e7] N·m",
-                ));
-            }
-            if !(b.speed_rpm.is_finite() && b.speed_rpm > 0.0 && b.speed_rpm <= 1e6) {
-                p.push(Problem::new(
-                    &key("speed_rpm"),
-                    b.speed_rpm,
-                    "in (0, 1e6] rpm",
-                ));
-            }
-            if !(b.fraction.is_finite() && b.fraction > 0.0 && b.fraction <= 1.0) {
-                p.push(Problem::new(&key("fraction"), b.fraction, "in (0, 1]"));
-            }
-        }
-        let total: f64 = d.iter().map(|b| b.fraction).sum();
-        if !d.is_empty() && (total - 1.0).abs() > 1e-6 {
-            p.push(Problem::new(
-                "wear.duty_cycle",
-                total,
-                "fractions adding to 1 (within 1e-6)",
-            ));
-        }
-        if d.len() > 32 {
-            p.push(Problem::new(
-                "wear.duty_cycle",
-                d.len() as f64,
-                "at most 32 blocks",
-            ));
-        }
-        if self.faults.len() > 64 {
-            p.push(Problem::new(
-                "faults",
-                self.faults.len() as f64,
-                "at most 64 faults",
-            ));
-        }
-        p.extend(self.stage_problems());
-        p
-    }
-}
-
-fn type_name(v: &toml::Value) -> String {
-    match v {
-        toml::Value::Integer(_) => "an integer".into(),
-        toml::Value::Float(_) => "a number".into(),
-        toml::Value::Boolean(_) => "true or false".into(),
-        toml::Value::String(_) => "a word or quoted string".into(),
-        _ => "a value".into(),
-    }
-}
-
-/// Replaces the leaf at dotted `key` under `root` by `value` parsed as the leaf's kind
-/// (`path` the key as the user wrote it, for messages).
-fn set_leaf(
-    root: &mut toml::Value,
-    path: &str,
-    key: &str,
-    value: &str,
-    unknown: impl Fn() -> ScenarioError,
-) -> Result<(), ScenarioError> {
-    let mut slot = root;
-    for part in key.split('.') {
-        slot = slot
-            .as_table_mut()
-            .and_then(|t| t.get_mut(part))
-            .ok_or_else(&unknown)?;
-    }
-    if slot.is_table() {
-        return Err(unknown());
-    }
-    if slot.is_array() {
-        return Err(ScenarioError::BadValue {
-            key: path.to_string(),
-            value: value.to_string(),
-            expected: "a single value, but this key holds a list (faults, explicit pitch errors): write it in the scenario file".into(),
-        });
-    }
-    *slot = parse_value_like(slot, value).ok_or_else(|| ScenarioError::BadValue {
-        key: path.to_string(),
-        value: value.to_string(),
-        expected: type_name(slot),
-    })?;
-    Ok(())
-}
-
-/// `root` with the value `value` set at `path` ([`set_leaf`]) read back as a `T`, its
-/// complaint (a value out of a choice's options, …) as the value's error.
-fn read_back<T: serde::de::DeserializeOwned>(
-    root: toml::Value,
-    path: &str,
-    value: &str,
-) -> Result<T, ScenarioError> {
-    T::deserialize(root).map_err(|e| ScenarioError::BadValue {
-        key: path.to_string(),
-        value: value.to_string(),
-        expected: e.message().to_string(),
-    })
 }
 
 /// The dotted keys of every number, word and flag under `v` (tables walked, arrays left out).
@@ -1172,54 +864,78 @@ pub(super) fn leaf_keys(v: &toml::Value, prefix: &str) -> Vec<String> {
     out
 }
 
-/// Parses `text` as a TOML value of the same kind as `like`; a slot that may be `auto`
-/// ([`AutoValue`]: holding a number or the word) takes either, the word or a number.
-fn parse_value_like(like: &toml::Value, text: &str) -> Option<toml::Value> {
-    let text = text.trim();
-    let auto_word = super::AUTO_WORD;
-    let holds_auto = like.as_str() == Some(auto_word);
-    if text.trim_matches('"') == auto_word && (holds_auto || like.is_float()) {
-        // the word for a number's slot: the field's type decides whether it may take it
-        return Some(toml::Value::String(auto_word.into()));
-    }
-    if holds_auto && let Ok(v) = text.parse::<f64>() {
-        return Some(toml::Value::Float(v));
-    }
-    match like {
-        toml::Value::Integer(_) => text.parse::<i64>().ok().map(toml::Value::Integer),
-        toml::Value::Float(_) => text.parse::<f64>().ok().map(toml::Value::Float),
-        toml::Value::Boolean(_) => text.parse::<bool>().ok().map(toml::Value::Boolean),
-        toml::Value::String(_) => {
-            let unquoted = text
-                .strip_prefix('"')
-                .and_then(|t| t.strip_suffix('"'))
-                .unwrap_or(text);
-            Some(toml::Value::String(unquoted.to_string()))
+/// A stage of a gear train after the first (docs/model.md §21).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Stage {
+    /// The stage's pair: its driving gear is the "pinion", its driven gear the "gear".
+    pub gear: GearParams,
+    /// Tip and root relief of the stage's pair.
+    pub modification: ModificationParams,
+    /// Local faults of single teeth of the stage's pair.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<Fault>,
+    /// Pitch errors and runout of the stage's two gears (docs/model.md §17).
+    pub tooth_errors: ToothErrors,
+    /// Contact model of the stage's pair.
+    pub contact: ContactParams,
+    /// Polar inertia of the driving gear [kg·m²], or `auto`: from the stage's own geometry
+    /// (`geometry::gear_mass_inertia`, a later stage of the chain).
+    pub inertia_pinion: AutoValue,
+    /// Polar inertia of the driven gear [kg·m²], or `auto`.
+    pub inertia_gear: AutoValue,
+    /// Mass of the driving gear [kg], or `auto`: from the stage's own geometry.
+    pub mass_pinion: AutoValue,
+    /// Mass of the driven gear [kg], or `auto`.
+    pub mass_gear: AutoValue,
+    /// Bearing stiffness of the driving gear [N/m].
+    pub bearing_stiffness_pinion: f64,
+    /// Bearing stiffness of the driven gear [N/m].
+    pub bearing_stiffness_gear: f64,
+    /// Bearing damping of the driving gear [N·s/m].
+    pub bearing_damping_pinion: f64,
+    /// Bearing damping of the driven gear [N·s/m].
+    pub bearing_damping_gear: f64,
+    /// Mesh damping ratio ζ_m of the stage [-].
+    pub mesh_damping_ratio: f64,
+    /// Torsional stiffness of the shaft from the previous stage's driven gear to this stage's
+    /// driving gear [N·m/rad].
+    pub shaft_stiffness: f64,
+    /// Torsional damping of that shaft [N·m·s/rad].
+    pub shaft_damping: f64,
+}
+
+impl Default for Stage {
+    fn default() -> Self {
+        let y = SystemParams::default();
+        Self {
+            gear: GearParams::default(),
+            modification: ModificationParams::default(),
+            faults: Vec::new(),
+            tooth_errors: ToothErrors::default(),
+            contact: ContactParams::default(),
+            inertia_pinion: y.inertia_pinion,
+            inertia_gear: y.inertia_gear,
+            mass_pinion: y.mass_pinion,
+            mass_gear: y.mass_gear,
+            bearing_stiffness_pinion: y.bearing_stiffness_pinion,
+            bearing_stiffness_gear: y.bearing_stiffness_gear,
+            bearing_damping_pinion: y.bearing_damping_pinion,
+            bearing_damping_gear: y.bearing_damping_gear,
+            mesh_damping_ratio: y.mesh_damping_ratio,
+            shaft_stiffness: 2.0e5,
+            shaft_damping: 0.5,
         }
-        _ => None,
     }
 }
 
-/// The key of `keys` nearest to a mistyped `path` by edit distance (Levenshtein over the
-/// characters), when it is within a third of the key's length (at least 2 edits): the hint
-/// of an unknown `--set` key.
-fn nearest_key(path: &str, keys: impl Iterator<Item = String>) -> Option<String> {
-    fn distance(a: &str, b: &str) -> usize {
-        let b: Vec<char> = b.chars().collect();
-        let mut prev: Vec<usize> = (0..=b.len()).collect();
-        for (i, ca) in a.chars().enumerate() {
-            let mut row = vec![i + 1; b.len() + 1];
-            for (j, cb) in b.iter().enumerate() {
-                row[j + 1] = (prev[j] + usize::from(ca != *cb))
-                    .min(prev[j + 1] + 1)
-                    .min(row[j] + 1);
-            }
-            prev = row;
-        }
-        prev[b.len()]
+impl Stage {
+    /// The dotted keys of a `[[stages]]` table's numbers, words and flags, as
+    /// [`Scenario::set`] takes them after `stages[k].` (`gear.module`, `shaft_stiffness`, …;
+    /// the faults are a list, written in the file).
+    pub fn keys() -> Vec<String> {
+        toml::Value::try_from(Stage::default())
+            .map(|v| leaf_keys(&v, ""))
+            .unwrap_or_default()
     }
-    keys.map(|k| (distance(path, &k), k))
-        .min()
-        .filter(|(d, k)| *d <= (k.len() / 3).max(2))
-        .map(|(_, k)| k)
 }

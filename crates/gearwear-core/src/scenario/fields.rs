@@ -269,7 +269,7 @@ impl Field {
             Access::Choice { options, get, .. } => options[get(s)].0.to_string(),
             Access::Flag { get, .. } => get(s).to_string(),
             Access::Auto { get, .. } => match get(s) {
-                AutoValue::Auto => super::AUTO_WORD.to_string(),
+                AutoValue::Auto => super::auto::AUTO_WORD.to_string(),
                 AutoValue::Set(v) => number(v),
             },
         }
@@ -292,9 +292,14 @@ impl Field {
             Access::Auto { get, resolved, .. } if get(s).is_auto() => {
                 let v = resolved(masses);
                 if v.is_finite() {
-                    format!("{} ({} {})", super::AUTO_WORD, significant(v, 4), self.unit)
+                    format!(
+                        "{} ({} {})",
+                        super::auto::AUTO_WORD,
+                        significant(v, 4),
+                        self.unit
+                    )
                 } else {
-                    format!("{} (no valid geometry)", super::AUTO_WORD)
+                    format!("{} (no valid geometry)", super::auto::AUTO_WORD)
                 }
             }
             _ => self.value_text(s),
@@ -355,7 +360,7 @@ impl Field {
             Access::Flag { .. } => "true or false".into(),
             Access::Auto { .. } => format!(
                 "{} (from the geometry) or a number {}",
-                super::AUTO_WORD,
+                super::auto::AUTO_WORD,
                 self.valid.describe(self.unit)
             ),
         }

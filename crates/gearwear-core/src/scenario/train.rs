@@ -10,12 +10,7 @@
 //! T_i = T_1 Π_{j<i} z_{g,j}/z_{d,j}. [`Scenario::stage_scenario`] gives a stage as a one-stage
 //! scenario at that point, so its geometry, stiffness and wear are the one-stage model's.
 
-use serde::{Deserialize, Serialize};
-
-use super::auto::AutoValue;
-use super::definition::{
-    ContactParams, Fault, GearParams, ModificationParams, Scenario, SystemParams, ToothErrors,
-};
+use super::definition::{Scenario, Stage};
 use crate::error::Problem;
 
 /// At most this many stages in a train [-].
@@ -27,81 +22,7 @@ pub const SHAFT_STIFFNESS_RANGE: [f64; 2] = [1.0, 1e12];
 /// Valid torsional damping of the shaft before a later stage, [min, max] [N·m·s/rad].
 pub const SHAFT_DAMPING_RANGE: [f64; 2] = [0.0, 1e6];
 
-/// A stage of a gear train after the first (docs/model.md §21).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Stage {
-    /// The stage's pair: its driving gear is the "pinion", its driven gear the "gear".
-    pub gear: GearParams,
-    /// Tip and root relief of the stage's pair.
-    pub modification: ModificationParams,
-    /// Local faults of single teeth of the stage's pair.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub faults: Vec<Fault>,
-    /// Pitch errors and runout of the stage's two gears (docs/model.md §17).
-    pub tooth_errors: ToothErrors,
-    /// Contact model of the stage's pair.
-    pub contact: ContactParams,
-    /// Polar inertia of the driving gear [kg·m²], or `auto`: from the stage's own geometry
-    /// (`geometry::gear_mass_inertia`, a later stage of the chain).
-    pub inertia_pinion: AutoValue,
-    /// Polar inertia of the driven gear [kg·m²], or `auto`.
-    pub inertia_gear: AutoValue,
-    /// Mass of the driving gear [kg], or `auto`: from the stage's own geometry.
-    pub mass_pinion: AutoValue,
-    /// Mass of the driven gear [kg], or `auto`.
-    pub mass_gear: AutoValue,
-    /// Bearing stiffness of the driving gear [N/m].
-    pub bearing_stiffness_pinion: f64,
-    /// Bearing stiffness of the driven gear [N/m].
-    pub bearing_stiffness_gear: f64,
-    /// Bearing damping of the driving gear [N·s/m].
-    pub bearing_damping_pinion: f64,
-    /// Bearing damping of the driven gear [N·s/m].
-    pub bearing_damping_gear: f64,
-    /// Mesh damping ratio ζ_m of the stage [-].
-    pub mesh_damping_ratio: f64,
-    /// Torsional stiffness of the shaft from the previous stage's driven gear to this stage's
-    /// driving gear [N·m/rad].
-    pub shaft_stiffness: f64,
-    /// Torsional damping of that shaft [N·m·s/rad].
-    pub shaft_damping: f64,
-}
-
-impl Default for Stage {
-    fn default() -> Self {
-        let y = SystemParams::default();
-        Self {
-            gear: GearParams::default(),
-            modification: ModificationParams::default(),
-            faults: Vec::new(),
-            tooth_errors: ToothErrors::default(),
-            contact: ContactParams::default(),
-            inertia_pinion: y.inertia_pinion,
-            inertia_gear: y.inertia_gear,
-            mass_pinion: y.mass_pinion,
-            mass_gear: y.mass_gear,
-            bearing_stiffness_pinion: y.bearing_stiffness_pinion,
-            bearing_stiffness_gear: y.bearing_stiffness_gear,
-            bearing_damping_pinion: y.bearing_damping_pinion,
-            bearing_damping_gear: y.bearing_damping_gear,
-            mesh_damping_ratio: y.mesh_damping_ratio,
-            shaft_stiffness: 2.0e5,
-            shaft_damping: 0.5,
-        }
-    }
-}
-
 impl Stage {
-    /// The dotted keys of a `[[stages]]` table's numbers, words and flags, as
-    /// [`Scenario::set`] takes them after `stages[k].` (`gear.module`, `shaft_stiffness`, …;
-    /// the faults are a list, written in the file).
-    pub fn keys() -> Vec<String> {
-        toml::Value::try_from(Stage::default())
-            .map(|v| super::definition::leaf_keys(&v, ""))
-            .unwrap_or_default()
-    }
-
     /// The field of [`super::FIELDS`] that a stage key is shown and checked as in the stage's
     /// one-stage scenario ([`Scenario::stage_scenario`]): the pair's `gear.`, `modification.`,
     /// `contact.` and `tooth_errors.` keys as themselves, the gears' inertias, masses, bearings and mesh
@@ -335,49 +256,4 @@ impl Scenario {
         }
         p
     }
-}
-
-/// Preset `spectraquest-2-stage`: the two-stage train of the SpectraQuest Gearbox Fault
-/// Diagnostics Simulator as its public records show it (32/80 then 48/64, 30 Hz input;
-/// `../shared/real-gear-data/README.md`). The tooth counts and speed are read from the records'
-/// spectra; module, face width, bores, torque and every inertia, bearing and shaft are
-/// **assumptions** (a plausible bench gearbox: module 1.5 mm, face width 12 mm, steel gears with
-/// bores of about half the root radius, their masses and inertias `auto`, from the geometry).
-pub fn preset_spectraquest() -> Scenario {
-    let mut s = Scenario {
-        name: "spectraquest-2-stage".into(),
-        source: "SpectraQuest GDS two-stage train 32/80 + 48/64 at 1800 rpm (tooth counts and speed from the public records' spectra); module 1.5 mm, face width 12 mm, bores, torque, motor and load inertias, bearings and shafts assumed; gear masses and inertias auto (from the geometry)".into(),
-        ..Scenario::default()
-    };
-    let module = 1.5e-3;
-    let width = 0.012;
-    // bores at about half the root radius (r_f/r_int ≈ 2, inside the Sainsot fit's range)
-    let bore = |z: u32| (0.25 * module * f64::from(z) - 0.6 * module).max(0.005);
-    let gear = |zp: u32, zg: u32| GearParams {
-        teeth_pinion: zp,
-        teeth_gear: zg,
-        module,
-        face_width: width,
-        bore_radius_pinion: bore(zp),
-        bore_radius_gear: bore(zg),
-        ..GearParams::default()
-    };
-    s.gear = gear(32, 80);
-    s.operating.speed_rpm = 1800.0;
-    s.operating.pinion_torque = 10.0;
-    // the gears' masses and inertias stay `auto` (from each stage's geometry)
-    let y = &mut s.system;
-    y.inertia_motor = 5.0e-3;
-    y.inertia_load = 5.0e-3;
-    y.bearing_stiffness_pinion = 2.0e8;
-    y.bearing_stiffness_gear = 2.0e8;
-    s.stages.push(Stage {
-        gear: gear(48, 64),
-        bearing_stiffness_pinion: 2.0e8,
-        bearing_stiffness_gear: 2.0e8,
-        ..Stage::default()
-    });
-    s.numerics.transient_revolutions = 10.0;
-    s.numerics.analysis_revolutions = 20.0;
-    s
 }
