@@ -1386,4 +1386,15 @@ fn tsa_view_reads_a_mat_file_with_its_variables_guessed() {
     let got = h.state().view.tsa.cache.report.clone().unwrap().unwrap();
     assert_eq!(got.mesh_harmonics, want.mesh_harmonics);
     h.get_by_label("MAT variables");
+    // both stay open: the list offers them, and choosing the CSV averages it again
+    assert_eq!(h.state().view.tsa.cache.opened.len(), 2);
+    h.get_by_label("of 2 opened");
+    h.state_mut().view.tsa.options.choose_file = Some("rig_sample.csv".into());
+    settle(&mut h);
+    let c = &h.state().view.tsa.cache;
+    assert_eq!(c.file.as_ref().unwrap().name, "rig_sample.csv");
+    assert_eq!(
+        c.report.clone().unwrap().unwrap().mesh_harmonics,
+        want.mesh_harmonics
+    );
 }

@@ -100,6 +100,9 @@ pub struct TsaOptions {
     /// (docs/model.md §8.6); `None`: each record's best.
     #[serde(skip)]
     pub follow: Option<(usize, u32)>,
+    /// File: the opened recording the user chose to average next (taken by the view's update).
+    #[serde(skip)]
+    pub choose_file: Option<String>,
     /// File: the recorded gear train (`32:80,48:64`; empty for one gear of `file_teeth`).
     pub file_train: String,
     /// File: the averaged shaft, 1-based (1 = input) [-].
@@ -141,6 +144,7 @@ impl Default for TsaOptions {
             nominal_rpm: 1500.0,
             search_speed: false,
             follow: None,
+            choose_file: None,
             file_train: String::new(),
             file_shaft: 1,
             show_difference: false,
@@ -281,8 +285,11 @@ pub struct TsaCache {
     pub trend: Vec<TrendPoint>,
     /// The tach shaft's angle at the TSA's angle 0 (rig source) [rad].
     pub shaft_angle0: Option<f64>,
-    /// The opened recording.
+    /// The opened recording (the one averaged).
     pub file: Option<LoadedFile>,
+    /// Every recording opened, in order (the last [`MAX_OPENED`]): the view averages the one
+    /// chosen from them.
+    pub opened: Vec<LoadedFile>,
     /// Why the last dropped file could not be read.
     pub file_error: Option<String>,
     /// A new file arrived (the app switches to this view).
@@ -291,15 +298,38 @@ pub struct TsaCache {
     pub pending: PendingFiles,
 }
 
+/// Recordings the TSA view keeps open to choose from [-].
+pub const MAX_OPENED: usize = 32;
+
 impl TsaCache {
+    /// Averages the opened recording `name` (one of [`TsaCache::opened`]) instead of the one
+    /// shown; false when none is open by that name.
+    pub fn choose(&mut self, name: &str) -> bool {
+        let Some(f) = self.opened.iter().find(|f| f.name == name) else {
+            return false;
+        };
+        if self.file.as_ref().is_none_or(|g| g.name != name) {
+            self.file = Some(f.clone());
+            self.jobs.forget();
+        }
+        true
+    }
+
     /// Takes the bytes of a dropped file (or the error reading it).
     pub fn arrived(&mut self, name: String, read: Result<Vec<u8>, String>) {
         match read {
             Ok(bytes) => {
-                self.file = Some(LoadedFile {
+                let f = LoadedFile {
                     name,
                     bytes: std::sync::Arc::new(bytes),
-                });
+                };
+                // a file of the same name replaces the one opened before
+                self.opened.retain(|o| o.name != f.name);
+                self.opened.push(f.clone());
+                if self.opened.len() > MAX_OPENED {
+                    self.opened.remove(0);
+                }
+                self.file = Some(f);
                 self.file_error = None;
                 self.jobs.forget();
             }
@@ -632,6 +662,9 @@ impl TsaView {
     /// view draws, while the view is shown): starts a background task when the inputs changed,
     /// takes its results when it is done; the last results stay on screen meanwhile.
     pub fn update(&mut self, res: &Results, ctx: &egui::Context) {
+        if let Some(name) = self.options.choose_file.take() {
+            self.cache.choose(&name);
+        }
         let (o, cache) = (&self.options, &mut self.cache);
         let key = CacheKey {
             options: o.clone(),
@@ -679,6 +712,21 @@ fn settings_ui(ui: &mut Ui, cache: &TsaCache, o: &mut TsaOptions) {
                 format!("recording {}", f.name)
             });
         ui.selectable_value(&mut o.source, TsaSource::File, file_label);
+        if cache.opened.len() > 1 {
+            let shown = cache.file.as_ref().map_or("", |f| f.name.as_str());
+            egui::ComboBox::from_label(format!("of {} opened", cache.opened.len()))
+                .selected_text(shown)
+                .show_ui(ui, |ui| {
+                    for f in cache.opened.iter().rev() {
+                        if ui.selectable_label(f.name == shown, &f.name).clicked() {
+                            o.choose_file = Some(f.name.clone());
+                            o.source = TsaSource::File;
+                        }
+                    }
+                })
+                .response
+                .on_hover_text("The recordings opened (several at once from the open dialog, or dropped): the one chosen is averaged with these settings; the Diagnosis view takes them all with their ages");
+        }
     });
     ui.horizontal_wrapped(|ui| match o.source {
         TsaSource::Rig => {
