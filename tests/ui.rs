@@ -1398,3 +1398,68 @@ fn tsa_view_reads_a_mat_file_with_its_variables_guessed() {
         want.mesh_harmonics
     );
 }
+
+/// A/B compare: the present results pinned as the reference (copied, not recomputed); after a
+/// change of the wear coefficient the line above the views sets the new deepest wear and
+/// harmonics against the reference's, the plots name the reference in their legends, and the
+/// link carries it: opened elsewhere, the reference is computed to the same wear.
+#[test]
+fn a_pinned_reference_is_compared_in_the_views_and_the_link() {
+    let mut app = quick_app();
+    let ctx = egui::Context::default();
+    app.wait_for_wear(&ctx);
+    let before = last_checkpoint(&app).pinion.max_depth_m;
+    app.pin_reference(&ctx);
+    let r = app.computed.reference.as_ref().expect("pinned");
+    assert!(!r.is_computing(), "the present results are copied");
+    assert_eq!(r.result.as_ref().unwrap().scenario, app.scenario);
+    app.scenario.wear.coefficient *= 2.0;
+    app.wait_for_wear(&ctx);
+    let after = last_checkpoint(&app).pinion.max_depth_m;
+    assert!(after > 1.5 * before, "{before} -> {after}");
+    let mut h = harness_with(app);
+    settle(&mut h);
+    // the numbers: present, reference, difference
+    let line = h.get_by_label_contains("vs reference: ");
+    let text = format!("{line:?}");
+    assert!(
+        text.contains("deepest wear") && text.contains("+"),
+        "{text}"
+    );
+    h.get_by_label_contains("Unpin reference");
+    for tab in [
+        gearwear::app::Tab::Stiffness,
+        gearwear::app::Tab::Wear,
+        gearwear::app::Tab::Dynamics,
+    ] {
+        h.state_mut().view.tab = tab;
+        settle(&mut h);
+    }
+    // the link holds the reference; opened in a fresh app it is computed to the same depth
+    let hash = gearwear::app::share::encode_compare(
+        &h.state().full_scenario(),
+        gearwear::app::Tab::Wear,
+        h.state().computed.reference.as_ref().map(|r| &r.scenario),
+    );
+    assert!(hash.contains("&ref="));
+    let mut other = quick_app();
+    other.apply_hash(&hash);
+    assert!(
+        other.computed.notice.is_none(),
+        "{:?}",
+        other.computed.notice
+    );
+    let r = other
+        .computed
+        .reference
+        .as_mut()
+        .expect("the link's reference");
+    r.wait();
+    let w = &r.result.as_ref().expect("computed").report.wear;
+    let d = w.checkpoints.last().unwrap().pinion.max_depth_m;
+    assert!((d / before - 1.0).abs() < 1e-9, "{d} vs {before}");
+    // clicking the button stops comparing
+    h.get_by_label_contains("Unpin reference").click();
+    settle(&mut h);
+    assert!(h.state().computed.reference.is_none());
+}

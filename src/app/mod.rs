@@ -1,6 +1,7 @@
 //! The egui user interface: app state, side panel, views. It calls the core and never
 //! re-implements it.
 
+pub mod compare;
 mod controls;
 pub mod export;
 pub mod jobs;
@@ -179,6 +180,11 @@ pub struct Computed {
     pub report_requested: bool,
     /// A screenshot the window delivered, waiting to be saved.
     pub screenshot: std::sync::Arc<std::sync::Mutex<Option<std::sync::Arc<egui::ColorImage>>>>,
+    /// The reference of an A/B comparison, drawn dashed beside the present results.
+    pub reference: Option<compare::Reference>,
+    /// The views' "Pin reference" was clicked (taken by the app, which pins the present
+    /// scenario).
+    pub pin_requested: bool,
 }
 
 /// The gearwear app.
@@ -230,6 +236,9 @@ pub struct StartOptions {
     pub export_dir: Option<std::path::PathBuf>,
     /// The window's inner size [points] (native; default 1280 × 800).
     pub window: Option<[f32; 2]>,
+    /// Compare with this scenario (a file given on the command line), pinned as the reference
+    /// and computed in the background.
+    pub compare: Option<Box<Scenario>>,
 }
 
 impl GearwearApp {
@@ -256,6 +265,17 @@ impl GearwearApp {
             app.computed.beside_at_start = true;
         }
         app.computed.export_dir.clone_from(&start.export_dir);
+        if let Some(r) = &start.compare {
+            let name = if r.name.is_empty() {
+                "the compared file".to_string()
+            } else {
+                r.name.clone()
+            };
+            match compare::Reference::computed(name, (**r).clone(), &cc.egui_ctx) {
+                Ok(r) => app.computed.reference = Some(r),
+                Err(e) => app.computed.notice = Some(format!("--compare: {e}")),
+            }
+        }
         app
     }
 
@@ -282,6 +302,7 @@ impl GearwearApp {
     /// Applies a link's hash (see [`share`]): the scenario and view it holds, or, if it does
     /// not decode, a message and the current scenario kept.
     pub fn apply_hash(&mut self, hash: &str) {
+        self.apply_reference_hash(hash);
         match share::decode(hash) {
             Ok(Some((s, tab))) => {
                 if let Some(s) = s {
@@ -402,10 +423,67 @@ impl GearwearApp {
         )
     }
 
+    /// The comparison's reference a link holds (`ref=`), computed in the background; a message
+    /// when it does not decode or cannot run.
+    fn apply_reference_hash(&mut self, hash: &str) {
+        let ctx = egui::Context::default();
+        match share::reference(hash) {
+            Ok(Some(r)) => {
+                let name = if r.name.is_empty() {
+                    "from the link".to_string()
+                } else {
+                    r.name.clone()
+                };
+                match compare::Reference::computed(name, r, &ctx) {
+                    Ok(r) => self.computed.reference = Some(r),
+                    Err(e) => {
+                        self.computed.notice =
+                            Some(format!("the link's reference cannot run: {e}"));
+                    }
+                }
+            }
+            Ok(None) => {}
+            Err(e) => {
+                self.computed.notice = Some(format!("{e} — the link's reference was not applied"))
+            }
+        }
+    }
+
+    /// Pins the present scenario and its results as the comparison's reference (the results
+    /// are copied when they are the present scenario's, else computed in the background).
+    pub fn pin_reference(&mut self, ctx: &egui::Context) {
+        let Some(report) = self.computed.report.clone() else {
+            self.computed.notice = Some("nothing to pin: the scenario has no valid result".into());
+            return;
+        };
+        let name = if self.scenario.name.is_empty() {
+            self.preset.clone()
+        } else {
+            self.scenario.name.clone()
+        };
+        let current = self
+            .computed
+            .dynamics
+            .as_ref()
+            .filter(|d| d.scenario == self.scenario)
+            .cloned();
+        self.computed.reference = Some(match current {
+            Some(r) => compare::Reference::pinned(name, self.scenario.clone(), report, Some(r)),
+            None => match compare::Reference::computed(name.clone(), self.scenario.clone(), ctx) {
+                Ok(r) => r,
+                Err(_) => compare::Reference::pinned(name, self.scenario.clone(), report, None),
+            },
+        });
+    }
+
     /// Keeps the page's URL hash and title in step with the scenario and view (web).
     #[cfg(target_arch = "wasm32")]
     fn sync_page(&mut self) {
-        let hash = share::encode(&self.full_scenario(), self.view.tab);
+        let hash = share::encode_compare(
+            &self.full_scenario(),
+            self.view.tab,
+            self.computed.reference.as_ref().map(|r| &r.scenario),
+        );
         if self.computed.written_hash.as_deref() == Some(hash.as_str()) {
             return;
         }
@@ -864,6 +942,12 @@ impl GearwearApp {
                         controls::side_panel(ui, self);
                     });
                 });
+        }
+        if std::mem::take(&mut self.computed.pin_requested) {
+            self.pin_reference(ui.ctx());
+        }
+        if let Some(r) = self.computed.reference.as_mut() {
+            r.poll(ui.ctx());
         }
         // Controls changed above: recompute before drawing the views (same frame).
         self.refresh();

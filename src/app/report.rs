@@ -145,6 +145,21 @@ pub fn html(s: &Scenario, c: &Computed, png: &[u8]) -> String {
     );
     t += &table("Geometry and mesh stiffness (unworn)", &stiffness_rows(c));
     t += &checkpoint_rows(c);
+    if let (Some(r), Some(report)) = (&c.reference, &c.report) {
+        let rows = super::compare::differences(report, c.dynamics.as_ref(), r);
+        t += &table(
+            &format!(
+                "Compared with the reference `{}` (present, then the reference's value and the difference)",
+                r.name
+            ),
+            &rows,
+        );
+        let _ = write!(
+            t,
+            "<h3>The reference's scenario</h3>\n<pre>{}</pre>\n",
+            esc(&r.scenario.to_toml_string())
+        );
+    }
     let warnings: Vec<String> = c
         .report
         .iter()

@@ -1,8 +1,9 @@
 //! The scenario and view in a link: the URL hash of the web build, so a link reproduces the
 //! exact view and a reload loses nothing.
 //!
-//! Format: `#v=1&tab=NAME&s=BASE64URL` where `s` is the scenario file (TOML, the same text
-//! `gearwear scenario` prints) in URL-safe base64 without padding. Reading also accepts
+//! Format: `#v=1&tab=NAME&s=BASE64URL[&ref=BASE64URL]` where `s` is the scenario file (TOML, the same text
+//! `gearwear scenario` prints) in URL-safe base64 without padding and `ref` that of the A/B
+//! comparison's reference. Reading also accepts
 //! `set.KEY=VALUE` entries (any dotted scenario key, applied to the default scenario or to `s`)
 //! so links can be written by hand, e.g. `#set.gear.teeth_pinion=23&tab=wear`. Anything that
 //! does not decode — a tampered link — is an error with a message; the caller keeps the default.
@@ -38,6 +39,42 @@ pub fn encode(s: &Scenario, tab: Tab) -> String {
         tab_name(tab),
         URL_SAFE_NO_PAD.encode(s.to_toml_string())
     )
+}
+
+/// The hash (without `#`) for a scenario and view compared with `reference`: [`encode`]'s
+/// with `&ref=BASE64URL` (the reference's scenario file) when there is one.
+pub fn encode_compare(s: &Scenario, tab: Tab, reference: Option<&Scenario>) -> String {
+    let mut h = encode(s, tab);
+    if let Some(r) = reference {
+        h.push_str("&ref=");
+        h.push_str(&URL_SAFE_NO_PAD.encode(r.to_toml_string()));
+    }
+    h
+}
+
+/// The comparison's reference a hash holds (`ref=`), `None` without one; an error when it does
+/// not decode.
+pub fn reference(hash: &str) -> Result<Option<Scenario>, String> {
+    let h = hash.strip_prefix('#').unwrap_or(hash);
+    if h.len() > MAX_LEN {
+        return Err(format!(
+            "the link is {} bytes long; at most {MAX_LEN}",
+            h.len()
+        ));
+    }
+    for part in h.split('&') {
+        if let Some(v) = part.strip_prefix("ref=") {
+            let bytes = URL_SAFE_NO_PAD
+                .decode(v.trim_end_matches('='))
+                .map_err(|e| format!("the reference in the link does not decode: {e}"))?;
+            let text = String::from_utf8(bytes)
+                .map_err(|_| "the reference in the link is not text".to_string())?;
+            return Scenario::from_toml_str(&text)
+                .map(Some)
+                .map_err(|e| format!("the reference in the link: {e}"));
+        }
+    }
+    Ok(None)
 }
 
 /// Percent-decoding of a hash value (`%XX` escapes; `+` stays `+`).
@@ -112,6 +149,8 @@ pub fn decode(hash: &str) -> Result<Option<Link>, String> {
                         .map_err(|e| format!("the scenario in the link: {e}"))?,
                 );
             }
+            // the comparison's reference: read by [`reference`]
+            "ref" => {}
             k if k.starts_with("set.") => {
                 sets.push((k[4..].to_string(), percent_decode(v)?));
             }

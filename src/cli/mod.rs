@@ -61,6 +61,11 @@ pub struct Cli {
     /// 1280x800; at least 800x500).
     #[arg(long, value_parser = parse_window)]
     pub window: Option<[f32; 2]>,
+    /// With no command: compare with this TOML scenario, pinned as the reference (drawn
+    /// dashed in the stiffness, wear and dynamics views, its key numbers set against the
+    /// present ones).
+    #[arg(long)]
+    pub compare: Option<PathBuf>,
 }
 
 /// `WIDTHxHEIGHT` as a window size of at least 800 × 500 and at most 16384 points a side.
@@ -252,7 +257,21 @@ pub fn main_entry() -> Entry {
                 }
             },
         };
+        let compare = match &cli.compare {
+            None => None,
+            Some(path) => match std::fs::read_to_string(path)
+                .map_err(|e| e.to_string())
+                .and_then(|t| Scenario::from_toml_str(&t).map_err(|e| e.to_string()))
+            {
+                Ok(s) => Some(Box::new(s)),
+                Err(e) => {
+                    eprintln!("error: --compare {}: {e}", path.display());
+                    return Entry::Exit(2);
+                }
+            },
+        };
         return Entry::App(crate::app::StartOptions {
+            compare,
             tab: cli.view.as_deref().map(view_tab),
             beside: cli.beside.as_deref().map(view_tab),
             preset: cli.preset,

@@ -276,6 +276,53 @@ try {
     await writeFile(join(shots, 'web-train.png'), shot);
     await g.close();
   }
+  // A/B compare from a link: the reference (`ref=`, the wear coefficient doubled) is computed
+  // in the page and drawn dashed in its colour (magenta) in the wear view; the hash the app
+  // writes keeps it; the top bar's Report downloads one HTML file with the views and the
+  // scenario
+  if (nativeBin) {
+    const base = execFileSync(nativeBin, ['scenario', '--preset', 'default'], { encoding: 'utf8' });
+    const ref = execFileSync(nativeBin, ['scenario', '--preset', 'default', '--set', 'wear.coefficient=1e-16', '--set', 'name=k doubled'], { encoding: 'utf8' });
+    const c = await browser.newPage({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+    const cmpErrors = [];
+    c.on('pageerror', (e) => cmpErrors.push(e.message));
+    await c.goto(url + '#v=1&tab=wear&s=' + Buffer.from(base).toString('base64url') + '&ref=' + Buffer.from(ref).toString('base64url'));
+    await c.waitForSelector('#loading_text', { state: 'detached', timeout: 30000 }).catch(() => {});
+    const magenta = (buf) => {
+      const png = decodePng(buf); let n = 0;
+      for (let y = Math.floor(png.height * 0.3); y < Math.floor(png.height * 0.92); y++) for (let x = Math.floor(png.width * 0.33); x < png.width; x++) {
+        const i = (y * png.width + x) * png.channels;
+        const [r, g, b] = [png.pixels[i], png.pixels[i + 1], png.pixels[i + 2]];
+        if (r > 160 && b > 170 && g < 130) n++;
+      }
+      return n;
+    };
+    let shot = await c.screenshot();
+    let m = magenta(shot);
+    const t0 = Date.now();
+    while (m <= 300 && Date.now() - t0 < 150000) {
+      await c.waitForTimeout(5000);
+      shot = await c.screenshot();
+      m = magenta(shot);
+    }
+    await writeFile(join(shots, 'web-compare.png'), shot);
+    check('compare link: the reference computed in the page and drawn dashed', m > 300 && cmpErrors.length === 0, `${m} magenta pixels after ${Math.round((Date.now() - t0) / 1000)} s; ${cmpErrors.join(' | ')}`);
+    const cmpHash = await c.evaluate(() => window.location.hash);
+    check('compare link: the hash the app writes keeps the reference', cmpHash.includes('&ref='), cmpHash.slice(0, 30));
+    const download = c.waitForEvent('download', { timeout: 30000 }).catch(() => null);
+    await c.mouse.click(672, 13); // "Report"
+    const d = await download;
+    let html = '';
+    if (d) {
+      const file = join(shots, 'web-report.html');
+      await d.saveAs(file);
+      html = await readFile(file, 'utf8');
+    }
+    check('report: one HTML file downloaded with the views as an image and the scenario',
+      d !== null && d.suggestedFilename().endsWith('.html') && html.includes('data:image/png;base64,') && html.includes('format_version'),
+      d ? `${d.suggestedFilename()}, ${html.length} bytes` : 'no download');
+    await c.close();
+  }
   {
     // a browser without WebGL (hardware acceleration off): a page that says what is missing
     // and how to get it, no bare error value, no panic

@@ -298,7 +298,7 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
         spectrum_plot(ui, sel, d, hgt);
         ui.columns(2, |cols| {
             bars_plot(&mut cols[0], &st.harmonics_gear_y, hgt);
-            trend_plot(&mut cols[1], d, st.revolutions, hgt);
+            trend_plot(&mut cols[1], d, st.revolutions, hgt, res.reference);
         });
     });
 }
@@ -426,8 +426,22 @@ fn bars_plot(ui: &mut Ui, h: &[f64], hgt: f32) {
         });
 }
 
-fn trend_plot(ui: &mut Ui, d: &super::super::jobs::JobResult, current: f64, hgt: f32) {
-    caption(ui, "1×–3× against wear");
+fn trend_plot(
+    ui: &mut Ui,
+    d: &super::super::jobs::JobResult,
+    current: f64,
+    hgt: f32,
+    reference: Option<&super::super::compare::Reference>,
+) {
+    let theirs = reference.and_then(|r| Some((r, r.result.as_ref()?)));
+    caption(
+        ui,
+        if theirs.is_some() {
+            "1×–3× against wear (dashed: the reference)"
+        } else {
+            "1×–3× against wear"
+        },
+    );
     let max = d.states.iter().map(|s| s.revolutions).fold(0.0, f64::max);
     let (div, axis, unit) = super::revolutions_axis(max);
     super::plot("dyn_trend")
@@ -450,6 +464,19 @@ fn trend_plot(ui: &mut Ui, d: &super::super::jobs::JobResult, current: f64, hgt:
                         .color(*colour)
                         .width(2.0),
                 );
+                if let Some((r, rd)) = theirs {
+                    let pts: Vec<[f64; 2]> = rd
+                        .states
+                        .iter()
+                        .map(|s| [s.revolutions / div, s.harmonics_gear_y[i]])
+                        .collect();
+                    p.line(
+                        Line::new(format!("{}× {}", i + 1, r.label()), PlotPoints::from(pts))
+                            .color(*colour)
+                            .style(LineStyle::dashed_dense())
+                            .width(1.5),
+                    );
+                }
             }
             p.vline(
                 VLine::new("selected", current / div)

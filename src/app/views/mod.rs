@@ -12,7 +12,7 @@ pub(super) mod wear;
 pub use dynamics::{Channel, TimeWindow};
 pub use profile::ProfileDrawing;
 
-use egui::{RichText, Ui};
+use egui::{Color32, RichText, Ui};
 
 use super::{Computed, Tab, ViewOptions};
 use gearwear_core::StiffnessReport;
@@ -439,9 +439,13 @@ pub(super) fn central(ui: &mut Ui, c: &mut Computed, view: &mut ViewOptions) {
         if turned_on {
             make_room_for_two_views(ui.ctx(), view);
         }
+        compare_button(ui, c);
     });
     if !view.hint_dismissed {
         first_run_hint(ui, view);
+    }
+    if let (Some(r), Some(report)) = (&c.reference, &c.report) {
+        compare_line(ui, report, c.dynamics.as_ref(), r);
     }
     // plots that no longer match the scenario say so above them
     let stale = if !c.problems.is_empty() {
@@ -510,6 +514,8 @@ pub struct Results<'a> {
     pub checkpoint: usize,
     /// The contact check of each checkpoint of `wear`.
     pub contact: &'a [gearwear_core::pipeline::ContactReport],
+    /// The A/B comparison's reference, drawn dashed.
+    pub reference: Option<&'a super::compare::Reference>,
 }
 
 impl<'a> Results<'a> {
@@ -524,9 +530,73 @@ impl<'a> Results<'a> {
             computing: c.job.is_some(),
             checkpoint,
             contact: &c.contact,
+            reference: c.reference.as_ref(),
         })
     }
 }
+
+/// The comparison's button beside the view tabs: pin the present scenario as the reference,
+/// or, with a reference, stop comparing.
+fn compare_button(ui: &mut Ui, c: &mut Computed) {
+    match &c.reference {
+        None => {
+            if ui
+                .button("Pin reference")
+                .on_hover_text("Pin the present scenario and its results as the reference: the stiffness, wear and dynamics plots then draw it dashed beside the present one, and a line above the views sets the key numbers against it (the comparison goes into the link)")
+                .clicked()
+            {
+                c.pin_requested = true;
+            }
+        }
+        Some(r) => {
+            let text = if r.is_computing() {
+                "Unpin reference (computing…)"
+            } else {
+                "Unpin reference"
+            };
+            if ui
+                .button(text)
+                .on_hover_text(format!(
+                    "Comparing with the reference `{}` (dashed in the plots); click to stop comparing",
+                    r.name
+                ))
+                .clicked()
+            {
+                c.reference = None;
+            }
+        }
+    }
+}
+
+/// The comparison line above the views: the present key numbers with the reference's and
+/// their difference, one line (the whole on hover).
+fn compare_line(
+    ui: &mut Ui,
+    report: &gearwear_core::StiffnessReport,
+    result: Option<&super::jobs::JobResult>,
+    r: &super::compare::Reference,
+) {
+    let mut parts: Vec<String> = super::compare::differences(report, result, r)
+        .into_iter()
+        .map(|(name, value)| format!("{} {value}", name.replace(", last checkpoint", "")))
+        .collect();
+    if r.is_computing() {
+        parts.push("the reference's wear and dynamics are being computed…".into());
+    }
+    if let Some(e) = &r.error {
+        parts.push(format!("the reference's run failed: {e}"));
+    }
+    // the numbers matter: wrapped, not cut
+    let text = format!(
+        "vs {} (dashed) — present (reference, difference): {}",
+        r.label(),
+        parts.join(" · ")
+    );
+    ui.add(egui::Label::new(RichText::new(text).color(REFERENCE)).wrap());
+}
+
+/// Colour of the comparison's reference curves and line.
+pub const REFERENCE: Color32 = Color32::from_rgb(0xc8, 0x5c, 0xd8);
 
 /// One view (the main one or the side-by-side one); each view is shown at most once a frame.
 fn show_view(ui: &mut Ui, tab: Tab, c: &mut Computed, view: &mut ViewOptions) {

@@ -61,12 +61,17 @@ impl StiffnessView {
                 egui::ScrollArea::vertical().show(ui, |ui| super::profile::table(ui, report));
             });
         egui::CentralPanel::default().show(ui, |ui| {
-            plots(ui, report, self);
+            plots(ui, report, self, res.reference);
         });
     }
 }
 
-fn plots(ui: &mut Ui, r: &StiffnessReport, view: &mut StiffnessView) {
+fn plots(
+    ui: &mut Ui,
+    r: &StiffnessReport,
+    view: &mut StiffnessView,
+    reference: Option<&super::super::compare::Reference>,
+) {
     ui.horizontal_wrapped(|ui| {
         ui.selectable_value(&mut view.tvms_mode, TvmsMode::Mesh, "Mesh stiffness k_m(θ)");
         ui.selectable_value(
@@ -97,7 +102,7 @@ fn plots(ui: &mut Ui, r: &StiffnessReport, view: &mut StiffnessView) {
         }
     });
     match view.tvms_mode {
-        TvmsMode::Mesh => mesh(ui, r, view),
+        TvmsMode::Mesh => mesh(ui, r, view, reference),
         TvmsMode::Components => components(ui, r),
         TvmsMode::ByTooth => {
             if let Some(b) = &r.by_tooth {
@@ -167,21 +172,29 @@ pub(super) fn by_tooth_plot(
     });
 }
 
-fn mesh(ui: &mut Ui, r: &StiffnessReport, view: &StiffnessView) {
+/// k_m(θ) over `view.periods` mesh periods of `m` [°, 10⁸ N/m].
+fn mesh_points(m: &gearwear_core::stiffness::MeshStiffness, periods: usize) -> Vec<[f64; 2]> {
+    let t_deg = m.period_rad.to_degrees();
+    let mut pts = Vec::with_capacity(m.angle_rad.len() * periods);
+    for p in 0..periods {
+        for (a, k) in m.angle_rad.iter().zip(&m.k_n_per_m) {
+            pts.push([a.to_degrees() + p as f64 * t_deg, k * 1e-8]);
+        }
+    }
+    pts
+}
+
+fn mesh(
+    ui: &mut Ui,
+    r: &StiffnessReport,
+    view: &StiffnessView,
+    reference: Option<&super::super::compare::Reference>,
+) {
     let m = &r.mesh;
     let t_deg = m.period_rad.to_degrees();
     let eps = m.contact_ratio;
-    let n = m.angle_rad.len();
     let periods = view.periods.max(1) as usize;
-    let mut pts: Vec<[f64; 2]> = Vec::with_capacity(n * periods);
-    for p in 0..periods {
-        for i in 0..n {
-            pts.push([
-                m.angle_rad[i].to_degrees() + p as f64 * t_deg,
-                m.k_n_per_m[i] * 1e-8,
-            ]);
-        }
-    }
+    let pts = mesh_points(m, periods);
     let iso = r.iso.c_gamma_alpha_n_per_m * 1e-8;
     let mean = m.summary.mean * 1e-8;
     // the zones' name as wide as they are drawn (egui_plot cuts a span's name to "d...")
@@ -206,6 +219,22 @@ fn mesh(ui: &mut Ui, r: &StiffnessReport, view: &StiffnessView) {
                     .width(2.0)
                     .color(Color32::from_rgb(0x3a, 0x8e, 0xe6)),
             );
+            if let Some(rf) = reference {
+                // the reference over the same angle range (its own mesh period)
+                let theirs = &rf.report.mesh;
+                let span = periods as f64 * t_deg;
+                let n = (span / theirs.period_rad.to_degrees()).ceil().max(1.0) as usize;
+                let pts: Vec<[f64; 2]> = mesh_points(theirs, n)
+                    .into_iter()
+                    .filter(|q| q[0] <= span)
+                    .collect();
+                p.line(
+                    Line::new(rf.label(), PlotPoints::from(pts))
+                        .width(2.0)
+                        .style(LineStyle::dashed_dense())
+                        .color(super::REFERENCE),
+                );
+            }
             p.hline(
                 HLine::new("mean", mean)
                     .style(LineStyle::dashed_loose())

@@ -363,6 +363,16 @@ fn draw(ui: &mut Ui, report: &StiffnessReport, res: &Results, view: &mut WearVie
             if let (Some(Err(e)), true) = (&view.cache.other, view.compare) {
                 ui.label(RichText::new(format!("{other_name}: {e}")).color(WORN));
             }
+            // the comparison's reference at the same age (its checkpoint nearest in revolutions)
+            let reference = res.reference.and_then(|r| {
+                let w = &r.result.as_ref()?.report.wear;
+                let c = w.checkpoints.iter().min_by(|a, b| {
+                    (a.revolutions - cp.revolutions)
+                        .abs()
+                        .total_cmp(&(b.revolutions - cp.revolutions).abs())
+                })?;
+                Some((r.label(), c))
+            });
             depth_plot(
                 ui,
                 "Pinion flank",
@@ -375,6 +385,7 @@ fn draw(ui: &mut Ui, report: &StiffnessReport, res: &Results, view: &mut WearVie
                 h,
                 other.map(|o| (other_name, &o.pinion)),
                 deepest_tooth(cp, Member::Pinion),
+                reference.as_ref().map(|(n, c)| (n.as_str(), &c.pinion)),
             );
             depth_plot(
                 ui,
@@ -388,6 +399,7 @@ fn draw(ui: &mut Ui, report: &StiffnessReport, res: &Results, view: &mut WearVie
                 h,
                 other.map(|o| (other_name, &o.gear)),
                 deepest_tooth(cp, Member::Gear),
+                reference.as_ref().map(|(n, c)| (n.as_str(), &c.gear)),
             );
         });
     egui::CentralPanel::default().show(ui, |ui| {
@@ -441,7 +453,12 @@ fn draw(ui: &mut Ui, report: &StiffnessReport, res: &Results, view: &mut WearVie
         match view.lower {
             LowerPlot::Te => te_plot(ui, &w.checkpoints[0], cp, rest),
             LowerPlot::Stiffness => tvms_plot(ui, &w.checkpoints[0], cp, rest),
-            LowerPlot::Life => life_plot(ui, w, cp.revolutions, res.wear_scenario, view, h),
+            LowerPlot::Life => {
+                let reference = res
+                    .reference
+                    .and_then(|r| Some((r.label(), &r.result.as_ref()?.report.wear)));
+                life_plot(ui, w, cp.revolutions, res.wear_scenario, view, h, reference)
+            }
             LowerPlot::Teeth => teeth_plot(ui, report, cp, res.wear_scenario, h),
             LowerPlot::Contact => match (res.contact.first(), res.contact.get(res.checkpoint)) {
                 (Some(healthy), Some(worn)) => contact_plot(ui, healthy, worn, rest),
@@ -514,6 +531,7 @@ fn depth_plot(
     height: f32,
     other: Option<(&str, &FlankDepth)>,
     tooth: Option<(u32, Vec<f64>)>,
+    reference: Option<(&str, &FlankDepth)>,
 ) {
     ui.label(format!(
         "{title}: wear depth, checkpoints 0 to {sel} (bold: selected)"
@@ -521,6 +539,7 @@ fn depth_plot(
     let pitch = gear.working_pitch_radius * 1e3;
     super::plot(id)
         .x_grid_spacer(super::nice_grid())
+        .y_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
         .height(height.max(120.0))
         .legend(super::legend().position(Corner::RightTop))
@@ -575,7 +594,13 @@ fn depth_plot(
                         .width(2.0),
                 );
             }
-            if let Some((name, f)) = other {
+            for (name, f, colour) in [
+                other.map(|(n, f)| (n, f, WORN)),
+                reference.map(|(n, f)| (n, f, super::REFERENCE)),
+            ]
+            .into_iter()
+            .flatten()
+            {
                 let pts: Vec<[f64; 2]> = f
                     .radius_m
                     .iter()
@@ -584,7 +609,7 @@ fn depth_plot(
                     .collect();
                 p.line(
                     Line::new(name, PlotPoints::from(pts))
-                        .color(WORN)
+                        .color(colour)
                         .style(LineStyle::dashed_dense())
                         .width(2.0),
                 );
@@ -706,6 +731,7 @@ fn life_plot(
     s: Option<&Scenario>,
     view: &mut WearView,
     height: f32,
+    reference: Option<(String, &WearResult)>,
 ) {
     let rpm = s.map_or(1.0, |s| s.operating.speed_rpm);
     let model = s.map_or(WearLoadModel::QuasiStatic, |s| s.wear.load_model);
@@ -844,6 +870,25 @@ fn life_plot(
                 p.line(
                     Line::new(other_name, PlotPoints::from(pts))
                         .color(WORN)
+                        .style(LineStyle::dashed_dense())
+                        .width(2.0),
+                );
+            }
+            if let Some((name, rw)) = &reference {
+                // the reference's deepest wear at its checkpoints
+                let pts: Vec<[f64; 2]> = rw
+                    .checkpoints
+                    .iter()
+                    .map(|c| {
+                        [
+                            c.revolutions / div,
+                            c.pinion.max_depth_m.max(c.gear.max_depth_m) * 1e6,
+                        ]
+                    })
+                    .collect();
+                p.line(
+                    Line::new(name.as_str(), PlotPoints::from(pts))
+                        .color(super::REFERENCE)
                         .style(LineStyle::dashed_dense())
                         .width(2.0),
                 );
