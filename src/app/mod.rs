@@ -182,7 +182,7 @@ pub struct Computed {
     pub screenshot: std::sync::Arc<std::sync::Mutex<Option<std::sync::Arc<egui::ColorImage>>>>,
     /// The reference of an A/B comparison, drawn dashed beside the present results.
     pub reference: Option<compare::Reference>,
-    /// The views' "Pin reference" was clicked (taken by the app, which pins the present
+    /// The scrubber row's "Pin reference" was clicked (taken by the app, which pins the present
     /// scenario).
     pub pin_requested: bool,
 }

@@ -377,6 +377,11 @@ pub(super) fn scrubber(ui: &mut Ui, s: &Scenario, c: &mut Computed, view: &mut V
         if let Some(e) = &c.wear_error {
             ui.label(RichText::new(e).color(egui::Color32::from_rgb(0xe0, 0x40, 0x40)));
         }
+        // the comparison at the row's right end (the tab bar and the top bar are full at
+        // 1024-1280 px)
+        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+            compare_button(ui, c);
+        });
     });
 }
 
@@ -439,7 +444,6 @@ pub(super) fn central(ui: &mut Ui, c: &mut Computed, view: &mut ViewOptions) {
         if turned_on {
             make_room_for_two_views(ui.ctx(), view);
         }
-        compare_button(ui, c);
     });
     if !view.hint_dismissed {
         first_run_hint(ui, view);
@@ -535,7 +539,7 @@ impl<'a> Results<'a> {
     }
 }
 
-/// The comparison's button beside the view tabs: pin the present scenario as the reference,
+/// The comparison's button at the scrubber row's end: pin the present scenario as the reference,
 /// or, with a reference, stop comparing.
 fn compare_button(ui: &mut Ui, c: &mut Computed) {
     match &c.reference {
