@@ -1471,6 +1471,10 @@ fn tsa_of(input: &str, extra: &[&str]) -> serde_json::Value {
 #[test]
 fn a_mat_file_written_by_scipy_averages_as_its_csv() {
     let csv = tsa_of("tests/data/rig_sample.csv", &SAMPLE_LAYOUT);
+    // v7.3 (HDF5, written by h5py: tests/data/make_rig_sample_v73_mat.py): the same average
+    let v73 = tsa_of("tests/data/rig_sample_v73.mat", &SAMPLE_LAYOUT);
+    assert_eq!(v73["mesh_harmonics"], csv["mesh_harmonics"]);
+    assert_eq!(v73["indicators"], csv["indicators"]);
     let mat = tsa_of("tests/data/rig_sample.mat", &SAMPLE_LAYOUT);
     for h in 0..3 {
         let (a, b) = (

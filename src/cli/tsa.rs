@@ -24,7 +24,7 @@ pub struct TsaArgs {
     pub(super) summary: Option<PathBuf>,
     /// File format: auto (by the extension .wav or .mat or the file's first bytes, else
     /// csv), csv (delimited text), phm09 (PHM 2009 gearbox, 3 columns, 66.67 kHz, 10
-    /// pulses/rev), wav, mat (MATLAB level 5: -v6/-v7; v7.3 is refused with the conversion).
+    /// pulses/rev), wav, mat (MATLAB -v6/-v7 and -v7.3).
     #[arg(long, default_value = "auto", value_parser = ["auto", "csv", "phm09", "wav", "mat"])]
     format: String,
     /// CSV: column separator, one character (`,` `;` `|`, `tab`, `space`: runs of blanks);

@@ -1,6 +1,6 @@
 //! MAT-files: the variables of a level-5 file written by the `matrw` crate (an independent
 //! writer) read back, struct fields by dotted names, a variable that occurs twice, every
-//! numeric class, the errors that list the variables, v7.3 refused with the conversion.
+//! numeric class, the errors that list the variables; v7.3 (HDF5) by h5py read as its CSV.
 
 use gearwear_core::io::matlab::{MatLayout, mat_variables, read_mat};
 use matrw::{MatFile, matvar, save_matfile_v7};
@@ -117,7 +117,7 @@ fn every_numeric_class_reads_as_its_values() {
 }
 
 #[test]
-fn wrong_names_list_the_variables_and_v73_names_the_conversion() {
+fn wrong_names_list_the_variables_and_a_broken_v73_names_the_conversion() {
     let bytes = file(&signal(300), 1000.0, false);
     let e = read_mat(
         &bytes,
@@ -169,17 +169,14 @@ fn wrong_names_list_the_variables_and_v73_names_the_conversion() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("struct, not a real numeric vector"), "{e}");
-    // a v7.3 header (HDF5 container)
+    // a v7.3 header without the HDF5 file behind it: named, with the conversion to try
     let mut v73 = vec![b' '; 128];
     v73[..19].copy_from_slice(b"MATLAB 7.3 MAT-file");
     v73[124..128].copy_from_slice(&[0x00, 0x02, b'I', b'M']);
     let e = read_mat(&v73, &MatLayout::default())
         .unwrap_err()
         .to_string();
-    assert!(
-        e.contains("v7.3") && e.contains("-v7") && e.contains("savemat"),
-        "{e}"
-    );
+    assert!(e.contains("v7.3") && e.contains("save(file, '-v7')"), "{e}");
     // damaged: a valid header, then garbage
     let mut bad = bytes[..128].to_vec();
     bad.extend_from_slice(&[0xAB; 64]);
@@ -205,4 +202,66 @@ fn the_layout_is_guessed_from_the_names() {
     let g = guess_layout(&mat_variables(&written(m, true)).unwrap());
     assert_eq!(g.vib_var.as_deref(), Some("DE_time"));
     assert_eq!((g.tach_var, g.fs_var), (None, None));
+}
+
+/// A v7.3 file (HDF5 behind MATLAB's 512-byte header) written by h5py from the sample CSV
+/// (tests/data/make_rig_sample_v73_mat.py): the same samples as the CSV, the struct field by its
+/// dotted name, MATLAB's dimensions (1×N: HDF5 holds them reversed), the layout guessed.
+#[test]
+fn a_v73_file_written_by_h5py_reads_as_its_csv() {
+    use gearwear_core::io::matlab::guess_layout;
+    use gearwear_core::io::recording::{CsvLayout, read_csv};
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
+    let bytes = std::fs::read(data.join("rig_sample_v73.mat")).unwrap();
+    let csv = read_csv(
+        std::fs::File::open(data.join("rig_sample.csv")).unwrap(),
+        &CsvLayout {
+            time_col: Some(0),
+            vib_col: 1,
+            tach_col: Some(2),
+            sample_rate: None,
+        },
+    )
+    .unwrap();
+    let entries = mat_variables(&bytes).unwrap();
+    let names: Vec<String> = entries.iter().map(|e| e.to_string()).collect();
+    assert!(
+        names.contains(&"vib (4803×1 double)".to_string())
+            || names.contains(&"vib (1×4803 double)".to_string()),
+        "{names:?}"
+    );
+    assert!(
+        names
+            .iter()
+            .any(|n| n.starts_with("Head_1.SampFreq (1×1 double = 20000")),
+        "{names:?}"
+    );
+    let g = guess_layout(&entries);
+    assert_eq!(
+        (
+            g.vib_var.as_deref(),
+            g.tach_var.as_deref(),
+            g.fs_var.as_deref()
+        ),
+        (Some("vib"), Some("tach"), Some("Head_1.SampFreq"))
+    );
+    let (rec, _) = read_mat(&bytes, &g).unwrap();
+    assert_eq!(rec.vibration, csv.vibration);
+    assert_eq!(rec.tach, csv.tach);
+    assert!((rec.sample_rate - csv.sample_rate).abs() < 1e-9 * csv.sample_rate);
+    // a wrong name lists the v7.3 file's variables too
+    let e = read_mat(
+        &bytes,
+        &MatLayout {
+            vib_var: Some("accel".into()),
+            sample_rate: Some(1e3),
+            ..MatLayout::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("no variable `accel`") && e.contains("tach ("),
+        "{e}"
+    );
 }

@@ -1,7 +1,7 @@
-//! MATLAB MAT-files (level 5: the `-v6` and `-v7` formats, compressed or not, as MATLAB and
-//! `scipy.io.savemat` write them) read with the pure-Rust `matrw` crate, so the browser build
-//! reads them too. The v7.3 format is an HDF5 container and is refused with the conversion to
-//! make.
+//! MATLAB MAT-files, read in pure Rust so the browser build reads them too: level 5 (the `-v6`
+//! and `-v7` formats, compressed or not, as MATLAB and `scipy.io.savemat` write them) with the
+//! `matrw` crate, and v7.3 (an HDF5 file behind MATLAB's 512-byte header) with `hdf5-pure`.
+//! Both are read into one list of variables ([`Var`]), which the rest works on.
 //!
 //! Variables are named as in MATLAB, struct fields by dotted names (`Head_1.SampFreq`). A
 //! variable that occurs twice in a file is the last one, as MATLAB's `load` keeps it. The
@@ -57,15 +57,9 @@ fn parse(bytes: &[u8]) -> Result<matrw::MatFile, RecordingError> {
     if bytes.is_empty() {
         return Err(RecordingError::EmptyFile);
     }
-    let v73 = bytes.len() >= 128 && bytes[124..128] == [0x00, 0x02, b'I', b'M']
-        || bytes.len() >= 128 && bytes[124..128] == [0x02, 0x00, b'M', b'I']
-        || bytes.starts_with(b"MATLAB 7.3");
-    if v73 {
+    if is_v73(bytes) {
         return Err(RecordingError::Settings(
-            "a MATLAB v7.3 (HDF5) MAT-file is not read: save it as v7 in MATLAB \
-             (save(file, '-v7')), or load it in Python (h5py or mat73) and write it with \
-             scipy.io.savemat"
-                .into(),
+            "a MATLAB v7.3 (HDF5) MAT-file went to the level-5 reader".into(),
         ));
     }
     if bytes.len() < 128 || !bytes.starts_with(b"MATLAB") {
@@ -158,51 +152,168 @@ fn dims(v: &matrw::MatVariable) -> Vec<usize> {
     }
 }
 
-fn list_into(prefix: &str, v: &matrw::MatVariable, out: &mut Vec<MatEntry>) {
-    let scalar = values(v).filter(|x| x.len() == 1).map(|x| x[0]);
-    out.push(MatEntry {
+/// A variable of either format: its dotted name, dimensions, class and, for a real numeric
+/// array, its values as `f64` (column-major, as MATLAB holds them).
+#[derive(Debug, Clone)]
+struct Var {
+    name: String,
+    dims: Vec<usize>,
+    class: String,
+    values: Option<Vec<f64>>,
+}
+
+impl Var {
+    fn entry(&self) -> MatEntry {
+        MatEntry {
+            name: self.name.clone(),
+            dims: self.dims.clone(),
+            class: self.class.clone(),
+            scalar: self.values.as_ref().filter(|x| x.len() == 1).map(|x| x[0]),
+        }
+    }
+}
+
+fn v5_into(prefix: &str, v: &matrw::MatVariable, out: &mut Vec<Var>) {
+    out.push(Var {
         name: prefix.to_string(),
         dims: dims(v),
         class: class_of(v).to_string(),
-        scalar,
+        values: values(v),
     });
     for (name, f) in fields(v).into_iter().flatten() {
-        list_into(&format!("{prefix}.{name}"), f, out);
+        v5_into(&format!("{prefix}.{name}"), f, out);
+    }
+}
+
+/// The variables of a level-5 file, struct fields after their struct (a name written twice
+/// is the last one: the crate's map keeps the last value under the first position).
+fn vars_v5(bytes: &[u8]) -> Result<Vec<Var>, RecordingError> {
+    let m = parse(bytes)?;
+    let mut out = Vec::new();
+    for (name, v) in m.iter() {
+        v5_into(name, v, &mut out);
+    }
+    Ok(out)
+}
+
+/// Whether `bytes` are a v7.3 file: MATLAB's header with version 0x0200, or its text.
+fn is_v73(bytes: &[u8]) -> bool {
+    bytes.len() >= 128
+        && (bytes[124..128] == [0x00, 0x02, b'I', b'M']
+            || bytes[124..128] == [0x02, 0x00, b'M', b'I'])
+        || bytes.starts_with(b"MATLAB 7.3")
+}
+
+/// The MATLAB class of an HDF5 object (its `MATLAB_class` attribute).
+fn h5_class(attrs: &std::collections::HashMap<String, hdf5_pure::AttrValue>) -> Option<String> {
+    use hdf5_pure::AttrValue as A;
+    match attrs.get("MATLAB_class")? {
+        A::AsciiString(s) | A::String(s) | A::VarLenString(s) => {
+            Some(s.trim_end_matches('\0').to_string())
+        }
+        A::AsciiStringSized { value, .. } => Some(value.trim_end_matches('\0').to_string()),
+        _ => None,
+    }
+}
+
+fn v73_into(g: &hdf5_pure::Group, prefix: &str, out: &mut Vec<Var>) -> Result<(), String> {
+    let name_of = |n: &str| {
+        if prefix.is_empty() {
+            n.to_string()
+        } else {
+            format!("{prefix}.{n}")
+        }
+    };
+    let e = |e: hdf5_pure::Error| e.to_string();
+    for n in g.datasets().map_err(e)? {
+        // MATLAB's own bookkeeping (`#refs#`, `#subsystem#`) is not a variable
+        if n.starts_with('#') {
+            continue;
+        }
+        let ds = g.dataset(&n).map_err(e)?;
+        let class = ds
+            .attrs()
+            .ok()
+            .and_then(|a| h5_class(&a))
+            .unwrap_or_else(|| "double".into());
+        // HDF5 holds MATLAB's column-major array with the dimensions reversed
+        let mut dims: Vec<usize> = ds.shape().map_err(e)?.iter().map(|&d| d as usize).collect();
+        dims.reverse();
+        let numeric = !matches!(class.as_str(), "char" | "cell" | "logical" | "struct");
+        let values = if numeric { ds.read_f64().ok() } else { None };
+        out.push(Var {
+            name: name_of(&n),
+            dims,
+            class,
+            values,
+        });
+    }
+    for n in g.groups().map_err(e)? {
+        if n.starts_with('#') {
+            continue;
+        }
+        let sub = g.group(&n).map_err(e)?;
+        let class = sub
+            .attrs()
+            .ok()
+            .and_then(|a| h5_class(&a))
+            .unwrap_or_else(|| "struct".into());
+        out.push(Var {
+            name: name_of(&n),
+            dims: vec![1, 1],
+            class,
+            values: None,
+        });
+        v73_into(&sub, &name_of(&n), out)?;
+    }
+    Ok(())
+}
+
+/// The variables of a v7.3 file (HDF5 behind the 512-byte header): datasets as arrays, groups
+/// as structs with their fields.
+fn vars_v73(bytes: &[u8]) -> Result<Vec<Var>, RecordingError> {
+    let bad = |m: String| {
+        RecordingError::Settings(format!(
+            "MAT-file v7.3 (HDF5): {m}; if MATLAB reads it, save it as v7 (save(file, '-v7'))"
+        ))
+    };
+    let owned = bytes.to_vec();
+    let f = std::panic::catch_unwind(move || hdf5_pure::File::from_bytes(owned))
+        .map_err(|_| bad("damaged: it could not be parsed".into()))?
+        .map_err(|e| bad(e.to_string()))?;
+    let mut out = Vec::new();
+    v73_into(&f.root(), "", &mut out).map_err(bad)?;
+    Ok(out)
+}
+
+/// The variables of a MAT-file of either format.
+fn vars(bytes: &[u8]) -> Result<Vec<Var>, RecordingError> {
+    if bytes.is_empty() {
+        return Err(RecordingError::EmptyFile);
+    }
+    if is_v73(bytes) {
+        vars_v73(bytes)
+    } else {
+        vars_v5(bytes)
     }
 }
 
 /// The variables of a MAT-file, struct fields as dotted names, in file order (a name that
 /// occurs twice listed once, with its last value).
 pub fn mat_variables(bytes: &[u8]) -> Result<Vec<MatEntry>, RecordingError> {
-    let m = parse(bytes)?;
-    let mut out = Vec::new();
-    for (name, v) in m.iter() {
-        list_into(name, v, &mut out);
-    }
-    Ok(out)
+    Ok(vars(bytes)?.iter().map(Var::entry).collect())
 }
 
-/// The variable of dotted name `name`.
-fn find<'a>(m: &'a matrw::MatFile, name: &str) -> Option<&'a matrw::MatVariable> {
-    let mut parts = name.split('.');
-    let top = parts.next()?;
-    let mut v = m.iter().find(|(k, _)| *k == top).map(|(_, v)| v)?;
-    for p in parts {
-        v = fields(v)?.into_iter().find(|(k, _)| *k == p)?.1;
-    }
-    Some(v)
-}
-
-fn listing(m: &matrw::MatFile) -> String {
-    let mut all = Vec::new();
-    for (name, v) in m.iter() {
-        list_into(name, v, &mut all);
-    }
-    if all.is_empty() {
+fn listing(vars: &[Var]) -> String {
+    if vars.is_empty() {
         return "the file holds no variables".into();
     }
-    let shown: Vec<String> = all.iter().take(40).map(|e| e.to_string()).collect();
-    let more = all.len().saturating_sub(40);
+    let shown: Vec<String> = vars
+        .iter()
+        .take(40)
+        .map(|v| v.entry().to_string())
+        .collect();
+    let more = vars.len().saturating_sub(40);
     format!(
         "the file has: {}{}",
         shown.join(", "),
@@ -215,19 +326,18 @@ fn listing(m: &matrw::MatFile) -> String {
 }
 
 /// The real vector `name` (1×N or N×1).
-fn vector(m: &matrw::MatFile, name: &str, what: &str) -> Result<Vec<f64>, RecordingError> {
-    let v = find(m, name).ok_or_else(|| {
-        RecordingError::Settings(format!("no variable `{name}` ({what}); {}", listing(m)))
+fn vector(vars: &[Var], name: &str, what: &str) -> Result<Vec<f64>, RecordingError> {
+    let v = vars.iter().find(|v| v.name == name).ok_or_else(|| {
+        RecordingError::Settings(format!("no variable `{name}` ({what}); {}", listing(vars)))
     })?;
-    let d = dims(v);
-    let x = values(v).ok_or_else(|| {
+    let x = v.values.clone().ok_or_else(|| {
         RecordingError::Settings(format!(
             "`{name}` ({what}) is {}, not a real numeric vector",
-            class_of(v)
+            v.class
         ))
     })?;
-    if d.iter().filter(|&&n| n > 1).count() > 1 {
-        let ds: Vec<String> = d.iter().map(usize::to_string).collect();
+    if v.dims.iter().filter(|&&n| n > 1).count() > 1 {
+        let ds: Vec<String> = v.dims.iter().map(usize::to_string).collect();
         return Err(RecordingError::Settings(format!(
             "`{name}` ({what}) is a {} matrix, not a vector: save one channel as its own \
              variable",
@@ -237,30 +347,33 @@ fn vector(m: &matrw::MatFile, name: &str, what: &str) -> Result<Vec<f64>, Record
     Ok(x)
 }
 
+/// Whether a variable is a real vector of 16 samples or more (a signal).
+fn is_long_vector(e: &MatEntry) -> bool {
+    e.dims.iter().filter(|&&n| n > 1).count() == 1
+        && e.dims.iter().product::<usize>() >= 16
+        && !matches!(
+            e.class.as_str(),
+            "char" | "struct" | "cell" | "sparse" | "logical"
+        )
+}
+
 /// The vibration variable's name: the given one, else the file's only real vector of 16
 /// samples or more.
-fn vibration_name(m: &matrw::MatFile, layout: &MatLayout) -> Result<String, RecordingError> {
+fn vibration_name(vars: &[Var], layout: &MatLayout) -> Result<String, RecordingError> {
     if let Some(v) = &layout.vib_var {
         return Ok(v.clone());
     }
-    let mut all = Vec::new();
-    for (name, v) in m.iter() {
-        list_into(name, v, &mut all);
-    }
-    let long: Vec<&MatEntry> = all
+    let long: Vec<MatEntry> = vars
         .iter()
-        .filter(|e| {
-            e.dims.iter().filter(|&&n| n > 1).count() == 1
-                && e.dims.iter().product::<usize>() >= 16
-                && !matches!(e.class.as_str(), "char" | "struct" | "cell" | "sparse")
-        })
-        .filter(|e| e.name.split('.').next() != layout.tach_var.as_deref())
+        .map(Var::entry)
+        .filter(is_long_vector)
+        .filter(|e| Some(e.name.as_str()) != layout.tach_var.as_deref())
         .collect();
     match long.as_slice() {
         [one] => Ok(one.name.clone()),
         _ => Err(RecordingError::Settings(format!(
             "give the vibration variable (--vib-var NAME); {}",
-            listing(m)
+            listing(vars)
         ))),
     }
 }
@@ -271,7 +384,7 @@ pub fn read_mat(
     bytes: &[u8],
     layout: &MatLayout,
 ) -> Result<(Recording, Vec<String>), RecordingError> {
-    let m = parse(bytes)?;
+    let m = vars(bytes)?;
     let mut notes = Vec::new();
     let vib_name = vibration_name(&m, layout)?;
     if layout.vib_var.is_none() {
@@ -295,7 +408,23 @@ pub fn read_mat(
         }
         None => None,
     };
-    let sample_rate = match (&layout.fs_var, layout.sample_rate) {
+    let sample_rate = sample_rate(&m, layout)?;
+    if vibration.len() < 2 {
+        return Err(RecordingError::Empty);
+    }
+    let rec = Recording {
+        sample_rate,
+        start_time: 0.0,
+        vibration,
+        tach,
+    };
+    let rec = super::csv::usable(rec, &format!("variable `{vib_name}`"))?;
+    Ok((rec, notes))
+}
+
+/// The sample rate [Hz]: the scalar `fs_var` or the number given.
+fn sample_rate(m: &[Var], layout: &MatLayout) -> Result<f64, RecordingError> {
+    let fs = match (&layout.fs_var, layout.sample_rate) {
         (Some(_), Some(_)) => {
             return Err(RecordingError::Settings(
                 "give the sample rate as a variable or as a number, not both".into(),
@@ -303,7 +432,7 @@ pub fn read_mat(
         }
         (None, Some(fs)) => fs,
         (Some(name), None) => {
-            let x = vector(&m, name, "sample rate")?;
+            let x = vector(m, name, "sample rate")?;
             match x.as_slice() {
                 [fs] => *fs,
                 _ => {
@@ -317,26 +446,16 @@ pub fn read_mat(
         (None, None) => {
             return Err(RecordingError::Settings(format!(
                 "give the sample rate: --fs HZ or --fs-var NAME; {}",
-                listing(&m)
+                listing(m)
             )));
         }
     };
-    if !(sample_rate.is_finite() && sample_rate > 0.0) {
+    if !(fs.is_finite() && fs > 0.0) {
         return Err(RecordingError::Settings(format!(
-            "sample rate {sample_rate}: must be > 0 Hz"
+            "sample rate {fs}: must be > 0 Hz"
         )));
     }
-    if vibration.len() < 2 {
-        return Err(RecordingError::Empty);
-    }
-    let rec = Recording {
-        sample_rate,
-        start_time: 0.0,
-        vibration,
-        tach,
-    };
-    let rec = super::csv::usable(rec, &format!("variable `{vib_name}`"))?;
-    Ok((rec, notes))
+    Ok(fs)
 }
 
 /// The layout guessed from a file's variables (what an app fills in when a file arrives, for
@@ -353,14 +472,7 @@ pub fn guess_layout(entries: &[MatEntry]) -> MatLayout {
             .to_lowercase()
             .replace('_', "")
     };
-    let long: Vec<&MatEntry> = entries
-        .iter()
-        .filter(|e| {
-            e.dims.iter().filter(|&&n| n > 1).count() == 1
-                && e.dims.iter().product::<usize>() >= 16
-                && !matches!(e.class.as_str(), "char" | "struct" | "cell" | "sparse")
-        })
-        .collect();
+    let long: Vec<&MatEntry> = entries.iter().filter(|e| is_long_vector(e)).collect();
     let is_tach = |e: &MatEntry| {
         let n = leaf(e);
         ["tach", "key", "puls", "trigger", "trig"]
