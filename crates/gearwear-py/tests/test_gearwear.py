@@ -549,3 +549,20 @@ def test_the_dask_example_runs_the_grid_on_a_local_cluster():
     p = subprocess.run([sys.executable, example], capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr[-3000:]
     assert "equal to the local run" in p.stdout
+
+
+def test_ctrl_c_stops_a_diagnosis():
+    """The diagnosis's model trend (the dynamics of its wear states, here 200 revolutions of
+    analysis each: about a minute on 2 cores) stops soon after Ctrl-C with KeyboardInterrupt."""
+    quick = gw.Scenario.preset().with_values({"numerics.analysis_revolutions": 8})
+    ages = [0.0, 1e6, 2e6]
+    recs = gw.rig(quick, revs=ages, snr_db=30, length_revs=20)
+    records = [(r.vibration, r.sample_rate_hz, r.tach, a) for r, a in zip(recs, ages)]
+    slow = gw.Scenario.preset().with_values({"numerics.analysis_revolutions": 200})
+    timer = threading.Timer(1.0, _thread.interrupt_main)
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        gw.diagnose(slow, records)
+    assert time.perf_counter() - start < 12.0
+    timer.cancel()
