@@ -37,7 +37,10 @@ pub(super) fn summary_text(r: &StiffnessReport) -> String {
 /// by dragging and zooms with Ctrl + wheel, egui_plot's zoom modifier), so a page of plots can
 /// be scrolled with the pointer over them.
 pub(super) fn plot<'a>(id: impl egui::AsIdSalt) -> egui_plot::Plot<'a> {
-    egui_plot::Plot::new(id).allow_scroll(false)
+    // 1-2-5 ticks on the y axis: a plot a few centimetres high keeps labels beside "0"
+    egui_plot::Plot::new(id)
+        .allow_scroll(false)
+        .y_grid_spacer(nice_grid())
 }
 
 /// A plot's legend as every view draws it: on a see-through ground, entries in the order

@@ -1062,8 +1062,10 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
         .default_size(width * 0.58)
         .size_range(240.0..=width * 0.8)
         .show(ui, |ui| {
-            // two plots with their captions (each up to two lines), the key and the switch
+            // two plots with their captions (each up to two lines), the key and the switch;
+            // below 120 px a plot they scroll (the wheel scrolls outside a plot), not cut off
             let hgt = ((ui.available_height() - 120.0) / 2.0).max(120.0);
+            egui::ScrollArea::vertical().id_salt("tsa_left_scroll").show(ui, |ui| {
             ui.horizontal_wrapped(|ui| {
                 ui.selectable_value(&mut o.show_difference, false, "Revolutions and average");
                 ui.selectable_value(&mut o.show_difference, true, "Difference signal")
@@ -1076,6 +1078,7 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
                 overlay_plot(ui, r, teeth, unit, hgt);
             }
             order_plot(ui, r, teeth, file, unit, hgt);
+            });
         });
     egui::CentralPanel::default().show(ui, |ui| {
         // scrolls when the window is too low for the table and two readable plots
