@@ -285,14 +285,13 @@ impl Dialect {
         }
     }
 
-    /// The fields of `line` split by `sep`, each trimmed.
-    pub(crate) fn split(line: &[u8], sep: Separator) -> Box<dyn Iterator<Item = &[u8]> + '_> {
-        match sep {
-            Separator::Byte(d) => Box::new(line.split(move |&b| b == d).map(trim)),
-            Separator::Whitespace => Box::new(
-                line.split(|b| b.is_ascii_whitespace())
-                    .filter(|f| !f.is_empty()),
-            ),
+    /// The fields of `line` split by `sep`, each trimmed (no allocation: a reader calls it
+    /// once a line).
+    pub(crate) fn split(line: &[u8], sep: Separator) -> Fields<'_> {
+        Fields {
+            rest: line,
+            sep,
+            done: false,
         }
     }
 
@@ -322,6 +321,45 @@ impl Dialect {
                 bad("separator: give a character that is not part of a number, e.g. , ; or tab")
             }
             _ => Ok(()),
+        }
+    }
+}
+
+/// The fields of a line ([`Dialect::split`]).
+pub(crate) struct Fields<'a> {
+    rest: &'a [u8],
+    sep: Separator,
+    done: bool,
+}
+
+impl<'a> Iterator for Fields<'a> {
+    type Item = &'a [u8];
+    fn next(&mut self) -> Option<&'a [u8]> {
+        if self.done {
+            return None;
+        }
+        match self.sep {
+            Separator::Byte(d) => match self.rest.iter().position(|&b| b == d) {
+                Some(i) => {
+                    let f = &self.rest[..i];
+                    self.rest = &self.rest[i + 1..];
+                    Some(trim(f))
+                }
+                None => {
+                    self.done = true;
+                    Some(trim(self.rest))
+                }
+            },
+            Separator::Whitespace => {
+                let start = self.rest.iter().position(|b| !b.is_ascii_whitespace())?;
+                let r = &self.rest[start..];
+                let end = r
+                    .iter()
+                    .position(u8::is_ascii_whitespace)
+                    .unwrap_or(r.len());
+                self.rest = &r[end..];
+                Some(&r[..end])
+            }
         }
     }
 }
