@@ -724,6 +724,20 @@ fn hours(revs: f64, rpm: f64) -> f64 {
 /// The deepest wear (either gear) against revolutions: the checkpoints of the wear run, the
 /// life run's trace to the limit, the limit and the life; with the other load model's trace
 /// when compared.
+/// The deepest wear of either flank at each checkpoint of `w`: (revolutions / `div`, depth
+/// [µm]), as the life plot draws it.
+fn deepest_points(w: &WearResult, div: f64) -> Vec<[f64; 2]> {
+    w.checkpoints
+        .iter()
+        .map(|c| {
+            [
+                c.revolutions / div,
+                c.pinion.max_depth_m.max(c.gear.max_depth_m) * 1e6,
+            ]
+        })
+        .collect()
+}
+
 fn life_plot(
     ui: &mut Ui,
     w: &WearResult,
@@ -850,16 +864,7 @@ fn life_plot(
                     );
                 }
             }
-            let cps: Vec<[f64; 2]> = w
-                .checkpoints
-                .iter()
-                .map(|c| {
-                    [
-                        c.revolutions / div,
-                        c.pinion.max_depth_m.max(c.gear.max_depth_m) * 1e6,
-                    ]
-                })
-                .collect();
+            let cps = deepest_points(w, div);
             p.points(
                 egui_plot::Points::new("checkpoints", PlotPoints::from(cps))
                     .color(GEAR)
@@ -876,16 +881,7 @@ fn life_plot(
             }
             if let Some((name, rw)) = &reference {
                 // the reference's deepest wear at its checkpoints
-                let pts: Vec<[f64; 2]> = rw
-                    .checkpoints
-                    .iter()
-                    .map(|c| {
-                        [
-                            c.revolutions / div,
-                            c.pinion.max_depth_m.max(c.gear.max_depth_m) * 1e6,
-                        ]
-                    })
-                    .collect();
+                let pts = deepest_points(rw, div);
                 p.line(
                     Line::new(name.as_str(), PlotPoints::from(pts))
                         .color(super::REFERENCE)
