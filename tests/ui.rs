@@ -110,11 +110,12 @@ fn invalid_value_shows_its_message_and_keeps_the_last_plot() {
     settle(&mut h);
     settle(&mut h);
     assert!(!h.state().computed.problems.is_empty());
-    // beside its control and, with the others, in the status line
+    // in the side panel's footer, on the control's hover (its description, no rect), and
+    // with the others in the status line
     assert_eq!(
         h.get_all_by_label_contains("material.poisson_ratio = 0: must be in (0, 0.5)")
             .count(),
-        2
+        3
     );
     h.get_by_label_contains("showing the last valid result (");
     h.get_by_label_contains(
@@ -1462,4 +1463,74 @@ fn a_pinned_reference_is_compared_in_the_views_and_the_link() {
     h.get_by_label_contains("Unpin reference").click();
     settle(&mut h);
     assert!(h.state().computed.reference.is_none());
+}
+
+/// A value typed into a fault's depth is kept as typed, through an invalid first keystroke
+/// ("0" is no crack depth): the row kept its id when the problem appeared (the design relief
+/// line above it used to vanish, shifting every id below, so the edit ended at 0.00).
+#[test]
+fn a_typed_crack_depth_is_kept() {
+    let mut app = quick_app();
+    app.scenario.faults.push(gearwear_core::scenario::Fault {
+        kind: gearwear_core::scenario::FaultKind::Crack,
+        tooth: 2,
+        size: 0.3,
+        ..Default::default()
+    });
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 2400.0))
+        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
+    settle(&mut h);
+    if h.query_by_label("remove").is_none() {
+        h.get_by_label("Modifications & faults").click();
+        settle(&mut h);
+    }
+    // a click on a DragValue opens its text field with the text selected
+    h.get_by_label("depth").click();
+    h.run_steps(2);
+    for (t, expected) in [("0", 0.0), (".", 0.0), ("5", 0.5)] {
+        h.event(egui::Event::Text(t.into()));
+        h.run_steps(2);
+        assert_eq!(h.state().scenario.faults[0].size, expected, "after {t:?}");
+        if t == "0" {
+            assert!(!h.state().computed.problems.is_empty(), "0 is refused");
+        }
+    }
+    h.key_press(egui::Key::Enter);
+    settle(&mut h);
+    assert_eq!(h.state().scenario.faults[0].size, 0.5);
+    assert!(h.state().computed.problems.is_empty());
+}
+
+/// A problem does not move the controls: every slider keeps its place when one value becomes
+/// invalid (its message goes into the panel's footer, the control is outlined).
+#[test]
+fn the_side_panel_does_not_move_when_a_problem_appears() {
+    let mut h = harness();
+    settle(&mut h);
+    let places = |h: &Harness<'_, GearwearApp>| -> Vec<(Option<String>, egui::Rect)> {
+        h.query_all_by_role(Role::Slider)
+            .filter(|n| n.rect().min.x < 300.0)
+            .map(|n| (n.value(), n.rect()))
+            .collect()
+    };
+    let before = places(&h);
+    assert!(
+        before.len() > 5,
+        "{} sliders in the side panel",
+        before.len()
+    );
+    h.get_by_role_and_label(Role::Slider, "Poisson ratio ν [-]")
+        .set_value_accesskit(0.0);
+    settle(&mut h);
+    settle(&mut h);
+    assert!(!h.state().computed.problems.is_empty());
+    let after = places(&h);
+    assert_eq!(before.len(), after.len());
+    for ((_, a), (_, b)) in before.iter().zip(&after) {
+        assert!(
+            (a.min - b.min).length() < 0.5,
+            "a slider moved from {a:?} to {b:?}"
+        );
+    }
 }

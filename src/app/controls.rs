@@ -56,9 +56,6 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
                 for f in FIELDS.iter().filter(|f| f.group == group) {
                     field_control(ui, &mut app.scenario, f, &problems, &app.computed.masses);
                 }
-                if group == Group::Gear {
-                    show_problems(ui, &problems, "contact_ratio");
-                }
                 if group == Group::Modifications {
                     design_relief(ui, &mut app.scenario);
                     faults_editor(ui, &mut app.scenario, &problems);
@@ -78,17 +75,41 @@ pub(super) fn side_panel(ui: &mut Ui, app: &mut GearwearApp) {
                 }
             });
     }
+}
 
-    if !problems.is_empty() {
-        ui.separator();
-        ui.label(
-            RichText::new(format!(
-                "{} problem(s): the plots show the last valid scenario",
-                problems.len()
-            ))
-            .color(ERROR_COLOUR),
-        );
-    }
+/// The side panel's footer, outside its scrolled controls: each validation problem with what
+/// is allowed (the next thing to try). The controls above never move when a problem comes or
+/// goes (a message inserted under a slider pushed the slider below the pointer down a line, and
+/// the one being typed into lost its edit); the control concerned is outlined in red.
+pub(super) fn problems_footer(ui: &mut Ui, problems: &[Problem]) {
+    // always there (empty and without a line when all is valid): a panel that comes and goes
+    // before the scroll area would change the ids of every control in it
+    egui::Panel::bottom("control_problems")
+        .show_separator_line(!problems.is_empty())
+        .frame(egui::Frame::NONE)
+        .show(ui, |ui| {
+            if problems.is_empty() {
+                return;
+            }
+            ui.add_space(2.0);
+            ui.label(
+                RichText::new(format!(
+                    "{} problem(s): the plots show the last valid scenario",
+                    problems.len()
+                ))
+                .color(ERROR_COLOUR),
+            );
+            for p in problems.iter().take(3) {
+                ui.label(RichText::new(format!("{p}")).color(ERROR_COLOUR).small());
+            }
+            if problems.len() > 3 {
+                ui.label(
+                    RichText::new(format!("… and {} more (status line)", problems.len() - 3))
+                        .color(ERROR_COLOUR)
+                        .small(),
+                );
+            }
+        });
 }
 
 /// The control group whose messages show the problem of `field` (a dotted scenario key, a
@@ -105,16 +126,19 @@ fn problem_group(field: &str) -> Option<Group> {
 
 /// The design tip relief for the current load (ISO 6336-1 c_γα), with a button that sets it.
 fn design_relief(ui: &mut Ui, s: &mut Scenario) {
-    let Ok(v) = s.validate() else {
-        return;
-    };
-    let c = v.design_tip_relief_m();
+    // the line stays while the scenario is invalid (its disappearing moved every fault row)
+    let c = s.validate().ok().map(|v| v.design_tip_relief_m());
     ui.horizontal(|ui| {
-        ui.label(format!("Design tip relief at this load: {:.2} µm", c * 1e6))
+        let shown = c.map_or("— (an invalid value)".to_string(), |c| {
+            format!("{:.2} µm", c * 1e6)
+        });
+        ui.label(format!("Design tip relief at this load: {shown}"))
             .on_hover_text(
                 "C_a = F_bt / (c_γα·b): the mesh deflection at the operating torque with the ISO 6336-1 mesh stiffness c_γα; a relief of about this amount flattens the loaded transmission error at this load (docs/model.md §16).",
             );
-        if ui.button("Use").clicked() {
+        if ui.add_enabled(c.is_some(), egui::Button::new("Use")).clicked()
+            && let Some(c) = c
+        {
             s.modification.tip_relief_amount = c;
         }
     });
@@ -123,131 +147,147 @@ fn design_relief(ui: &mut Ui, s: &mut Scenario) {
 /// The list of single-tooth faults: gear, tooth, kind and size of each, with its messages;
 /// add and remove (docs/model.md §17).
 fn faults_editor(ui: &mut Ui, s: &mut Scenario, problems: &[Problem]) {
-    use gearwear_core::scenario::{Fault, FaultGear, FaultKind};
+    use gearwear_core::scenario::Fault;
     ui.separator();
     ui.label("Faults of single teeth (dynamics, spectra, rig and TSA)")
         .on_hover_text("Crack: depth as a share of the root half-thickness at an angle to the centre line; spall: share of the face width lost over part of the active flank; chip: share of the addendum missing; pitch: the tooth displaced along the line of action [µm]. Teeth count from 0; tooth 0 meets its mate in the first mesh cycle.");
     let mut remove = None;
     for (i, f) in s.faults.iter_mut().enumerate() {
-        ui.horizontal_wrapped(|ui| {
-            egui::ComboBox::from_id_salt(("fault_gear", i))
-                .selected_text(match f.gear {
-                    FaultGear::Pinion => "pinion",
-                    FaultGear::Gear => "gear",
-                })
-                .width(70.0)
-                .show_ui(ui, |ui| {
-                    ui.selectable_value(&mut f.gear, FaultGear::Pinion, "pinion");
-                    ui.selectable_value(&mut f.gear, FaultGear::Gear, "gear");
-                });
-            ui.add(
-                egui::DragValue::new(&mut f.tooth)
-                    .range(0..=399)
-                    .prefix("tooth "),
-            );
-            let before = f.kind;
-            egui::ComboBox::from_id_salt(("fault_kind", i))
-                .selected_text(format!("{:?}", f.kind).to_lowercase())
-                .width(70.0)
-                .show_ui(ui, |ui| {
-                    for k in [
-                        FaultKind::Crack,
-                        FaultKind::Spall,
-                        FaultKind::Chip,
-                        FaultKind::Pitch,
-                    ] {
-                        ui.selectable_value(&mut f.kind, k, format!("{k:?}").to_lowercase());
-                    }
-                });
-            if f.kind != before {
-                f.size = if f.kind == FaultKind::Pitch {
-                    10e-6
-                } else {
-                    0.25
-                };
-            }
-            match f.kind {
-                FaultKind::Pitch => {
-                    let mut um = f.size * 1e6;
-                    if ui
-                        .add(
-                            egui::DragValue::new(&mut um)
-                                .range(-1000.0..=1000.0)
-                                .suffix(" µm"),
-                        )
-                        .changed()
-                    {
-                        f.size = um * 1e-6;
-                    }
-                }
-                kind => {
-                    let (prefix, tip) = match kind {
-                        FaultKind::Crack => (
-                            "depth ",
-                            "Crack depth q as a fraction of the root half-thickness (0–1)",
-                        ),
-                        FaultKind::Spall => (
-                            "width share ",
-                            "Share of the face width lost between from and to (0–1)",
-                        ),
-                        _ => (
-                            "addendum share ",
-                            "Share of the addendum missing at the tip (0–1)",
-                        ),
-                    };
-                    ui.add(
-                        egui::DragValue::new(&mut f.size)
-                            .range(0.0..=1.0)
-                            .speed(0.01)
-                            .prefix(prefix),
-                    )
-                    .on_hover_text(tip);
-                }
-            }
-            match f.kind {
-                FaultKind::Crack => {
-                    ui.add(
-                        egui::DragValue::new(&mut f.angle_deg)
-                            .range(1.0..=89.0)
-                            .prefix("angle ")
-                            .suffix("°"),
-                    )
-                    .on_hover_text("Crack angle ν to the tooth centre line (1–89°)");
-                }
-                FaultKind::Spall => {
-                    ui.add(
-                        egui::DragValue::new(&mut f.from)
-                            .range(0.0..=1.0)
-                            .speed(0.01)
-                            .prefix("from "),
-                    );
-                    ui.add(
-                        egui::DragValue::new(&mut f.to)
-                            .range(0.0..=1.0)
-                            .speed(0.01)
-                            .prefix("to "),
-                    );
-                }
-                _ => {}
-            }
-            // a word, not a symbol: the default fonts have no glyph for ✕
-            if ui
-                .small_button("remove")
-                .on_hover_text("Remove this fault")
-                .clicked()
-            {
-                remove = Some(i);
-            }
+        // the row's own id: its widgets keep theirs whatever comes and goes above
+        ui.push_id(("fault", i), |ui| {
+            fault_row(ui, i, f, problems, &mut remove)
         });
-        for key in ["tooth", "size", "angle_deg", "from"] {
-            show_problems(ui, problems, &format!("faults[{i}].{key}"));
-        }
     }
     if let Some(i) = remove {
         s.faults.remove(i);
     }
     if s.faults.len() < 64 && ui.button("Add fault").clicked() {
         s.faults.push(Fault::default());
+    }
+}
+
+/// One fault's row: gear, tooth, kind, size (and angle or extent), remove; a field with a
+/// problem outlined in red.
+fn fault_row(
+    ui: &mut Ui,
+    i: usize,
+    f: &mut gearwear_core::scenario::Fault,
+    problems: &[Problem],
+    remove: &mut Option<usize>,
+) {
+    use gearwear_core::scenario::{FaultGear, FaultKind};
+    let r = ui.horizontal_wrapped(|ui| {
+        egui::ComboBox::from_id_salt(("fault_gear", i))
+            .selected_text(match f.gear {
+                FaultGear::Pinion => "pinion",
+                FaultGear::Gear => "gear",
+            })
+            .width(70.0)
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut f.gear, FaultGear::Pinion, "pinion");
+                ui.selectable_value(&mut f.gear, FaultGear::Gear, "gear");
+            });
+        ui.add(
+            egui::DragValue::new(&mut f.tooth)
+                .range(0..=399)
+                .prefix("tooth "),
+        );
+        let before = f.kind;
+        egui::ComboBox::from_id_salt(("fault_kind", i))
+            .selected_text(format!("{:?}", f.kind).to_lowercase())
+            .width(70.0)
+            .show_ui(ui, |ui| {
+                for k in [
+                    FaultKind::Crack,
+                    FaultKind::Spall,
+                    FaultKind::Chip,
+                    FaultKind::Pitch,
+                ] {
+                    ui.selectable_value(&mut f.kind, k, format!("{k:?}").to_lowercase());
+                }
+            });
+        if f.kind != before {
+            f.size = if f.kind == FaultKind::Pitch {
+                10e-6
+            } else {
+                0.25
+            };
+        }
+        match f.kind {
+            FaultKind::Pitch => {
+                let mut um = f.size * 1e6;
+                if ui
+                    .add(
+                        egui::DragValue::new(&mut um)
+                            .range(-1000.0..=1000.0)
+                            .suffix(" µm"),
+                    )
+                    .changed()
+                {
+                    f.size = um * 1e-6;
+                }
+            }
+            kind => {
+                let (prefix, tip) = match kind {
+                    FaultKind::Crack => (
+                        "depth ",
+                        "Crack depth q as a fraction of the root half-thickness (0–1)",
+                    ),
+                    FaultKind::Spall => (
+                        "width share ",
+                        "Share of the face width lost between from and to (0–1)",
+                    ),
+                    _ => (
+                        "addendum share ",
+                        "Share of the addendum missing at the tip (0–1)",
+                    ),
+                };
+                ui.add(
+                    egui::DragValue::new(&mut f.size)
+                        .range(0.0..=1.0)
+                        .speed(0.01)
+                        .prefix(prefix),
+                )
+                .on_hover_text(tip);
+            }
+        }
+        match f.kind {
+            FaultKind::Crack => {
+                ui.add(
+                    egui::DragValue::new(&mut f.angle_deg)
+                        .range(1.0..=89.0)
+                        .prefix("angle ")
+                        .suffix("°"),
+                )
+                .on_hover_text("Crack angle ν to the tooth centre line (1–89°)");
+            }
+            FaultKind::Spall => {
+                ui.add(
+                    egui::DragValue::new(&mut f.from)
+                        .range(0.0..=1.0)
+                        .speed(0.01)
+                        .prefix("from "),
+                );
+                ui.add(
+                    egui::DragValue::new(&mut f.to)
+                        .range(0.0..=1.0)
+                        .speed(0.01)
+                        .prefix("to "),
+                );
+            }
+            _ => {}
+        }
+        // a word, not a symbol: the default fonts have no glyph for ✕
+        if ui
+            .small_button("remove")
+            .on_hover_text("Remove this fault")
+            .clicked()
+        {
+            *remove = Some(i);
+        }
+    });
+    for key in ["tooth", "size", "angle_deg", "from", "to"] {
+        mark_problems(ui, &r.response, problems, &format!("faults[{i}].{key}"));
     }
 }
 
@@ -340,7 +380,7 @@ fn field_control(
 ) {
     let label = f.label_with_unit();
     let (lo, hi) = f.slider;
-    match f.access {
+    let r = ui.scope(|ui| match f.access {
         Access::Real { get, set } => {
             if let Some(v) = real_slider(ui, f, get(s), &label) {
                 set(s, v);
@@ -380,8 +420,8 @@ fn field_control(
                 set(s, on);
             }
         }
-    }
-    show_problems(ui, problems, f.key);
+    });
+    mark_problems(ui, &r.response, problems, f.key);
 }
 
 /// The R10 preferred numbers (ISO 3, rounded): the steps of a decade slider.
@@ -456,10 +496,25 @@ fn decade_slider(
     })
 }
 
-fn show_problems(ui: &mut Ui, problems: &[Problem], key: &str) {
-    for p in problems.iter().filter(|p| p.field == key) {
-        ui.label(RichText::new(format!("{p}")).color(ERROR_COLOUR).small());
+/// A control whose field `key` has a problem: outlined in red, painted over its place (no
+/// line is inserted, so nothing below moves; the message is in the panel's footer and, on
+/// hover, here).
+fn mark_problems(ui: &Ui, control: &egui::Response, problems: &[Problem], key: &str) {
+    let mine: Vec<String> = problems
+        .iter()
+        .filter(|p| p.field == key)
+        .map(|p| p.to_string())
+        .collect();
+    if mine.is_empty() {
+        return;
     }
+    ui.painter().rect_stroke(
+        control.rect.expand(1.0),
+        2.0,
+        egui::Stroke::new(1.5, ERROR_COLOUR),
+        egui::StrokeKind::Outside,
+    );
+    control.clone().on_hover_text(mine.join("\n"));
 }
 
 /// For a gear train: which stage the controls and the one-pair views show (each stage edited

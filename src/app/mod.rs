@@ -938,6 +938,7 @@ impl GearwearApp {
                 .resizable(true)
                 .default_size(290.0)
                 .show(ui, |ui| {
+                    controls::problems_footer(ui, &self.computed.problems);
                     egui::ScrollArea::vertical().show(ui, |ui| {
                         controls::side_panel(ui, self);
                     });
