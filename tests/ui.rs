@@ -1534,3 +1534,29 @@ fn the_side_panel_does_not_move_when_a_problem_appears() {
         );
     }
 }
+
+/// A plot's legend folds: at 1024×640 the stiffness plot is small and starts with its legend
+/// folded into a *legend* button (the legend covered the whole plot); the button shows it, its
+/// first row *fold legend* folds it again. At 1280×800 the same plot starts with its legend shown.
+#[test]
+fn a_small_plot_folds_its_legend_and_the_user_can_unfold_it() {
+    let entry = "k_m (potential energy)";
+    let mut big = harness();
+    settle(&mut big);
+    assert!(big.query_by_label(entry).is_some(), "shown at 1280×800");
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1024.0, 640.0))
+        .build_ui_state(
+            |ui, app: &mut GearwearApp| app.ui_contents(ui),
+            GearwearApp::default(),
+        );
+    settle(&mut h);
+    assert!(h.query_by_label(entry).is_none(), "folded at 1024×640");
+    h.get_by_label("legend").click();
+    settle(&mut h);
+    assert!(h.query_by_label(entry).is_some(), "unfolded by its button");
+    h.get_by_label("fold legend").click();
+    settle(&mut h);
+    assert!(h.query_by_label(entry).is_none(), "folded by its first row");
+    h.get_by_label("legend");
+}

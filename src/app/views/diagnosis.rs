@@ -6,6 +6,7 @@
 //! to a depth limit and the residuals. A background task does the TSA of every recording, the
 //! model trend and the fit; a recording that cannot be used is marked and the others kept.
 
+use super::ShowLegend as _;
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Corner, Line, LineStyle, PlotPoints, Points};
 use serde::{Deserialize, Serialize};
@@ -789,59 +790,63 @@ fn trend_plot(ui: &mut Ui, d: &Diagnosis, t: &ModelTrend, entries: &[EntryResult
         .width(ui.available_width())
         .include_y(0.0)
         .include_x(0.0)
-        .legend(super::small_legend(Corner::LeftTop))
         .x_axis_label(axis)
         .y_axis_label("amplitude [m/s²]")
         .label_formatter(move |hp| super::hover(hp, "N", unit, "a", 1.0, "m/s²"))
-        .show(ui, |p| {
-            let curve = |k: f64, hh: usize| -> Vec<[f64; 2]> {
-                (0..=100)
-                    .filter_map(|i| {
-                        let n = end * f64::from(i) / 100.0;
-                        t.harmonics_for(k, n)
-                            .map(|a| [n / div, d.gains[hh] * a[hh]])
-                    })
-                    .collect()
-            };
-            for (hh, colour) in COLOURS.iter().enumerate() {
-                let name = format!("{}×", hh + 1);
-                p.line(
-                    Line::new(
-                        name.clone(),
-                        PlotPoints::from(curve(d.wear_coefficient, hh)),
-                    )
-                    .color(*colour)
-                    .width(2.0),
-                );
-                for k in [d.wear_coefficient_interval.0, d.wear_coefficient_interval.1] {
-                    // the harmonic's own colour (a paler one made its legend entry grey:
-                    // egui_plot greys an entry whose items differ in colour)
+        .show_legend(
+            ui,
+            "diag_trend",
+            super::small_legend(Corner::LeftTop),
+            |p| {
+                let curve = |k: f64, hh: usize| -> Vec<[f64; 2]> {
+                    (0..=100)
+                        .filter_map(|i| {
+                            let n = end * f64::from(i) / 100.0;
+                            t.harmonics_for(k, n)
+                                .map(|a| [n / div, d.gains[hh] * a[hh]])
+                        })
+                        .collect()
+                };
+                for (hh, colour) in COLOURS.iter().enumerate() {
+                    let name = format!("{}×", hh + 1);
                     p.line(
-                        Line::new(name.clone(), PlotPoints::from(curve(k, hh)))
-                            .color(*colour)
-                            .style(LineStyle::dashed_dense())
-                            .width(1.0),
-                    );
-                }
-                let pts: Vec<[f64; 2]> = obs
-                    .iter()
-                    .map(|o| [o.revolutions / div, o.harmonics[hh]])
-                    .collect();
-                p.points(
-                    Points::new(name.clone(), PlotPoints::from(pts))
+                        Line::new(
+                            name.clone(),
+                            PlotPoints::from(curve(d.wear_coefficient, hh)),
+                        )
                         .color(*colour)
-                        .radius(4.0),
-                );
-                for o in &obs {
-                    let (x, y, s) = (o.revolutions / div, o.harmonics[hh], o.sigma[hh]);
-                    p.line(
-                        Line::new(name.clone(), PlotPoints::from(vec![[x, y - s], [x, y + s]]))
-                            .color(*colour)
-                            .width(1.5),
+                        .width(2.0),
                     );
+                    for k in [d.wear_coefficient_interval.0, d.wear_coefficient_interval.1] {
+                        // the harmonic's own colour (a paler one made its legend entry grey:
+                        // egui_plot greys an entry whose items differ in colour)
+                        p.line(
+                            Line::new(name.clone(), PlotPoints::from(curve(k, hh)))
+                                .color(*colour)
+                                .style(LineStyle::dashed_dense())
+                                .width(1.0),
+                        );
+                    }
+                    let pts: Vec<[f64; 2]> = obs
+                        .iter()
+                        .map(|o| [o.revolutions / div, o.harmonics[hh]])
+                        .collect();
+                    p.points(
+                        Points::new(name.clone(), PlotPoints::from(pts))
+                            .color(*colour)
+                            .radius(4.0),
+                    );
+                    for o in &obs {
+                        let (x, y, s) = (o.revolutions / div, o.harmonics[hh], o.sigma[hh]);
+                        p.line(
+                            Line::new(name.clone(), PlotPoints::from(vec![[x, y - s], [x, y + s]]))
+                                .color(*colour)
+                                .width(1.5),
+                        );
+                    }
                 }
-            }
-        });
+            },
+        );
 }
 
 /// Residuals in units of each recording's σ, per harmonic.

@@ -2,6 +2,7 @@
 //! natural frequencies marked, the 1×/2×/3× harmonic bars at the selected checkpoint with their
 //! trend against revolutions, and the contact parameters over one mesh cycle.
 
+use super::ShowLegend as _;
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Bar, BarChart, Corner, Line, LineStyle, PlotPoints, VLine};
 use serde::{Deserialize, Serialize};
@@ -229,11 +230,10 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
                 .link_axis(link, [true, false])
                 .link_cursor(link, [true, false])
                 .default_x_bounds(t0, t_end)
-                .legend(super::legend().position(Corner::RightTop))
                 .x_axis_label("time t [s]")
                 .y_axis_label("acceleration [m/s²]")
                 .label_formatter(|hp| super::hover(hp, "t", "s", "a", 1.0, "m/s²"))
-                .show(ui, |p| {
+                .show_legend(ui, ("dyn_accel", sel, view.window), super::legend().position(Corner::RightTop), |p| {
                     if view.show_gear_y {
                         p.line(
                             Line::new("ÿ_g", series(&r.time_s, &r.accel_gear_y))

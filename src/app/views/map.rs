@@ -5,6 +5,7 @@
 //! any of them sets the operating point. The map is computed by a background task (time-sliced
 //! in the browser); the last map stays on screen while a new one is computed.
 
+use super::ShowLegend as _;
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Corner, Line, LineStyle, PlotImage, PlotPoint, PlotPoints, Points, VLine};
 use serde::{Deserialize, Serialize};
@@ -609,46 +610,50 @@ fn kv_plot(ui: &mut Ui, m: &OperatingMap, current: Option<f64>, h: f32, dte: boo
         .height(h)
         .width(ui.available_width())
         .include_y(if dte { 0.0 } else { 1.0 })
-        .legend(super::small_legend(Corner::RightBottom))
         .x_axis_label("pinion speed [rpm]")
         .y_axis_label(axis)
         .label_formatter(move |hp| {
             super::hover(hp, "n", "rpm", if dte { "DTE" } else { "K_v" }, 1.0, unit)
         })
-        .show(ui, |p| {
-            for r in &m.resonances {
-                p.vline(
-                    VLine::new(
-                        format!("{}× f_m = {:.0} Hz", r.harmonic, r.natural_frequency_hz),
-                        r.speed_rpm,
-                    )
-                    .color(RESONANCE)
-                    .style(LineStyle::dashed_dense()),
-                );
-            }
-            if let Some(n) = current {
-                p.vline(VLine::new("operating speed", n).color(OPERATING).width(1.5));
-            }
-            p.line(
-                Line::new(up_name, PlotPoints::from(series(&m.points)))
-                    .color(UP)
-                    .width(2.0),
-            );
-            p.points(
-                Points::new(up_name, PlotPoints::from(series(&m.points)))
-                    .color(UP)
-                    .radius(2.0),
-            );
-            if !m.points_down.is_empty() {
+        .show_legend(
+            ui,
+            if dte { "map_dte" } else { "map_kv" },
+            super::small_legend(Corner::RightBottom),
+            |p| {
+                for r in &m.resonances {
+                    p.vline(
+                        VLine::new(
+                            format!("{}× f_m = {:.0} Hz", r.harmonic, r.natural_frequency_hz),
+                            r.speed_rpm,
+                        )
+                        .color(RESONANCE)
+                        .style(LineStyle::dashed_dense()),
+                    );
+                }
+                if let Some(n) = current {
+                    p.vline(VLine::new("operating speed", n).color(OPERATING).width(1.5));
+                }
                 p.line(
-                    Line::new("run-down", PlotPoints::from(series(&m.points_down)))
-                        .color(DOWN)
-                        .width(1.5)
-                        .style(LineStyle::dashed_loose()),
+                    Line::new(up_name, PlotPoints::from(series(&m.points)))
+                        .color(UP)
+                        .width(2.0),
                 );
-            }
-            click_x(p)
-        });
+                p.points(
+                    Points::new(up_name, PlotPoints::from(series(&m.points)))
+                        .color(UP)
+                        .radius(2.0),
+                );
+                if !m.points_down.is_empty() {
+                    p.line(
+                        Line::new("run-down", PlotPoints::from(series(&m.points_down)))
+                            .color(DOWN)
+                            .width(1.5)
+                            .style(LineStyle::dashed_loose()),
+                    );
+                }
+                click_x(p)
+            },
+        );
     r.inner
 }
 
@@ -682,60 +687,64 @@ fn campbell_plot(
         .include_x(hi)
         .include_y(0.0)
         .include_y(fmax)
-        .legend(super::small_legend(Corner::LeftTop))
         .x_axis_label("pinion speed [rpm]")
         .y_axis_label("frequency [Hz]")
         .label_formatter(|hp| super::hover(hp, "n", "rpm", "f", 1.0, "Hz"))
-        .show(ui, |p| {
-            for &(f, share) in m.natural_frequencies.iter().filter(|(f, _)| *f <= fmax) {
-                let strong = share >= 0.05;
-                let line = Line::new(
-                    if strong {
-                        "modes moving the mesh"
+        .show_legend(
+            ui,
+            "map_campbell",
+            super::small_legend(Corner::LeftTop),
+            |p| {
+                for &(f, share) in m.natural_frequencies.iter().filter(|(f, _)| *f <= fmax) {
+                    let strong = share >= 0.05;
+                    let line = Line::new(
+                        if strong {
+                            "modes moving the mesh"
+                        } else {
+                            "other modes"
+                        },
+                        PlotPoints::from(vec![[0.0, f], [hi, f]]),
+                    );
+                    p.line(if strong {
+                        line.color(RESONANCE).width(1.5)
                     } else {
-                        "other modes"
-                    },
-                    PlotPoints::from(vec![[0.0, f], [hi, f]]),
+                        line.color(Color32::from_gray(150))
+                            .style(LineStyle::dashed_dense())
+                    });
+                }
+                for k in 1..=harmonics {
+                    let slope = f64::from(k) * teeth / 60.0;
+                    let (name, colour) = match k {
+                        1..=3 => (
+                            format!("{k}× f_m"),
+                            super::dynamics::HARMONIC_COLOURS[(k - 1) as usize],
+                        ),
+                        _ => ("higher h·f_m".to_string(), Color32::from_gray(140)),
+                    };
+                    p.line(
+                        Line::new(name, PlotPoints::from(vec![[0.0, 0.0], [hi, slope * hi]]))
+                            .color(colour)
+                            .width(1.2),
+                    );
+                }
+                let res: Vec<[f64; 2]> = m
+                    .resonances
+                    .iter()
+                    .map(|r| [r.speed_rpm, r.natural_frequency_hz])
+                    .collect();
+                p.points(
+                    Points::new("resonances", PlotPoints::from(res))
+                        .color(RESONANCE)
+                        .radius(5.0)
+                        .filled(false),
                 );
-                p.line(if strong {
-                    line.color(RESONANCE).width(1.5)
-                } else {
-                    line.color(Color32::from_gray(150))
-                        .style(LineStyle::dashed_dense())
-                });
-            }
-            for k in 1..=harmonics {
-                let slope = f64::from(k) * teeth / 60.0;
-                let (name, colour) = match k {
-                    1..=3 => (
-                        format!("{k}× f_m"),
-                        super::dynamics::HARMONIC_COLOURS[(k - 1) as usize],
-                    ),
-                    _ => ("higher h·f_m".to_string(), Color32::from_gray(140)),
-                };
-                p.line(
-                    Line::new(name, PlotPoints::from(vec![[0.0, 0.0], [hi, slope * hi]]))
-                        .color(colour)
-                        .width(1.2),
-                );
-            }
-            let res: Vec<[f64; 2]> = m
-                .resonances
-                .iter()
-                .map(|r| [r.speed_rpm, r.natural_frequency_hz])
-                .collect();
-            p.points(
-                Points::new("resonances", PlotPoints::from(res))
-                    .color(RESONANCE)
-                    .radius(5.0)
-                    .filled(false),
-            );
-            let _ = lo;
-            if let Some(n) = current {
-                p.vline(VLine::new("operating speed", n).color(OPERATING).width(1.5));
-            }
-            click_x(p)
-        });
+                let _ = lo;
+                if let Some(n) = current {
+                    p.vline(VLine::new("operating speed", n).color(OPERATING).width(1.5));
+                }
+                click_x(p)
+            },
+        );
     r.inner
 }
 

@@ -41,6 +41,7 @@ pub(super) fn plot<'a>(id: impl egui::AsIdSalt) -> egui_plot::Plot<'a> {
     egui_plot::Plot::new(id)
         .allow_scroll(false)
         .y_grid_spacer(nice_grid())
+        .y_axis_formatter(tick_label)
 }
 
 /// A plot's legend as every view draws it: on a see-through ground, entries in the order
@@ -49,6 +50,105 @@ pub(super) fn legend() -> egui_plot::Legend {
     egui_plot::Legend::default()
         .background_alpha(0.45)
         .follow_insertion_order(true)
+}
+
+/// Plots smaller than this [px] (width, height of the data area) start with their legend
+/// folded away: at 1024×640 the stiffness plot's legend covered the whole plot.
+const LEGEND_ROOM: egui::Vec2 = egui::vec2(360.0, 180.0);
+
+/// The legend's first entry, drawn in its corner: clicking it folds the legend.
+const FOLD_ENTRY: &str = "fold legend";
+
+/// A plot shown with a legend that folds: the legend's first row, *fold legend*, folds it into
+/// a small *legend* button in its corner (a few pixels of the data instead of a box over it),
+/// which unfolds it. Until the user chooses, a legend is folded on a plot smaller than
+/// [`LEGEND_ROOM`]. The choice belongs to the plot (`key`, the id salt the plot was made with)
+/// in its place in the window.
+pub(super) trait ShowLegend<'a> {
+    fn show_legend<R>(
+        self,
+        ui: &mut Ui,
+        key: impl std::hash::Hash + std::fmt::Debug,
+        legend: egui_plot::Legend,
+        build: impl FnOnce(&mut egui_plot::PlotUi<'a>) -> R + 'a,
+    ) -> egui_plot::PlotResponse<R>;
+}
+
+impl<'a> ShowLegend<'a> for egui_plot::Plot<'a> {
+    fn show_legend<R>(
+        self,
+        ui: &mut Ui,
+        key: impl std::hash::Hash + std::fmt::Debug,
+        legend: egui_plot::Legend,
+        build: impl FnOnce(&mut egui_plot::PlotUi<'a>) -> R + 'a,
+    ) -> egui_plot::PlotResponse<R> {
+        // the id egui_plot gives the plot made with `key` (where its memory is kept)
+        let plot_id = ui.make_persistent_id(egui::IdSalt::new(&key));
+        let id = ui.scope_id().with(("legend", &key));
+        let fold_id = egui_plot::ItemId::new(FOLD_ENTRY);
+        let (choice, last) = ui.data(|d| {
+            (
+                d.get_temp::<bool>(id),
+                d.get_temp::<egui::Rect>(id.with("frame")),
+            )
+        });
+        let room = last.map_or(ui.available_size(), |r| r.size());
+        let shown = choice.unwrap_or(room.x >= LEGEND_ROOM.x && room.y >= LEGEND_ROOM.y);
+        let corner = legend.position;
+        let r = if shown {
+            self.legend(legend).show(ui, move |p| {
+                // first, so it is the row in the legend's corner; one point off the plot (NaN
+                // takes no part in the bounds: egui_plot drops an empty line)
+                p.line(
+                    egui_plot::Line::new(FOLD_ENTRY, vec![[f64::NAN, f64::NAN]])
+                        .id(FOLD_ENTRY)
+                        .color(Color32::from_rgba_premultiplied(0, 0, 0, 1)),
+                );
+                build(p)
+            })
+        } else {
+            self.show(ui, build)
+        };
+        let frame = *r.transform.frame();
+        ui.data_mut(|d| d.insert_temp(id.with("frame"), frame));
+        let ctx = ui.ctx().clone();
+        // a click on the entry "hides" it in egui_plot's memory: taken back as a fold
+        let folded = shown
+            && egui_plot::PlotMemory::load(&ctx, plot_id).is_some_and(|mut mem| {
+                let clicked = mem.hidden_items.remove(&fold_id);
+                if clicked {
+                    mem.store(&ctx, plot_id);
+                }
+                clicked
+            });
+        let unfolded = !shown && unfold_button(ui, frame, corner);
+        if folded || unfolded {
+            ui.data_mut(|d| d.insert_temp(id, unfolded));
+        }
+        r
+    }
+}
+
+/// The folded legend's *legend* button in `corner` of the plot's data area `frame`; true when
+/// clicked.
+fn unfold_button(ui: &mut Ui, frame: egui::Rect, corner: egui_plot::Corner) -> bool {
+    use egui_plot::Corner;
+    let size = egui::vec2(48.0, 18.0);
+    let inset = 5.0;
+    let x = match corner {
+        Corner::LeftTop | Corner::LeftBottom => frame.min.x + inset,
+        Corner::RightTop | Corner::RightBottom => frame.max.x - inset - size.x,
+    };
+    let y = match corner {
+        Corner::LeftTop | Corner::RightTop => frame.min.y + inset,
+        Corner::LeftBottom | Corner::RightBottom => frame.max.y - inset - size.y,
+    };
+    let rect = egui::Rect::from_min_size(egui::pos2(x, y), size);
+    let mut child = ui.new_child(egui::UiBuilder::new().max_rect(rect));
+    child
+        .add_sized(size, egui::Button::new(RichText::new("legend").small()))
+        .on_hover_text("Show this plot's legend (folded where the plot is small)")
+        .clicked()
 }
 
 /// Hover text of a plot: the item's name, then x and y with their quantities and units

@@ -5,6 +5,7 @@
 //! record can be sent to the TSA view, which averages it shaft by shaft. Computed by a
 //! background task from the whole train at the wear of the set input revolutions.
 
+use super::ShowLegend as _;
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Corner, Line, LineStyle, PlotPoints, VLine};
 use serde::{Deserialize, Serialize};
@@ -579,7 +580,6 @@ fn spectrum_plot(ui: &mut Ui, r: &TrainOutput, h: f32) {
         .width(ui.available_width())
         .include_x(0.0)
         .include_x(MAX_ORDER)
-        .legend(super::legend().position(Corner::RightTop))
         .x_axis_label("order of the input shaft [-]")
         .y_axis_label("amplitude [dB re 1 m/s²]")
         .label_formatter(move |hp| {
@@ -591,36 +591,41 @@ fn spectrum_plot(ui: &mut Ui, r: &TrainOutput, h: f32) {
                 format!("{t}\nf = {:.1} Hz", o * f0)
             })
         })
-        .show(ui, |p| {
-            for (k, ratio) in r.ratios.iter().enumerate() {
-                for m in [1.0, 2.0] {
-                    p.vline(
-                        VLine::new(format!("shaft {} orders", k + 1), m * ratio)
-                            .color(Color32::from_gray(140))
-                            .style(LineStyle::dashed_dense())
-                            .width(0.8),
-                    );
-                }
-            }
-            for (i, (o, _)) in r.meshes.iter().enumerate() {
-                for m in 1..=3 {
-                    let x = f64::from(m) * o;
-                    if x <= MAX_ORDER {
+        .show_legend(
+            ui,
+            "train_spectrum",
+            super::legend().position(Corner::RightTop),
+            |p| {
+                for (k, ratio) in r.ratios.iter().enumerate() {
+                    for m in [1.0, 2.0] {
                         p.vline(
-                            VLine::new(format!("mesh {} harmonics", i + 1), x)
-                                .color(MESH_COLOURS[i % 4].gamma_multiply(0.6))
-                                .style(LineStyle::dashed_loose())
-                                .width(1.0),
+                            VLine::new(format!("shaft {} orders", k + 1), m * ratio)
+                                .color(Color32::from_gray(140))
+                                .style(LineStyle::dashed_dense())
+                                .width(0.8),
                         );
                     }
                 }
-            }
-            p.line(
-                Line::new("record", PlotPoints::from(r.spectrum.clone()))
-                    .color(ink)
-                    .width(1.2),
-            );
-        });
+                for (i, (o, _)) in r.meshes.iter().enumerate() {
+                    for m in 1..=3 {
+                        let x = f64::from(m) * o;
+                        if x <= MAX_ORDER {
+                            p.vline(
+                                VLine::new(format!("mesh {} harmonics", i + 1), x)
+                                    .color(MESH_COLOURS[i % 4].gamma_multiply(0.6))
+                                    .style(LineStyle::dashed_loose())
+                                    .width(1.0),
+                            );
+                        }
+                    }
+                }
+                p.line(
+                    Line::new("record", PlotPoints::from(r.spectrum.clone()))
+                        .color(ink)
+                        .width(1.2),
+                );
+            },
+        );
 }
 
 /// The modes with their strain-energy shares per mesh.

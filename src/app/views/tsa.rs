@@ -4,6 +4,7 @@
 //! indicators, the TSA mesh harmonics against revolutions beside the model's noise-free ones,
 //! and the noise floor of the average against M.
 
+use super::ShowLegend as _;
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Corner, Line, LineStyle, PlotPoints, Points, VLine};
 use serde::{Deserialize, Serialize};
@@ -1500,35 +1501,39 @@ fn trend_plot(ui: &mut Ui, trend: &[TrendPoint], hgt: f32, housing: bool) {
         .width(ui.available_width())
         .include_y(0.0)
         // the amplitudes grow with wear: the lower right corner stays clear of the data
-        .legend(super::legend().position(Corner::RightBottom))
         .x_axis_label(axis)
         .y_axis_label("ÿ_g amplitude [m/s²]")
         .label_formatter(move |hp| super::hover(hp, "N", unit, "a", 1.0, "m/s²"))
-        .show(ui, |p| {
-            for (i, colour) in COLOURS.iter().enumerate() {
-                let tsa: Vec<[f64; 2]> = trend
-                    .iter()
-                    .map(|t| [t.revolutions / div, t.tsa[i]])
-                    .collect();
-                let model: Vec<[f64; 2]> = trend
-                    .iter()
-                    .map(|t| [t.revolutions / div, t.model[i]])
-                    .collect();
-                // one legend entry per harmonic for both (the caption tells points from
-                // dashes), so the legend stays small enough for a short plot
-                p.line(
-                    Line::new(format!("{}×", i + 1), PlotPoints::from(model))
-                        .color(*colour)
-                        .style(LineStyle::dashed_loose())
-                        .width(1.2),
-                );
-                p.points(
-                    Points::new(format!("{}×", i + 1), PlotPoints::from(tsa))
-                        .color(*colour)
-                        .radius(3.5),
-                );
-            }
-        });
+        .show_legend(
+            ui,
+            "tsa_trend",
+            super::legend().position(Corner::RightBottom),
+            |p| {
+                for (i, colour) in COLOURS.iter().enumerate() {
+                    let tsa: Vec<[f64; 2]> = trend
+                        .iter()
+                        .map(|t| [t.revolutions / div, t.tsa[i]])
+                        .collect();
+                    let model: Vec<[f64; 2]> = trend
+                        .iter()
+                        .map(|t| [t.revolutions / div, t.model[i]])
+                        .collect();
+                    // one legend entry per harmonic for both (the caption tells points from
+                    // dashes), so the legend stays small enough for a short plot
+                    p.line(
+                        Line::new(format!("{}×", i + 1), PlotPoints::from(model))
+                            .color(*colour)
+                            .style(LineStyle::dashed_loose())
+                            .width(1.2),
+                    );
+                    p.points(
+                        Points::new(format!("{}×", i + 1), PlotPoints::from(tsa))
+                            .color(*colour)
+                            .radius(3.5),
+                    );
+                }
+            },
+        );
 }
 
 fn floor_plot(ui: &mut Ui, floor: &[(usize, f64)], unit: &str, hgt: f32) {

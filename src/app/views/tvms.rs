@@ -1,6 +1,7 @@
 //! Time-varying mesh stiffness: k_m(θ) over several mesh periods with the double-contact
 //! zones shaded and the ISO 6336 reference, or the stacked compliance components of one pair.
 
+use super::ShowLegend as _;
 use egui::{Color32, Ui};
 use egui_plot::{Corner, FilledArea, HLine, Line, LineStyle, PlotPoints, Span};
 
@@ -133,7 +134,6 @@ pub(super) fn by_tooth_plot(
     let mut plot = super::plot(id)
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
-        .legend(super::legend().position(Corner::RightBottom))
         .width(ui.available_width())
         .x_axis_label(format!(
             "mesh cycle  (hunting period: {} cycles, every tooth pair once)",
@@ -145,7 +145,7 @@ pub(super) fn by_tooth_plot(
     if let Some(h) = height {
         plot = plot.height(h.max(120.0));
     }
-    plot.show(ui, |p| {
+    plot.show_legend(ui, id, super::legend().position(Corner::RightBottom), |p| {
         if let Some((name, h)) = healthy {
             p.line(
                 Line::new(name.to_string(), PlotPoints::from(pts(h)))
@@ -202,52 +202,56 @@ fn mesh(
     super::plot("tvms_plot")
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
-        .legend(super::legend().position(Corner::RightBottom))
         .width(ui.available_width())
         .x_axis_label("pinion angle θ [°]  (from the start of contact of a pair)")
         .y_axis_label("mesh stiffness k_m [10⁸ N/m]")
         .include_y(0.0)
         .include_y(m.summary.double_max * 1.15e-8)
         .label_formatter(|h| super::hover(h, "θ", "°", "k", 1e8, "N/m"))
-        .show(ui, |p| {
-            for k in 0..periods {
-                let a = k as f64 * t_deg;
-                p.span(Span::new(zone, a..=a + (eps - 1.0) * t_deg).fill(ZONE));
-            }
-            p.line(
-                Line::new("k_m (potential energy)", PlotPoints::from(pts))
-                    .width(2.0)
-                    .color(Color32::from_rgb(0x3a, 0x8e, 0xe6)),
-            );
-            if let Some(rf) = reference {
-                // the reference over the same angle range (its own mesh period)
-                let theirs = &rf.report.mesh;
-                let span = periods as f64 * t_deg;
-                let n = (span / theirs.period_rad.to_degrees()).ceil().max(1.0) as usize;
-                let pts: Vec<[f64; 2]> = mesh_points(theirs, n)
-                    .into_iter()
-                    .filter(|q| q[0] <= span)
-                    .collect();
+        .show_legend(
+            ui,
+            "tvms_plot",
+            super::legend().position(Corner::RightBottom),
+            |p| {
+                for k in 0..periods {
+                    let a = k as f64 * t_deg;
+                    p.span(Span::new(zone, a..=a + (eps - 1.0) * t_deg).fill(ZONE));
+                }
                 p.line(
-                    Line::new(rf.label(), PlotPoints::from(pts))
+                    Line::new("k_m (potential energy)", PlotPoints::from(pts))
                         .width(2.0)
-                        .style(LineStyle::dashed_dense())
-                        .color(super::REFERENCE),
+                        .color(Color32::from_rgb(0x3a, 0x8e, 0xe6)),
                 );
-            }
-            p.hline(
-                HLine::new("mean", mean)
-                    .style(LineStyle::dashed_loose())
-                    .color(Color32::GRAY),
-            );
-            if view.show_iso {
+                if let Some(rf) = reference {
+                    // the reference over the same angle range (its own mesh period)
+                    let theirs = &rf.report.mesh;
+                    let span = periods as f64 * t_deg;
+                    let n = (span / theirs.period_rad.to_degrees()).ceil().max(1.0) as usize;
+                    let pts: Vec<[f64; 2]> = mesh_points(theirs, n)
+                        .into_iter()
+                        .filter(|q| q[0] <= span)
+                        .collect();
+                    p.line(
+                        Line::new(rf.label(), PlotPoints::from(pts))
+                            .width(2.0)
+                            .style(LineStyle::dashed_dense())
+                            .color(super::REFERENCE),
+                    );
+                }
                 p.hline(
-                    HLine::new("ISO 6336-1 c_γα·b", iso)
-                        .color(Color32::from_rgb(0xd0, 0x50, 0x50))
-                        .width(1.5),
+                    HLine::new("mean", mean)
+                        .style(LineStyle::dashed_loose())
+                        .color(Color32::GRAY),
                 );
-            }
-        });
+                if view.show_iso {
+                    p.hline(
+                        HLine::new("ISO 6336-1 c_γα·b", iso)
+                            .color(Color32::from_rgb(0xd0, 0x50, 0x50))
+                            .width(1.5),
+                    );
+                }
+            },
+        );
 }
 
 fn components(ui: &mut Ui, r: &StiffnessReport) {
@@ -279,36 +283,40 @@ fn components(ui: &mut Ui, r: &StiffnessReport) {
     super::plot("components_plot")
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
-        .legend(super::legend().position(Corner::LeftTop))
         .width(ui.available_width())
         .x_axis_label("pinion angle from the pair's start of contact [°]")
         .y_axis_label("pair compliance 1/k_j [nm/N] (stacked, in series)")
         .include_y(0.0)
         .label_formatter(|h| super::hover(h, "θ", "°", "1/k", 1e-9, "m/N"))
-        .show(ui, |p| {
-            let zone = zone_label((eps - 1.0) / eps, plot_width);
-            p.span(Span::new(zone, 0.0..=(eps - 1.0) * t_deg).fill(ZONE));
-            p.span(Span::new(zone, t_deg..=eps * t_deg).fill(ZONE));
-            for (name, colour, f) in layers {
-                let upper: Vec<f64> = lower
-                    .iter()
-                    .zip(&e.compliance)
-                    .map(|(l, c)| l + f(c) * 1e9)
-                    .collect();
-                p.add(
-                    FilledArea::new(name, &x, &lower, &upper)
-                        .fill_color(colour.gamma_multiply(0.6))
-                        .stroke(egui::Stroke::new(1.0, colour)),
+        .show_legend(
+            ui,
+            "components_plot",
+            super::legend().position(Corner::LeftTop),
+            |p| {
+                let zone = zone_label((eps - 1.0) / eps, plot_width);
+                p.span(Span::new(zone, 0.0..=(eps - 1.0) * t_deg).fill(ZONE));
+                p.span(Span::new(zone, t_deg..=eps * t_deg).fill(ZONE));
+                for (name, colour, f) in layers {
+                    let upper: Vec<f64> = lower
+                        .iter()
+                        .zip(&e.compliance)
+                        .map(|(l, c)| l + f(c) * 1e9)
+                        .collect();
+                    p.add(
+                        FilledArea::new(name, &x, &lower, &upper)
+                            .fill_color(colour.gamma_multiply(0.6))
+                            .stroke(egui::Stroke::new(1.0, colour)),
+                    );
+                    lower = upper;
+                }
+                let total: Vec<[f64; 2]> = x.iter().zip(&lower).map(|(&a, &b)| [a, b]).collect();
+                p.line(
+                    Line::new("total 1/k_j", PlotPoints::from(total))
+                        .color(text_colour)
+                        .width(1.5),
                 );
-                lower = upper;
-            }
-            let total: Vec<[f64; 2]> = x.iter().zip(&lower).map(|(&a, &b)| [a, b]).collect();
-            p.line(
-                Line::new("total 1/k_j", PlotPoints::from(total))
-                    .color(text_colour)
-                    .width(1.5),
-            );
-        });
+            },
+        );
 }
 
 /// The double-contact zones' name for a zone `share` of a plot `width` px wide: in full where

@@ -2,6 +2,7 @@
 //! with a labelled exaggeration, and the mesh stiffness healthy vs worn (geometric and
 //! loaded). All follow the wear scrubber.
 
+use super::ShowLegend as _;
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Bar, BarChart, Corner, Line, LineStyle, PlotPoints, Span, VLine};
 
@@ -542,13 +543,12 @@ fn depth_plot(
         .y_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
         .height(height.max(120.0))
-        .legend(super::legend().position(Corner::RightTop))
         .width(ui.available_width())
         .x_axis_label("flank radius r [mm], root to tip")
         .y_axis_label("wear depth h [µm]")
         .include_y(0.0)
         .label_formatter(|h| super::hover(h, "r", "mm", "h", 1.0, "µm"))
-        .show(ui, |p| {
+        .show_legend(ui, id, super::legend().position(Corner::RightTop), |p| {
             p.vline(
                 VLine::new("pitch circle", pitch)
                     .style(LineStyle::dashed_loose())
@@ -688,25 +688,29 @@ fn teeth_plot(
         // what is left below the caption (it may wrap in a narrow column)
         .height((ui.available_height() - 4.0).min(height).max(100.0))
         .width(ui.available_width())
-        .legend(super::legend().position(Corner::RightTop))
         .x_axis_label("tooth (0-based)")
         .y_axis_label("Δh [µm]")
         .include_y(0.0)
-        .show(ui, |p| {
-            p.bar_chart(chart(Member::Pinion, -0.2, PINION));
-            p.bar_chart(chart(Member::Gear, 0.2, GEAR));
-            for f in scenario.map_or(&[][..], |s| &s.faults[..]) {
-                let (offset, colour) = match f.gear {
-                    FaultGear::Pinion => (-0.2, PINION),
-                    FaultGear::Gear => (0.2, GEAR),
-                };
-                p.vline(
-                    VLine::new("fault", f64::from(f.tooth) + offset)
-                        .style(LineStyle::dashed_loose())
-                        .color(colour.gamma_multiply(0.6)),
-                );
-            }
-        });
+        .show_legend(
+            ui,
+            "wear_teeth",
+            super::legend().position(Corner::RightTop),
+            |p| {
+                p.bar_chart(chart(Member::Pinion, -0.2, PINION));
+                p.bar_chart(chart(Member::Gear, 0.2, GEAR));
+                for f in scenario.map_or(&[][..], |s| &s.faults[..]) {
+                    let (offset, colour) = match f.gear {
+                        FaultGear::Pinion => (-0.2, PINION),
+                        FaultGear::Gear => (0.2, GEAR),
+                    };
+                    p.vline(
+                        VLine::new("fault", f64::from(f.tooth) + offset)
+                            .style(LineStyle::dashed_loose())
+                            .color(colour.gamma_multiply(0.6)),
+                    );
+                }
+            },
+        );
 }
 
 /// The depth along `member`'s flank (root to tip, the flank table's order) of its deepest
@@ -844,11 +848,10 @@ fn life_plot(
         .width(ui.available_width())
         .include_y(0.0)
         .include_x(0.0)
-        .legend(super::small_legend(Corner::LeftTop))
         .x_axis_label(axis)
         .y_axis_label("deepest wear h_max [µm]")
         .label_formatter(move |hp| super::hover(hp, "N", unit, "h", 1.0, "µm"))
-        .show(ui, |p| {
+        .show_legend(ui, "wear_life", super::small_legend(Corner::LeftTop), |p| {
             if let Some(l) = life {
                 let pts: Vec<[f64; 2]> = l.trace.iter().map(|(n, d)| [n / div, d * 1e6]).collect();
                 p.line(
@@ -979,7 +982,6 @@ pub(super) fn outline_plot(
         .y_axis_formatter(super::tick_label)
         .height(height.max(120.0))
         .data_aspect(1.0)
-        .legend(super::legend().position(Corner::LeftTop))
         .width(ui.available_width())
         .x_axis_label(if capped {
             format!("pinion | gear tooth [mm] · wear × {factor:.0} (capped from {asked:.0})")
@@ -988,28 +990,33 @@ pub(super) fn outline_plot(
         })
         .y_axis_label("height above root circle [mm]")
         .label_formatter(|h| super::hover(h, "x", "mm", "y", 1.0, "mm"))
-        .show(ui, |p| {
-            p.line(
-                Line::new("healthy pinion", PlotPoints::from(healthy_p))
-                    .color(PINION)
-                    .width(1.2),
-            );
-            p.line(
-                Line::new("healthy gear", PlotPoints::from(healthy_g))
-                    .color(GEAR)
-                    .width(1.2),
-            );
-            p.line(
-                Line::new(format!("worn (× {factor:.0})"), PlotPoints::from(worn_p))
-                    .color(WORN)
-                    .width(1.8),
-            );
-            p.line(
-                Line::new(format!("worn (× {factor:.0})"), PlotPoints::from(worn_g))
-                    .color(WORN)
-                    .width(1.8),
-            );
-        });
+        .show_legend(
+            ui,
+            "worn_outline",
+            super::legend().position(Corner::LeftTop),
+            |p| {
+                p.line(
+                    Line::new("healthy pinion", PlotPoints::from(healthy_p))
+                        .color(PINION)
+                        .width(1.2),
+                );
+                p.line(
+                    Line::new("healthy gear", PlotPoints::from(healthy_g))
+                        .color(GEAR)
+                        .width(1.2),
+                );
+                p.line(
+                    Line::new(format!("worn (× {factor:.0})"), PlotPoints::from(worn_p))
+                        .color(WORN)
+                        .width(1.8),
+                );
+                p.line(
+                    Line::new(format!("worn (× {factor:.0})"), PlotPoints::from(worn_g))
+                        .color(WORN)
+                        .width(1.8),
+                );
+            },
+        );
 }
 
 fn tvms_plot(ui: &mut Ui, healthy: &WearCheckpoint, cp: &WearCheckpoint, height: f32) {
@@ -1029,70 +1036,78 @@ fn tvms_plot(ui: &mut Ui, healthy: &WearCheckpoint, cp: &WearCheckpoint, height:
         .x_axis_formatter(super::tick_label)
         .height(height.max(120.0))
         .width(ui.available_width())
-        .legend(super::legend().position(Corner::RightBottom))
         .x_axis_label("pinion angle θ [°]")
         .y_axis_label("mesh stiffness [10⁸ N/m]")
         .include_y(0.0)
         .label_formatter(|h| super::hover(h, "θ", "°", "k", 1e8, "N/m"))
-        .show(ui, |p| {
-            p.line(
-                Line::new(
-                    "healthy",
-                    PlotPoints::from(series(
-                        &healthy.geometric.k_n_per_m,
-                        &healthy.geometric.angle_rad,
-                    )),
-                )
-                .color(Color32::GRAY)
-                .width(1.5),
-            );
-            p.line(
-                Line::new(
-                    "worn: beam stiffness k_m",
-                    PlotPoints::from(series(&cp.geometric.k_n_per_m, &cp.geometric.angle_rad)),
-                )
-                .color(PINION)
-                .style(LineStyle::dashed_dense())
-                .width(1.5),
-            );
-            // where a pair in geometric contact carries no load
-            let c = &cp.contact;
-            let step = t / c.angle_rad.len().max(1) as f64;
-            for period in 0..2 {
-                let mut i = 0;
-                while i < c.loaded_pairs.len() {
-                    if c.loaded_pairs[i] < c.pairs_in_contact[i] {
-                        let start = i;
-                        while i < c.loaded_pairs.len() && c.loaded_pairs[i] < c.pairs_in_contact[i]
-                        {
-                            i += 1;
-                        }
-                        let a = c.angle_rad[start].to_degrees() + period as f64 * t;
-                        p.span(
-                            Span::new("a pair out of contact", a..=a + (i - start) as f64 * step)
+        .show_legend(
+            ui,
+            "wear_tvms",
+            super::legend().position(Corner::RightBottom),
+            |p| {
+                p.line(
+                    Line::new(
+                        "healthy",
+                        PlotPoints::from(series(
+                            &healthy.geometric.k_n_per_m,
+                            &healthy.geometric.angle_rad,
+                        )),
+                    )
+                    .color(Color32::GRAY)
+                    .width(1.5),
+                );
+                p.line(
+                    Line::new(
+                        "worn: beam stiffness k_m",
+                        PlotPoints::from(series(&cp.geometric.k_n_per_m, &cp.geometric.angle_rad)),
+                    )
+                    .color(PINION)
+                    .style(LineStyle::dashed_dense())
+                    .width(1.5),
+                );
+                // where a pair in geometric contact carries no load
+                let c = &cp.contact;
+                let step = t / c.angle_rad.len().max(1) as f64;
+                for period in 0..2 {
+                    let mut i = 0;
+                    while i < c.loaded_pairs.len() {
+                        if c.loaded_pairs[i] < c.pairs_in_contact[i] {
+                            let start = i;
+                            while i < c.loaded_pairs.len()
+                                && c.loaded_pairs[i] < c.pairs_in_contact[i]
+                            {
+                                i += 1;
+                            }
+                            let a = c.angle_rad[start].to_degrees() + period as f64 * t;
+                            p.span(
+                                Span::new(
+                                    "a pair out of contact",
+                                    a..=a + (i - start) as f64 * step,
+                                )
                                 .fill(LOST),
-                        );
+                            );
+                        }
+                        i += 1;
                     }
-                    i += 1;
                 }
-            }
-            p.line(
-                Line::new(
-                    "worn: tangent Σk_j of the loaded pairs",
-                    PlotPoints::from(series(&c.tangent_stiffness_n_per_m, &c.angle_rad)),
-                )
-                .color(WORN)
-                .width(2.0),
-            );
-            p.line(
-                Line::new(
-                    "worn: effective F/(δ − min e_j)",
-                    PlotPoints::from(series(&c.effective_stiffness_n_per_m, &c.angle_rad)),
-                )
-                .color(GEAR)
-                .width(1.5),
-            );
-        });
+                p.line(
+                    Line::new(
+                        "worn: tangent Σk_j of the loaded pairs",
+                        PlotPoints::from(series(&c.tangent_stiffness_n_per_m, &c.angle_rad)),
+                    )
+                    .color(WORN)
+                    .width(2.0),
+                );
+                p.line(
+                    Line::new(
+                        "worn: effective F/(δ − min e_j)",
+                        PlotPoints::from(series(&c.effective_stiffness_n_per_m, &c.angle_rad)),
+                    )
+                    .color(GEAR)
+                    .width(1.5),
+                );
+            },
+        );
 }
 
 fn te_plot(ui: &mut Ui, healthy: &WearCheckpoint, cp: &WearCheckpoint, height: f32) {
@@ -1112,23 +1127,27 @@ fn te_plot(ui: &mut Ui, healthy: &WearCheckpoint, cp: &WearCheckpoint, height: f
         .x_axis_formatter(super::tick_label)
         .height(height.max(120.0))
         .width(ui.available_width())
-        .legend(super::legend().position(Corner::RightBottom))
         .x_axis_label("pinion angle θ [°]")
         .y_axis_label("static transmission error δ [µm]")
         .include_y(0.0)
         .label_formatter(|h| super::hover(h, "θ", "°", "δ", 1.0, "µm"))
-        .show(ui, |p| {
-            p.line(
-                Line::new("healthy", PlotPoints::from(series(&healthy.contact)))
-                    .color(Color32::GRAY)
-                    .width(1.5),
-            );
-            p.line(
-                Line::new("worn", PlotPoints::from(series(&cp.contact)))
-                    .color(WORN)
-                    .width(2.0),
-            );
-        });
+        .show_legend(
+            ui,
+            "wear_te",
+            super::legend().position(Corner::RightBottom),
+            |p| {
+                p.line(
+                    Line::new("healthy", PlotPoints::from(series(&healthy.contact)))
+                        .color(Color32::GRAY)
+                        .width(1.5),
+                );
+                p.line(
+                    Line::new("worn", PlotPoints::from(series(&cp.contact)))
+                        .color(WORN)
+                        .width(2.0),
+                );
+            },
+        );
 }
 
 /// The contact check's numbers in one wrapped paragraph: ISO 6336 stresses and safeties, the
@@ -1179,29 +1198,33 @@ fn contact_plot(
     super::plot("wear_contact")
         .height(rest)
         .width(ui.available_width())
-        .legend(super::legend().position(Corner::RightBottom))
         .x_axis_label("distance from A along the line of action [mm]")
         .y_axis_label("Hertz pressure p0 [MPa]")
         .include_y(0.0)
         .label_formatter(|h| super::hover(h, "x", "mm", "p0", 1.0, "MPa"))
-        .show(ui, |p| {
-            p.line(
-                Line::new("unworn", PlotPoints::from(series(healthy)))
-                    .color(Color32::GRAY)
-                    .width(1.5),
-            );
-            p.line(
-                Line::new(
-                    format!("worn, {} rev", super::readable(worn.revolutions)),
-                    PlotPoints::from(series(worn)),
-                )
-                .color(WORN)
-                .width(2.0),
-            );
-            p.vline(
-                VLine::new("pitch point", worn.pitch_point.from_start_m * 1e3)
-                    .color(Color32::DARK_GRAY)
-                    .style(LineStyle::dashed_loose()),
-            );
-        });
+        .show_legend(
+            ui,
+            "wear_contact",
+            super::legend().position(Corner::RightBottom),
+            |p| {
+                p.line(
+                    Line::new("unworn", PlotPoints::from(series(healthy)))
+                        .color(Color32::GRAY)
+                        .width(1.5),
+                );
+                p.line(
+                    Line::new(
+                        format!("worn, {} rev", super::readable(worn.revolutions)),
+                        PlotPoints::from(series(worn)),
+                    )
+                    .color(WORN)
+                    .width(2.0),
+                );
+                p.vline(
+                    VLine::new("pitch point", worn.pitch_point.from_start_m * 1e3)
+                        .color(Color32::DARK_GRAY)
+                        .style(LineStyle::dashed_loose()),
+                );
+            },
+        );
 }
