@@ -214,7 +214,7 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
             });
             // the two plots share the height left under the header (which wraps in a narrow
             // panel) and the DTE plot's own header row
-            let hgt = (ui.available_height() - 36.0) / 2.0;
+            let hgt = ((ui.available_height() - 44.0) / 2.0).max(90.0);
             let span = view.window.span_s(z1, z2, d.mesh_frequency_hz);
             // the plots' ids carry the window, so a new window opens on its own bounds
             let link = ui.make_persistent_id(("dyn_time_link", view.window));
@@ -225,7 +225,7 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
                 // the y ticks too: a heavily worn state's large accelerations kept only the "0" label
                 .y_grid_spacer(super::nice_grid())
                 .y_axis_formatter(super::tick_label)
-                .height(hgt.max(120.0))
+                .height(hgt)
                 .width(ui.available_width())
                 .link_axis(link, [true, false])
                 .link_cursor(link, [true, false])
@@ -276,7 +276,7 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
                     // the y ticks too: a heavily worn state's large accelerations kept only the "0" label
                     .y_grid_spacer(super::nice_grid())
                     .y_axis_formatter(super::tick_label)
-                    .height(hgt.max(120.0))
+                    .height(hgt)
                     .width(ui.available_width())
                     .link_axis(link, [true, false])
                     .link_cursor(link, [true, false])
@@ -331,7 +331,7 @@ fn cycle_plot(ui: &mut Ui, r: &DynamicsResult, values: &[f64], label: &str, fm: 
     super::plot("dyn_cycle")
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
-        .height(hgt.max(120.0))
+        .height(hgt)
         .width(ui.available_width())
         .x_axis_label("pinion angle within the last mesh cycle [°]")
         .y_axis_label(label)
@@ -355,15 +355,19 @@ fn spectrum_plot(ui: &mut Ui, sel: usize, d: &super::super::jobs::JobResult, hgt
     ui.label("Spectrum of ÿ_g (Hann window), dB re 1 m/s²: mesh harmonics (grey) and natural frequencies (red, dashed)");
     super::plot("dyn_spectrum")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
+        // labels kept 30 px apart: a 250 px wide spectrum had none at 1024×640
+        .custom_x_axes(super::narrow_x_axis("frequency f [Hz]"))
         .y_grid_spacer(super::nice_grid())
         .y_axis_formatter(super::tick_label)
         .height(hgt.max(120.0))
         .width(ui.available_width())
         .include_x(0.0)
         .include_x(fmax)
-        .x_axis_label("frequency f [Hz]")
-        .y_axis_label("amplitude [dB re 1 m/s²]")
+        .y_axis_label(if hgt < 150.0 {
+            "[dB re 1 m/s²]"
+        } else {
+            "amplitude [dB re 1 m/s²]"
+        })
         .label_formatter({
             // the peak under the pointer, named: mesh harmonic, sideband or shaft harmonic
             let pts = pts.clone();
@@ -415,12 +419,18 @@ fn bars_plot(ui: &mut Ui, h: &[f64], hgt: f32) {
                 .name(format!("{}×", i + 1))
         })
         .collect();
+    let hgt = (ui.available_height() - 4.0).min(hgt).max(100.0);
     super::plot("dyn_bars")
         .x_grid_spacer(super::nice_grid())
-        .height((ui.available_height() - 4.0).min(hgt).max(100.0))
+        .height(hgt)
         .include_y(0.0)
         .custom_x_axes(super::narrow_x_axis("mesh harmonic"))
-        .y_axis_label("amplitude [m/s²]")
+        // an axis title longer than the plot is high runs into the caption above
+        .y_axis_label(if hgt < 160.0 {
+            "[m/s²]"
+        } else {
+            "amplitude [m/s²]"
+        })
         .show(ui, |p| {
             p.bar_chart(BarChart::new("harmonics", bars));
         });
@@ -444,13 +454,23 @@ fn trend_plot(
     );
     let max = d.states.iter().map(|s| s.revolutions).fold(0.0, f64::max);
     let (div, axis, unit) = super::revolutions_axis(max);
+    let hgt = (ui.available_height() - 4.0).min(hgt).max(100.0);
     super::plot("dyn_trend")
         .x_grid_spacer(super::nice_grid())
-        .height((ui.available_height() - 4.0).min(hgt).max(100.0))
+        .height(hgt)
         .include_y(0.0)
         // no legend over the trends: the colours are the bars' beside it (named in the caption)
-        .custom_x_axes(super::narrow_x_axis(axis))
-        .y_axis_label("ÿ_g amplitude [m/s²]")
+        // a column of a narrow view: the short titles (a long one ran past the panel's edge)
+        .custom_x_axes(super::narrow_x_axis(if ui.available_width() < 260.0 {
+            format!("N [{unit}]")
+        } else {
+            axis.to_string()
+        }))
+        .y_axis_label(if hgt < 160.0 {
+            "ÿ_g [m/s²]"
+        } else {
+            "ÿ_g amplitude [m/s²]"
+        })
         .label_formatter(move |hp| super::hover(hp, "N", unit, "a", 1.0, "m/s²"))
         .show(ui, |p| {
             for (i, colour) in HARMONIC_COLOURS.iter().enumerate() {

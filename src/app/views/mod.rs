@@ -509,16 +509,21 @@ const TABS: [(Tab, &str); 7] = [
     (Tab::Train, "Gear train"),
 ];
 
-/// What to do first, for a newcomer: one framed line above the views until "Got it".
+/// What to do first, for a newcomer: one framed line above the views until "Got it" (two at
+/// 1024 px with the controls shown; the views' meanings on hover, so the plots keep their room
+/// on a laptop screen).
 fn first_run_hint(ui: &mut Ui, view: &mut ViewOptions) {
     egui::Frame::group(ui.style()).show(ui, |ui| {
         ui.horizontal_wrapped(|ui| {
             ui.label(RichText::new("First steps:").strong());
             ui.label(
-                "drag Pinion torque T_p or Wear coeff. k (left, Wear and operating point) and \
-                 let go; then move the wear scrubber at the bottom. The Wear tab shows the worn \
-                 flanks, Dynamics the vibration they cause, TSA what an accelerometer would \
-                 record; hover any control for its meaning and unit.",
+                "drag Pinion torque T_p or Wear coeff. k (left) and let go, then the wear \
+                 scrubber (bottom); hover any control for its meaning and unit.",
+            )
+            .on_hover_text(
+                "The Wear tab shows the worn flanks, Dynamics the vibration they cause, TSA what \
+                 an accelerometer would record, Diagnosis the wear state fitted back to \
+                 recordings.",
             );
             if ui.button("Got it").clicked() {
                 view.hint_dismissed = true;
