@@ -230,7 +230,7 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
                 .link_axis(link, [true, false])
                 .link_cursor(link, [true, false])
                 .default_x_bounds(t0, t_end)
-                .x_axis_label("time t [s]")
+                .custom_x_axes(super::narrow_x_axis("time t [s]"))
                 .y_axis_label("acceleration [m/s²]")
                 .label_formatter(|hp| super::hover(hp, "t", "s", "a", 1.0, "m/s²"))
                 .show_legend(ui, ("dyn_accel", sel, view.window), super::legend().position(Corner::RightTop), |p| {
@@ -281,7 +281,7 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
                     .link_axis(link, [true, false])
                     .link_cursor(link, [true, false])
                     .default_x_bounds(t0, t_end)
-                    .x_axis_label("time t [s]")
+                    .custom_x_axes(super::narrow_x_axis("time t [s]"))
                     .y_axis_label(view.channel.label())
                     .label_formatter(|hp| super::hover(hp, "t", "s", "value", 1.0, ""))
                     .show(ui, |p| {
@@ -363,11 +363,12 @@ fn spectrum_plot(ui: &mut Ui, sel: usize, d: &super::super::jobs::JobResult, hgt
         .width(ui.available_width())
         .include_x(0.0)
         .include_x(fmax)
-        .y_axis_label(if hgt < 150.0 {
-            "[dB re 1 m/s²]"
-        } else {
-            "amplitude [dB re 1 m/s²]"
-        })
+        .y_axis_label(super::fit(
+            ui,
+            "amplitude [dB re 1 m/s²]",
+            "[dB re 1 m/s²]",
+            hgt.max(120.0) - 20.0,
+        ))
         .label_formatter({
             // the peak under the pointer, named: mesh harmonic, sideband or shaft harmonic
             let pts = pts.clone();

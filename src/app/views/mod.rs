@@ -44,6 +44,19 @@ pub(super) fn plot<'a>(id: impl egui::AsIdSalt) -> egui_plot::Plot<'a> {
         .y_axis_formatter(tick_label)
 }
 
+/// An axis title that fits: `long` when it is at most `room` px long in the body font, else
+/// `short` (egui_plot cuts a title longer than its axis at both ends: "ight above root circ").
+pub(super) fn fit(ui: &Ui, long: impl Into<String>, short: impl Into<String>, room: f32) -> String {
+    let long = long.into();
+    let font = egui::TextStyle::Body.resolve(ui.style());
+    let width = ui.fonts_mut(|f| {
+        f.layout_no_wrap(long.clone(), font, Color32::WHITE)
+            .size()
+            .x
+    });
+    if width <= room { long } else { short.into() }
+}
+
 /// A plot's legend as every view draws it: on a see-through ground, entries in the order
 /// drawn (click one to hide its line), so the data under it stays visible.
 pub(super) fn legend() -> egui_plot::Legend {
@@ -218,16 +231,17 @@ pub(super) fn nice_grid() -> Box<dyn Fn(egui_plot::GridInput) -> Vec<egui_plot::
         let raw = (range / 4.0).max(input.base_step_size * 8.0);
         let p = 10f64.powf(raw.log10().floor());
         let m = raw / p;
-        let large = p * if m < 1.5 {
-            1.0
+        let (mantissa, medium) = if m < 1.5 {
+            (1.0, 0.5)
         } else if m < 3.5 {
-            2.0
+            (2.0, 1.0)
         } else if m < 7.5 {
-            5.0
+            // 5 halves into 2.5, a tick the labels would round: steps of 1 under it
+            (5.0, 1.0)
         } else {
-            10.0
+            (10.0, 5.0)
         };
-        [large / 10.0, large / 2.0, large]
+        [p * mantissa / 10.0, p * medium, p * mantissa]
     })
 }
 
@@ -282,8 +296,14 @@ pub(super) fn tick_label(
     if a != 0.0 && !(1e-3..1e5).contains(&a) {
         return format!("{v:.1e}");
     }
-    let decimals = (-(mark.step_size.log10().floor())).clamp(0.0, 6.0) as usize;
-    format!("{v:.decimals$}")
+    // as many decimals as the step has (0.25 steps: two), never rounding a tick to its neighbour
+    let decimals = (0..=6)
+        .find(|&d| {
+            let scaled = mark.step_size * 10f64.powi(d);
+            (scaled - scaled.round()).abs() < 1e-6 * scaled.max(1.0)
+        })
+        .unwrap_or(6);
+    format!("{v:.decimals$}", decimals = decimals as usize)
 }
 
 /// A count such as revolutions as a person writes it: `0`, `500`, `1.5·10⁶`, `3·10⁶`
@@ -728,6 +748,43 @@ fn show_view(ui: &mut Ui, tab: Tab, c: &mut Computed, view: &mut ViewOptions) {
 
 #[cfg(test)]
 mod tests {
+    /// Every tick label reads its tick's value: steps of 2.5 printed as "2" and "8" for 2.5
+    /// and 7.5 on the worn-tooth plot, steps of 0.5 as "2, 2" on the stiffness axis.
+    #[test]
+    fn tick_labels_keep_the_steps_decimals() {
+        let label = |value: f64, step_size: f64| {
+            super::tick_label(egui_plot::GridMark { value, step_size }, &(0.0..=1.0))
+        };
+        assert_eq!(label(2.5, 2.5), "2.5");
+        assert_eq!(label(7.5, 0.5), "7.5");
+        assert_eq!(label(0.25, 0.05), "0.25");
+        assert_eq!(label(100.0, 50.0), "100");
+        assert_eq!(label(-0.003, 0.001), "-0.003");
+    }
+
+    /// The grid's steps are 1, 2 or 5 times a power of ten at every level (a 5 halved into
+    /// 2.5 made ticks the labels rounded).
+    #[test]
+    fn grid_steps_are_one_two_five() {
+        let spacer = super::nice_grid();
+        for span in [0.7, 3.0, 12.0, 40.0, 180.0, 7e6] {
+            let marks = spacer(egui_plot::GridInput {
+                bounds: (-span / 2.0, span / 2.0),
+                base_step_size: span / 1000.0,
+            });
+            assert!(!marks.is_empty());
+            for m in &marks {
+                let p = 10f64.powf(m.step_size.log10().floor());
+                let mantissa = (m.step_size / p * 1e6).round() / 1e6;
+                assert!(
+                    [1.0, 2.0, 5.0].contains(&mantissa),
+                    "span {span}: step {}",
+                    m.step_size
+                );
+            }
+        }
+    }
+
     #[test]
     fn counts_read_as_written() {
         for (v, t) in [

@@ -849,7 +849,12 @@ fn life_plot(
         .include_y(0.0)
         .include_x(0.0)
         .x_axis_label(axis)
-        .y_axis_label("deepest wear h_max [µm]")
+        .y_axis_label(super::fit(
+            ui,
+            "deepest wear h_max [µm]",
+            "h_max [µm]",
+            (height - 30.0).max(120.0) - 20.0,
+        ))
         .label_formatter(move |hp| super::hover(hp, "N", unit, "h", 1.0, "µm"))
         .show_legend(ui, "wear_life", super::small_legend(Corner::LeftTop), |p| {
             if let Some(l) = life {
@@ -983,12 +988,22 @@ pub(super) fn outline_plot(
         .height(height.max(120.0))
         .data_aspect(1.0)
         .width(ui.available_width())
-        .x_axis_label(if capped {
-            format!("pinion | gear tooth [mm] · wear × {factor:.0} (capped from {asked:.0})")
-        } else {
-            format!("pinion | gear tooth [mm] · loaded flank right · wear × {factor:.0}")
-        })
-        .y_axis_label("height above root circle [mm]")
+        .x_axis_label(super::fit(
+            ui,
+            if capped {
+                format!("pinion | gear tooth [mm] · wear × {factor:.0} (capped from {asked:.0})")
+            } else {
+                format!("pinion | gear tooth [mm] · loaded flank right · wear × {factor:.0}")
+            },
+            format!("x [mm] · wear × {factor:.0}"),
+            ui.available_width() - 60.0,
+        ))
+        .y_axis_label(super::fit(
+            ui,
+            "height above root circle [mm]",
+            "y [mm]",
+            height.max(120.0) - 20.0,
+        ))
         .label_formatter(|h| super::hover(h, "x", "mm", "y", 1.0, "mm"))
         .show_legend(
             ui,
@@ -1034,10 +1049,15 @@ fn tvms_plot(ui: &mut Ui, healthy: &WearCheckpoint, cp: &WearCheckpoint, height:
     super::plot("wear_tvms")
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
-        .height(height.max(120.0))
+        .height(height)
         .width(ui.available_width())
         .x_axis_label("pinion angle θ [°]")
-        .y_axis_label("mesh stiffness [10⁸ N/m]")
+        .y_axis_label(super::fit(
+            ui,
+            "mesh stiffness [10⁸ N/m]",
+            "k [10⁸ N/m]",
+            height - 20.0,
+        ))
         .include_y(0.0)
         .label_formatter(|h| super::hover(h, "θ", "°", "k", 1e8, "N/m"))
         .show_legend(
@@ -1125,10 +1145,15 @@ fn te_plot(ui: &mut Ui, healthy: &WearCheckpoint, cp: &WearCheckpoint, height: f
     super::plot("wear_te")
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
-        .height(height.max(120.0))
+        .height(height)
         .width(ui.available_width())
         .x_axis_label("pinion angle θ [°]")
-        .y_axis_label("static transmission error δ [µm]")
+        .y_axis_label(super::fit(
+            ui,
+            "static transmission error δ [µm]",
+            "δ [µm]",
+            height - 20.0,
+        ))
         .include_y(0.0)
         .label_formatter(|h| super::hover(h, "θ", "°", "δ", 1.0, "µm"))
         .show_legend(
@@ -1198,8 +1223,18 @@ fn contact_plot(
     super::plot("wear_contact")
         .height(rest)
         .width(ui.available_width())
-        .x_axis_label("distance from A along the line of action [mm]")
-        .y_axis_label("Hertz pressure p0 [MPa]")
+        .x_axis_label(super::fit(
+            ui,
+            "distance from A along the line of action [mm]",
+            "from A [mm]",
+            ui.available_width() - 60.0,
+        ))
+        .y_axis_label(super::fit(
+            ui,
+            "Hertz pressure p0 [MPa]",
+            "p0 [MPa]",
+            rest - 20.0,
+        ))
         .include_y(0.0)
         .label_formatter(|h| super::hover(h, "x", "mm", "p0", 1.0, "MPa"))
         .show_legend(
