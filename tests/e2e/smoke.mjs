@@ -109,6 +109,31 @@ try {
   const hash = await page.evaluate(() => window.location.hash);
   check('scenario kept in the URL hash', hash.startsWith('#v=1&tab=stiffness&s='), hash.slice(0, 40));
 
+  // the hover readout: the pointer in an empty part of the stiffness plot (between two
+  // double-contact bands, above the curve) shows x and y beside it; the box right of and
+  // below the pointer changes (the crosshair's two lines pass outside it)
+  {
+    const at = { x: 945, y: 300 };
+    const inBox = (a, b) => {
+      let d = 0;
+      for (let y = at.y + 10; y < at.y + 45; y++) for (let x = at.x + 10; x < at.x + 150; x++) {
+        const i = (y * a.width + x) * a.channels;
+        if (a.pixels[i] !== b.pixels[i] || a.pixels[i + 1] !== b.pixels[i + 1] || a.pixels[i + 2] !== b.pixels[i + 2]) d++;
+      }
+      return d;
+    };
+    await page.mouse.move(1200, 790); await page.waitForTimeout(600);
+    const away = decodePng(await page.screenshot());
+    await page.mouse.move(at.x, at.y, { steps: 4 }); await page.waitForTimeout(600);
+    const shot = await page.screenshot();
+    await writeFile(join(shots, 'web-hover.png'), shot);
+    const over = decodePng(shot);
+    await page.mouse.move(1200, 790); await page.waitForTimeout(600);
+    const again = decodePng(await page.screenshot());
+    const shown = inBox(away, over), still = inBox(away, again);
+    check('hover readout: x and y shown beside the pointer on a plot', shown > 600 && still < 100, `${shown} pixels changed under the pointer, ${still} with it away again`);
+  }
+
   // a link with a scenario edit and a view is applied (fresh browser context: no storage)
   const linked = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   const linkErrors = [];
@@ -191,7 +216,7 @@ try {
     await d.waitForTimeout(4000);
     // a new visitor sees the first-steps hint above the views: "Got it" puts the view's
     // buttons where a returning user has them
-    await d.mouse.click(571, 108);
+    await d.mouse.click(1246, 74);
     await d.waitForTimeout(1000);
     const before = decodePng(await d.screenshot());
     const chooser = d.waitForEvent('filechooser', { timeout: 15000 }).catch(() => null);

@@ -534,20 +534,36 @@ const TABS: [(Tab, &str); 7] = [
 /// on a laptop screen).
 fn first_run_hint(ui: &mut Ui, view: &mut ViewOptions) {
     egui::Frame::group(ui.style()).show(ui, |ui| {
-        ui.horizontal_wrapped(|ui| {
-            ui.label(RichText::new("First steps:").strong());
-            ui.label(
-                "drag Pinion torque T_p or Wear coeff. k (left) and let go, then the wear \
-                 scrubber (bottom); hover any control for its meaning and unit.",
-            )
-            .on_hover_text(
-                "The Wear tab shows the worn flanks, Dynamics the vibration they cause, TSA what \
-                 an accelerometer would record, Diagnosis the wear state fitted back to \
-                 recordings.",
-            );
+        // "Got it" at the row's right end: in one place whatever the text's wrapping
+        ui.with_layout(egui::Layout::right_to_left(egui::Align::Min), |ui| {
             if ui.button("Got it").clicked() {
                 view.hint_dismissed = true;
             }
+            ui.with_layout(egui::Layout::left_to_right(egui::Align::Min), |ui| {
+                let mut text = egui::text::LayoutJob::default();
+                let style = ui.style().clone();
+                RichText::new("First steps: ").strong().append_to(
+                    &mut text,
+                    &style,
+                    egui::FontSelection::Default,
+                    egui::Align::Min,
+                );
+                RichText::new(
+                    "drag Pinion torque T_p or Wear coeff. k (left) and let go, then the wear \
+                     scrubber (bottom); hover any control for its meaning and unit.",
+                )
+                .append_to(
+                    &mut text,
+                    &style,
+                    egui::FontSelection::Default,
+                    egui::Align::Min,
+                );
+                ui.add(egui::Label::new(text).wrap()).on_hover_text(
+                    "The Wear tab shows the worn flanks, Dynamics the vibration they cause, TSA \
+                     what an accelerometer would record, Diagnosis the wear state fitted back to \
+                     recordings.",
+                );
+            });
         });
     });
 }
