@@ -223,7 +223,7 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
                 .x_grid_spacer(super::nice_grid())
                 .x_axis_formatter(super::tick_label)
                 // the y ticks too: a heavily worn state's large accelerations kept only the "0" label
-                .y_grid_spacer(super::nice_grid())
+                .y_grid_spacer(super::nice_y_grid())
                 .y_axis_formatter(super::tick_label)
                 .height(hgt)
                 .width(ui.available_width())
@@ -274,7 +274,7 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
                     .x_grid_spacer(super::nice_grid())
                     .x_axis_formatter(super::tick_label)
                     // the y ticks too: a heavily worn state's large accelerations kept only the "0" label
-                    .y_grid_spacer(super::nice_grid())
+                    .y_grid_spacer(super::nice_y_grid())
                     .y_axis_formatter(super::tick_label)
                     .height(hgt)
                     .width(ui.available_width())
@@ -357,7 +357,7 @@ fn spectrum_plot(ui: &mut Ui, sel: usize, d: &super::super::jobs::JobResult, hgt
         .x_grid_spacer(super::nice_grid())
         // labels kept 30 px apart: a 250 px wide spectrum had none at 1024×640
         .custom_x_axes(super::narrow_x_axis("frequency f [Hz]"))
-        .y_grid_spacer(super::nice_grid())
+        .y_grid_spacer(super::nice_y_grid())
         .y_axis_formatter(super::tick_label)
         .height(hgt.max(120.0))
         .width(ui.available_width())

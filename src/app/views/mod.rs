@@ -40,7 +40,14 @@ pub(super) fn plot<'a>(id: impl egui::AsIdSalt) -> egui_plot::Plot<'a> {
     // 1-2-5 ticks on the y axis: a plot a few centimetres high keeps labels beside "0"
     egui_plot::Plot::new(id)
         .allow_scroll(false)
-        .y_grid_spacer(nice_grid())
+        // x tick labels down to 30 px apart (egui_plot's 60 px left narrow plots without any);
+        // a label wider than its spacing is still left out
+        .custom_x_axes(vec![
+            egui_plot::AxisHints::new_x()
+                .formatter(tick_label)
+                .label_spacing(30.0..=45.0),
+        ])
+        .y_grid_spacer(nice_y_grid())
         .y_axis_formatter(tick_label)
 }
 
@@ -124,6 +131,12 @@ impl<'a> ShowLegend<'a> for egui_plot::Plot<'a> {
         };
         let frame = *r.transform.frame();
         ui.data_mut(|d| d.insert_temp(id.with("frame"), frame));
+        if last != Some(frame) {
+            // egui_plot sizes its axes from the frame before: a plot laid out anew (a resize,
+            // a line above it come or gone) is drawn once more, or its tick labels stay under
+            // the axis title until the next event
+            ui.ctx().request_repaint();
+        }
         let ctx = ui.ctx().clone();
         // a click on the entry "hides" it in egui_plot's memory: taken back as a fold
         let folded = shown
@@ -223,12 +236,24 @@ pub(super) fn spectrum_hover(
 /// Grid spacer with 1-2-5 steps: about four labelled ticks across the axis (egui_plot's
 /// default powers of ten leave wide axes with a single label).
 pub(super) fn nice_grid() -> Box<dyn Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark>> {
-    egui_plot::uniform_grid_spacer(|input: egui_plot::GridInput| {
+    grid_at_least(8.0)
+}
+
+/// [`nice_grid`] for a y axis: labelled ticks down to 28 px apart (egui_plot draws y labels
+/// from 20 px), so a plot 80 px high keeps two or three labels beside "0".
+pub(super) fn nice_y_grid() -> Box<dyn Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark>> {
+    grid_at_least(3.5)
+}
+
+/// 1-2-5 grid with about four labelled ticks, the largest step at least `lines` of egui_plot's
+/// 8 px grid line spacing.
+fn grid_at_least(lines: f64) -> Box<dyn Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark>> {
+    egui_plot::uniform_grid_spacer(move |input: egui_plot::GridInput| {
         let range = (input.bounds.1 - input.bounds.0)
             .abs()
             .max(f64::MIN_POSITIVE);
-        // about four labels, and never closer than egui_plot's 60-80 px label spacing
-        let raw = (range / 4.0).max(input.base_step_size * 8.0);
+        // about four labels, the largest step never closer than `lines` × 8 px
+        let raw = (range / 4.0).max(input.base_step_size * lines);
         let p = 10f64.powf(raw.log10().floor());
         let m = raw / p;
         let (mantissa, medium) = if m < 1.5 {

@@ -574,7 +574,7 @@ fn spectrum_plot(ui: &mut Ui, r: &TrainOutput, h: f32) {
     super::plot("train_spectrum")
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
-        .y_grid_spacer(super::nice_grid())
+        .y_grid_spacer(super::nice_y_grid())
         .y_axis_formatter(super::tick_label)
         .height(h)
         .width(ui.available_width())

@@ -1166,7 +1166,7 @@ fn difference_plot(
     super::plot("tsa_difference")
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
-        .y_grid_spacer(super::nice_grid())
+        .y_grid_spacer(super::nice_y_grid())
         .y_axis_formatter(super::tick_label)
         .height(hgt)
         .width(ui.available_width())

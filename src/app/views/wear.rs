@@ -340,7 +340,6 @@ fn draw(ui: &mut Ui, report: &StiffnessReport, res: &Results, view: &mut WearVie
         .default_size(width * 0.48)
         .size_range(200.0..=width * 0.7)
         .show(ui, |ui| {
-            let h = (ui.available_height() - 70.0) / 2.0;
             let model = res
                 .wear_scenario
                 .map_or(WearLoadModel::QuasiStatic, |s| s.wear.load_model);
@@ -364,6 +363,11 @@ fn draw(ui: &mut Ui, report: &StiffnessReport, res: &Results, view: &mut WearVie
             if let (Some(Err(e)), true) = (&view.cache.other, view.compare) {
                 ui.label(RichText::new(format!("{other_name}: {e}")).color(WORN));
             }
+            // the two plots share what is left under their one-line captions (a fixed guess
+            // of the rows above cut the gear's plot off at 1024×640)
+            let row = ui.text_style_height(&egui::TextStyle::Body) + ui.spacing().item_spacing.y;
+            let h =
+                ((ui.available_height() - 2.0 * row) / 2.0 - ui.spacing().item_spacing.y).max(80.0);
             // the comparison's reference at the same age (its checkpoint nearest in revolutions)
             let reference = res.reference.and_then(|r| {
                 let w = &r.result.as_ref()?.report.wear;
@@ -534,18 +538,23 @@ fn depth_plot(
     tooth: Option<(u32, Vec<f64>)>,
     reference: Option<(&str, &FlankDepth)>,
 ) {
-    ui.label(format!(
-        "{title}: wear depth, checkpoints 0 to {sel} (bold: selected)"
-    ));
+    let caption = format!("{title}: wear depth, checkpoints 0 to {sel} (bold: selected)");
+    ui.add(egui::Label::new(caption.as_str()).truncate())
+        .on_hover_text(caption.as_str());
     let pitch = gear.working_pitch_radius * 1e3;
     super::plot(id)
         .x_grid_spacer(super::nice_grid())
-        .y_grid_spacer(super::nice_grid())
+        .y_grid_spacer(super::nice_y_grid())
         .x_axis_formatter(super::tick_label)
-        .height(height.max(120.0))
+        .height(height)
         .width(ui.available_width())
-        .x_axis_label("flank radius r [mm], root to tip")
-        .y_axis_label("wear depth h [µm]")
+        .x_axis_label(super::fit(
+            ui,
+            "flank radius r [mm], root to tip",
+            "r [mm], root to tip",
+            ui.available_width() - 60.0,
+        ))
+        .y_axis_label(super::fit(ui, "wear depth h [µm]", "h [µm]", height - 20.0))
         .include_y(0.0)
         .label_formatter(|h| super::hover(h, "r", "mm", "h", 1.0, "µm"))
         .show_legend(ui, id, super::legend().position(Corner::RightTop), |p| {
@@ -983,7 +992,7 @@ pub(super) fn outline_plot(
         .x_grid_spacer(super::nice_grid())
         .x_axis_formatter(super::tick_label)
         // the tooth is a few mm high: 1-2-5 ticks, not egui_plot's powers of ten (one "0")
-        .y_grid_spacer(super::nice_grid())
+        .y_grid_spacer(super::nice_y_grid())
         .y_axis_formatter(super::tick_label)
         .height(height.max(120.0))
         .data_aspect(1.0)
