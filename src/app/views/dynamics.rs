@@ -425,7 +425,13 @@ fn bars_plot(ui: &mut Ui, h: &[f64], hgt: f32) {
         .x_grid_spacer(super::nice_grid())
         .height(hgt)
         .include_y(0.0)
-        .custom_x_axes(super::narrow_x_axis("mesh harmonic"))
+        // 1, 2, 3 under their bars even in a 100 px plot (labels down to 12 px apart)
+        .custom_x_axes(vec![
+            egui_plot::AxisHints::new_x()
+                .label("mesh harmonic")
+                .formatter(super::tick_label)
+                .label_spacing(12.0..=20.0),
+        ])
         // an axis title longer than the plot is high runs into the caption above
         .y_axis_label(if hgt < 160.0 {
             "[m/s²]"
