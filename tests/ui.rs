@@ -1560,3 +1560,58 @@ fn a_small_plot_folds_its_legend_and_the_user_can_unfold_it() {
     assert!(h.query_by_label(entry).is_none(), "folded by its first row");
     h.get_by_label("legend");
 }
+
+/// A recording's average pinned as the reference: the rig's average at the last checkpoint is
+/// kept (a copy, not recomputed) and compared with a recording opened after it, its numbers
+/// set against the present ones; *Unpin reference* stops comparing.
+#[test]
+fn a_pinned_average_is_compared_with_the_next_one() {
+    let mut app = quick_app();
+    let ctx = egui::Context::default();
+    app.wait_for_wear(&ctx);
+    app.view.tab = gearwear::app::Tab::Tsa;
+    let mut h = harness_with(app);
+    settle(&mut h);
+    let pinned = match &h.state().view.tsa.cache.report {
+        Some(Ok(r)) => r.mesh_harmonics.clone(),
+        other => panic!("no average to pin: {other:?}"),
+    };
+    h.get_by_label("Pin this average as the reference").click();
+    settle(&mut h);
+    let reference = h.state().view.tsa.cache.reference.clone().expect("pinned");
+    assert_eq!(reference.report.mesh_harmonics, pinned);
+    assert!(
+        reference.name.starts_with("virtual rig, checkpoint"),
+        "{}",
+        reference.name
+    );
+    let bytes = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/rig_sample.csv"
+    ))
+    .unwrap();
+    h.state_mut().open_recording("rig_sample.csv", bytes);
+    h.state_mut().view.tsa.options.file_teeth = 19;
+    settle(&mut h);
+    let present = match &h.state().view.tsa.cache.report {
+        Some(Ok(r)) => r.clone(),
+        other => panic!("the recording was not averaged: {other:?}"),
+    };
+    // the line names the reference and sets the recording's 1× against the pinned 1×
+    let line = h
+        .get_by_label_contains("vs reference: virtual rig, checkpoint")
+        .value()
+        .unwrap_or_default();
+    let change = gearwear::app::compare::percent(present.mesh_harmonics[0], pinned[0]);
+    assert!(change != "+0.0 %" && change != "—", "{change}");
+    let first = &reference.differences(&present, "rec. unit")[0];
+    assert!(
+        first.starts_with("1× ") && first.contains(&change),
+        "{first}"
+    );
+    assert!(line.contains(first.as_str()), "{line} lacks {first}");
+    h.get_by_label("Unpin reference").click();
+    settle(&mut h);
+    assert!(h.state().view.tsa.cache.reference.is_none());
+    assert!(h.query_by_label_contains("vs reference:").is_none());
+}

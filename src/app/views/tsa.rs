@@ -269,9 +269,70 @@ impl Step for TsaWork {
     }
 }
 
+/// An average pinned as the TSA view's reference: a recording's or the virtual rig's at one
+/// checkpoint, drawn dashed over the present average and order spectrum, its mesh harmonics
+/// and indicators set against the present ones (not persisted: a recording is not in a link).
+#[derive(Debug, Clone)]
+pub struct TsaReference {
+    /// What was averaged: the recording's file name or the rig's checkpoint.
+    pub name: String,
+    /// Its TSA report.
+    pub report: TsaReport,
+}
+
+impl TsaReference {
+    /// The legends' name of its curves.
+    pub fn label(&self) -> String {
+        format!("reference: {}", self.name)
+    }
+
+    /// The present average's numbers against the reference's: 1×–3× and the RMS, kurtosis
+    /// and FM4 of the average, as "present (reference, difference)" items.
+    pub fn differences(&self, r: &TsaReport, unit: &str) -> Vec<String> {
+        use super::super::compare::percent;
+        let q = &self.report;
+        let mut out: Vec<String> = (0..3)
+            .filter_map(|h| {
+                let (x, x0) = (*r.mesh_harmonics.get(h)?, *q.mesh_harmonics.get(h)?);
+                Some(format!(
+                    "{}× {} ({}, {}) {unit}",
+                    h + 1,
+                    super::number(x),
+                    super::number(x0),
+                    percent(x, x0)
+                ))
+            })
+            .collect();
+        let table = r.indicators.table();
+        let theirs = q.indicators.table();
+        for name in ["RMS", "kurtosis", "FM4"] {
+            let value = |t: &[(&str, Option<f64>)]| t.iter().find(|(n, _)| *n == name)?.1;
+            if let (Some(x), Some(x0)) = (value(&table), value(&theirs)) {
+                out.push(format!(
+                    "{name} {} ({}, {})",
+                    super::number(x),
+                    super::number(x0),
+                    percent(x, x0)
+                ));
+            }
+        }
+        out
+    }
+}
+
+/// What the TSA view's compare button asked for.
+enum PinAction {
+    /// Pin the average shown as the reference, under this name.
+    Pin(String),
+    /// Stop comparing.
+    Unpin,
+}
+
 /// Results of the TSA view for one set of inputs (not persisted).
 #[derive(Debug, Default)]
 pub struct TsaCache {
+    /// The average pinned as the reference, if any.
+    pub reference: Option<TsaReference>,
     /// The inputs of the results shown and the task computing those of newer inputs.
     jobs: Keyed<CacheKey, TsaWork>,
     /// Report of the selected record, or the message why there is none.
@@ -694,7 +755,18 @@ impl TsaView {
 
     /// Draws the view.
     pub(super) fn ui(&mut self, ui: &mut Ui, res: &Results) {
-        draw(ui, res, &self.cache, &mut self.options);
+        match draw(ui, res, &self.cache, &mut self.options) {
+            Some(PinAction::Pin(name)) => {
+                if let Some(Ok(report)) = &self.cache.report {
+                    self.cache.reference = Some(TsaReference {
+                        name,
+                        report: report.clone(),
+                    });
+                }
+            }
+            Some(PinAction::Unpin) => self.cache.reference = None,
+            None => {}
+        }
     }
 }
 
@@ -984,7 +1056,7 @@ fn indices(ui: &mut Ui, values: &mut [usize], names: &[&str], what: &str) {
     }
 }
 
-fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
+fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) -> Option<PinAction> {
     settings_ui(ui, cache, o);
     if let Some(e) = &cache.file_error {
         ui.label(RichText::new(e).color(Color32::from_rgb(0xe0, 0x40, 0x40)));
@@ -992,7 +1064,7 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
     ui.separator();
     if o.source == TsaSource::File && !o.file_tach && o.nominal_pending && cache.file.is_some() {
         nominal_prompt(ui, o);
-        return;
+        return None;
     }
     let Some(rep) = &cache.report else {
         ui.label(match o.source {
@@ -1003,7 +1075,7 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
                 "Drop a recording on the window: .csv (time, vibration, tach columns), .wav (vibration and tach channels), .mat (MATLAB v5/v7: vibration, tach and sample-rate variables) or a PHM 2009 text file (3 columns, 66.67 kHz, 10 pulses/rev)."
             }
         });
-        return;
+        return None;
     };
     let r = match rep {
         Ok(r) => r,
@@ -1012,7 +1084,7 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
             if o.source == TsaSource::File && !o.file_tach {
                 speed_buttons(ui, &cache.speed_candidates, o);
             }
-            return;
+            return None;
         }
     };
     let teeth = r.block_revolutions
@@ -1048,16 +1120,18 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
     if let Some(fa) = file {
         file_summary(ui, fa, r);
     }
-    for w in &r.warnings {
-        ui.label(RichText::new(&w.message).small());
-    }
-    let width = ui.available_width();
     // short: it stands in the axis titles of plots a few centimetres high
     let unit = if o.source == TsaSource::Rig {
         "m/s²"
     } else {
         "rec. unit"
     };
+    let reference = cache.reference.as_ref();
+    let action = pin_row(ui, res, cache, o, r, unit);
+    for w in &r.warnings {
+        ui.label(RichText::new(&w.message).small());
+    }
+    let width = ui.available_width();
     super::view_panel("tsa_left", width)
         .resizable(true)
         .default_size(width * 0.58)
@@ -1076,9 +1150,9 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
                 let marks = faulty_spans(res, cache, o);
                 difference_plot(ui, r, teeth, &marks, unit, hgt);
             } else {
-                overlay_plot(ui, r, teeth, unit, hgt);
+                overlay_plot(ui, r, teeth, unit, hgt, reference);
             }
-            order_plot(ui, r, teeth, file, unit, hgt);
+            order_plot(ui, r, (teeth, file), unit, hgt, reference);
             });
         });
     egui::CentralPanel::default().show(ui, |ui| {
@@ -1096,6 +1170,52 @@ fn draw(ui: &mut Ui, res: &Results, cache: &TsaCache, o: &mut TsaOptions) {
             floor_plot(ui, &cache.floor, unit, hgt);
         });
     });
+    action
+}
+
+/// The compare row under the summary: *Pin this average as the reference* (the present
+/// recording's or checkpoint's), or, while one is pinned, its numbers against the present
+/// ones and *Unpin reference*. Returns what was clicked.
+fn pin_row(
+    ui: &mut Ui,
+    res: &Results,
+    cache: &TsaCache,
+    o: &TsaOptions,
+    r: &TsaReport,
+    unit: &str,
+) -> Option<PinAction> {
+    let mut action = None;
+    match &cache.reference {
+        None => {
+            let name = match (o.source, &cache.file) {
+                (TsaSource::File, Some(f)) => f.name.clone(),
+                _ => format!("virtual rig, checkpoint {}", res.checkpoint),
+            };
+            if ui
+                .button("Pin this average as the reference")
+                .on_hover_text(format!(
+                    "Keep this average ({name}) and draw it dashed under the next one: another recording, checkpoint or setting, with the mesh harmonics and indicators set against it"
+                ))
+                .clicked()
+            {
+                action = Some(PinAction::Pin(name));
+            }
+        }
+        Some(t) => {
+            ui.horizontal_wrapped(|ui| {
+                if ui.button("Unpin reference").clicked() {
+                    action = Some(PinAction::Unpin);
+                }
+                let text = format!(
+                    "vs {} (dashed) — present (reference, difference): {}",
+                    t.label(),
+                    t.differences(r, unit).join(" · ")
+                );
+                ui.add(egui::Label::new(RichText::new(text).color(super::REFERENCE)).wrap());
+            });
+        }
+    }
+    action
 }
 
 /// Where the faulty teeth of the averaged shaft's gear are in contact, as spans of the TSA
@@ -1203,15 +1323,24 @@ fn difference_plot(
         });
 }
 
-fn overlay_plot(ui: &mut Ui, r: &TsaReport, z: usize, unit: &str, hgt: f32) {
+fn overlay_plot(
+    ui: &mut Ui,
+    r: &TsaReport,
+    z: usize,
+    unit: &str,
+    hgt: f32,
+    reference: Option<&TsaReference>,
+) {
     ui.label(format!(
-        "First {} resampled revolutions (grey), their average over M = {} (blue), tooth boundaries every {:.1}° (dotted)",
+        "First {} resampled revolutions (grey), their average over M = {} (blue), tooth boundaries every {:.1}° (dotted){}",
         r.overlay.len(),
         r.revolutions_averaged,
-        360.0 / z.max(1) as f64
+        360.0 / z.max(1) as f64,
+        reference.map_or(String::new(), |t| format!(", {} (dashed)", t.label()))
     ));
-    let n = r.samples_per_rev as f64;
+    // against the shaft angle: a reference of another length of revolution lines up
     let pts = |v: &[f64]| {
+        let n = v.len().max(1) as f64;
         PlotPoints::from(
             v.iter()
                 .enumerate()
@@ -1245,6 +1374,14 @@ fn overlay_plot(ui: &mut Ui, r: &TsaReport, z: usize, unit: &str, hgt: f32) {
                         .color(Color32::from_gray(120).gamma_multiply(0.6))
                         .style(LineStyle::dotted_dense())
                         .width(0.7),
+                );
+            }
+            if let Some(t) = reference {
+                p.line(
+                    Line::new(t.label(), pts(&t.report.average))
+                        .color(super::REFERENCE)
+                        .style(LineStyle::dashed_dense())
+                        .width(1.5),
                 );
             }
             p.line(
@@ -1319,10 +1456,10 @@ fn file_summary(ui: &mut Ui, fa: &FileAnalysis, r: &TsaReport) {
 fn order_plot(
     ui: &mut Ui,
     r: &TsaReport,
-    z: usize,
-    file: Option<&FileAnalysis>,
+    (z, file): (usize, Option<&FileAnalysis>),
     unit: &str,
     hgt: f32,
+    reference: Option<&TsaReference>,
 ) {
     let max_order = (4 * z + 5).min(r.orders.len().saturating_sub(1));
     ui.label("Order spectrum of the average");
@@ -1344,6 +1481,9 @@ fn order_plot(
     // the key on a line above the plot, not a legend over the spectrum's lines
     ui.horizontal_wrapped(|ui| {
         ui.colored_label(COLOURS[1], "orders of the average");
+        if let Some(t) = reference {
+            ui.colored_label(super::REFERENCE, format!("{} (dashed)", t.label()));
+        }
         match file {
             Some(f) if f.shafts.len() > 1 => {
                 for (i, m) in f.meshes.iter().enumerate() {
@@ -1426,6 +1566,23 @@ fn order_plot(
                         h += z;
                     }
                 }
+            }
+            if let Some(t) = reference {
+                let theirs: Vec<[f64; 2]> = t
+                    .report
+                    .orders
+                    .iter()
+                    .enumerate()
+                    .skip(1)
+                    .take(max_order)
+                    .map(|(k, a)| [k as f64, *a])
+                    .collect();
+                p.line(
+                    Line::new(t.label(), PlotPoints::from(theirs))
+                        .color(super::REFERENCE)
+                        .style(LineStyle::dashed_dense())
+                        .width(1.2),
+                );
             }
             p.line(
                 Line::new("orders", PlotPoints::from(pts.clone()))
