@@ -252,19 +252,27 @@ fn grid_at_least(lines: f64) -> Box<dyn Fn(egui_plot::GridInput) -> Vec<egui_plo
         let range = (input.bounds.1 - input.bounds.0)
             .abs()
             .max(f64::MIN_POSITIVE);
-        // about four labels, the largest step never closer than `lines` × 8 px
+        // two to four labels, the largest step never closer than `lines` × 8 px
         let raw = (range / 4.0).max(input.base_step_size * lines);
         let p = 10f64.powf(raw.log10().floor());
         let m = raw / p;
-        let (mantissa, medium) = if m < 1.5 {
-            (1.0, 0.5)
-        } else if m < 3.5 {
-            (2.0, 1.0)
-        } else if m < 7.5 {
-            // 5 halves into 2.5, a tick the labels would round: steps of 1 under it
-            (5.0, 1.0)
+        // the nearest 1-2-5 step, or the next one up where the nearest is more than a fifth
+        // closer than asked (rounding 3 down to 2 left a Campbell diagram 110 px high with y
+        // labels 18 px apart, which egui_plot does not draw)
+        let steps = [(1.0, 0.5), (2.0, 1.0), (5.0, 1.0), (10.0, 5.0)];
+        let nearest = steps
+            .iter()
+            .min_by(|a, b| (a.0 / m).ln().abs().total_cmp(&(b.0 / m).ln().abs()))
+            .copied()
+            .unwrap_or((1.0, 0.5));
+        let (mantissa, medium) = if nearest.0 < 0.8 * m {
+            steps
+                .iter()
+                .find(|s| s.0 >= m)
+                .copied()
+                .unwrap_or((10.0, 5.0))
         } else {
-            (10.0, 5.0)
+            nearest
         };
         [p * mantissa / 10.0, p * medium, p * mantissa]
     })
@@ -824,6 +832,27 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The largest step is never much closer than asked: a y axis 110 px high over 0–12000 Hz
+    /// (the Campbell diagram at 1024×640) gets labels at least 22 px apart, which egui_plot
+    /// draws (from 20 px); it had 2000 Hz steps, 18 px.
+    #[test]
+    fn grid_steps_keep_their_labels_apart() {
+        let (range, px) = (12000.0, 110.0);
+        let base = range / px * 8.0; // egui_plot's value per 8 px grid spacing
+        let marks = super::nice_y_grid()(egui_plot::GridInput {
+            bounds: (0.0, range),
+            base_step_size: base,
+        });
+        let largest = marks.iter().map(|m| m.step_size).fold(0.0, f64::max);
+        assert!(largest / range * px >= 22.0, "{largest} Hz steps");
+        let marks = super::nice_grid()(egui_plot::GridInput {
+            bounds: (0.0, 7460.0),
+            base_step_size: 7460.0 / 255.0 * 8.0,
+        });
+        let largest = marks.iter().map(|m| m.step_size).fold(0.0, f64::max);
+        assert_eq!(largest, 2000.0, "a 255 px speed axis over 0–7460 rpm");
     }
 
     #[test]
