@@ -140,7 +140,7 @@ pub fn differences(
                 .wear
                 .checkpoints
                 .last()
-                .map_or(0.0, |c| c.pinion.max_depth_m.max(c.gear.max_depth_m))
+                .map_or(0.0, |c| c.deepest_m())
         };
         let (d, d0) = (depth(p), depth(q));
         out.push((

@@ -166,8 +166,8 @@ fn faults_editor(ui: &mut Ui, s: &mut Scenario, problems: &[Problem]) {
     }
 }
 
-/// One fault's row: gear, tooth, kind, size (and angle or extent), remove; a field with a
-/// problem outlined in red.
+/// One fault's row: gear, tooth, kind, size (and angle or extent), remove; the row outlined
+/// in red while one of its fields has a problem (named in the panel's footer and on hover).
 fn fault_row(
     ui: &mut Ui,
     i: usize,
@@ -213,70 +213,7 @@ fn fault_row(
                 0.25
             };
         }
-        match f.kind {
-            FaultKind::Pitch => {
-                let mut um = f.size * 1e6;
-                if ui
-                    .add(
-                        egui::DragValue::new(&mut um)
-                            .range(-1000.0..=1000.0)
-                            .suffix(" µm"),
-                    )
-                    .changed()
-                {
-                    f.size = um * 1e-6;
-                }
-            }
-            kind => {
-                let (prefix, tip) = match kind {
-                    FaultKind::Crack => (
-                        "depth ",
-                        "Crack depth q as a fraction of the root half-thickness (0–1)",
-                    ),
-                    FaultKind::Spall => (
-                        "width share ",
-                        "Share of the face width lost between from and to (0–1)",
-                    ),
-                    _ => (
-                        "addendum share ",
-                        "Share of the addendum missing at the tip (0–1)",
-                    ),
-                };
-                ui.add(
-                    egui::DragValue::new(&mut f.size)
-                        .range(0.0..=1.0)
-                        .speed(0.01)
-                        .prefix(prefix),
-                )
-                .on_hover_text(tip);
-            }
-        }
-        match f.kind {
-            FaultKind::Crack => {
-                ui.add(
-                    egui::DragValue::new(&mut f.angle_deg)
-                        .range(1.0..=89.0)
-                        .prefix("angle ")
-                        .suffix("°"),
-                )
-                .on_hover_text("Crack angle ν to the tooth centre line (1–89°)");
-            }
-            FaultKind::Spall => {
-                ui.add(
-                    egui::DragValue::new(&mut f.from)
-                        .range(0.0..=1.0)
-                        .speed(0.01)
-                        .prefix("from "),
-                );
-                ui.add(
-                    egui::DragValue::new(&mut f.to)
-                        .range(0.0..=1.0)
-                        .speed(0.01)
-                        .prefix("to "),
-                );
-            }
-            _ => {}
-        }
+        fault_size(ui, f);
         // a word, not a symbol: the default fonts have no glyph for ✕
         if ui
             .small_button("remove")
@@ -288,6 +225,76 @@ fn fault_row(
     });
     for key in ["tooth", "size", "angle_deg", "from", "to"] {
         mark_problems(ui, &r.response, problems, &format!("faults[{i}].{key}"));
+    }
+}
+
+/// A fault's size in its unit (µm of pitch error, else a share 0–1) and, for a crack its
+/// angle, for a spall the part of the flank it covers.
+fn fault_size(ui: &mut Ui, f: &mut gearwear_core::scenario::Fault) {
+    use gearwear_core::scenario::FaultKind;
+    match f.kind {
+        FaultKind::Pitch => {
+            let mut um = f.size * 1e6;
+            if ui
+                .add(
+                    egui::DragValue::new(&mut um)
+                        .range(-1000.0..=1000.0)
+                        .suffix(" µm"),
+                )
+                .changed()
+            {
+                f.size = um * 1e-6;
+            }
+        }
+        kind => {
+            let (prefix, tip) = match kind {
+                FaultKind::Crack => (
+                    "depth ",
+                    "Crack depth q as a fraction of the root half-thickness (0–1)",
+                ),
+                FaultKind::Spall => (
+                    "width share ",
+                    "Share of the face width lost between from and to (0–1)",
+                ),
+                _ => (
+                    "addendum share ",
+                    "Share of the addendum missing at the tip (0–1)",
+                ),
+            };
+            ui.add(
+                egui::DragValue::new(&mut f.size)
+                    .range(0.0..=1.0)
+                    .speed(0.01)
+                    .prefix(prefix),
+            )
+            .on_hover_text(tip);
+        }
+    }
+    match f.kind {
+        FaultKind::Crack => {
+            ui.add(
+                egui::DragValue::new(&mut f.angle_deg)
+                    .range(1.0..=89.0)
+                    .prefix("angle ")
+                    .suffix("°"),
+            )
+            .on_hover_text("Crack angle ν to the tooth centre line (1–89°)");
+        }
+        FaultKind::Spall => {
+            ui.add(
+                egui::DragValue::new(&mut f.from)
+                    .range(0.0..=1.0)
+                    .speed(0.01)
+                    .prefix("from "),
+            );
+            ui.add(
+                egui::DragValue::new(&mut f.to)
+                    .range(0.0..=1.0)
+                    .speed(0.01)
+                    .prefix("to "),
+            );
+        }
+        _ => {}
     }
 }
 

@@ -295,7 +295,9 @@ pub(super) fn tsa_report(
             a.tacho_search_pct
         )));
     }
-    let (rec, read_notes) = read_input(a, input)?;
+    // once: under `--format auto` it opens the file for its first bytes
+    let format = format_of(a, input);
+    let (rec, read_notes) = read_input(a, input, &format)?;
     let pulse_list = match &a.pulses {
         Some(path) => {
             let text = std::fs::read_to_string(path)
@@ -323,7 +325,7 @@ pub(super) fn tsa_report(
         }
         None => None,
     };
-    let ppr = a.ppr.unwrap_or(if format_of(a, input) == "phm09" {
+    let ppr = a.ppr.unwrap_or(if format == "phm09" {
         PHM09_PULSES_PER_REV
     } else {
         1
@@ -473,11 +475,12 @@ fn dialect(a: &TsaArgs) -> Result<gearwear_core::io::recording::Dialect, Gearwea
     })
 }
 
-/// Reads the recording `input` with the format and layout of `a`: the recording and the
-/// reader's notes.
+/// Reads the recording `input` in `format` (from [`format_of`]) with the layout of `a`: the
+/// recording and the reader's notes.
 pub(super) fn read_input(
     a: &TsaArgs,
     input: &std::path::Path,
+    format: &str,
 ) -> Result<(gearwear_core::signal::Recording, Vec<String>), GearwearError> {
     use gearwear_core::io::matlab::{MatLayout, read_mat};
     use gearwear_core::io::recording::{
@@ -490,7 +493,6 @@ pub(super) fn read_input(
         std::fs::File::open(input)
             .map_err(|e| GearwearError::io(IoAction::Read, input.display(), &e))
     };
-    let format = format_of(a, input);
     let d = dialect(a)?;
     let header = if format == "csv" {
         read_csv_header_dialect(open()?, &d).map_err(in_file)?
@@ -501,7 +503,7 @@ pub(super) fn read_input(
     let vib_col = col(&a.vib_col)?;
     let tach_col = a.tach_col.as_ref().map(&col).transpose()?;
     let time_col = a.time_col.as_ref().map(&col).transpose()?;
-    match format.as_str() {
+    match format {
         "mat" => {
             let bytes = std::fs::read(input)
                 .map_err(|e| GearwearError::io(IoAction::Read, input.display(), &e))?;

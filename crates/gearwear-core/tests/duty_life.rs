@@ -82,11 +82,7 @@ fn life_matches_the_interpolated_checkpoint_trend() {
     let revs: Vec<f64> = (0..=12).map(|i| f64::from(i) * 2.5e5).collect();
     let run = v.wear_run(&revs).unwrap();
     let limit = 20e-6;
-    let depth: Vec<f64> = run
-        .checkpoints
-        .iter()
-        .map(|c| c.pinion.max_depth_m.max(c.gear.max_depth_m))
-        .collect();
+    let depth: Vec<f64> = run.checkpoints.iter().map(|c| c.deepest_m()).collect();
     let k = depth
         .iter()
         .position(|&d| d >= limit)

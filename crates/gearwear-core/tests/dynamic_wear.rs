@@ -6,10 +6,7 @@ use gearwear_core::pipeline::validate;
 
 /// Largest depth on either gear at each checkpoint [m].
 fn depths(r: &gearwear_core::wear::WearResult) -> Vec<f64> {
-    r.checkpoints
-        .iter()
-        .map(|c| c.pinion.max_depth_m.max(c.gear.max_depth_m))
-        .collect()
+    r.checkpoints.iter().map(|c| c.deepest_m()).collect()
 }
 
 fn compare(speed: f64) -> (Vec<f64>, Vec<f64>, usize) {

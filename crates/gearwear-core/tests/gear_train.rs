@@ -587,11 +587,7 @@ fn a_train_of_one_stage_wears_under_dynamic_loads_as_the_one_stage_model() {
             .iter()
             .any(|w| w.kind == "dynamic_wear" && w.message.contains("train's dynamics"))
     );
-    let limit = 0.5
-        * one.checkpoints[2]
-            .pinion
-            .max_depth_m
-            .max(one.checkpoints[2].gear.max_depth_m);
+    let limit = 0.5 * one.checkpoints[2].deepest_m();
     let a = v.wear_life(&[], limit, 1e6).unwrap();
     let b = t.wear_life(limit, 1e6).unwrap();
     let (la, lb) = (
@@ -618,8 +614,7 @@ fn the_spectraquest_train_wears_under_its_own_dynamic_loads() {
     let qs = q.validate_train().unwrap().wear_runs(&revs).unwrap();
     assert!(updates >= 2);
     for (i, (d, r)) in w.stages.iter().zip(&qs.stages).enumerate() {
-        let depth =
-            |c: &gearwear_core::wear::WearCheckpoint| c.pinion.max_depth_m.max(c.gear.max_depth_m);
+        let depth = |c: &gearwear_core::wear::WearCheckpoint| c.deepest_m();
         let dd: Vec<f64> = d.checkpoints.iter().map(depth).collect();
         let dq: Vec<f64> = r.checkpoints.iter().map(depth).collect();
         println!(

@@ -892,7 +892,7 @@ fn dataset<'py>(
                         .map(|(c, r)| {
                             (
                                 c.revolutions,
-                                c.pinion.max_depth_m.max(c.gear.max_depth_m),
+                                c.deepest_m(),
                                 r.recording.vibration,
                                 r.recording.tach.unwrap_or_default(),
                             )

@@ -138,14 +138,16 @@ impl<'a> ShowLegend<'a> for egui_plot::Plot<'a> {
             ui.ctx().request_repaint();
         }
         let ctx = ui.ctx().clone();
-        // a click on the entry "hides" it in egui_plot's memory: taken back as a fold
+        // a click on the entry "hides" it in egui_plot's memory: taken back, as a fold when the
+        // pointer is on it (an Alt-click on another entry hides every other one, this too)
         let folded = shown
             && egui_plot::PlotMemory::load(&ctx, plot_id).is_some_and(|mut mem| {
-                let clicked = mem.hidden_items.remove(&fold_id);
-                if clicked {
+                let on_it = mem.hovered_legend_item == Some(fold_id);
+                let hidden = mem.hidden_items.remove(&fold_id);
+                if hidden {
                     mem.store(&ctx, plot_id);
                 }
-                clicked
+                hidden && on_it
             });
         let unfolded = !shown && unfold_button(ui, frame, corner);
         if folded || unfolded {

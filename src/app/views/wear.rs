@@ -742,12 +742,7 @@ fn hours(revs: f64, rpm: f64) -> f64 {
 fn deepest_points(w: &WearResult, div: f64) -> Vec<[f64; 2]> {
     w.checkpoints
         .iter()
-        .map(|c| {
-            [
-                c.revolutions / div,
-                c.pinion.max_depth_m.max(c.gear.max_depth_m) * 1e6,
-            ]
-        })
+        .map(|c| [c.revolutions / div, c.deepest_m() * 1e6])
         .collect()
 }
 

@@ -57,11 +57,7 @@ fn parse(bytes: &[u8]) -> Result<matrw::MatFile, RecordingError> {
     if bytes.is_empty() {
         return Err(RecordingError::EmptyFile);
     }
-    if is_v73(bytes) {
-        return Err(RecordingError::Settings(
-            "a MATLAB v7.3 (HDF5) MAT-file went to the level-5 reader".into(),
-        ));
-    }
+    // (a v7.3 file never comes here: `vars` sends it to `vars_v73`)
     if bytes.len() < 128 || !bytes.starts_with(b"MATLAB") {
         return Err(RecordingError::Settings(
             "not a MAT-file (it does not start with MATLAB's 128-byte header)".into(),

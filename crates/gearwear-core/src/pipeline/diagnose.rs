@@ -209,12 +209,7 @@ impl ModelTrend {
                     ]
                 })
                 .collect(),
-            max_depth_m: r
-                .wear
-                .checkpoints
-                .iter()
-                .map(|c| c.pinion.max_depth_m.max(c.gear.max_depth_m))
-                .collect(),
+            max_depth_m: r.wear.checkpoints.iter().map(|c| c.deepest_m()).collect(),
         }
     }
 

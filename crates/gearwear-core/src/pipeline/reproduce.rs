@@ -198,7 +198,7 @@ pub fn reproduce(v: &ValidScenario, o: &ReproduceOptions) -> Result<Reproduction
     let cps = &report.wear.checkpoints;
     let states = &report.states;
     let point = |st: &SimulatedState| state_point(st, z, o.cycle_bins);
-    let depth = |i: usize| cps[i].pinion.max_depth_m.max(cps[i].gear.max_depth_m);
+    let depth = |i: usize| cps[i].deepest_m();
     let trend: Vec<StatePoint> = o
         .trend
         .iter()

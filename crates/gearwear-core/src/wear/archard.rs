@@ -274,6 +274,12 @@ pub struct WearCheckpoint {
 }
 
 impl WearCheckpoint {
+    /// The deepest wear of the representative flanks, pinion or gear (the largest of
+    /// [`FlankDepth::max_depth_m`]) [m].
+    pub fn deepest_m(&self) -> f64 {
+        self.pinion.max_depth_m.max(self.gear.max_depth_m)
+    }
+
     /// The representative flank of `member`.
     pub fn flank(&self, member: Member) -> &FlankDepth {
         match member {
