@@ -1546,9 +1546,13 @@ fn a_small_plot_folds_its_legend_and_the_user_can_unfold_it() {
     assert!(big.query_by_label(entry).is_some(), "shown at 1280×800");
     // an Alt-click shows one line alone (egui_plot hides the other entries, the fold row too):
     // the legend stays
-    big.get_by_label(entry).click_modifiers(egui::Modifiers::ALT);
+    big.get_by_label(entry)
+        .click_modifiers(egui::Modifiers::ALT);
     settle(&mut big);
-    assert!(big.query_by_label(entry).is_some(), "an Alt-click does not fold");
+    assert!(
+        big.query_by_label(entry).is_some(),
+        "an Alt-click does not fold"
+    );
     big.get_by_label("fold legend");
     let mut h = Harness::builder()
         .with_size(egui::vec2(1024.0, 640.0))
