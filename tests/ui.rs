@@ -884,10 +884,9 @@ fn tsa_view_offers_the_records_speed_when_the_nominal_is_refused() {
     h.get_by_label_contains("line SNR");
 }
 
-/// A fault's row names its fields (depth, angle) and its remove button is a word the default
-/// fonts can draw (the ✕ glyph was a missing-glyph box); clicking it removes the fault.
-#[test]
-fn fault_row_is_labelled_and_removable() {
+/// The quick app with a crack of 0.3 on pinion tooth 2, in a window tall enough for the whole
+/// side panel, its *Modifications & faults* group open.
+fn harness_with_a_crack() -> Harness<'static, GearwearApp> {
     let mut app = quick_app();
     app.scenario.faults.push(gearwear_core::scenario::Fault {
         kind: gearwear_core::scenario::FaultKind::Crack,
@@ -903,6 +902,14 @@ fn fault_row_is_labelled_and_removable() {
         h.get_by_label("Modifications & faults").click();
         settle(&mut h);
     }
+    h
+}
+
+/// A fault's row names its fields (depth, angle) and its remove button is a word the default
+/// fonts can draw (the ✕ glyph was a missing-glyph box); clicking it removes the fault.
+#[test]
+fn fault_row_is_labelled_and_removable() {
+    let mut h = harness_with_a_crack();
     assert_eq!(
         h.get_by_label("depth").value().as_deref(),
         Some("depth 0.30")
@@ -1470,21 +1477,7 @@ fn a_pinned_reference_is_compared_in_the_views_and_the_link() {
 /// line above it used to vanish, shifting every id below, so the edit ended at 0.00).
 #[test]
 fn a_typed_crack_depth_is_kept() {
-    let mut app = quick_app();
-    app.scenario.faults.push(gearwear_core::scenario::Fault {
-        kind: gearwear_core::scenario::FaultKind::Crack,
-        tooth: 2,
-        size: 0.3,
-        ..Default::default()
-    });
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 2400.0))
-        .build_ui_state(|ui, app: &mut GearwearApp| app.ui_contents(ui), app);
-    settle(&mut h);
-    if h.query_by_label("remove").is_none() {
-        h.get_by_label("Modifications & faults").click();
-        settle(&mut h);
-    }
+    let mut h = harness_with_a_crack();
     // a click on a DragValue opens its text field with the text selected
     h.get_by_label("depth").click();
     h.run_steps(2);

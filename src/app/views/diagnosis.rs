@@ -785,7 +785,6 @@ fn trend_plot(ui: &mut Ui, d: &Diagnosis, t: &ModelTrend, entries: &[EntryResult
     ui.label("TSA mesh harmonics (points, ±σ) and the model for the fitted k (lines; dashed: the 90 % interval's ends)");
     super::plot("diag_trend")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .height(h.max(120.0))
         .width(ui.available_width())
         .include_y(0.0)
@@ -860,7 +859,6 @@ fn residual_plot(ui: &mut Ui, d: &Diagnosis, h: f32) {
     ui.label("Residuals (measured − model) / σ");
     super::plot("diag_residuals")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .height(h.max(80.0))
         .width(ui.available_width())
         .include_y(-2.0)

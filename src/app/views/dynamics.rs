@@ -221,16 +221,14 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
             let t0 = (t_end - span).max(t_first);
             super::plot(("dyn_accel", sel, view.window))
                 .x_grid_spacer(super::nice_grid())
-                .x_axis_formatter(super::tick_label)
                 // the y ticks too: a heavily worn state's large accelerations kept only the "0" label
                 .y_grid_spacer(super::nice_y_grid())
-                .y_axis_formatter(super::tick_label)
                 .height(hgt)
                 .width(ui.available_width())
                 .link_axis(link, [true, false])
                 .link_cursor(link, [true, false])
                 .default_x_bounds(t0, t_end)
-                .custom_x_axes(super::narrow_x_axis("time t [s]"))
+                .x_axis_label("time t [s]")
                 .y_axis_label("acceleration [m/s²]")
                 .label_formatter(|hp| super::hover(hp, "t", "s", "a", 1.0, "m/s²"))
                 .show_legend(ui, ("dyn_accel", sel, view.window), super::legend().position(Corner::RightTop), |p| {
@@ -272,16 +270,14 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
             } else {
                 super::plot(("dyn_channel", sel, view.window))
                     .x_grid_spacer(super::nice_grid())
-                    .x_axis_formatter(super::tick_label)
                     // the y ticks too: a heavily worn state's large accelerations kept only the "0" label
                     .y_grid_spacer(super::nice_y_grid())
-                    .y_axis_formatter(super::tick_label)
                     .height(hgt)
                     .width(ui.available_width())
                     .link_axis(link, [true, false])
                     .link_cursor(link, [true, false])
                     .default_x_bounds(t0, t_end)
-                    .custom_x_axes(super::narrow_x_axis("time t [s]"))
+                    .x_axis_label("time t [s]")
                     .y_axis_label(view.channel.label())
                     .label_formatter(|hp| super::hover(hp, "t", "s", "value", 1.0, ""))
                     .show(ui, |p| {
@@ -330,7 +326,6 @@ fn cycle_plot(ui: &mut Ui, r: &DynamicsResult, values: &[f64], label: &str, fm: 
         .collect();
     super::plot("dyn_cycle")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .height(hgt)
         .width(ui.available_width())
         .x_axis_label("pinion angle within the last mesh cycle [°]")
@@ -355,10 +350,9 @@ fn spectrum_plot(ui: &mut Ui, sel: usize, d: &super::super::jobs::JobResult, hgt
     ui.label("Spectrum of ÿ_g (Hann window), dB re 1 m/s²: mesh harmonics (grey) and natural frequencies (red, dashed)");
     super::plot("dyn_spectrum")
         .x_grid_spacer(super::nice_grid())
-        // labels kept 30 px apart: a 250 px wide spectrum had none at 1024×640
-        .custom_x_axes(super::narrow_x_axis("frequency f [Hz]"))
+        // (labels down to 30 px apart, as every plot: a 250 px wide spectrum had none)
+        .x_axis_label("frequency f [Hz]")
         .y_grid_spacer(super::nice_y_grid())
-        .y_axis_formatter(super::tick_label)
         .height(hgt.max(120.0))
         .width(ui.available_width())
         .include_x(0.0)
@@ -468,11 +462,11 @@ fn trend_plot(
         .include_y(0.0)
         // no legend over the trends: the colours are the bars' beside it (named in the caption)
         // a column of a narrow view: the short titles (a long one ran past the panel's edge)
-        .custom_x_axes(super::narrow_x_axis(if ui.available_width() < 260.0 {
+        .x_axis_label(if ui.available_width() < 260.0 {
             format!("N [{unit}]")
         } else {
             axis.to_string()
-        }))
+        })
         .y_axis_label(if hgt < 160.0 {
             "ÿ_g [m/s²]"
         } else {

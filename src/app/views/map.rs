@@ -604,9 +604,7 @@ fn kv_plot(ui: &mut Ui, m: &OperatingMap, current: Option<f64>, h: f32, dte: boo
     };
     let r = super::plot(if dte { "map_dte" } else { "map_kv" })
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .y_grid_spacer(super::nice_y_grid())
-        .y_axis_formatter(super::tick_label)
         .height(h)
         .width(ui.available_width())
         .include_y(if dte { 0.0 } else { 1.0 })
@@ -678,9 +676,7 @@ fn campbell_plot(
     ) * 1.05;
     let r = super::plot("map_campbell")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .y_grid_spacer(super::nice_y_grid())
-        .y_axis_formatter(super::tick_label)
         .height(h)
         .width(ui.available_width())
         .include_x(0.0)
@@ -769,9 +765,7 @@ fn waterfall_plot(
     let (lo, hi, step) = w.speeds;
     let r = super::plot("map_waterfall")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .y_grid_spacer(super::nice_y_grid())
-        .y_axis_formatter(super::tick_label)
         .height(h)
         .width(ui.available_width())
         .include_x(0.0)

@@ -280,20 +280,6 @@ fn grid_at_least(lines: f64) -> Box<dyn Fn(egui_plot::GridInput) -> Vec<egui_plo
     })
 }
 
-/// The x axis of a narrow plot (a column of two): tick labels from [`tick_label`] kept down to
-/// 30 px apart (egui_plot hides x labels closer than 60 px, which leaves a 200 px plot
-/// without any).
-pub(super) fn narrow_x_axis<'a>(
-    label: impl Into<egui::WidgetText>,
-) -> Vec<egui_plot::AxisHints<'a>> {
-    vec![
-        egui_plot::AxisHints::new_x()
-            .label(label)
-            .formatter(tick_label)
-            .label_spacing(30.0..=45.0),
-    ]
-}
-
 /// A plot legend at `corner` (for plots with several series; the corner chosen off the data),
 /// in body-size text: the small style was hard to read beside the tick labels.
 pub(super) fn small_legend(corner: egui_plot::Corner) -> egui_plot::Legend {

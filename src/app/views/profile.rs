@@ -167,7 +167,6 @@ pub(super) fn ui(ui: &mut Ui, r: &StiffnessReport, d: &ProfileDrawing, size: egu
     );
     super::plot(("profile_plot", key))
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .data_aspect(1.0)
         .width(size.x)
         .height(side)

@@ -573,9 +573,7 @@ fn spectrum_plot(ui: &mut Ui, r: &TrainOutput, h: f32) {
     let ink = ui.visuals().text_color();
     super::plot("train_spectrum")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .y_grid_spacer(super::nice_y_grid())
-        .y_axis_formatter(super::tick_label)
         .height(h)
         .width(ui.available_width())
         .include_x(0.0)

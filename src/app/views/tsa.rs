@@ -1285,9 +1285,7 @@ fn difference_plot(
         .collect();
     super::plot("tsa_difference")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .y_grid_spacer(super::nice_y_grid())
-        .y_axis_formatter(super::tick_label)
         .height(hgt)
         .width(ui.available_width())
         .include_x(0.0)
@@ -1351,7 +1349,6 @@ fn overlay_plot(
     let ylabel = format!("vibration [{unit}]");
     super::plot("tsa_overlay")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .height(hgt)
         .width(ui.available_width())
         .include_x(0.0)
@@ -1463,14 +1460,17 @@ fn order_plot(
 ) {
     let max_order = (4 * z + 5).min(r.orders.len().saturating_sub(1));
     ui.label("Order spectrum of the average");
-    let pts: Vec<[f64; 2]> = r
-        .orders
-        .iter()
-        .enumerate()
-        .skip(1)
-        .take(max_order)
-        .map(|(k, a)| [k as f64, *a])
-        .collect();
+    // orders 1 to `max_order` of an order spectrum (the present one's and the reference's)
+    let spectrum = |orders: &[f64]| -> Vec<[f64; 2]> {
+        orders
+            .iter()
+            .enumerate()
+            .skip(1)
+            .take(max_order)
+            .map(|(k, a)| [k as f64, *a])
+            .collect()
+    };
+    let pts = spectrum(&r.orders);
     let ylabel = format!("amplitude [{unit}]");
     let block = r.block_revolutions.max(1) as f64;
     let mesh_colours = [
@@ -1506,7 +1506,6 @@ fn order_plot(
     });
     super::plot("tsa_orders")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .height(hgt)
         .width(ui.available_width())
         .include_y(0.0)
@@ -1568,17 +1567,8 @@ fn order_plot(
                 }
             }
             if let Some(t) = reference {
-                let theirs: Vec<[f64; 2]> = t
-                    .report
-                    .orders
-                    .iter()
-                    .enumerate()
-                    .skip(1)
-                    .take(max_order)
-                    .map(|(k, a)| [k as f64, *a])
-                    .collect();
                 p.line(
-                    Line::new(t.label(), PlotPoints::from(theirs))
+                    Line::new(t.label(), PlotPoints::from(spectrum(&t.report.orders)))
                         .color(super::REFERENCE)
                         .style(LineStyle::dashed_dense())
                         .width(1.2),
@@ -1653,7 +1643,6 @@ fn trend_plot(ui: &mut Ui, trend: &[TrendPoint], hgt: f32, housing: bool) {
         // in a scrolling column: the wheel scrolls the column, not the plot
         .allow_scroll(false)
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .height(hgt)
         .width(ui.available_width())
         .include_y(0.0)
@@ -1713,7 +1702,6 @@ fn floor_plot(ui: &mut Ui, floor: &[(usize, f64)], unit: &str, hgt: f32) {
         // in a scrolling column: the wheel scrolls the column, not the plot
         .allow_scroll(false)
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .height(hgt)
         .width(ui.available_width())
         .include_y(0.0)

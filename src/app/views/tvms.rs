@@ -133,7 +133,6 @@ pub(super) fn by_tooth_plot(
     };
     let mut plot = super::plot(id)
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .width(ui.available_width())
         .x_axis_label(format!(
             "mesh cycle  (hunting period: {} cycles, every tooth pair once)",
@@ -201,7 +200,6 @@ fn mesh(
     let zone = zone_label((eps - 1.0) / periods as f64, ui.available_width());
     super::plot("tvms_plot")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .width(ui.available_width())
         .x_axis_label("pinion angle θ [°]  (from the start of contact of a pair)")
         .y_axis_label("mesh stiffness k_m [10⁸ N/m]")
@@ -282,7 +280,6 @@ fn components(ui: &mut Ui, r: &StiffnessReport) {
     let plot_width = ui.available_width();
     super::plot("components_plot")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .width(ui.available_width())
         .x_axis_label("pinion angle from the pair's start of contact [°]")
         .y_axis_label("pair compliance 1/k_j [nm/N] (stacked, in series)")

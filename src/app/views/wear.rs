@@ -545,7 +545,6 @@ fn depth_plot(
     super::plot(id)
         .x_grid_spacer(super::nice_grid())
         .y_grid_spacer(super::nice_y_grid())
-        .x_axis_formatter(super::tick_label)
         .height(height)
         .width(ui.available_width())
         .x_axis_label(super::fit(
@@ -693,7 +692,6 @@ fn teeth_plot(
     };
     super::plot("wear_teeth")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         // what is left below the caption (it may wrap in a narrow column)
         .height((ui.available_height() - 4.0).min(height).max(100.0))
         .width(ui.available_width())
@@ -847,7 +845,6 @@ fn life_plot(
     };
     super::plot("wear_life")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .height((height - 30.0).max(120.0))
         .width(ui.available_width())
         .include_y(0.0)
@@ -985,10 +982,8 @@ pub(super) fn outline_plot(
     );
     super::plot("worn_outline")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         // the tooth is a few mm high: 1-2-5 ticks, not egui_plot's powers of ten (one "0")
         .y_grid_spacer(super::nice_y_grid())
-        .y_axis_formatter(super::tick_label)
         .height(height.max(120.0))
         .data_aspect(1.0)
         .width(ui.available_width())
@@ -1052,7 +1047,6 @@ fn tvms_plot(ui: &mut Ui, healthy: &WearCheckpoint, cp: &WearCheckpoint, height:
     };
     super::plot("wear_tvms")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .height(height)
         .width(ui.available_width())
         .x_axis_label("pinion angle θ [°]")
@@ -1148,7 +1142,6 @@ fn te_plot(ui: &mut Ui, healthy: &WearCheckpoint, cp: &WearCheckpoint, height: f
     };
     super::plot("wear_te")
         .x_grid_spacer(super::nice_grid())
-        .x_axis_formatter(super::tick_label)
         .height(height)
         .width(ui.available_width())
         .x_axis_label("pinion angle θ [°]")
