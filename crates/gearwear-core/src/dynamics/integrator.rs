@@ -425,96 +425,16 @@ impl DynamicsRun {
             // method's order through the jumps. A pinion at rest or running backwards (no
             // prediction) and a step holding more than three jumps take each stage on its own
             // branch, as without the split.
-            if split && s[vel(PINION)] > 0.0 {
-                let mut rest = dt;
-                let mut current = own;
-                for sub in 0..4 {
-                    let e = next_event(
-                        pk,
-                        s[vel(PINION)],
-                        s[PINION] - current.origin,
-                        k1[vel(PINION)],
-                        rest,
-                    );
-                    let (mut h, crossing) = match e.at {
-                        Some(t) if sub < 3 => (t, false),
-                        Some(_) => (rest, true),
-                        None => (rest, false),
-                    };
-                    // extended contact: a pair's first touch (or parting) inside the sub-step
-                    // is a kink of the force and a jump of its damping term, at a deflection no
-                    // phase gives: split there too (predicted linearly over the sub-step)
-                    let mut touch = None;
-                    if pk.extended
-                        && sub < 3
-                        && !crossing
-                        && let Some((t, k, entering)) = next_touch(p, pk, &s, &current, h)
-                    {
-                        h = t;
-                        touch = Some((k, entering));
-                    }
-                    let branch = if crossing {
-                        None
-                    } else if e.at.is_none() && !e.near {
-                        // no jump up to the end of the sub-step: the branch of its start
-                        Some(current)
-                    } else {
-                        let mut b = Branch::at(
-                            pk,
-                            s[PINION] + 0.5 * h * s[vel(PINION)] + 0.125 * h * h * k1[vel(PINION)],
-                        );
-                        if b.same_as(&current, pk) {
-                            (b.held_in, b.held_out) = (current.held_in, current.held_out);
-                        }
-                        Some(b)
-                    };
-                    if let Some(b) = &branch
-                        && !b.same_as(&current, pk)
-                    {
-                        p.rhs_on(pk, &s, &mut k1, &mut mv, false, b);
-                    }
-                    rk4(
-                        p,
-                        pk,
-                        &mut s,
-                        h,
-                        &k1,
-                        [&mut k2, &mut k3, &mut k4],
-                        &mut mv,
-                        branch.as_ref(),
-                    );
-                    let last = h >= rest;
-                    rest -= h;
-                    if last {
-                        break;
-                    }
-                    current = Branch::at(pk, s[PINION]);
-                    // after a predicted touch (parting) the pair is in (out of) contact for
-                    // the whole next sub-step
-                    if let Some((k, entering)) = touch
-                        && k < current.pairs
-                    {
-                        let bit = 1u8 << k;
-                        if entering {
-                            current.held_in |= bit;
-                        } else {
-                            current.held_out |= bit;
-                        }
-                    }
-                    p.rhs_on(pk, &s, &mut k1, &mut mv, false, &current);
-                }
-            } else {
-                rk4(
-                    p,
-                    pk,
-                    &mut s,
-                    dt,
-                    &k1,
-                    [&mut k2, &mut k3, &mut k4],
-                    &mut mv,
-                    None,
-                );
-            }
+            take_step(
+                p,
+                pk,
+                &mut s,
+                dt,
+                split,
+                own,
+                [&mut k1, &mut k2, &mut k3, &mut k4],
+                &mut mv,
+            );
             if step.is_multiple_of(64) {
                 let bad = s.iter().any(|x| !x.is_finite())
                     || s[vel(PINION)].abs() > limit_speed
@@ -556,6 +476,107 @@ impl DynamicsRun {
         r.contact_loss_fraction = self.lost as f64 / r.time_s.len().max(1) as f64;
         r.steps = self.total;
         r
+    }
+}
+
+/// One RK4 step of `dt` [s] from `s` (in place) given k1 = f(s) on the state's own contact
+/// branch `own`: split where a pair enters or leaves contact inside it (at most four
+/// sub-steps) when `split`, so each stiffness jump falls on a sub-step boundary, each sub-step
+/// on the contact branch of its midpoint (docs/model.md §7, Integrator). The transient run and
+/// the periodic solve ([`crate::dynamics::periodic`]) take their steps here, so both integrate
+/// the same discrete map.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn take_step(
+    p: &DynamicsProblem,
+    pk: &PackedTables,
+    s: &mut State,
+    dt: f64,
+    split: bool,
+    own: Branch,
+    [k1, k2, k3, k4]: [&mut State; 4],
+    mv: &mut MeshValues,
+) {
+    if split && s[vel(PINION)] > 0.0 {
+        let mut rest = dt;
+        let mut current = own;
+        for sub in 0..4 {
+            let e = next_event(
+                pk,
+                s[vel(PINION)],
+                s[PINION] - current.origin,
+                k1[vel(PINION)],
+                rest,
+            );
+            let (mut h, crossing) = match e.at {
+                Some(t) if sub < 3 => (t, false),
+                Some(_) => (rest, true),
+                None => (rest, false),
+            };
+            // extended contact: a pair's first touch (or parting) inside the sub-step
+            // is a kink of the force and a jump of its damping term, at a deflection no
+            // phase gives: split there too (predicted linearly over the sub-step)
+            let mut touch = None;
+            if pk.extended
+                && sub < 3
+                && !crossing
+                && let Some((t, k, entering)) = next_touch(p, pk, s, &current, h)
+            {
+                h = t;
+                touch = Some((k, entering));
+            }
+            let branch = if crossing {
+                None
+            } else if e.at.is_none() && !e.near {
+                // no jump up to the end of the sub-step: the branch of its start
+                Some(current)
+            } else {
+                let mut b = Branch::at(
+                    pk,
+                    s[PINION] + 0.5 * h * s[vel(PINION)] + 0.125 * h * h * k1[vel(PINION)],
+                );
+                if b.same_as(&current, pk) {
+                    (b.held_in, b.held_out) = (current.held_in, current.held_out);
+                }
+                Some(b)
+            };
+            if let Some(b) = &branch
+                && !b.same_as(&current, pk)
+            {
+                p.rhs_on(pk, s, k1, mv, false, b);
+            }
+            rk4(
+                p,
+                pk,
+                s,
+                h,
+                k1,
+                [&mut *k2, &mut *k3, &mut *k4],
+                mv,
+                branch.as_ref(),
+            );
+            let last = h >= rest;
+            rest -= h;
+            if last {
+                break;
+            }
+            current = Branch::at(pk, s[PINION]);
+            // after a predicted touch (parting) the pair is in (out of) contact for
+            // the whole next sub-step
+            if let Some((k, entering)) = touch
+                && k < current.pairs
+            {
+                let bit = 1u8 << k;
+                if entering {
+                    current.held_in |= bit;
+                } else {
+                    current.held_out |= bit;
+                }
+            }
+            p.rhs_on(pk, s, k1, mv, false, &current);
+        }
+    } else {
+        rk4(p, pk, s, dt, k1, [&mut *k2, &mut *k3, &mut *k4], mv, None);
     }
 }
 

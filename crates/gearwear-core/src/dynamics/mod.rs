@@ -6,12 +6,14 @@ pub mod decimation;
 mod integrator;
 pub mod modal;
 mod output;
+mod periodic;
 mod problem;
 mod tables;
 mod train;
 
 pub use integrator::*;
 pub use output::*;
+pub use periodic::*;
 pub use problem::*;
 pub use tables::*;
 pub use train::*;

@@ -592,7 +592,7 @@ pub(crate) fn with_validation_warnings(v: &ValidScenario, mut r: WearResult) -> 
 }
 
 /// The dynamic problem of one worn state (with the scenario's single-tooth faults).
-pub(crate) fn problem_of(
+pub fn problem_of(
     v: &ValidScenario,
     cp: &WearCheckpoint,
 ) -> Result<DynamicsProblem, GearwearError> {
@@ -669,6 +669,8 @@ pub struct SimulatedState {
     pub rms_pinion_y: f64,
     /// The time signals.
     pub signals: DynamicsResult,
+    /// Which solver gave them.
+    pub solver: SolverReport,
 }
 
 /// Time settings of a sweep: kept duration [s] and transient [s] (from the scenario's
@@ -700,22 +702,92 @@ pub struct EndState {
     pub state: crate::dynamics::State,
     /// Reference pinion speed ω_ref [rad/s].
     pub speed: f64,
+    /// The periodic orbit's state at θ_p = 0 when a periodic solve ended there (`state` is
+    /// then the same): the next speed's solve starts from it (continuation).
+    pub orbit_start: Option<crate::dynamics::State>,
 }
 
-/// The dynamics of one worn state as a resumable run ([`DynamicsRun`] plus the harmonics and
-/// RMS of its signals): advance it in slices of integration steps, then finish it.
+/// Which solver gave a checkpoint's response, with the periodic solve's figures
+/// (docs/model.md §7.3).
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct SolverReport {
+    /// "periodic" or "transient".
+    pub solver: &'static str,
+    /// The periodic solve's figures (`None` for the transient).
+    pub periodic: Option<crate::dynamics::PeriodicStats>,
+    /// Why the transient was used although the periodic solver was asked for (`None`
+    /// otherwise).
+    pub fallback: Option<String>,
+}
+
+/// A periodic solve's record, figures, orbit start, and its exact mesh harmonics 1..=5 of
+/// ÿ_g and ÿ_p.
+#[derive(Debug, Clone)]
+struct Solved {
+    record: DynamicsResult,
+    stats: crate::dynamics::PeriodicStats,
+    end: EndState,
+    harmonics: [Vec<f64>; 2],
+}
+
+/// How a [`StateRun`] computes: the transient run, or the periodic solve (done at the first
+/// [`StateRun::advance`], then its record).
+#[derive(Debug, Clone)]
+enum Engine {
+    Transient(Box<crate::dynamics::DynamicsRun>),
+    Periodic {
+        problem: Box<DynamicsProblem>,
+        opts: DynamicsOptions,
+        s0: crate::dynamics::State,
+        guess: Option<crate::dynamics::State>,
+        solved: Option<Box<Solved>>,
+    },
+}
+
+/// The dynamics of one worn state as a resumable run ([`DynamicsRun`], or the periodic steady
+/// state of [`crate::dynamics::solve_periodic`] with the transient run as its fallback, plus
+/// the harmonics and RMS of its signals): advance it in slices of integration steps, then
+/// finish it.
 ///
 /// [`DynamicsRun`]: crate::dynamics::DynamicsRun
 #[derive(Debug, Clone)]
 pub struct StateRun {
-    run: crate::dynamics::DynamicsRun,
+    engine: Engine,
     revolutions: f64,
     friction_warning: Option<Warning>,
     samples_per_rev: usize,
     teeth: u32,
+    fallback: Option<String>,
 }
 
 impl StateRun {
+    /// The engine of `problem` from `s0` for `solver`; a periodic solve starts from `guess`
+    /// (a state of a neighbouring orbit with θ_p = 0) when given.
+    fn engine(
+        solver: crate::scenario::DynamicsSolver,
+        problem: DynamicsProblem,
+        opts: &DynamicsOptions,
+        s0: crate::dynamics::State,
+        guess: Option<crate::dynamics::State>,
+    ) -> Result<Engine, GearwearError> {
+        Ok(match solver {
+            crate::scenario::DynamicsSolver::Transient => Engine::Transient(Box::new(
+                crate::dynamics::DynamicsRun::new(problem, opts, s0)?,
+            )),
+            crate::scenario::DynamicsSolver::Periodic => {
+                // the transient's own checks and cost guard first
+                crate::dynamics::DynamicsRun::new(problem.clone(), opts, s0)?;
+                Engine::Periodic {
+                    problem: Box::new(problem),
+                    opts: *opts,
+                    s0,
+                    guess,
+                    solved: None,
+                }
+            }
+        })
+    }
+
     /// Builds the mesh tables of checkpoint `cp` and sets the run up from static equilibrium.
     pub fn new(
         v: &ValidScenario,
@@ -751,12 +823,14 @@ impl StateRun {
                 x
             }
         };
+        let guess = from.and_then(|e| e.orbit_start.map(|_| s0));
         Ok(Self {
-            run: crate::dynamics::DynamicsRun::new(problem, opts, s0)?,
+            engine: Self::engine(s.numerics.solver, problem, opts, s0, guess)?,
             revolutions: cp.revolutions,
             friction_warning: MeshTables::friction_warning(s, &cp.contact),
             samples_per_rev: s.numerics.samples_per_rev as usize,
             teeth: pair.pinion.teeth,
+            fallback: None,
         })
     }
 
@@ -770,59 +844,150 @@ impl StateRun {
     ) -> Result<Self, GearwearError> {
         let s0 = problem.equilibrium();
         Ok(Self {
-            run: crate::dynamics::DynamicsRun::new(problem, opts, s0)?,
+            engine: Self::engine(v.scenario().numerics.solver, problem, opts, s0, None)?,
             revolutions,
             friction_warning: None,
             samples_per_rev: v.scenario().numerics.samples_per_rev as usize,
             teeth: v.pair().pinion.teeth,
+            fallback: None,
         })
     }
 
-    /// Integrates up to `max_steps` steps; `Ok(true)` once the run is complete.
+    /// Integrates up to `max_steps` steps; `Ok(true)` once the run is complete. A periodic
+    /// solve is done whole at the first call (a few mesh periods' integration); where it finds
+    /// no stable orbit the transient run takes over, from static equilibrium, with a note.
     pub fn advance(&mut self, max_steps: usize) -> Result<bool, GearwearError> {
-        Ok(self.run.advance(max_steps)?)
+        if let Engine::Periodic {
+            problem,
+            opts,
+            s0,
+            guess,
+            solved,
+        } = &mut self.engine
+        {
+            if solved.is_some() {
+                return Ok(true);
+            }
+            let po = crate::dynamics::PeriodicOptions {
+                max_steps: opts.integration_steps(),
+                ..Default::default()
+            };
+            match crate::dynamics::solve_periodic_from(problem, opts, &po, *guess) {
+                Ok(orbit) => {
+                    use crate::dynamics::dof::{GEAR_Y, PINION_Y};
+                    *solved = Some(Box::new(Solved {
+                        record: orbit.record(problem, opts),
+                        stats: orbit.stats,
+                        end: EndState {
+                            state: orbit.start(),
+                            speed: problem.speed,
+                            orbit_start: Some(orbit.start()),
+                        },
+                        harmonics: [GEAR_Y, PINION_Y].map(|d| orbit.mesh_harmonics(d, 5)),
+                    }));
+                    return Ok(true);
+                }
+                Err(e) => {
+                    self.fallback = Some(format!("{e}: the transient integration was used"));
+                    let run = crate::dynamics::DynamicsRun::new((**problem).clone(), opts, *s0)?;
+                    self.engine = Engine::Transient(Box::new(run));
+                }
+            }
+        }
+        match &mut self.engine {
+            Engine::Transient(run) => Ok(run.advance(max_steps)?),
+            Engine::Periodic { .. } => Ok(true),
+        }
     }
 
     /// Fraction of the integration done [-].
     pub fn fraction_done(&self) -> f64 {
-        self.run.fraction_done()
+        match &self.engine {
+            Engine::Transient(run) => run.fraction_done(),
+            Engine::Periodic { solved, .. } => f64::from(u8::from(solved.is_some())),
+        }
     }
 
-    /// The state reached so far and the reference speed of the run.
+    /// The state reached so far and the reference speed of the run (of a periodic solve: its
+    /// orbit's state at θ_p = 0, from which the next point of a speed sweep starts).
     pub fn end_state(&self) -> EndState {
-        EndState {
-            state: *self.run.state(),
-            speed: self.run.problem().speed,
+        match &self.engine {
+            Engine::Transient(run) => EndState {
+                state: *run.state(),
+                speed: run.problem().speed,
+                orbit_start: None,
+            },
+            Engine::Periodic {
+                problem,
+                s0,
+                solved,
+                ..
+            } => solved.as_ref().map_or(
+                EndState {
+                    state: *s0,
+                    speed: problem.speed,
+                    orbit_start: None,
+                },
+                |x| x.end,
+            ),
         }
     }
 
     /// The state's signals, mesh harmonics 1..=5 (order tracking, [`mesh_harmonics`]) and RMS.
     pub fn finish(self) -> SimulatedState {
-        let mut sig = self.run.finish();
+        let (mut sig, solver, exact) = match self.engine {
+            Engine::Transient(run) => (
+                run.finish(),
+                SolverReport {
+                    solver: "transient",
+                    periodic: None,
+                    fallback: self.fallback,
+                },
+                None,
+            ),
+            Engine::Periodic { solved, .. } => match solved {
+                Some(x) => {
+                    let Solved {
+                        record,
+                        stats,
+                        harmonics,
+                        ..
+                    } = *x;
+                    (
+                        record,
+                        SolverReport {
+                            solver: "periodic",
+                            periodic: Some(stats),
+                            fallback: None,
+                        },
+                        Some(harmonics),
+                    )
+                }
+                None => (DynamicsResult::default(), SolverReport::default(), None),
+            },
+        };
+        if let Some(f) = &solver.fallback {
+            sig.warnings.push(Warning {
+                kind: "periodic_fallback",
+                message: f.clone(),
+            });
+        }
         if let Some(w) = self.friction_warning {
             sig.warnings.push(w);
         }
         let (z, per_rev) = (self.teeth, self.samples_per_rev);
         let rms = crate::signal::indicators::rms;
+        let tracked = |x: &[f64]| mesh_harmonics(x, &sig.pinion_angle_rad, z, per_rev, 5);
+        let [harmonics_gear_y, harmonics_pinion_y] =
+            exact.unwrap_or_else(|| [tracked(&sig.accel_gear_y), tracked(&sig.accel_pinion_y)]);
         SimulatedState {
             revolutions: self.revolutions,
-            harmonics_gear_y: mesh_harmonics(
-                &sig.accel_gear_y,
-                &sig.pinion_angle_rad,
-                z,
-                per_rev,
-                5,
-            ),
-            harmonics_pinion_y: mesh_harmonics(
-                &sig.accel_pinion_y,
-                &sig.pinion_angle_rad,
-                z,
-                per_rev,
-                5,
-            ),
+            harmonics_gear_y,
+            harmonics_pinion_y,
             rms_gear_y: rms(&sig.accel_gear_y),
             rms_pinion_y: rms(&sig.accel_pinion_y),
             signals: sig,
+            solver,
         }
     }
 }

@@ -661,6 +661,32 @@ pub struct NumericsParams {
     /// of a 30 dB record, and makes the anti-alias filter's residue fold coherently onto the
     /// mesh harmonics, ≈ 1 % of 1× at the default 20 kHz output; docs/model.md §7).
     pub mesh_locked_step: bool,
+    /// How a checkpoint's steady response is found (docs/model.md §7.3): the periodic steady
+    /// state by shooting (default; the transient integration where no stable periodic orbit
+    /// is found or its period is too long), or the transient integration from static
+    /// equilibrium over `transient_revolutions`.
+    pub solver: DynamicsSolver,
+}
+
+/// How the constant-speed dynamics of a checkpoint are solved (docs/model.md §7.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum DynamicsSolver {
+    /// The periodic steady state by shooting, falling back to the transient automatically.
+    #[default]
+    Periodic,
+    /// The transient integration from static equilibrium (the reference).
+    Transient,
+}
+
+impl DynamicsSolver {
+    /// The word used in scenarios, the CLI and JSON: "periodic" or "transient".
+    pub fn name(self) -> &'static str {
+        match self {
+            DynamicsSolver::Periodic => "periodic",
+            DynamicsSolver::Transient => "transient",
+        }
+    }
 }
 
 impl Default for GearParams {
@@ -770,6 +796,7 @@ impl Default for NumericsParams {
             samples_per_rev: 1024,
             split_steps_at_contact: true,
             mesh_locked_step: false,
+            solver: DynamicsSolver::Periodic,
         }
     }
 }

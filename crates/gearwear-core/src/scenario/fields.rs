@@ -6,8 +6,8 @@
 
 use super::auto::{AutoValue, GearMasses};
 use super::definition::{
-    BeamModulus, DriveModel, FrictionModel, ReliefExtent, ReliefGears, ReliefShape, Scenario,
-    TipShortening, WearLoadModel, WearPressure, WornFlanks,
+    BeamModulus, DriveModel, DynamicsSolver, FrictionModel, ReliefExtent, ReliefGears, ReliefShape,
+    Scenario, TipShortening, WearLoadModel, WearPressure, WornFlanks,
 };
 use crate::error::Problem;
 
@@ -1253,6 +1253,25 @@ pub static FIELDS: &[Field] = &[
             get: |s| s.numerics.mesh_locked_step,
             set: |s, v| s.numerics.mesh_locked_step = v,
         },
+    ),
+    f(
+        "numerics.solver",
+        Numerics,
+        "Dynamics solver",
+        "",
+        ("", 1.0),
+        Valid::closed(0.0, 1.0),
+        (0.0, 1.0),
+        Linear,
+        "periodic: the periodic steady state by shooting (one mesh cycle when all teeth are alike, the hunting period when they differ), with the transient integration where no stable periodic orbit is found or its period is too long; transient: integrate from static equilibrium over the transient revolutions (the reference).",
+        choice!(
+            numerics.solver,
+            DynamicsSolver,
+            [
+                (Periodic, "periodic", "periodic"),
+                (Transient, "transient", "transient")
+            ]
+        ),
     ),
     f(
         "numerics.output_rate",
