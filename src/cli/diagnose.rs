@@ -14,6 +14,9 @@ pub struct Args {
     /// Scenario of the pair (its wear coefficient is the fit's starting scale).
     #[command(flatten)]
     pub input: ScenarioArgs,
+    /// The dynamics solver.
+    #[command(flatten)]
+    pub solver: super::SolverArg,
     /// A recording and its age, e.g. `rec-1.csv@1e6` or `rec-1.csv@120h`; repeatable. With
     /// --manifest also a folder or a quoted glob ("month-*.mat") whose ages the manifest
     /// gives.
@@ -47,6 +50,7 @@ pub struct Args {
 pub(super) fn command(a: Args) -> Result<String, GearwearError> {
     let Args {
         input,
+        solver,
         records,
         manifest,
         unknown_gain,
@@ -54,7 +58,7 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
         limit_depth,
         tsa,
     } = a;
-    let s = input.load().map_err(GearwearError::from)?;
+    let s = solver.apply(input.load()?)?;
     let records = match &manifest {
         None => records,
         Some(m) => with_manifest(&records, m, s.operating.speed_rpm)?,

@@ -10,6 +10,9 @@ pub struct Args {
     /// Scenario selection and overrides.
     #[command(flatten)]
     pub input: ScenarioArgs,
+    /// The dynamics solver.
+    #[command(flatten)]
+    pub solver: super::SolverArg,
     /// Pinion speeds FROM:TO:STEP [rpm], e.g. 300:7000:200.
     #[arg(long)]
     pub speeds: String,
@@ -33,6 +36,7 @@ pub struct Args {
 pub(super) fn command(a: Args) -> Result<String, GearwearError> {
     let Args {
         input,
+        solver,
         speeds,
         torques,
         revs,
@@ -40,6 +44,7 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
         json,
     } = a;
     input.load().map_err(GearwearError::from).and_then(|s| {
+        let s = solver.apply(s)?;
         use gearwear_core::pipeline::map::MapSweep;
         let speeds_rpm = parse_range(&speeds)?;
         let sweep = MapSweep::parse(&sweep).ok_or_else(|| {

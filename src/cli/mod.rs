@@ -174,6 +174,28 @@ pub struct ScenarioArgs {
     pub stage: Option<usize>,
 }
 
+/// The dynamics solver, for the commands that run the dynamics of checkpoints.
+#[derive(Debug, Args)]
+pub struct SolverArg {
+    /// How each checkpoint's steady response is found: `periodic` (the periodic steady state
+    /// by shooting over a mesh cycle or the hunting period, with the transient integration
+    /// where no stable orbit is found; the default) or `transient` (integrate from static
+    /// equilibrium over numerics.transient_revolutions, the reference). Same as
+    /// `--set numerics.solver=…`.
+    #[arg(long, value_name = "periodic|transient")]
+    pub solver: Option<String>,
+}
+
+impl SolverArg {
+    /// `s` with the solver asked for (unchanged without `--solver`).
+    pub fn apply(&self, mut s: Scenario) -> Result<Scenario, ScenarioError> {
+        if let Some(v) = &self.solver {
+            s.set("numerics.solver", v.trim())?;
+        }
+        Ok(s)
+    }
+}
+
 impl ScenarioArgs {
     /// Builds the scenario: preset or file, then every `--set` in order.
     pub fn load(&self) -> Result<Scenario, ScenarioError> {

@@ -13,6 +13,9 @@ pub struct Args {
     /// Scenario selection and overrides.
     #[command(flatten)]
     pub input: ScenarioArgs,
+    /// The dynamics solver.
+    #[command(flatten)]
+    pub solver: super::SolverArg,
     /// Pinion revolutions of the wear checkpoints, comma separated; one file each.
     #[arg(long, value_delimiter = ',', default_value = "0")]
     pub revs: Vec<String>,
@@ -75,6 +78,7 @@ pub struct Args {
 pub(super) fn command(a: Args) -> Result<String, GearwearError> {
     let Args {
         input,
+        solver,
         revs,
         out,
         length_revs,
@@ -93,6 +97,7 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
         accelerometers,
     } = a;
     input.load().map_err(GearwearError::from).and_then(|s| {
+        let s = solver.apply(s)?;
         let bad = GearwearError::Input;
         let revs = parse_revs(&revs)?;
         let mut tone_list = Vec::new();

@@ -16,6 +16,9 @@ pub struct Args {
     /// Scenario selection and overrides.
     #[command(flatten)]
     pub input: ScenarioArgs,
+    /// The dynamics solver.
+    #[command(flatten)]
+    pub solver: super::SolverArg,
     /// Pinion revolutions of the wear checkpoints, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "0,5e5,1e6,2e6,3e6")]
     pub revs: Vec<String>,
@@ -37,6 +40,7 @@ pub struct Args {
 pub(super) fn command(a: Args) -> Result<String, GearwearError> {
     let Args {
         input,
+        solver,
         revs,
         duration,
         fs,
@@ -44,6 +48,7 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
         csv,
     } = a;
     input.load().map_err(GearwearError::from).and_then(|s| {
+        let s = solver.apply(s)?;
         let revs = parse_revs(&revs)?;
         if !s.stages.is_empty() {
             if csv.is_some() {
@@ -127,6 +132,9 @@ fn simulate_json(r: &gearwear_core::SimulationReport) -> String {
                 "friction_coefficient_mean": mean(&st.signals.mu),
                 "friction_force_rms_n": rms_about_zero(&st.signals.friction_force_n),
                 "sample_rate_hz": st.signals.sample_rate_hz,
+                "solver": st.solver.solver,
+                "periodic": st.solver.periodic,
+                "solver_note": st.solver.fallback,
                 "warnings": st.signals.warnings.iter().map(|w| w.message.clone()).collect::<Vec<_>>(),
             })
         })

@@ -250,6 +250,9 @@ pub struct Args {
     /// Base scenario and overrides.
     #[command(flatten)]
     pub input: ScenarioArgs,
+    /// The dynamics solver.
+    #[command(flatten)]
+    pub solver: super::SolverArg,
     /// Grid file: `[axes]` with `"dotted.key" = [values…]`, optional `revs = […]`.
     #[arg(long)]
     pub grid: PathBuf,
@@ -274,6 +277,7 @@ pub struct Args {
 pub(super) fn command(a: Args, err: &mut dyn Write) -> Result<String, GearwearError> {
     let Args {
         input,
+        solver,
         grid,
         shard,
         revs,
@@ -282,6 +286,7 @@ pub(super) fn command(a: Args, err: &mut dyn Write) -> Result<String, GearwearEr
         out: out_path,
     } = a;
     input.load().map_err(GearwearError::from).and_then(|s| {
+        let s = solver.apply(s)?;
         let revs = parse_revs(&revs)?;
         // the base scenario's own speed first, before a file is made (each grid point's speed
         // is checked again on its line)

@@ -565,6 +565,9 @@ fn a_train_of_one_stage_wears_under_dynamic_loads_as_the_one_stage_model() {
     s.modification.tip_relief_amount = v.design_tip_relief_m();
     s.operating.speed_rpm = 3000.0;
     s.wear.load_model = gearwear_core::scenario::WearLoadModel::Dynamic;
+    // the train's integrator is the transient one: the one-stage model on the same solver
+    // (the periodic one differs by the transient's undecayed start-up, 2·10⁻⁴ of the depth)
+    s.numerics.solver = gearwear_core::scenario::DynamicsSolver::Transient;
     let v = s.validate().unwrap();
     let t = s.validate_train().unwrap();
     let revs = [0.0, 2e5, 4e5];

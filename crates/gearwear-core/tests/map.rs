@@ -143,6 +143,9 @@ fn continuation_starts_near_the_steady_state() {
     let one_x = |tr: f64, sweep: MapSweep| {
         let mut s = relieved();
         s.numerics.transient_revolutions = tr;
+        // the transient run's continuation (the periodic solve starts from the neighbour's
+        // orbit instead and converges either way)
+        s.numerics.solver = gearwear_core::scenario::DynamicsSolver::Transient;
         let v = validate(&s).unwrap();
         let o = MapOptions {
             speeds_rpm: vec![15_000.0, 15_100.0],

@@ -261,3 +261,34 @@ fn hann_orders_reads_a_synthetic_record() {
         "{h:?}"
     );
 }
+
+/// Convergence in the step: the periodic orbit's exact 1×–3× of ÿ_g at Δt = 5, 2.5, 1.25 and
+/// 0.625 µs on the default pair (split steps, so RK4 keeps its order through the contact
+/// jumps; the output FIR is re-designed for each step's decimation): every step within 10⁻³
+/// of the finest, the default 2.5 µs within 3·10⁻⁴.
+#[test]
+fn periodic_harmonics_converge_with_the_step() {
+    let s = Scenario::default();
+    let v = validate(&s).unwrap();
+    let wear = v.wear_run(&[0.0]).unwrap();
+    let p = gearwear_core::pipeline::problem_of(&v, &wear.checkpoints[0]).unwrap();
+    let h: Vec<Vec<f64>> = [5e-6, 2.5e-6, 1.25e-6, 0.625e-6]
+        .iter()
+        .map(|&dt| {
+            let o = gearwear_core::dynamics::DynamicsOptions {
+                time_step: dt,
+                ..dynamics_options(&s, None, None)
+            };
+            let orbit = solve_periodic(&p, &o, &PeriodicOptions::default()).unwrap();
+            orbit.mesh_harmonics(GEAR_Y, 3)
+        })
+        .collect();
+    eprintln!("{h:?}");
+    for k in 0..3 {
+        let fine = h[3][k];
+        for (i, hi) in h.iter().enumerate().take(3) {
+            let e = (hi[k] - fine).abs() / fine;
+            assert!(e < if i == 1 { 3e-4 } else { 1e-3 }, "{}×: {h:?}", k + 1);
+        }
+    }
+}

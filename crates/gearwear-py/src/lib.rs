@@ -397,6 +397,21 @@ fn simulate<'py>(
         cp.set_item("harmonics_pinion_y", st.harmonics_pinion_y.into_pyarray(py))?;
         cp.set_item("rms_gear_y", st.rms_gear_y)?;
         cp.set_item("rms_pinion_y", st.rms_pinion_y)?;
+        cp.set_item("solver", st.solver.solver)?;
+        if let Some(p) = &st.solver.periodic {
+            let d = PyDict::new(py);
+            d.set_item("iterations", p.iterations)?;
+            d.set_item("jacobians", p.jacobians)?;
+            d.set_item("steps", p.steps)?;
+            d.set_item("residual", p.residual)?;
+            d.set_item("floquet_max", p.floquet_max)?;
+            d.set_item("mesh_cycles", p.mesh_cycles)?;
+            d.set_item("period_s", p.period_s)?;
+            cp.set_item("periodic", d)?;
+        } else {
+            cp.set_item("periodic", py.None())?;
+        }
+        cp.set_item("solver_note", st.solver.fallback.clone())?;
         let g = st.signals;
         // the amplitude spectrum of ÿ_g (Hann window), as the CLI's CSV export
         let (freq, amp) = gearwear_core::signal::spectrum::amplitude_spectrum(

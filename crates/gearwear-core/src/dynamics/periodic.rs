@@ -36,7 +36,7 @@
 //! * **Cost guard.** The solve stops, and says so, when it would spend more integration steps
 //!   than [`PeriodicOptions::max_steps`] (by default the transient run's own), or a period
 //!   longer than that: the caller then integrates the transient
-//!   ([`crate::pipeline::StateRun`] does so automatically).
+//!   (the pipeline's `StateRun` does so automatically).
 //!
 //! The record ([`PeriodicOrbit::record`]) is built from the stored states of one period: the
 //! output samples are every D-th step of the periodic grid (D as the transient's), wrapped
@@ -706,7 +706,9 @@ impl PeriodicOrbit {
             .iter()
             .map(|s| Complex::new(s[vel(dof)], 0.0))
             .collect();
-        crate::signal::fft::forward(mm).process(&mut buf);
+        rustfft::FftPlanner::new()
+            .plan_fft_forward(mm)
+            .process(&mut buf);
         let nyquist = 0.5 / (every as f64 * dt);
         for (h, b) in buf.iter_mut().enumerate() {
             let hs = if h <= mm / 2 {
@@ -741,7 +743,9 @@ impl PeriodicOrbit {
     ) -> Vec<f64> {
         let mm = self.steps_per_period();
         let mut buf = self.acceleration_spectrum(dof, taps, half, every);
-        crate::signal::fft::inverse(mm).process(&mut buf);
+        rustfft::FftPlanner::new()
+            .plan_fft_inverse(mm)
+            .process(&mut buf);
         buf.iter().map(|z| z.re / mm as f64).collect()
     }
 

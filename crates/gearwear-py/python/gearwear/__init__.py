@@ -189,6 +189,15 @@ def _toml(s: Union[Scenario, str, None]) -> str:
     return s.toml if isinstance(s, Scenario) else Scenario(s).toml
 
 
+def _solved(s: Union[Scenario, str, None], solver: Optional[str]) -> str:
+    """The scenario's TOML with ``numerics.solver`` set to ``solver`` ("periodic" or
+    "transient"; None keeps the scenario's, by default periodic)."""
+    text = _toml(s)
+    if solver is None:
+        return text
+    return _core.scenario_toml(toml=text, set=[("numerics.solver", str(solver))])
+
+
 def presets() -> List[Tuple[str, str]]:
     """The presets: (name, source)."""
     return _core.presets()
@@ -213,27 +222,34 @@ def simulate(
     revs: Sequence[float] = (0.0,),
     duration: Optional[float] = None,
     fs: Optional[float] = None,
+    solver: Optional[str] = None,
 ) -> Result:
     """Wear checkpoints through the 8-DOF dynamics: ``mesh_frequency_hz``,
     ``natural_frequencies_hz`` and ``checkpoints``, each with ``time_s``, ``accel_gear_y``,
     ``accel_pinion_y`` [m/s²], ``dte_m``, ``mesh_force_n``, ``k_mesh_n_per_m``,
     ``harmonics_gear_y`` (1×–5×) [m/s²], ``rms_gear_y``, and the Hann-window amplitude
     spectrum of ÿ_g, ``spectrum_gear_y`` [m/s²] at ``spectrum_frequency_hz`` [Hz]. ``duration`` [s] and ``fs`` [Hz]
-    override the kept time and output rate."""
-    return Result(_core.simulate(_toml(scenario), _numbers("revs", revs), duration, fs))
+    override the kept time and output rate. ``solver``: "periodic" (the periodic steady
+    state, the default) or "transient"; each checkpoint's ``solver`` says which gave it, with
+    ``periodic`` (iterations, Floquet multiplier, …) and ``solver_note`` (why the transient
+    was used instead, if it was)."""
+    return Result(_core.simulate(_solved(scenario, solver), _numbers("revs", revs), duration, fs))
 
 
 def rig(
     scenario: Union[Scenario, str, None],
     revs: Sequence[float] = (0.0,),
+    solver: Optional[str] = None,
     **settings: Any,
 ) -> List[Result]:
     """Virtual-rig recordings of the checkpoints ``revs``: each with ``vibration`` [m/s²],
     ``tach`` [V], ``sample_rate_hz``, ``mean_speed_rpm``, ``shaft_teeth``, ``pulses_per_rev``.
     Settings (keywords): ``fs`` [Hz] (50 000), ``length_revs`` (60), ``fluctuation`` (0.02 peak
     fraction), ``fluctuation_hz`` (1), ``snr_db`` (10; None: no noise), ``ppr`` (1), ``shaft``
-    ("pinion" or "gear"), ``seed`` (2009), ``housing`` (True)."""
-    return [Result(d) for d in _core.rig(_toml(scenario), _numbers("revs", revs), **settings)]
+    ("pinion" or "gear"), ``seed`` (2009), ``housing`` (True). ``solver`` as for
+    :func:`simulate` (the rig's speed fluctuation is not periodic: with it the transient
+    integration is used)."""
+    return [Result(d) for d in _core.rig(_solved(scenario, solver), _numbers("revs", revs), **settings)]
 
 
 def simulate_train(
@@ -544,6 +560,7 @@ def operating_map(
     revs: float = 0.0,
     sweep: str = "independent",
     progress: Optional[Callable[[int, int], Any]] = None,
+    solver: Optional[str] = None,
 ) -> Result:
     """The operating map over ``speeds_rpm`` [rpm] (and ``torques`` [N·m], default the
     scenario's) at the wear state ``revs``: ``points`` (each ``speed_rpm``,
@@ -554,7 +571,7 @@ def operating_map(
     if progress is not None and not callable(progress):
         raise InputError("progress: give a callable taking (done, total)")
     text = _core.map(
-        _toml(scenario),
+        _solved(scenario, solver),
         _numbers("speeds_rpm", speeds_rpm),
         _numbers("torques", torques),
         float(revs),
@@ -593,6 +610,7 @@ def diagnose(
     unknown_gain: bool = False,
     limit_depth_m: float = 20e-6,
     transfer: str = "housing",
+    solver: Optional[str] = None,
 ) -> Result:
     """The wear coefficient, present wear and life fitted to ``records`` of known ages: each
     (vibration, sample rate [Hz], tach [V], age [pinion revolutions]) — e.g. from :func:`rig`.
@@ -626,5 +644,5 @@ def diagnose(
                 _real(f"records[{i}] age", age),
             )
         )
-    text = _core.diagnose(_toml(scenario), recs, ppr, unknown_gain, limit_depth_m, transfer)
+    text = _core.diagnose(_solved(scenario, solver), recs, ppr, unknown_gain, limit_depth_m, transfer)
     return Result(_arrays(json.loads(text)))
