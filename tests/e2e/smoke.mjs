@@ -198,7 +198,7 @@ try {
   if (Array.isArray(webTiming)) {
     let native = null;
     if (nativeBin) {
-      try { native = JSON.parse(execFileSync(nativeBin, ['timing', '--json'], { encoding: 'utf8' })); } catch (e) { console.log(`native timing failed: ${e}`); }
+      try { native = JSON.parse(execFileSync(nativeBin, ['timing', '--json', '--no-transient'], { encoding: 'utf8' })); } catch (e) { console.log(`native timing failed: ${e}`); }
     }
     console.log('core stage                      wasm [ms]  native [ms]  wasm/native');
     for (const w of webTiming) {

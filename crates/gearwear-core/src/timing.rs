@@ -122,6 +122,21 @@ pub fn core_timings(repeats: usize) -> Result<Vec<StageTiming>, GearwearError> {
             Ok(())
         })?,
     );
+    for (stage, scenario) in app_updates() {
+        let v = scenario.validate()?;
+        push(stage, median_ms(repeats, || app_sweep(&v).map(|_| ()))?);
+    }
+    {
+        let v = s.validate()?;
+        let cp = v.wear_run(&[3e6])?.checkpoints.remove(0);
+        let o = crate::pipeline::dynamics_options(&s, None, None);
+        push(
+            "app_scrub_one_checkpoint_default",
+            median_ms(repeats, || {
+                crate::pipeline::simulate_state(&v, &cp, &o).map(|_| ())
+            })?,
+        );
+    }
     let rec = synthetic_recording(60.0);
     for (name, interpolation) in [
         ("tsa_3M_samples_cubic", Interpolation::Cubic),
@@ -140,6 +155,65 @@ pub fn core_timings(repeats: usize) -> Result<Vec<StageTiming>, GearwearError> {
                     .map_err(|e| GearwearError::Input(e.to_string()))
             })?,
         );
+    }
+    Ok(out)
+}
+
+/// The app's checkpoints: 0 to the horizon in 10 equal steps (the app's `app_checkpoints`).
+pub fn app_revolutions(s: &Scenario) -> Vec<f64> {
+    let h = s.wear.horizon_revolutions;
+    (0..=10).map(|i| h * f64::from(i) / 10.0).collect()
+}
+
+/// What the app computes after a slider is released: the wear run to the app's 11 checkpoints
+/// and every checkpoint's dynamics, one after the other on one thread (as the app's job, and
+/// as the browser does it), by the scenario's solver.
+pub fn app_sweep(
+    v: &crate::pipeline::ValidScenario,
+) -> Result<crate::SimulationReport, GearwearError> {
+    crate::pipeline::Sweep::new(
+        v,
+        &crate::pipeline::SweepOptions {
+            revolutions: app_revolutions(v.scenario()),
+            ..Default::default()
+        },
+    )?
+    .finish()
+}
+
+/// The slider changes the app benchmarks time (`app_update`, `gearwear timing`): (stage name,
+/// the scenario after the change): the wear coefficient ×2 and the pinion torque 60 → 90 N·m
+/// on the default pair, the same wear change on the pair with a cracked pinion tooth (q = 0.5:
+/// a 19-cycle hunting period), all on the default (periodic) solver.
+pub fn app_updates() -> Vec<(&'static str, Scenario)> {
+    let mut k = Scenario::default();
+    k.wear.coefficient *= 2.0;
+    let mut torque = Scenario::default();
+    torque.operating.pinion_torque = 90.0;
+    let mut cracked = k.clone();
+    cracked.faults.push(crate::scenario::Fault {
+        size: 0.5,
+        ..crate::scenario::Fault::default()
+    });
+    vec![
+        ("app_k_change_default", k),
+        ("app_torque_change_default", torque),
+        ("app_k_change_cracked", cracked),
+    ]
+}
+
+/// The app updates of [`app_updates`] on the transient solver, for the ratio (native only:
+/// seconds each; `gearwear timing` prints them after [`core_timings`]).
+pub fn transient_app_timings(repeats: usize) -> Result<Vec<StageTiming>, GearwearError> {
+    let mut out = Vec::new();
+    for (stage, mut s) in app_updates() {
+        s.numerics.solver = crate::scenario::DynamicsSolver::Transient;
+        let v = s.validate()?;
+        out.push(StageTiming {
+            stage: format!("{stage}_transient"),
+            median_ms: median_ms(repeats, || app_sweep(&v).map(|_| ()))?,
+            repeats: repeats.max(1),
+        });
     }
     Ok(out)
 }

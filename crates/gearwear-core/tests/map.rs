@@ -205,3 +205,49 @@ fn the_map_on_all_cores_is_the_map_one_after_another() {
         );
     }
 }
+
+/// The map on the periodic solver, each speed's shooting started from the neighbouring
+/// speed's orbit (natural-parameter continuation). Without contact loss (the unworn pair at
+/// 20 N·m over 14 000–17 000 rpm, across the 15 407 rpm resonance) every point is a stable
+/// periodic orbit and the sweeps up and down are one branch (1× equal to 10⁻⁶). With heavy
+/// wear (k = 3·10⁻¹⁶, 3·10⁶ rev) the teeth part most of the time there: near the resonance
+/// the period-one orbit Newton finds is unstable (|μ| up to 2) or not found, and those points
+/// are integrated by the transient instead, as their solver says; no point reports an unstable
+/// periodic orbit.
+#[test]
+fn the_map_follows_stable_orbits_and_falls_back_where_they_are_unstable() {
+    use gearwear_core::pipeline::map::MapSweep;
+    let run = |k: f64, revs: f64, torque: f64| {
+        let mut s = Scenario::default();
+        s.wear.coefficient = k;
+        s.operating.pinion_torque = torque;
+        let v = validate(&s).unwrap();
+        let o = MapOptions {
+            speeds_rpm: (0..=6).map(|i| 14_000.0 + 500.0 * f64::from(i)).collect(),
+            revolutions: revs,
+            sweep: MapSweep::UpDown,
+            ..MapOptions::default()
+        };
+        operating_map(&v, &o, |_, _| {}).unwrap()
+    };
+    let m = run(5e-17, 0.0, 20.0);
+    for (u, d) in m.points.iter().zip(&m.points_down) {
+        assert!(
+            u.solver == "periodic" && d.solver == "periodic",
+            "{u:?} {d:?}"
+        );
+        assert!(u.floquet_max.is_some_and(|f| f < 1.0), "{u:?}");
+        let (a, b) = (u.harmonics_gear_y[0], d.harmonics_gear_y[0]);
+        assert!((a - b).abs() < 1e-6 * b, "{u:?} {d:?}");
+    }
+    let m = run(3e-16, 3e6, 60.0);
+    let all: Vec<_> = m.points.iter().chain(&m.points_down).collect();
+    for p in &all {
+        match p.solver {
+            "periodic" => assert!(p.floquet_max.is_some_and(|f| f < 1.0), "{p:?}"),
+            other => assert_eq!((other, p.floquet_max), ("transient", None)),
+        }
+    }
+    assert!(all.iter().any(|p| p.solver == "transient"), "{all:?}");
+    assert!(all.iter().all(|p| p.contact_loss_fraction > 0.3), "{all:?}");
+}

@@ -141,6 +141,22 @@ pub(super) fn output_taps(every: usize) -> (Vec<f64>, usize) {
     (taps, half)
 }
 
+/// The checks [`DynamicsRun::new`] makes before a run — the settings, the cost limit, a mesh
+/// table of at least two nodes — without setting a run up (the periodic solve's caller checks
+/// the same limits).
+pub fn check_run(p: &DynamicsProblem, o: &DynamicsOptions) -> Result<(), DynamicsError> {
+    check_options(o, 1.0)?;
+    let nodes = p.tables.stiffness.len();
+    if nodes < 2 {
+        return Err(DynamicsError::BadSetting {
+            field: "numerics.tvms_points",
+            value: nodes as f64,
+            allowed: "enough for 2 table nodes",
+        });
+    }
+    Ok(())
+}
+
 /// Integrates the problem from its static equilibrium.
 pub fn simulate(p: &DynamicsProblem, o: &DynamicsOptions) -> Result<DynamicsResult, DynamicsError> {
     simulate_from(p, o, p.equilibrium())

@@ -87,6 +87,10 @@ pub struct MapPoint {
     pub harmonics_gear_y: [f64; 3],
     /// Share of the time a statically loaded pair is out of contact [-].
     pub contact_loss_fraction: f64,
+    /// Which solver gave the point: "periodic" or "transient" (docs/model.md §7.3).
+    pub solver: &'static str,
+    /// The periodic orbit's largest Floquet multiplier |μ| [-] (`None` for the transient).
+    pub floquet_max: Option<f64>,
 }
 
 /// A speed where h·f_m meets a natural frequency with mesh participation.
@@ -333,6 +337,8 @@ fn point_of(v: &ValidScenario, st: &SimulatedState) -> MapPoint {
             st.harmonics_gear_y[2],
         ],
         contact_loss_fraction: sig.contact_loss_fraction,
+        solver: st.solver.solver,
+        floquet_max: st.solver.periodic.map(|p| p.floquet_max),
     }
 }
 

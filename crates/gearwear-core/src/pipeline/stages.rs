@@ -776,7 +776,7 @@ impl StateRun {
             )),
             crate::scenario::DynamicsSolver::Periodic => {
                 // the transient's own checks and cost guard first
-                crate::dynamics::DynamicsRun::new(problem.clone(), opts, s0)?;
+                crate::dynamics::check_run(&problem, opts)?;
                 Engine::Periodic {
                     problem: Box::new(problem),
                     opts: *opts,
