@@ -152,6 +152,8 @@ pub struct WearJob {
     pub progress: Option<Progress>,
     /// The wear result of this job, as soon as the wear stage is done (before the dynamics).
     pub partial: Option<WearResult>,
+    /// When the job started [s of the app's clock].
+    pub started_at: f64,
     #[cfg(not(target_arch = "wasm32"))]
     rx: std::sync::mpsc::Receiver<Msg>,
     #[cfg(not(target_arch = "wasm32"))]
@@ -180,6 +182,7 @@ impl std::fmt::Debug for WearJob {
 impl WearJob {
     /// Starts the sweep of `scenario` (wear, then the dynamics of every checkpoint).
     pub fn start(scenario: &Scenario, ctx: &egui::Context) -> Result<Self, GearwearError> {
+        let started_at = ctx.input(|i| i.time);
         let sim = Pipeline::new(&scenario.validate()?)?;
         #[cfg(not(target_arch = "wasm32"))]
         {
@@ -230,6 +233,7 @@ impl WearJob {
                 key: scenario.clone(),
                 progress: None,
                 partial: None,
+                started_at,
                 rx,
                 cancel,
                 handle: Some(handle),
@@ -242,6 +246,7 @@ impl WearJob {
                 key: scenario.clone(),
                 progress: None,
                 partial: None,
+                started_at,
                 sim: Some(sim),
             })
         }

@@ -25,8 +25,15 @@ use gearwear_core::wear::WearResult;
 use gearwear_core::{GearwearError, Problem, ScenarioError, StiffnessReport, stiffness_report};
 use jobs::WearJob;
 
-/// Quiet time after the last control change before a wear run starts [s].
-const DEBOUNCE_S: f64 = 0.15;
+/// Quiet time after a control change before a wear run starts [s]: two frames, so one drag
+/// step does not start a run of its own (a checkpoint's dynamics cost milliseconds on the
+/// periodic solver, docs/model.md §7.3).
+const DEBOUNCE_S: f64 = 0.03;
+
+/// A run that began less than this long ago is finished, not dropped, when the scenario moves
+/// on [s]: while a slider is dragged the views then follow it run by run (each marked as the
+/// previous setting until the newest arrives) instead of waiting for the release.
+const FINISH_IF_YOUNGER_S: f64 = 0.5;
 
 /// Key of the persisted app state.
 pub const APP_KEY: &str = "gearwear-app";
@@ -589,8 +596,9 @@ impl GearwearApp {
         let c = &mut self.computed;
         let valid = c.problems.is_empty() && c.error.is_none();
         if let Some(job) = &mut c.job {
-            if job.key != self.scenario {
-                // the scenario moved on: drop the outdated run, keep the last result
+            if job.key != self.scenario && now - job.started_at > FINISH_IF_YOUNGER_S {
+                // the scenario moved on and the run is a long one: drop it, keep the last
+                // result
                 c.job = None;
             } else {
                 let outcome = job.poll(ctx, 8.0);
@@ -601,19 +609,20 @@ impl GearwearApp {
                     c.wear_of = Some(job.key.clone());
                 }
                 if let Some(outcome) = outcome {
+                    let key = job.key.clone();
                     c.job = None;
                     match outcome {
                         Ok(r) => {
                             c.contact = contact_reports(&r.wear, &r.scenario);
                             c.wear = Some(r.wear.clone());
                             c.wear_of = Some(r.scenario.clone());
+                            c.wear_key = Some(r.scenario.clone());
                             c.dynamics = Some(r);
-                            c.wear_key = Some(self.scenario.clone());
                             c.wear_error = None;
                         }
                         Err(e) => {
                             c.wear_error = Some(e.to_string());
-                            c.wear_key = Some(self.scenario.clone());
+                            c.wear_key = Some(key);
                         }
                     }
                     c.pending_since = None;

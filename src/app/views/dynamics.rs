@@ -163,19 +163,39 @@ fn draw(ui: &mut Ui, res: &Results, view: &mut DynamicsView) {
     let st = &d.states[sel];
     let r = &st.signals;
     let h = &st.harmonics_gear_y;
-    ui.label(
-        RichText::new(format!(
-            "N = {} rev · mesh frequency {:.1} Hz · ÿ_g harmonics 1× {:.3} · 2× {:.3} · 3× {:.3} m/s² · RMS {:.1} m/s² · contact loss {:.1} % of samples",
-            super::readable(st.revolutions),
-            d.mesh_frequency_hz,
-            h[0],
-            h[1],
-            h[2],
-            st.rms_gear_y,
-            100.0 * r.contact_loss_fraction
-        ))
-        .strong(),
-    );
+    let header = RichText::new(format!(
+        "{}N = {} rev · mesh frequency {:.1} Hz · ÿ_g harmonics 1× {:.3} · 2× {:.3} · 3× {:.3} m/s² · RMS {:.1} m/s² · contact loss {:.1} % of samples",
+        if res.dynamics_stale {
+            "previous setting, updating · "
+        } else {
+            ""
+        },
+        super::readable(st.revolutions),
+        d.mesh_frequency_hz,
+        h[0],
+        h[1],
+        h[2],
+        st.rms_gear_y,
+        100.0 * r.contact_loss_fraction
+    ));
+    // results of an older setting are drawn as they are, their header weak until replaced
+    let solver = match (&st.solver.periodic, &st.solver.fallback) {
+        (Some(p), _) => format!(
+            "periodic steady state: {} mesh cycle{}, {} iterations, largest Floquet multiplier {:.3}",
+            p.mesh_cycles,
+            if p.mesh_cycles == 1 { "" } else { "s" },
+            p.iterations,
+            p.floquet_max
+        ),
+        (None, Some(why)) => format!("transient integration: {why}"),
+        (None, None) => "transient integration from static equilibrium".to_string(),
+    };
+    ui.label(if res.dynamics_stale {
+        header.weak()
+    } else {
+        header.strong()
+    })
+    .on_hover_text(solver);
     ui.separator();
     let width = ui.available_width();
     super::view_panel("dyn_signals", width)

@@ -679,6 +679,9 @@ pub struct Results<'a> {
     pub wear_scenario: Option<&'a Scenario>,
     /// A sweep job is running (newer results are on their way).
     pub computing: bool,
+    /// The dynamics on screen belong to an older setting than the scenario's: a run for a
+    /// newer one is running or about to start (the views say so until it arrives).
+    pub dynamics_stale: bool,
     /// The checkpoint the scrubber selects (index).
     pub checkpoint: usize,
     /// The contact check of each checkpoint of `wear`.
@@ -697,6 +700,7 @@ impl<'a> Results<'a> {
             dynamics: c.dynamics.as_ref(),
             wear_scenario: c.wear_of.as_ref(),
             computing: c.job.is_some(),
+            dynamics_stale: c.dynamics.is_some() && (c.job.is_some() || c.pending_since.is_some()),
             checkpoint,
             contact: &c.contact,
             reference: c.reference.as_ref(),
