@@ -175,7 +175,7 @@ fn lcm(a: u64, b: u64) -> u64 {
     while y != 0 {
         (x, y) = (y, x % y);
     }
-    if x == 0 { 0 } else { a / x * b }
+    a.checked_div(x).map_or(0, |q| q * b)
 }
 
 /// The shooting problem's fixed parts: scales, unknowns, rows, the shift of one period.
@@ -532,7 +532,7 @@ pub fn solve_periodic_from(
     guess: Option<State>,
 ) -> Result<PeriodicOrbit, PeriodicFailure> {
     check_options(o, 1.0).map_err(|_| PeriodicFailure::NotApplicable("bad run settings"))?;
-    if !(p.speed > 0.0) || p.packed().nodes.len() < 2 {
+    if p.speed.is_nan() || p.speed <= 0.0 || p.packed().nodes.len() < 2 {
         return Err(PeriodicFailure::NotApplicable(
             "no positive speed or no mesh table",
         ));

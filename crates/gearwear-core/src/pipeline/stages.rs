@@ -735,13 +735,18 @@ struct Solved {
 #[derive(Debug, Clone)]
 enum Engine {
     Transient(Box<crate::dynamics::DynamicsRun>),
-    Periodic {
-        problem: Box<DynamicsProblem>,
-        opts: DynamicsOptions,
-        s0: crate::dynamics::State,
-        guess: Option<crate::dynamics::State>,
-        solved: Option<Box<Solved>>,
-    },
+    Periodic(Box<PeriodicEngine>),
+}
+
+/// The periodic engine's problem, settings, fallback start, initial guess and, once solved,
+/// its result.
+#[derive(Debug, Clone)]
+struct PeriodicEngine {
+    problem: DynamicsProblem,
+    opts: DynamicsOptions,
+    s0: crate::dynamics::State,
+    guess: Option<crate::dynamics::State>,
+    solved: Option<Solved>,
 }
 
 /// The dynamics of one worn state as a resumable run ([`DynamicsRun`], or the periodic steady
@@ -777,13 +782,13 @@ impl StateRun {
             crate::scenario::DynamicsSolver::Periodic => {
                 // the transient's own checks and cost guard first
                 crate::dynamics::check_run(&problem, opts)?;
-                Engine::Periodic {
-                    problem: Box::new(problem),
+                Engine::Periodic(Box::new(PeriodicEngine {
+                    problem,
                     opts: *opts,
                     s0,
                     guess,
                     solved: None,
-                }
+                }))
             }
         })
     }
@@ -857,14 +862,14 @@ impl StateRun {
     /// solve is done whole at the first call (a few mesh periods' integration); where it finds
     /// no stable orbit the transient run takes over, from static equilibrium, with a note.
     pub fn advance(&mut self, max_steps: usize) -> Result<bool, GearwearError> {
-        if let Engine::Periodic {
-            problem,
-            opts,
-            s0,
-            guess,
-            solved,
-        } = &mut self.engine
-        {
+        if let Engine::Periodic(e) = &mut self.engine {
+            let PeriodicEngine {
+                problem,
+                opts,
+                s0,
+                guess,
+                solved,
+            } = &mut **e;
             if solved.is_some() {
                 return Ok(true);
             }
@@ -875,7 +880,7 @@ impl StateRun {
             match crate::dynamics::solve_periodic_from(problem, opts, &po, *guess) {
                 Ok(orbit) => {
                     use crate::dynamics::dof::{GEAR_Y, PINION_Y};
-                    *solved = Some(Box::new(Solved {
+                    *solved = Some(Solved {
                         record: orbit.record(problem, opts),
                         stats: orbit.stats,
                         end: EndState {
@@ -884,19 +889,19 @@ impl StateRun {
                             orbit_start: Some(orbit.start()),
                         },
                         harmonics: [GEAR_Y, PINION_Y].map(|d| orbit.mesh_harmonics(d, 5)),
-                    }));
+                    });
                     return Ok(true);
                 }
                 Err(e) => {
                     self.fallback = Some(format!("{e}: the transient integration was used"));
-                    let run = crate::dynamics::DynamicsRun::new((**problem).clone(), opts, *s0)?;
+                    let run = crate::dynamics::DynamicsRun::new(problem.clone(), opts, *s0)?;
                     self.engine = Engine::Transient(Box::new(run));
                 }
             }
         }
         match &mut self.engine {
             Engine::Transient(run) => Ok(run.advance(max_steps)?),
-            Engine::Periodic { .. } => Ok(true),
+            Engine::Periodic(_) => Ok(true),
         }
     }
 
@@ -904,7 +909,7 @@ impl StateRun {
     pub fn fraction_done(&self) -> f64 {
         match &self.engine {
             Engine::Transient(run) => run.fraction_done(),
-            Engine::Periodic { solved, .. } => f64::from(u8::from(solved.is_some())),
+            Engine::Periodic(e) => f64::from(u8::from(e.solved.is_some())),
         }
     }
 
@@ -917,15 +922,10 @@ impl StateRun {
                 speed: run.problem().speed,
                 orbit_start: None,
             },
-            Engine::Periodic {
-                problem,
-                s0,
-                solved,
-                ..
-            } => solved.as_ref().map_or(
+            Engine::Periodic(e) => e.solved.as_ref().map_or(
                 EndState {
-                    state: *s0,
-                    speed: problem.speed,
+                    state: e.s0,
+                    speed: e.problem.speed,
                     orbit_start: None,
                 },
                 |x| x.end,
@@ -945,14 +945,14 @@ impl StateRun {
                 },
                 None,
             ),
-            Engine::Periodic { solved, .. } => match solved {
+            Engine::Periodic(e) => match e.solved {
                 Some(x) => {
                     let Solved {
                         record,
                         stats,
                         harmonics,
                         ..
-                    } = *x;
+                    } = x;
                     (
                         record,
                         SolverReport {
