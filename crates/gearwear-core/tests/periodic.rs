@@ -292,3 +292,43 @@ fn periodic_harmonics_converge_with_the_step() {
         }
     }
 }
+
+/// Continuation over wear: the checkpoint at 1.2·10⁶ revolutions solved from the orbit and
+/// monodromy of the one at 9·10⁵ (as the app's and the CLI's sweeps do) is the orbit solved
+/// from static equilibrium — 1×–5× within 10⁻⁶, the DTE within 10⁻⁶ of its peak at every
+/// sample — for under a quarter of its integration steps (measured: 5 052 against 32 838), and
+/// still reports a stable orbit.
+#[test]
+fn a_checkpoint_continued_from_its_neighbour_is_the_cold_orbit_for_a_fraction_of_the_steps() {
+    use gearwear_core::pipeline::StateRun;
+    let s = Scenario::default();
+    let v = validate(&s).unwrap();
+    let wear = v.wear_run(&[9e5, 1.2e6]).unwrap();
+    let o = dynamics_options(&s, None, None);
+    let solve = |i: usize, warm| {
+        let mut run = StateRun::new(&v, &wear.checkpoints[i], &o)
+            .unwrap()
+            .with_warm(warm);
+        while !run.advance(usize::MAX).unwrap() {}
+        let w = run.warm_start();
+        (run.finish(), w)
+    };
+    let (_, warm) = solve(0, None);
+    assert!(warm.is_some());
+    let (cold, _) = solve(1, None);
+    let (cont, _) = solve(1, warm);
+    let (sc, sw) = (cold.solver.periodic.unwrap(), cont.solver.periodic.unwrap());
+    assert!(sw.steps * 4 < sc.steps, "{sw:?} against {sc:?}");
+    assert!(sw.floquet_max < 1.0 && sw.residual < 1e-8);
+    for (a, b) in cont.harmonics_gear_y.iter().zip(&cold.harmonics_gear_y) {
+        assert!((a - b).abs() < 1e-6 * b, "{a} vs {b}");
+    }
+    let peak = cold
+        .signals
+        .dte_m
+        .iter()
+        .fold(0.0f64, |m, d| m.max(d.abs()));
+    for (a, b) in cont.signals.dte_m.iter().zip(&cold.signals.dte_m) {
+        assert!((a - b).abs() < 1e-6 * peak);
+    }
+}

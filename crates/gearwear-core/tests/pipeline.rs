@@ -51,7 +51,32 @@ fn sliced_sweep_equals_one_call_and_the_parallel_run() {
     let whole = Sweep::new(&v, &options()).unwrap().finish().unwrap();
     let parallel = simulate_sweep(&s, &[0.0, 1e6, 2e6], Some(0.05), None).unwrap();
     assert_eq!(sliced, whole);
-    assert_eq!(sliced, parallel);
+    // the parallel run shares the checkpoints among the cores, each core's first one solved
+    // from static equilibrium and the next from its neighbour (continuation over wear): the
+    // same orbits to the periodic solve's tolerance (10⁻⁸ of the static deflection), not bit
+    // for bit
+    assert_eq!(sliced.states.len(), parallel.states.len());
+    assert_eq!(sliced.wear, parallel.wear);
+    for (a, b) in sliced.states.iter().zip(&parallel.states) {
+        for (x, y) in a
+            .harmonics_gear_y
+            .iter()
+            .chain(&a.harmonics_pinion_y)
+            .chain([&a.rms_gear_y, &a.rms_pinion_y])
+            .zip(
+                b.harmonics_gear_y
+                    .iter()
+                    .chain(&b.harmonics_pinion_y)
+                    .chain([&b.rms_gear_y, &b.rms_pinion_y]),
+            )
+        {
+            assert!((x - y).abs() <= 1e-6 * y.abs(), "{x} vs {y}");
+        }
+        let peak = a.signals.dte_m.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+        for (x, y) in a.signals.dte_m.iter().zip(&b.signals.dte_m) {
+            assert!((x - y).abs() <= 1e-6 * peak, "DTE {x} vs {y}");
+        }
+    }
     assert_eq!(sliced.states.len(), 3);
     assert!(!sliced.modes.is_empty());
 }

@@ -144,6 +144,7 @@ pub struct PeriodicOrbit {
     states: Vec<State>,
     shift: State,
     every: usize,
+    warm: WarmStart,
 }
 
 /// The period of `p` in mesh cycles: 1 for identical teeth, z_p or z_g when only the pinion's
@@ -198,6 +199,9 @@ struct Shooting<'a> {
     spent: usize,
     budget: f64,
     limit_speed: f64,
+    /// Keep the grid states of each iterate's trajectory (the hunting period's: the orbit's
+    /// are then at hand without integrating it once more).
+    keep: bool,
 }
 
 impl<'a> Shooting<'a> {
@@ -252,6 +256,7 @@ impl<'a> Shooting<'a> {
             spent: 0,
             budget,
             limit_speed: 10.0 * p.speed.abs() + 100.0,
+            keep: false,
         }
     }
 
@@ -411,6 +416,23 @@ struct Shot {
     residual: f64,
     /// The Jacobian in use was formed at the orbit's trajectory or with a residual below 10⁻².
     m_at_orbit: bool,
+    /// Largest ratio of successive residuals over the accepted steps (0 when the start was
+    /// already converged) [-].
+    max_contraction: f64,
+    /// The grid states of the orbit's trajectory, when the shooting keeps them.
+    states: Vec<State>,
+}
+
+/// What a converged solve hands the solve of a neighbouring state (the next wear checkpoint:
+/// continuation over wear, docs/model.md §7.3): its orbit's start and period, the scaled
+/// monodromy and ∂φ/∂T of the mesh-cycle orbit (for a hunting period, those of its mean-tooth
+/// orbit).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WarmStart {
+    x0: State,
+    period: f64,
+    m: DMatrix<f64>,
+    dt: DVector<f64>,
 }
 
 /// Newton–chord iterations from (x0, T) with the Jacobian `j0` (formed here when `None`).
@@ -423,11 +445,13 @@ fn newton(
     allow_jacobian: bool,
 ) -> Result<Shot, PeriodicFailure> {
     let (mut x, mut t) = (x0, period);
-    let mut end = sh.trajectory(&x, t, None)?;
+    let mut kept = Vec::new();
+    let mut end = sh.trajectory(&x, t, sh.keep.then_some(&mut kept))?;
     let mut r = sh.residual(&x, &end);
     let mut norm = r.amax();
     let mut iterations = 1;
     let mut jacobians = 0;
+    let mut max_contraction: f64 = 0.0;
     let (mut m, mut dtv, mut fresh, mut formed_at) = match j0 {
         Some((m, d)) => (m, d, false, f64::INFINITY),
         None => {
@@ -436,7 +460,8 @@ fn newton(
             (m, d, true, norm)
         }
     };
-    let mut lu = sh.newton_matrix(&m, &dtv).lu();
+    let mut jm = sh.newton_matrix(&m, &dtv);
+    let mut lu = jm.clone().lu();
     while norm > po.tolerance {
         if iterations >= po.max_iterations {
             return Err(PeriodicFailure::NotConverged {
@@ -455,11 +480,15 @@ fn newton(
         let mut accepted = None;
         for _ in 0..5 {
             let (xt, tt) = sh.moved(&x, t, &d, lambda);
-            let et = sh.trajectory(&xt, tt, None)?;
+            let mut trial = Vec::new();
+            let et = sh.trajectory(&xt, tt, sh.keep.then_some(&mut trial))?;
             iterations += 1;
             let rt = sh.residual(&xt, &et);
             if rt.amax() < norm {
                 accepted = Some((xt, tt, et, rt));
+                if sh.keep {
+                    kept = trial;
+                }
                 break;
             }
             lambda *= 0.5;
@@ -468,10 +497,23 @@ fn newton(
         match accepted {
             Some((xt, tt, et, rt)) => {
                 contraction = rt.amax() / norm;
+                max_contraction = max_contraction.max(contraction);
+                // Broyden's update of the chord matrix along the step taken (the secant
+                // condition J Δu = Δr), so chord iterations speed up as they go
+                let du = &d * lambda;
+                let dr = &rt - &r;
+                let uu = du.dot(&du);
+                if uu > 0.0 {
+                    jm += (&dr - &jm * &du) * du.transpose() / uu;
+                    lu = jm.clone().lu();
+                }
                 (x, t, end, r) = (xt, tt, et, rt);
                 norm = r.amax();
             }
-            None if !fresh && allow_jacobian => contraction = 1.0,
+            None if !fresh && allow_jacobian => {
+                contraction = 1.0;
+                max_contraction = 1.0;
+            }
             None => {
                 return Err(PeriodicFailure::NotConverged {
                     iterations,
@@ -484,7 +526,8 @@ fn newton(
             let (mm, d) = sh.jacobian(&x, t, &end)?;
             (m, dtv, fresh, formed_at) = (mm, d, true, norm);
             jacobians += 1;
-            lu = sh.newton_matrix(&m, &dtv).lu();
+            jm = sh.newton_matrix(&m, &dtv);
+            lu = jm.clone().lu();
         }
     }
     Ok(Shot {
@@ -496,6 +539,8 @@ fn newton(
         jacobians,
         residual: norm,
         m_at_orbit: formed_at < 1e-2,
+        max_contraction,
+        states: kept,
     })
 }
 
@@ -531,6 +576,23 @@ pub fn solve_periodic_from(
     po: &PeriodicOptions,
     guess: Option<State>,
 ) -> Result<PeriodicOrbit, PeriodicFailure> {
+    solve_periodic_warm(p, o, po, guess, None)
+}
+
+/// [`solve_periodic_from`] with the solve of a neighbouring state as its start when `warm` is
+/// given (a wear checkpoint's neighbour: continuation over wear): Newton starts at that orbit
+/// with its monodromy as chord matrix, re-formed only where the chord steps contract less than
+/// fourfold. The stability figure is then that monodromy's when the chord steps contracted at
+/// least twentyfold each (the two monodromies differ by less than a twentieth) and its largest
+/// multiplier is below 0.95; otherwise the monodromy is re-formed at the orbit and checked
+/// there.
+pub fn solve_periodic_warm(
+    p: &DynamicsProblem,
+    o: &DynamicsOptions,
+    po: &PeriodicOptions,
+    guess: Option<State>,
+    warm: Option<&WarmStart>,
+) -> Result<PeriodicOrbit, PeriodicFailure> {
     check_options(o, 1.0).map_err(|_| PeriodicFailure::NotApplicable("bad run settings"))?;
     if p.speed.is_nan() || p.speed <= 0.0 || p.packed().nodes.len() < 2 {
         return Err(PeriodicFailure::NotApplicable(
@@ -564,7 +626,20 @@ pub fn solve_periodic_from(
         }
         _ => mean.equilibrium_at_phase_zero(),
     };
-    let mut shot = newton(&mut sh, x_start, t1, None, po, true)?;
+    let mut shot = match warm {
+        Some(w) if w.m.nrows() == 2 * DOF => newton(
+            &mut sh,
+            w.x0,
+            w.period,
+            Some((w.m.clone(), w.dt.clone())),
+            po,
+            true,
+        )?,
+        _ => newton(&mut sh, x_start, t1, None, po, true)?,
+    };
+    // the chord matrix of a neighbour's orbit is taken as this orbit's monodromy when the
+    // chord steps showed the two close
+    let near = shot.m_at_orbit || (shot.jacobians == 0 && shot.max_contraction <= 0.05);
     let mut spent = sh.spent;
     let stats_of = |shot: &Shot, spent: usize, floquet: f64, cycles: u64| PeriodicStats {
         iterations: shot.iterations,
@@ -580,12 +655,20 @@ pub fn solve_periodic_from(
         let mut states = Vec::new();
         let end = sh.trajectory(&shot.x0, shot.period, Some(&mut states))?;
         let loses = loses_contact(&sh, &states);
-        if !shot.m_at_orbit || loses {
+        let mut at_orbit = false;
+        if !near || loses {
             let (m, _) = sh.jacobian(&shot.x0, shot.period, &end)?;
             shot.m = m;
             shot.jacobians += 1;
+            at_orbit = true;
         }
-        let f = sh.floquet_max(&shot.m);
+        let mut f = sh.floquet_max(&shot.m);
+        if f >= 0.95 && !at_orbit && !shot.m_at_orbit {
+            let (m, _) = sh.jacobian(&shot.x0, shot.period, &end)?;
+            shot.m = m;
+            shot.jacobians += 1;
+            f = sh.floquet_max(&shot.m);
+        }
         if f >= 1.0 {
             return Err(PeriodicFailure::Unstable { multiplier: f });
         }
@@ -596,6 +679,12 @@ pub fn solve_periodic_from(
             states,
             shift: sh.shift,
             every,
+            warm: WarmStart {
+                x0: shot.x0,
+                period: shot.period,
+                m: shot.m,
+                dt: shot.dt,
+            },
         });
     }
     // the hunting period: chord iterations with the mean orbit's monodromy to the n-th power
@@ -605,24 +694,18 @@ pub fn solve_periodic_from(
     let (x_mean, t_mean, dt_mean) = (shot.x0, shot.period, shot.dt.clone());
     let mut hs = Shooting::new(p, o, cycles, m1 * n, po.max_steps - spent as f64);
     let it_mean = shot.iterations;
-    let chord = newton(
-        &mut hs,
-        x_mean,
-        t_mean * n as f64,
-        Some((mn, dt_mean)),
-        po,
-        false,
-    );
+    // from the mean orbit (closer than the neighbouring checkpoint's hunting orbit: the wear
+    // between two checkpoints moves the orbit more than the faulty teeth do)
+    let (hx, ht) = (x_mean, t_mean * n as f64);
+    hs.keep = true;
+    let chord = newton(&mut hs, hx, ht, Some((mn, dt_mean.clone())), po, false);
     spent += hs.spent;
     let hunt = chord?;
     let f = f1.powi(n as i32);
     if f >= 1.0 {
         return Err(PeriodicFailure::Unstable { multiplier: f });
     }
-    let mut states = Vec::new();
-    hs.budget = f64::INFINITY;
-    hs.trajectory(&hunt.x0, hunt.period, Some(&mut states))?;
-    spent += hs.m;
+    let states = hunt.states.clone();
     let mut stats = stats_of(&hunt, spent, f, cycles);
     stats.iterations += it_mean;
     stats.jacobians += shot.jacobians;
@@ -632,6 +715,12 @@ pub fn solve_periodic_from(
         states,
         shift: hs.shift,
         every,
+        warm: WarmStart {
+            x0: x_mean,
+            period: t_mean,
+            m: shot.m,
+            dt: dt_mean,
+        },
     })
 }
 
@@ -679,6 +768,11 @@ impl DynamicsProblem {
 }
 
 impl PeriodicOrbit {
+    /// What the solve of a neighbouring state starts from ([`solve_periodic_warm`]).
+    pub fn warm_start(&self) -> &WarmStart {
+        &self.warm
+    }
+
     /// The orbit's state at t = 0, θ_p = 0 [SI, see [`State`]].
     pub fn start(&self) -> State {
         self.states[0]

@@ -728,6 +728,7 @@ struct Solved {
     stats: crate::dynamics::PeriodicStats,
     end: EndState,
     harmonics: [Vec<f64>; 2],
+    warm: crate::dynamics::WarmStart,
 }
 
 /// How a [`StateRun`] computes: the transient run, or the periodic solve (done at the first
@@ -746,6 +747,8 @@ struct PeriodicEngine {
     opts: DynamicsOptions,
     s0: crate::dynamics::State,
     guess: Option<crate::dynamics::State>,
+    /// A neighbouring checkpoint's solve to start from (continuation over wear).
+    warm: Option<std::sync::Arc<crate::dynamics::WarmStart>>,
     solved: Option<Solved>,
 }
 
@@ -787,6 +790,7 @@ impl StateRun {
                     opts: *opts,
                     s0,
                     guess,
+                    warm: None,
                     solved: None,
                 }))
             }
@@ -868,6 +872,7 @@ impl StateRun {
                 opts,
                 s0,
                 guess,
+                warm,
                 solved,
             } = &mut **e;
             if solved.is_some() {
@@ -877,7 +882,8 @@ impl StateRun {
                 max_steps: opts.integration_steps(),
                 ..Default::default()
             };
-            match crate::dynamics::solve_periodic_from(problem, opts, &po, *guess) {
+            match crate::dynamics::solve_periodic_warm(problem, opts, &po, *guess, warm.as_deref())
+            {
                 Ok(orbit) => {
                     use crate::dynamics::dof::{GEAR_Y, PINION_Y};
                     *solved = Some(Solved {
@@ -889,6 +895,7 @@ impl StateRun {
                             orbit_start: Some(orbit.start()),
                         },
                         harmonics: [GEAR_Y, PINION_Y].map(|d| orbit.mesh_harmonics(d, 5)),
+                        warm: orbit.warm_start().clone(),
                     });
                     return Ok(true);
                 }
@@ -902,6 +909,27 @@ impl StateRun {
         match &mut self.engine {
             Engine::Transient(run) => Ok(run.advance(max_steps)?),
             Engine::Periodic(_) => Ok(true),
+        }
+    }
+
+    /// The run started from the periodic solve of a neighbouring checkpoint `warm` (from
+    /// [`StateRun::warm_start`] of that checkpoint's run; continuation over wear,
+    /// docs/model.md §7.3). No effect on a transient run.
+    pub fn with_warm(mut self, warm: Option<std::sync::Arc<crate::dynamics::WarmStart>>) -> Self {
+        if let Engine::Periodic(e) = &mut self.engine {
+            e.warm = warm;
+        }
+        self
+    }
+
+    /// What the next checkpoint's periodic solve can start from, once this run's is done.
+    pub fn warm_start(&self) -> Option<std::sync::Arc<crate::dynamics::WarmStart>> {
+        match &self.engine {
+            Engine::Periodic(e) => e
+                .solved
+                .as_ref()
+                .map(|s| std::sync::Arc::new(s.warm.clone())),
+            Engine::Transient(_) => None,
         }
     }
 

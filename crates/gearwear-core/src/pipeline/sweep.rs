@@ -91,6 +91,8 @@ pub struct Sweep {
     result: Option<WearResult>,
     states: Vec<SimulatedState>,
     current: Option<StateRun>,
+    /// The last finished checkpoint's periodic solve, the next one's start.
+    warm: Option<std::sync::Arc<crate::dynamics::WarmStart>>,
     modes: Vec<Mode>,
     /// Dynamic-load wear's schedule, when the scenario asks for it.
     dynamic: Option<super::stages::DynamicLoads>,
@@ -121,6 +123,7 @@ impl Sweep {
             result: None,
             states: Vec::new(),
             current: None,
+            warm: None,
             modes: Vec::new(),
             dynamic: (v.scenario().wear.load_model == crate::scenario::WearLoadModel::Dynamic)
                 .then(|| {
@@ -203,12 +206,14 @@ impl Sweep {
         let run = match &mut self.current {
             Some(run) => run,
             None => {
-                let run = StateRun::new(&self.valid, &r.checkpoints[i], &self.opts)?;
+                let run = StateRun::new(&self.valid, &r.checkpoints[i], &self.opts)?
+                    .with_warm(self.warm.clone());
                 self.current.insert(run)
             }
         };
         if run.advance(UNIT_STEPS)? {
             let run = self.current.take().expect("present");
+            self.warm = run.warm_start();
             self.states.push(run.finish());
         }
         Ok(self.is_done())
@@ -263,11 +268,24 @@ impl Sweep {
         }
         let r = self.result.as_ref().expect("wear stage done");
         let first = self.states.len() + usize::from(self.current.is_some());
-        let rest: Result<Vec<_>, _> = r.checkpoints[first..]
-            .par_iter()
-            .map(|cp| super::stages::simulate_state(&self.valid, cp, &self.opts))
+        let (v, o) = (&self.valid, &self.opts);
+        let rest: Result<Vec<Vec<SimulatedState>>, GearwearError> = r.checkpoints[first..]
+            .par_chunks(chunk_len(r.checkpoints.len() - first))
+            .map(|chunk| {
+                // each thread's run of neighbouring checkpoints, one continuing from the other
+                let mut warm = None;
+                chunk
+                    .iter()
+                    .map(|cp| {
+                        let mut run = StateRun::new(v, cp, o)?.with_warm(warm.take());
+                        while !run.advance(usize::MAX)? {}
+                        warm = run.warm_start();
+                        Ok(run.finish())
+                    })
+                    .collect()
+            })
             .collect();
-        let rest = rest?;
+        let rest: Vec<SimulatedState> = rest?.into_iter().flatten().collect();
         if let Some(mut run) = self.current.take() {
             while !run.advance(usize::MAX)? {}
             self.states.push(run.finish());
@@ -295,26 +313,36 @@ impl Sweep {
         let r = self.result.as_ref().expect("wear stage done");
         let first = self.states.len();
         let current = self.current.take();
-        let rest: Result<Vec<Option<SimulatedState>>, GearwearError> = r.checkpoints[first..]
-            .par_iter()
+        let len = chunk_len(r.checkpoints.len() - first);
+        let (v, o) = (&self.valid, &self.opts);
+        let rest: Result<Vec<Option<Vec<SimulatedState>>>, GearwearError> = r.checkpoints[first..]
+            .par_chunks(len)
             .enumerate()
-            .map(|(i, cp)| {
-                let mut run = match (i, &current) {
-                    (0, Some(run)) => run.clone(),
-                    _ => StateRun::new(&self.valid, cp, &self.opts)?,
-                };
-                while !run.advance(UNIT_STEPS)? {
-                    if stop.load(Ordering::Relaxed) {
-                        return Ok(None);
+            .map(|(c, chunk)| {
+                // as finish_parallel: neighbouring checkpoints on one thread, each continuing
+                // from the one before
+                let mut warm = None;
+                let mut out = Vec::with_capacity(chunk.len());
+                for (j, cp) in chunk.iter().enumerate() {
+                    let mut run = match (c * len + j, &current) {
+                        (0, Some(run)) => run.clone(),
+                        _ => StateRun::new(v, cp, o)?.with_warm(warm.take()),
+                    };
+                    while !run.advance(UNIT_STEPS)? {
+                        if stop.load(Ordering::Relaxed) {
+                            return Ok(None);
+                        }
                     }
+                    warm = run.warm_start();
+                    out.push(run.finish());
                 }
-                Ok(Some(run.finish()))
+                Ok(Some(out))
             })
             .collect();
         let Some(rest) = rest?.into_iter().collect::<Option<Vec<_>>>() else {
             return Ok(None);
         };
-        self.states.extend(rest);
+        self.states.extend(rest.into_iter().flatten());
         Ok(Some(self.report()))
     }
 
@@ -395,6 +423,13 @@ pub fn rig_sweep_options(
         duration_s: None,
         output_rate_hz: Some(s.numerics.output_rate.max(2.0 * rig.sample_rate_hz)),
     }
+}
+
+/// Checkpoints a thread takes in turn when `n` are shared among the cores: neighbouring ones
+/// together, so each continues from the one before (continuation over wear).
+#[cfg(not(target_arch = "wasm32"))]
+fn chunk_len(n: usize) -> usize {
+    n.div_ceil(rayon::current_num_threads().max(1)).max(1)
 }
 
 /// The virtual rig's recording of every state of `report` (a sweep of `v` made with
