@@ -303,8 +303,11 @@ pub fn main_entry() -> Entry {
             window: cli.window,
         });
     };
-    let mut out = std::io::stdout().lock();
-    let mut err = std::io::stderr().lock();
+    // unlocked handles (each write takes the lock for itself): a command's worker threads may
+    // write to standard error too, and a lock held here for the whole command made such a
+    // write wait forever (a hang, where the main thread waits for that worker)
+    let mut out = std::io::stdout();
+    let mut err = std::io::stderr();
     Entry::Exit(run(command, &mut out, &mut err))
 }
 

@@ -4,9 +4,9 @@
 //! mode's multiplier per mesh cycle is below 0.8 on these cases, so 760 cycles leave
 //! nothing of it), at a 100 kHz output. The transient's harmonics are read with a Hann window
 //! over its whole revolutions ([`hann_orders`]): the plain order tracking of a finite record
-//! leaks the large high harmonics into 1×–5× through its ends (up to 4 % at 20 kHz and 0.8 %
-//! at 100 kHz on the default pair, varying with where the record starts:
-//! `order_tracking_of_a_short_record_depends_on_its_start` below).
+//! leaked the large high harmonics into 1×–5× through its ends before it had a Hann window
+//! (up to 4 % at 20 kHz and 0.8 % at 100 kHz on the default pair, varying with where the
+//! record starts); the Hann DFT here is the independent reference.
 
 use gearwear_core::Scenario;
 use gearwear_core::dynamics::dof::{GEAR_Y, PINION};
@@ -133,6 +133,13 @@ fn agrees(s: &Scenario, revs: f64, cycles: u64, label: &str) -> (SimulatedState,
             );
         }
     }
+    // and the transient checkpoint's own 1×–5× (the core's order tracking) as well
+    for (a, b) in p.harmonics_gear_y.iter().zip(&t.harmonics_gear_y) {
+        assert!(
+            (a - b).abs() < 5e-3 * b,
+            "{label}: periodic {a}, transient's own {b}"
+        );
+    }
     for (a, b) in [
         (p.rms_gear_y, t.rms_gear_y),
         (p.rms_pinion_y, t.rms_pinion_y),
@@ -213,12 +220,12 @@ fn fzg_c_pair() {
     agrees(&s, 0.0, 1, "fzg-c");
 }
 
-/// Order tracking (mesh_harmonics) of a 20-revolution record at 20 kHz: its 1× moves by
-/// several per cent with where the record starts, on one and the same periodic response (the
-/// large high harmonics leak through the record's ends); the periodic solution's Fourier
-/// coefficients do not depend on it.
+/// Order tracking (`mesh_harmonics`) of a 20-revolution record at 20 kHz reads the periodic
+/// orbit's exact Fourier coefficients within 0.1 % wherever the record starts (1×–3×; its
+/// Hann window in the phase: without it 1× moved between 0.609 and 0.647 m/s², ±3 %, with the
+/// record's start, the large high harmonics leaking through the record's ends).
 #[test]
-fn order_tracking_of_a_short_record_depends_on_its_start() {
+fn order_tracking_reads_the_exact_harmonics_wherever_the_record_starts() {
     let s = Scenario::default();
     let v = validate(&s).unwrap();
     let wear = v.wear_run(&[0.0]).unwrap();
@@ -226,14 +233,16 @@ fn order_tracking_of_a_short_record_depends_on_its_start() {
     let p = gearwear_core::pipeline::problem_of(&v, &wear.checkpoints[0]).unwrap();
     let orbit = solve_periodic(&p, &o, &PeriodicOptions::default()).unwrap();
     let r = orbit.record(&p, &o);
-    let exact = orbit.mesh_harmonics(GEAR_Y, 1)[0];
-    let tracked: Vec<f64> = [0usize, 3, 7, 11]
-        .iter()
-        .map(|&k| mesh_harmonics(&r.accel_gear_y[k..], &r.pinion_angle_rad[k..], 19, 1024, 1)[0])
-        .collect();
-    let spread = tracked.iter().copied().fold(f64::MIN, f64::max)
-        - tracked.iter().copied().fold(f64::MAX, f64::min);
-    assert!(spread > 0.02 * exact, "tracked {tracked:?}, exact {exact}");
+    let exact = orbit.mesh_harmonics(GEAR_Y, 3);
+    for k in [0usize, 3, 7, 11, 17] {
+        let h = mesh_harmonics(&r.accel_gear_y[k..], &r.pinion_angle_rad[k..], 19, 1024, 3);
+        for (a, b) in h.iter().zip(&exact) {
+            assert!(
+                (a - b).abs() < 1e-3 * b,
+                "start {k}: tracked {h:?}, exact {exact:?}"
+            );
+        }
+    }
     assert!(r.pinion_angle_rad[0] == 0.0 && orbit.start()[PINION] == 0.0);
 }
 

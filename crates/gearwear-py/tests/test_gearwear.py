@@ -93,8 +93,8 @@ def test_simulate_gives_arrays_and_harmonics():
 
 def test_simulate_solver_keyword():
     # the periodic steady state (default) and the transient integration, each named in the
-    # checkpoint; a transient long enough to decay gives the same 2× within 2 % (its order
-    # tracking of a 20-revolution record leaks a little; docs/model.md §7.3)
+    # checkpoint; a transient long enough to decay gives the same 1×–3× within 0.5 %
+    # (docs/model.md §7.3)
     p = gw.simulate(None, revs=[0]).checkpoints[0]
     assert p.solver == "periodic"
     assert p.periodic["mesh_cycles"] == 1 and p.periodic["floquet_max"] < 1.0
@@ -102,7 +102,7 @@ def test_simulate_solver_keyword():
     s = gw.Scenario.preset().with_values({"numerics.transient_revolutions": 30})
     t = gw.simulate(s, revs=[0], solver="transient").checkpoints[0]
     assert t.solver == "transient" and t.periodic is None
-    assert p.harmonics_gear_y[1] == pytest.approx(t.harmonics_gear_y[1], rel=0.02)
+    assert p.harmonics_gear_y[:3] == pytest.approx(t.harmonics_gear_y[:3], rel=5e-3)
     with pytest.raises(gw.InputError):
         gw.simulate(None, revs=[0], solver="harmonic")
 

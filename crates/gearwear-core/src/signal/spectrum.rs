@@ -189,8 +189,14 @@ fn revolution_marks(angle: &[f64]) -> Vec<f64> {
 /// exactly the DFT bin, slow speed fluctuation is followed by the cubic phase, and no value
 /// between samples is ever needed, so the large content near the Nyquist frequency
 /// (the stiffness-jump response) cannot leak into the mesh orders through interpolation
-/// error (interpolating resampling gave 5–35 % errors on the default pair). `per_rev` is
-/// kept for the callers' N_s and unused.
+/// error (interpolating resampling gave 5–35 % errors on the default pair). Over two or more
+/// whole revolutions the integral carries a Hann window in the phase, w = 1 − cos(2πφ/M)
+/// (normalised by ∫w dφ): a sum over samples of a window that does not start and end on
+/// samples leaks O(1/N) of the large high harmonics into the mesh orders through its ends
+/// (±3 % of 1× on a 20-revolution record of the default pair at 20 kHz, with where the record
+/// starts; docs/model.md §7.3); the window's zero ends remove that, and revolution orders are
+/// whole bins, so a mesh order and its sidebands at ±1 revolution order, M ≥ 2 bins away, stay
+/// apart. `per_rev` is kept for the callers' N_s and unused.
 pub fn mesh_harmonics(x: &[f64], angle: &[f64], z: u32, per_rev: usize, count: usize) -> Vec<f64> {
     let _ = per_rev;
     let n = x.len().min(angle.len());
@@ -234,13 +240,18 @@ pub fn mesh_harmonics(x: &[f64], angle: &[f64], z: u32, per_rev: usize, count: u
             // (one sin_cos per sample instead of two per order)
             let (s1, c1) = (tau * z as f64 * phi).sin_cos();
             let (mut sh, mut ch) = (s1, c1);
-            let wx = dphi * x[i];
+            let w = if m >= 2 {
+                1.0 - (tau * (k as f64 + phi) / m as f64).cos()
+            } else {
+                1.0
+            };
+            let wx = w * dphi * x[i];
             for a in acc.iter_mut() {
                 a.0 += wx * ch;
                 a.1 -= wx * sh;
                 (sh, ch) = (sh * c1 + ch * s1, ch * c1 - sh * s1);
             }
-            wsum += dphi;
+            wsum += w * dphi;
             i += 1;
         }
     }
@@ -284,10 +295,10 @@ mod order_tracking_tests {
 
     /// Synchronous content only, at a speed with a non-integer number of samples per
     /// revolution (810.6), with components near the Nyquist frequency 300–3000× larger than
-    /// the mesh harmonics: the harmonics come back within 1.5 % (a sum over samples of a
-    /// window that does not start and end on samples leaks O(1/N) of the large components;
-    /// 1.5 % of the 2× value is 5e-6 of the largest one). Interpolating resampling gave
-    /// errors of 5–35 % here.
+    /// the mesh harmonics, and a sideband one revolution order beside 1× (order 20, 0.2): the
+    /// harmonics come back within 10⁻⁴. Without the Hann window the sum over samples of a
+    /// window that does not start and end on samples leaked O(1/N) of the large components
+    /// (1.5 % on 2×); interpolating resampling gave errors of 5–35 % here.
     #[test]
     fn mesh_harmonics_ignore_large_near_nyquist_orders() {
         let fs = 20_000.0;
@@ -302,6 +313,7 @@ mod order_tracking_tests {
             (342.0, 200.0),
             (304.0, 100.0),
             (7.0, 3.0),
+            (20.0, 0.2),
         ];
         let x: Vec<f64> = (0..n)
             .map(|i| {
@@ -315,7 +327,7 @@ mod order_tracking_tests {
         let angle: Vec<f64> = (0..n).map(|i| tau * rev_hz * i as f64 / fs + 0.3).collect();
         let h = mesh_harmonics(&x, &angle, 19, 1024, 3);
         for (got, want) in h.iter().zip([0.66, 0.10, 0.66]) {
-            assert!((got / want - 1.0).abs() < 1.5e-2, "{h:?}");
+            assert!((got / want - 1.0).abs() < 1e-4, "{h:?}");
         }
     }
 }
