@@ -388,6 +388,40 @@ impl<'a> Shooting<'a> {
         (x, period + lambda * d[self.free.len()] * self.sc_t)
     }
 
+    /// The Newton step `d` from (x, T), halved while it does not lower the residual below
+    /// `norm` (at most five tries, each a trajectory counted in `iterations`): the accepted
+    /// trial, or `None`.
+    fn line_search(
+        &mut self,
+        x: &State,
+        t: f64,
+        d: &DVector<f64>,
+        norm: f64,
+        iterations: &mut usize,
+    ) -> Result<Option<Trial>, PeriodicFailure> {
+        let mut lambda = 1.0;
+        for _ in 0..5 {
+            let (xt, tt) = self.moved(x, t, d, lambda);
+            let mut states = Vec::new();
+            let keep = self.keep;
+            let et = self.trajectory(&xt, tt, keep.then_some(&mut states))?;
+            *iterations += 1;
+            let rt = self.residual(&xt, &et);
+            if rt.amax() < norm {
+                return Ok(Some(Trial {
+                    x: xt,
+                    t: tt,
+                    end: et,
+                    r: rt,
+                    lambda,
+                    states,
+                }));
+            }
+            lambda *= 0.5;
+        }
+        Ok(None)
+    }
+
     /// The largest Floquet multiplier's modulus of the scaled monodromy `m`, the neutral
     /// ones (nearest 1) left out.
     fn floquet_max(&self, m: &DMatrix<f64>) -> f64 {
@@ -402,6 +436,17 @@ impl<'a> Shooting<'a> {
             .map(|x| x.1)
             .fold(0.0, f64::max)
     }
+}
+
+/// An accepted Newton trial: the iterate, its trajectory's end, scaled residual, the step
+/// fraction taken and (when kept) the grid states.
+struct Trial {
+    x: State,
+    t: f64,
+    end: State,
+    r: DVector<f64>,
+    lambda: f64,
+    states: Vec<State>,
 }
 
 /// What one shooting solve ends with.
@@ -475,27 +520,19 @@ fn newton(
                 residual: norm,
             });
         };
-        // halve the step while it does not lower the residual
-        let mut lambda = 1.0;
-        let mut accepted = None;
-        for _ in 0..5 {
-            let (xt, tt) = sh.moved(&x, t, &d, lambda);
-            let mut trial = Vec::new();
-            let et = sh.trajectory(&xt, tt, sh.keep.then_some(&mut trial))?;
-            iterations += 1;
-            let rt = sh.residual(&xt, &et);
-            if rt.amax() < norm {
-                accepted = Some((xt, tt, et, rt));
-                if sh.keep {
-                    kept = trial;
-                }
-                break;
-            }
-            lambda *= 0.5;
-        }
         let contraction;
-        match accepted {
-            Some((xt, tt, et, rt)) => {
+        match sh.line_search(&x, t, &d, norm, &mut iterations)? {
+            Some(Trial {
+                x: xt,
+                t: tt,
+                end: et,
+                r: rt,
+                lambda,
+                states,
+            }) => {
+                if sh.keep {
+                    kept = states;
+                }
                 contraction = rt.amax() / norm;
                 max_contraction = max_contraction.max(contraction);
                 // Broyden's update of the chord matrix along the step taken (the secant
@@ -601,7 +638,6 @@ pub fn solve_periodic_warm(
     }
     let cycles = period_mesh_cycles(p);
     let (m1, every) = grid(p, o, cycles);
-    let t1 = std::f64::consts::TAU / (p.teeth[0] * p.speed);
     let mesh_steps = cycles as f64 * m1 as f64;
     // a hunting period a few times over, plus the mean orbit, within the budget; the stored
     // states within 2·10⁵ (25 MB)
@@ -619,29 +655,50 @@ pub fn solve_periodic_warm(
         p.clone()
     };
     let mut sh = Shooting::new(&mean, o, 1, m1, po.max_steps);
-    let x_start = match guess {
-        Some(mut g) if g.iter().all(|x| x.is_finite()) => {
-            g[PINION] = 0.0;
-            g
-        }
-        _ => mean.equilibrium_at_phase_zero(),
-    };
-    let mut shot = match warm {
+    let shot = mean_orbit(&mut sh, po, guess, warm)?;
+    if cycles == 1 {
+        mesh_cycle_orbit(&mut sh, shot, every)
+    } else {
+        hunting_orbit(p, o, po, &sh, shot, cycles, every)
+    }
+}
+
+/// Stage 1: the mesh-cycle orbit of `sh`'s problem by Newton, from the neighbour's orbit and
+/// monodromy `warm`, else from `guess` (θ_p set to 0) or the static equilibrium with a
+/// Jacobian formed at the start.
+fn mean_orbit(
+    sh: &mut Shooting,
+    po: &PeriodicOptions,
+    guess: Option<State>,
+    warm: Option<&WarmStart>,
+) -> Result<Shot, PeriodicFailure> {
+    match warm {
         Some(w) if w.m.nrows() == 2 * DOF => newton(
-            &mut sh,
+            sh,
             w.x0,
             w.period,
             Some((w.m.clone(), w.dt.clone())),
             po,
             true,
-        )?,
-        _ => newton(&mut sh, x_start, t1, None, po, true)?,
-    };
-    // the chord matrix of a neighbour's orbit is taken as this orbit's monodromy when the
-    // chord steps showed the two close
-    let near = shot.m_at_orbit || (shot.jacobians == 0 && shot.max_contraction <= 0.05);
-    let mut spent = sh.spent;
-    let stats_of = |shot: &Shot, spent: usize, floquet: f64, cycles: u64| PeriodicStats {
+        ),
+        _ => {
+            let x_start = match guess {
+                Some(mut g) if g.iter().all(|x| x.is_finite()) => {
+                    g[PINION] = 0.0;
+                    g
+                }
+                _ => sh.p.equilibrium_at_phase_zero(),
+            };
+            let t1 = std::f64::consts::TAU / (sh.p.teeth[0] * sh.p.speed);
+            newton(sh, x_start, t1, None, po, true)
+        }
+    }
+}
+
+/// The solve's figures of `shot` after `spent` steps, stability figure `floquet`, period of
+/// `cycles` mesh cycles.
+fn stats_of(shot: &Shot, spent: usize, floquet: f64, cycles: u64) -> PeriodicStats {
+    PeriodicStats {
         iterations: shot.iterations,
         jacobians: shot.jacobians,
         steps: spent,
@@ -649,77 +706,97 @@ pub fn solve_periodic_warm(
         floquet_max: floquet,
         mesh_cycles: cycles,
         period_s: shot.period,
-    };
-    if cycles == 1 {
-        // Floquet multipliers at the orbit
-        let mut states = Vec::new();
-        let end = sh.trajectory(&shot.x0, shot.period, Some(&mut states))?;
-        let loses = loses_contact(&sh, &states);
-        let mut at_orbit = false;
-        if !near || loses {
-            let (m, _) = sh.jacobian(&shot.x0, shot.period, &end)?;
-            shot.m = m;
-            shot.jacobians += 1;
-            at_orbit = true;
-        }
-        let mut f = sh.floquet_max(&shot.m);
-        if f >= 0.95 && !at_orbit && !shot.m_at_orbit {
-            let (m, _) = sh.jacobian(&shot.x0, shot.period, &end)?;
-            shot.m = m;
-            shot.jacobians += 1;
-            f = sh.floquet_max(&shot.m);
-        }
-        if f >= 1.0 {
-            return Err(PeriodicFailure::Unstable { multiplier: f });
-        }
-        let stats = stats_of(&shot, sh.spent, f, 1);
-        return Ok(PeriodicOrbit {
-            time_step: shot.period / m1 as f64,
-            stats,
-            states,
-            shift: sh.shift,
-            every,
-            warm: WarmStart {
-                x0: shot.x0,
-                period: shot.period,
-                m: shot.m,
-                dt: shot.dt,
-            },
-        });
     }
-    // the hunting period: chord iterations with the mean orbit's monodromy to the n-th power
-    let f1 = sh.floquet_max(&shot.m);
-    let n = cycles as usize;
-    let mn = shot.m.pow(n as u32);
-    let (x_mean, t_mean, dt_mean) = (shot.x0, shot.period, shot.dt.clone());
-    let mut hs = Shooting::new(p, o, cycles, m1 * n, po.max_steps - spent as f64);
-    let it_mean = shot.iterations;
-    // from the mean orbit (closer than the neighbouring checkpoint's hunting orbit: the wear
-    // between two checkpoints moves the orbit more than the faulty teeth do)
-    let (hx, ht) = (x_mean, t_mean * n as f64);
-    hs.keep = true;
-    let chord = newton(&mut hs, hx, ht, Some((mn, dt_mean.clone())), po, false);
-    spent += hs.spent;
-    let hunt = chord?;
-    let f = f1.powi(n as i32);
+}
+
+/// Stage 2 when all teeth are alike: the orbit's states over one mesh cycle and its Floquet
+/// check — the monodromy in use kept when it was formed near the orbit, or when it is the
+/// neighbour's and the chord steps showed the two close (every step contracting twentyfold)
+/// with its largest multiplier below 0.95; re-formed at the orbit otherwise, and always when
+/// the orbit loses contact.
+fn mesh_cycle_orbit(
+    sh: &mut Shooting,
+    mut shot: Shot,
+    every: usize,
+) -> Result<PeriodicOrbit, PeriodicFailure> {
+    let near = shot.m_at_orbit || (shot.jacobians == 0 && shot.max_contraction <= 0.05);
+    let mut states = Vec::new();
+    let end = sh.trajectory(&shot.x0, shot.period, Some(&mut states))?;
+    let loses = loses_contact(sh, &states);
+    let mut at_orbit = false;
+    if !near || loses {
+        shot.m = sh.jacobian(&shot.x0, shot.period, &end)?.0;
+        shot.jacobians += 1;
+        at_orbit = true;
+    }
+    let mut f = sh.floquet_max(&shot.m);
+    if f >= 0.95 && !at_orbit && !shot.m_at_orbit {
+        shot.m = sh.jacobian(&shot.x0, shot.period, &end)?.0;
+        shot.jacobians += 1;
+        f = sh.floquet_max(&shot.m);
+    }
     if f >= 1.0 {
         return Err(PeriodicFailure::Unstable { multiplier: f });
     }
-    let states = hunt.states.clone();
-    let mut stats = stats_of(&hunt, spent, f, cycles);
-    stats.iterations += it_mean;
-    stats.jacobians += shot.jacobians;
     Ok(PeriodicOrbit {
-        time_step: hunt.period / (m1 * n) as f64,
-        stats,
+        time_step: shot.period / sh.m as f64,
+        stats: stats_of(&shot, sh.spent, f, 1),
         states,
+        shift: sh.shift,
+        every,
+        warm: WarmStart {
+            x0: shot.x0,
+            period: shot.period,
+            m: shot.m,
+            dt: shot.dt,
+        },
+    })
+}
+
+/// Stage 2 when teeth differ: chord iterations over the `cycles`-cycle period of `p` from the
+/// mean-tooth orbit `mean` of `sh` (closer than the neighbouring checkpoint's hunting orbit:
+/// the wear between two checkpoints moves the orbit more than the faulty teeth do), with the
+/// mean orbit's monodromy to the n-th power as chord matrix; the stability figure |μ₁|ⁿ.
+#[allow(clippy::too_many_arguments)]
+fn hunting_orbit(
+    p: &DynamicsProblem,
+    o: &DynamicsOptions,
+    po: &PeriodicOptions,
+    sh: &Shooting,
+    mean: Shot,
+    cycles: u64,
+    every: usize,
+) -> Result<PeriodicOrbit, PeriodicFailure> {
+    let f = sh.floquet_max(&mean.m).powi(cycles as i32);
+    let n = cycles as usize;
+    let mn = mean.m.pow(n as u32);
+    let mut hs = Shooting::new(p, o, cycles, sh.m * n, po.max_steps - sh.spent as f64);
+    hs.keep = true;
+    let hunt = newton(
+        &mut hs,
+        mean.x0,
+        mean.period * n as f64,
+        Some((mn, mean.dt.clone())),
+        po,
+        false,
+    )?;
+    if f >= 1.0 {
+        return Err(PeriodicFailure::Unstable { multiplier: f });
+    }
+    let mut stats = stats_of(&hunt, sh.spent + hs.spent, f, cycles);
+    stats.iterations += mean.iterations;
+    stats.jacobians += mean.jacobians;
+    Ok(PeriodicOrbit {
+        time_step: hunt.period / (sh.m * n) as f64,
+        stats,
+        states: hunt.states,
         shift: hs.shift,
         every,
         warm: WarmStart {
-            x0: x_mean,
-            period: t_mean,
-            m: shot.m,
-            dt: dt_mean,
+            x0: mean.x0,
+            period: mean.period,
+            m: mean.m,
+            dt: mean.dt,
         },
     })
 }
