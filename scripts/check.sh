@@ -14,7 +14,7 @@ source scripts/env.sh
 step() { echo; echo "=== $* ==="; }
 step "cargo fmt --check";  cargo fmt --all -- --check
 step "clippy (native)";    cargo clippy --locked --workspace --all-targets -- -D warnings
-step "clippy (wasm32)";    cargo clippy --locked --target wasm32-unknown-unknown --bin gearwear -- -D warnings
+step "clippy (wasm32)";    cargo clippy --locked --target wasm32-unknown-unknown --bin gearwear --bin gearwear-worker -- -D warnings
 # the real recordings live beside the clone (../shared/real-gear-data, never in the repository):
 # their tests must run here, not skip
 step "real recordings";    test -f ../shared/real-gear-data/gfd/h30hz0_a1.csv \
@@ -35,5 +35,5 @@ target/pyvenv/bin/pip install --quiet --disable-pip-version-check ./crates/gearw
 GEARWEAR_REQUIRE_EXTRAS=1 GEARWEAR_BIN="$PWD/target/release/gearwear" target/pyvenv/bin/python -m pytest -q crates/gearwear-py/tests
 step "the chapter reproduced (release CLI)"; target/release/gearwear reproduce --out assets/reproduction
 step "trunk build --release"; trunk build --release --locked
-ls -l dist/gearwear_bg.wasm
+ls -l dist/gearwear_bg.wasm dist/gearwear-worker_bg.wasm
 step "browser test (headless Chromium)"; node tests/e2e/smoke.mjs dist target/screenshots target/release/gearwear

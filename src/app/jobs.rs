@@ -1,9 +1,10 @@
 //! Background work of the app: the wear simulation, then the dynamic model at every wear
-//! checkpoint. Native: a worker thread that sends progress messages; web: the same steps
-//! advanced in time slices of each frame (a few milliseconds: wear steps, or slices of
-//! [`UNIT_STEPS`](gearwear_core::pipeline::UNIT_STEPS) integration steps of a checkpoint's dynamics). Either way the last result
-//! stays on screen until the new one is ready, and a job can be cancelled between any two
-//! slices.
+//! checkpoint. Native: a worker thread that sends progress messages; web: the same steps in
+//! the page's Web Worker ([`super::worker`]), or, where no worker can run, advanced in time
+//! slices of each frame (a few milliseconds: wear steps, or slices of
+//! [`UNIT_STEPS`](gearwear_core::pipeline::UNIT_STEPS) integration steps of a checkpoint's
+//! dynamics). Either way the last result stays on screen until the new one is ready, and a
+//! job can be cancelled between any two slices.
 
 use gearwear_core::Scenario;
 use gearwear_core::pipeline::{
@@ -24,6 +25,9 @@ pub struct JobResult {
     /// Per state: (frequency [Hz], level [dB re 1 m/s²]) of ÿ_g, Hann window, up to
     /// [`SPECTRUM_MAX_HZ`] or the Nyquist frequency.
     pub spectra: Vec<Vec<[f64; 2]>>,
+    /// Computing time of the sweep, from its start to its report (in the thread, the worker
+    /// or the page's slices; the waits between slices included) [ms].
+    pub compute_ms: f64,
 }
 
 impl std::ops::Deref for JobResult {
@@ -54,7 +58,7 @@ pub use gearwear_core::pipeline::SweepProgress as Progress;
 /// The core's resumable sweep plus the hand-over of its wear result as soon as the wear
 /// stage ends (the thread and the frame slices share it).
 #[derive(Debug)]
-struct Pipeline {
+pub(crate) struct Pipeline {
     scenario: Scenario,
     sweep: Option<Sweep>,
     /// The finished report, while its spectra are computed.
@@ -62,11 +66,14 @@ struct Pipeline {
     spectra: Vec<Vec<[f64; 2]>>,
     wear_sent: bool,
     /// The wear result, handed out once as soon as the wear stage ends.
-    wear_event: Option<WearResult>,
+    pub(crate) wear_event: Option<WearResult>,
+    /// When the sweep began.
+    began: web_time::Instant,
 }
 
 impl Pipeline {
-    fn new(valid: &ValidScenario) -> Result<Self, GearwearError> {
+    /// The app's sweep of `valid`, not started.
+    pub(crate) fn new(valid: &ValidScenario) -> Result<Self, GearwearError> {
         let revs = app_checkpoints(valid.scenario().wear.horizon_revolutions, APP_INTERVALS);
         let sweep = Sweep::new(
             valid,
@@ -82,11 +89,12 @@ impl Pipeline {
             spectra: Vec::new(),
             wear_sent: false,
             wear_event: None,
+            began: web_time::Instant::now(),
         })
     }
 
     /// One unit of work; `Some` when finished.
-    fn step(&mut self) -> Result<Option<JobResult>, GearwearError> {
+    pub(crate) fn step(&mut self) -> Result<Option<JobResult>, GearwearError> {
         if let Some(r) = &self.report {
             // after the sweep: one spectrum a unit
             if let Some(st) = r.states.get(self.spectra.len()) {
@@ -97,6 +105,7 @@ impl Pipeline {
                 scenario: self.scenario.clone(),
                 report: Arc::new(self.report.take().expect("present")),
                 spectra: std::mem::take(&mut self.spectra),
+                compute_ms: self.began.elapsed().as_secs_f64() * 1e3,
             }));
         }
         let sweep = self.sweep.as_mut().expect("stepped after the end");
@@ -116,7 +125,8 @@ impl Pipeline {
         }
     }
 
-    fn progress(&self) -> Progress {
+    /// Where the sweep is.
+    pub(crate) fn progress(&self) -> Progress {
         let total = self.report.as_ref().map_or(0, |r| r.states.len());
         self.sweep.as_ref().map_or(
             Progress::Dynamics {
@@ -160,9 +170,19 @@ pub struct WearJob {
     cancel: std::sync::Arc<std::sync::atomic::AtomicBool>,
     #[cfg(not(target_arch = "wasm32"))]
     handle: Option<std::thread::JoinHandle<()>>,
+    /// The job's number in the page's worker (`None`: computed in the page's frames).
+    #[cfg(target_arch = "wasm32")]
+    remote: Option<u64>,
+    /// The worker's wear result, put back into its finished report.
+    #[cfg(target_arch = "wasm32")]
+    remote_wear: Option<WearResult>,
     #[cfg(target_arch = "wasm32")]
     sim: Option<Pipeline>,
 }
+
+/// Number of the next job handed to the page's worker.
+#[cfg(target_arch = "wasm32")]
+static NEXT_JOB: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 #[cfg(not(target_arch = "wasm32"))]
 enum Msg {
@@ -183,9 +203,10 @@ impl WearJob {
     /// Starts the sweep of `scenario` (wear, then the dynamics of every checkpoint).
     pub fn start(scenario: &Scenario, ctx: &egui::Context) -> Result<Self, GearwearError> {
         let started_at = ctx.input(|i| i.time);
-        let sim = Pipeline::new(&scenario.validate()?)?;
+        let valid = scenario.validate()?;
         #[cfg(not(target_arch = "wasm32"))]
         {
+            let sim = Pipeline::new(&valid)?;
             use std::sync::atomic::Ordering;
             let (tx, rx) = std::sync::mpsc::channel();
             // read by the thread between two units of work
@@ -242,14 +263,75 @@ impl WearJob {
         #[cfg(target_arch = "wasm32")]
         {
             ctx.request_repaint();
+            let id = NEXT_JOB.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let remote = super::worker::submit(id, scenario, ctx).then_some(id);
+            let sim = match remote {
+                Some(_) => None,
+                None => Some(Pipeline::new(&valid)?),
+            };
             Ok(Self {
                 key: scenario.clone(),
                 progress: None,
                 partial: None,
                 started_at,
-                sim: Some(sim),
+                remote,
+                remote_wear: None,
+                sim,
             })
         }
+    }
+
+    /// Takes the worker's messages for this job; `Some` with the outcome once it is done. A
+    /// worker that stopped hands the job to the page's frames (started again there).
+    #[cfg(target_arch = "wasm32")]
+    fn poll_remote(&mut self, id: u64) -> Option<JobOutcome> {
+        use super::worker::FromWorker;
+        for m in super::worker::take(id) {
+            match m {
+                FromWorker::Progress { progress, .. } => self.progress = Some(progress),
+                FromWorker::Wear { wear, .. } => {
+                    self.remote_wear = Some(wear.clone());
+                    self.partial = Some(wear);
+                }
+                FromWorker::Done {
+                    mut report,
+                    spectra,
+                    compute_ms,
+                    ..
+                } => {
+                    self.remote = None;
+                    let wear = self.remote_wear.take();
+                    if let Err(e) = super::worker::Wire::restore_wear(&mut report, wear) {
+                        return Some(Err(GearwearError::Failed(e)));
+                    }
+                    return Some(Ok(JobResult {
+                        scenario: self.key.clone(),
+                        report: Arc::new(report),
+                        spectra,
+                        compute_ms,
+                    }));
+                }
+                FromWorker::Failed { message, .. } => {
+                    self.remote = None;
+                    return Some(Err(GearwearError::Failed(message)));
+                }
+                FromWorker::Ready | FromWorker::Panicked { .. } => {}
+            }
+        }
+        if let Some(why) = super::worker::broken() {
+            log::warn!("{why}; computing in the page instead");
+            self.remote = None;
+            match self
+                .key
+                .validate()
+                .map_err(GearwearError::from)
+                .and_then(|v| Pipeline::new(&v))
+            {
+                Ok(sim) => self.sim = Some(sim),
+                Err(e) => return Some(Err(e)),
+            }
+        }
+        None
     }
 
     /// Collects progress; returns the outcome when the job has finished. On the web this
@@ -274,6 +356,14 @@ impl WearJob {
         }
         #[cfg(target_arch = "wasm32")]
         {
+            if let Some(id) = self.remote {
+                if let Some(outcome) = self.poll_remote(id) {
+                    return Some(outcome);
+                }
+                if self.remote.is_some() {
+                    return None;
+                }
+            }
             let sim = self.sim.as_mut()?;
             let start = web_time::Instant::now();
             loop {
@@ -338,8 +428,9 @@ impl WearJob {
     }
 
     /// Asks the job to stop; its thread ends within a wear step or [`UNIT_STEPS`](gearwear_core::pipeline::UNIT_STEPS)
-    /// integration steps (each well under a millisecond); on the web the job simply is not
-    /// advanced again.
+    /// integration steps (each well under a millisecond); on the web the worker drops it at
+    /// the end of its slice ([`SLICE_MS`](super::worker::SLICE_MS)), or the page's frames
+    /// simply do not advance it again.
     pub fn cancel(&mut self) {
         #[cfg(not(target_arch = "wasm32"))]
         self.cancel
@@ -347,6 +438,9 @@ impl WearJob {
         #[cfg(target_arch = "wasm32")]
         {
             self.sim = None;
+            if let Some(id) = self.remote.take() {
+                super::worker::cancel(id);
+            }
         }
     }
 }

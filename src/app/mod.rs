@@ -8,6 +8,7 @@ pub mod jobs;
 mod report;
 pub mod share;
 mod views;
+pub mod worker;
 
 /// Where the diagnosis view's recordings come from.
 pub use views::diagnosis::DiagnosisSource;
@@ -25,10 +26,13 @@ use gearwear_core::wear::WearResult;
 use gearwear_core::{GearwearError, Problem, ScenarioError, StiffnessReport, stiffness_report};
 use jobs::WearJob;
 
-/// Quiet time after a control change before a wear run starts [s]: two frames, so one drag
-/// step does not start a run of its own (a checkpoint's dynamics cost milliseconds on the
-/// periodic solver, docs/model.md §7.3).
-const DEBOUNCE_S: f64 = 0.03;
+/// Quiet time after a control change before a wear run starts [s]: none. The run is off the
+/// UI thread (a thread natively, the page's Web Worker in the browser), a checkpoint's
+/// dynamics cost milliseconds on the periodic solver (docs/model.md §7.3), and a run started
+/// by one drag step is finished (below [`FINISH_IF_YOUNGER_S`]) before the next starts from
+/// the slider's latest value: the views follow the drag. A quiet time would only add a frame
+/// between the release and the run (100–200 ms in a browser without a GPU).
+const DEBOUNCE_S: f64 = 0.0;
 
 /// A run that began less than this long ago is finished, not dropped, when the scenario moves
 /// on [s]: while a slider is dragged the views then follow it run by run (each marked as the
@@ -175,6 +179,12 @@ pub struct Computed {
     cost_accepted: Option<Scenario>,
     /// Time of the first frame that saw the scenario differ from `wear_key` [s].
     pending_since: Option<f64>,
+    /// When the scenario last changed (a slider moved, a value typed): the start of the
+    /// wait for its results.
+    changed_at: Option<web_time::Instant>,
+    /// From the last change of the scenario to its sweep's results on screen, for the last
+    /// sweep that finished while its scenario was the current one [ms].
+    pub last_update_ms: Option<f64>,
     /// A message for the status line (e.g. a link that could not be read).
     pub notice: Option<String>,
     /// The URL hash last written (web).
@@ -563,6 +573,7 @@ impl GearwearApp {
             return;
         }
         self.computed.key = Some(self.scenario.clone());
+        self.computed.changed_at = Some(web_time::Instant::now());
         if let Some(t) = &mut self.train {
             t.set_stage(self.view.stage, &self.scenario);
         }
@@ -613,6 +624,14 @@ impl GearwearApp {
                     c.job = None;
                     match outcome {
                         Ok(r) => {
+                            if r.scenario == self.scenario
+                                && let Some(t) = c.changed_at.take()
+                            {
+                                let ms = t.elapsed().as_secs_f64() * 1e3;
+                                c.last_update_ms = Some(ms);
+                                #[cfg(target_arch = "wasm32")]
+                                record_update_time(ms, r.compute_ms);
+                            }
                             c.contact = contact_reports(&r.wear, &r.scenario);
                             c.wear = Some(r.wear.clone());
                             c.wear_of = Some(r.scenario.clone());
@@ -1185,6 +1204,28 @@ fn record_frame_time(ui_ms: f64, cpu_s: Option<f32>) {
     if arr.length() < 10_000 {
         let cpu = cpu_s.map_or(f64::NAN, |c| f64::from(c) * 1e3);
         arr.push(&js_sys::Array::of2(&ui_ms.into(), &cpu.into()));
+    }
+}
+
+/// Appends `[ms, compute_ms]` to the page's `window.__gearwear_updates` (created on first
+/// use; at most 1 000 entries): the time from a change of the scenario to its sweep's results
+/// on screen, and the sweep's own computing time (in the worker), read by the browser test
+/// ("slider → all plots").
+#[cfg(target_arch = "wasm32")]
+fn record_update_time(ms: f64, compute_ms: f64) {
+    use wasm_bindgen::{JsCast as _, JsValue};
+    let Some(w) = web_sys::window() else { return };
+    let key = JsValue::from_str("__gearwear_updates");
+    let arr = match js_sys::Reflect::get(&w, &key) {
+        Ok(v) if js_sys::Array::is_array(&v) => v.unchecked_into::<js_sys::Array>(),
+        _ => {
+            let a = js_sys::Array::new();
+            let _ = js_sys::Reflect::set(&w, &key, &a);
+            a
+        }
+    };
+    if arr.length() < 1_000 {
+        arr.push(&js_sys::Array::of2(&ms.into(), &compute_ms.into()));
     }
 }
 

@@ -195,8 +195,8 @@ try {
     .then((el) => el.textContent()).then(JSON.parse).catch((e) => ({ error: String(e) }));
   await tp.close();
   check('core timing page ran', Array.isArray(webTiming) && webTiming.length > 0, JSON.stringify(webTiming));
+  let native = null;
   if (Array.isArray(webTiming)) {
-    let native = null;
     if (nativeBin) {
       try { native = JSON.parse(execFileSync(nativeBin, ['timing', '--json', '--no-transient'], { encoding: 'utf8' })); } catch (e) { console.log(`native timing failed: ${e}`); }
     }
@@ -205,6 +205,46 @@ try {
       const n = native?.find((x) => x.stage === w.stage);
       console.log(`${w.stage.padEnd(30)} ${w.median_ms.toFixed(2).padStart(10)} ${n ? n.median_ms.toFixed(2).padStart(12) : '           -'} ${n ? (w.median_ms / n.median_ms).toFixed(2).padStart(12) : ''}`);
     }
+  }
+
+  // slider → all plots, in the page: the sweep runs in the page's Web Worker; the app writes
+  // the time from the scenario's last change to its sweep's results on screen into
+  // window.__gearwear_updates. Frames while the worker computes are timed too (the UI thread
+  // only draws). Beside it, the native CLI's same sweep (timing's app_k_change_default).
+  {
+    const u = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    const workers = [];
+    u.on('worker', (w) => workers.push(w.url()));
+    const uErrors = [];
+    u.on('pageerror', (e) => uErrors.push(e.message));
+    u.on('console', (m) => { if (m.type() === 'error' || m.text().includes('computing in the page instead')) uErrors.push(m.text()); });
+    await u.goto(url + '#tab=dynamics');
+    await u.waitForSelector('#loading_text', { state: 'detached', timeout: 30000 }).catch(() => {});
+    const updates = () => u.evaluate(() => (window.__gearwear_updates ?? []).slice());
+    const waitUpdates = async (n, ms) => { const t0 = Date.now(); while ((await updates()).length < n && Date.now() - t0 < ms) await u.waitForTimeout(100); return updates(); };
+    const first = await waitUpdates(1, 120000);
+    check('the app\'s sweep runs in a Web Worker', workers.some((w) => w.includes('gearwear-worker')) && first.length >= 1, `${workers.join(', ')}; ${first.length} updates`);
+    await u.waitForTimeout(1500);
+    await u.evaluate(() => { window.__frames = []; let last = performance.now(); const tick = (t) => { window.__frames.push(t - last); last = t; if (window.__frames.length < 100000) requestAnimationFrame(tick); }; requestAnimationFrame(tick); });
+    await u.waitForTimeout(1500);
+    const idle = await u.evaluate(() => { const f = window.__frames.slice(1); window.__frames = []; return f; });
+    const lat = [];
+    // three releases of the wear coefficient slider (side panel, "Wear coeff. k"): each a
+    // short drag, then the wait for its results
+    for (const [from, to] of [[80, 60], [60, 95], [95, 75]]) {
+      const n = (await updates()).length;
+      await u.mouse.move(from, 534); await u.mouse.down(); await u.mouse.move(to, 534, { steps: 5 }); await u.mouse.up();
+      const after = await waitUpdates(n + 1, 60000);
+      if (after.length > n) lat.push(after[after.length - 1]);
+    }
+    const busy = await u.evaluate(() => window.__frames.slice(1));
+    const q = (f, p) => { const g = f.slice().sort((a, b) => a - b); return g[Math.min(g.length - 1, Math.floor(p * g.length))] ?? NaN; };
+    const nk = native?.find((x) => x.stage === 'app_k_change_default');
+    console.log(`slider → all plots (headless Chromium, worker): ${lat.map((x) => x[0].toFixed(0)).join(', ')} ms, of which the worker's sweep ${lat.map((x) => x[1].toFixed(0)).join(', ')} ms; native CLI's same sweep ${nk ? nk.median_ms.toFixed(0) + ' ms' : '-'}`);
+    console.log(`frame interval idle: median ${q(idle, 0.5).toFixed(1)} ms, p95 ${q(idle, 0.95).toFixed(1)} ms; while dragging and the worker computes: median ${q(busy, 0.5).toFixed(1)} ms, p95 ${q(busy, 0.95).toFixed(1)} ms, max ${q(busy, 1).toFixed(1)} ms over ${busy.length} frames`);
+    check('slider → all plots: every release gets its results', lat.length === 3 && uErrors.length === 0, `${lat.length} of 3; ${uErrors.join(' | ')}`);
+    await writeFile(join(shots, 'web-dynamics-after-k.png'), await u.screenshot());
+    await u.close();
   }
 
   // the diagnosis view reads a recording picked in the browser's file chooser (read in the

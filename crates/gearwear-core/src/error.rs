@@ -108,3 +108,40 @@ impl fmt::Display for Warning {
         f.write_str(&self.message)
     }
 }
+
+/// A [`Warning`] as read back (its kind interned by [`intern`]).
+#[derive(serde::Deserialize)]
+struct WarningText {
+    kind: String,
+    message: String,
+}
+
+impl<'de> serde::Deserialize<'de> for Warning {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let w = WarningText::deserialize(d)?;
+        Ok(Self {
+            kind: intern(w.kind),
+            message: w.message,
+        })
+    }
+}
+
+/// A short machine-readable name read back (a warning's kind, a solver's name) as the
+/// `&'static str` the model's types hold: each distinct name is stored once for the life of
+/// the program (reports handed from the browser's worker to its page), so a program that
+/// reads many reports holds each name once.
+pub(crate) fn intern(name: String) -> &'static str {
+    use std::collections::BTreeSet;
+    use std::sync::{Mutex, OnceLock};
+    static NAMES: OnceLock<Mutex<BTreeSet<&'static str>>> = OnceLock::new();
+    let mut names = NAMES
+        .get_or_init(|| Mutex::new(BTreeSet::new()))
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    if let Some(known) = names.get(name.as_str()) {
+        return known;
+    }
+    let leaked: &'static str = Box::leak(name.into_boxed_str());
+    names.insert(leaked);
+    leaked
+}

@@ -38,7 +38,7 @@ pub fn hertz_line_contact(force: f64, r_eq: f64, width: f64, e_star: f64) -> (f6
 }
 
 /// Load and kinematics of one tooth pair at one position of its engagement.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct PairContact {
     /// Pinion angle from the pair's start of contact θ [rad].
     pub angle_rad: f64,
@@ -84,7 +84,7 @@ pub struct OperatingPoint {
 }
 
 /// Quasi-static contact over one mesh period.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactAnalysis {
     /// One pair over its whole engagement, on the grid θ_j = j·T/N; at mesh position i the
     /// pairs in contact are the entries j = i, i + N, i + 2N, …
@@ -114,7 +114,7 @@ pub struct ContactAnalysis {
     pub normal_force: f64,
     /// The pairs outside the theoretical path (extended tooth contact, §4.1), when the plan
     /// has them ([`ContactPlan::with_extended_contact`]).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub extended: Option<ExtendedEngagement>,
 }
 
@@ -125,7 +125,7 @@ pub struct ContactAnalysis {
 /// facing the tip corner with the corner's tooth loaded at its tip; its radii and speeds are
 /// those of the nearest node of the theoretical path (a sharp tip corner has no radius of
 /// curvature of its own: its Hertz pressure is not modelled).
-#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct ExtendedEngagement {
     /// Nodes before A, earliest first.
     pub before: Vec<PairContact>,

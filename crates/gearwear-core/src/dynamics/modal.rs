@@ -15,7 +15,7 @@ use crate::scenario::DriveModel;
 pub const DOF_NAMES: [&str; 8] = ["θ_m", "θ_p", "θ_g", "θ_L", "x_p", "y_p", "x_g", "y_g"];
 
 /// One mode.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Mode {
     /// Natural frequency [Hz].
     pub frequency_hz: f64,

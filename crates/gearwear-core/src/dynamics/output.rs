@@ -4,7 +4,7 @@ use super::*;
 use crate::error::Warning;
 
 /// Sampled output of a simulation.
-#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct DynamicsResult {
     /// Sample times, from the end of the transient [s].
     pub time_s: Vec<f64>,
@@ -66,7 +66,7 @@ impl DynamicsResult {
 }
 
 /// Mean powers over the kept record [W] (input = output + dissipated + stored-energy drift).
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct PowerBalance {
     /// Motor power T_m θ̇_m [W].
     pub input_w: f64,

@@ -113,7 +113,7 @@ pub enum PeriodicFailure {
 }
 
 /// Figures of a converged periodic solve.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct PeriodicStats {
     /// Newton (chord) iterations: trajectories over the period at the iterates [-].
     pub iterations: usize,

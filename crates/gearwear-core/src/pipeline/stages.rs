@@ -655,7 +655,7 @@ pub fn wear_run(s: &Scenario, revolutions: &[f64]) -> Result<WearResult, Gearwea
 }
 
 /// Harmonic amplitudes and signals of one worn state.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SimulatedState {
     /// Pinion revolutions of the wear checkpoint [-].
     pub revolutions: f64,
@@ -718,6 +718,25 @@ pub struct SolverReport {
     /// Why the transient was used although the periodic solver was asked for (`None`
     /// otherwise).
     pub fallback: Option<String>,
+}
+
+/// A [`SolverReport`] as read back (its name interned).
+#[derive(serde::Deserialize)]
+struct SolverReportText {
+    solver: String,
+    periodic: Option<crate::dynamics::PeriodicStats>,
+    fallback: Option<String>,
+}
+
+impl<'de> serde::Deserialize<'de> for SolverReport {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let r = <SolverReportText as serde::Deserialize>::deserialize(d)?;
+        Ok(Self {
+            solver: crate::error::intern(r.solver),
+            periodic: r.periodic,
+            fallback: r.fallback,
+        })
+    }
 }
 
 /// A periodic solve's record, figures, orbit start, and its exact mesh harmonics 1..=5 of

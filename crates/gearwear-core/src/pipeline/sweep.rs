@@ -42,7 +42,7 @@ impl Default for SweepOptions {
 }
 
 /// Where a sweep is.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum SweepProgress {
     /// Wear steps.
     Wear(WearProgress),
@@ -67,7 +67,7 @@ pub enum SweepStatus {
 }
 
 /// A wear sweep through the dynamic model.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SimulationReport {
     /// Mesh frequency at the operating speed [Hz].
     pub mesh_frequency_hz: f64,

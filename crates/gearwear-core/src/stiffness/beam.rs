@@ -19,7 +19,7 @@
 use crate::geometry::ToothProfile;
 
 /// Beam compliances of one tooth for a unit normal force [m/N].
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct BeamCompliance {
     /// Bending 1/k_b [m/N].
     pub bending: f64,

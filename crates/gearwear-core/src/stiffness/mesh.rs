@@ -73,7 +73,7 @@ pub enum TvmsError {
 }
 
 /// Compliances of one tooth for a unit normal force at one contact point [m/N].
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct ToothCompliance {
     /// Bending, shear and axial terms of the sliced beam.
     pub beam: BeamCompliance,
@@ -89,7 +89,7 @@ impl ToothCompliance {
 }
 
 /// Compliances of one tooth pair at one mesh position [m/N].
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct PairCompliance {
     /// Hertz contact 1/k_h [m/N].
     pub hertz: f64,
@@ -339,7 +339,7 @@ impl ToothModel {
 }
 
 /// One tooth pair over its whole engagement, on the grid θ_j = j·T/N.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PairEngagement {
     /// Pinion angle from the pair's start of contact θ_j [rad].
     pub angle_rad: Vec<f64>,
@@ -354,7 +354,7 @@ pub struct PairEngagement {
 }
 
 /// Summary values of a mesh-stiffness curve [N/m].
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TvmsSummary {
     /// Minimum over the single-contact zone [N/m].
     pub single_min: f64,
@@ -369,7 +369,7 @@ pub struct TvmsSummary {
 }
 
 /// Mesh stiffness over one mesh period with the per-pair components.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MeshStiffness {
     /// Pinion angle from the start of contact of the entering pair, θ_i = i·T/N [rad].
     pub angle_rad: Vec<f64>,

@@ -94,7 +94,7 @@ impl WearOptions {
 }
 
 /// Wear depth along one flank at a checkpoint.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FlankDepth {
     /// Roll parameter t of the flank points, increasing (root to tip) [-].
     pub roll: Vec<f64>,
@@ -143,7 +143,7 @@ impl FlankDepth {
 
 /// Summary of a stiffness over one mesh period, with the zones of the unworn pair (where one
 /// or two pairs are in geometric contact) [N/m].
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ZoneSummary {
     /// Mean over the period [N/m].
     pub mean: f64,
@@ -187,7 +187,7 @@ impl ZoneSummary {
 /// The loaded quasi-static state of a checkpoint (docs/model.md §3.7, §4): the tangent and
 /// effective stiffness, the static transmission error, and the shifts of the load-sharing
 /// zone.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LoadedSummary {
     /// Tangent loaded stiffness Σ k_j over the loaded pairs (what the dynamics see).
     pub tangent: ZoneSummary,
@@ -251,7 +251,7 @@ impl LoadedSummary {
 pub const WEAR_BEYOND_MODEL_SHARE: f64 = 0.25;
 
 /// The worn state at one requested number of revolutions.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WearCheckpoint {
     /// Pinion revolutions [-].
     pub revolutions: f64,
@@ -269,7 +269,7 @@ pub struct WearCheckpoint {
     pub loaded: LoadedSummary,
     /// The teeth whose wear differs from the representative flanks' (faults and pitch
     /// errors change their load, docs/model.md §17.1); empty for identical teeth.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub teeth: Vec<super::ToothWear>,
 }
 
@@ -332,7 +332,7 @@ impl WearCheckpoint {
 }
 
 /// Progress of a running simulation.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WearProgress {
     /// Pinion revolutions simulated so far [-].
     pub revolutions: f64,
@@ -345,7 +345,7 @@ pub struct WearProgress {
 }
 
 /// Result of a wear run.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WearResult {
     /// One state per requested revolution count, in increasing order.
     pub checkpoints: Vec<WearCheckpoint>,

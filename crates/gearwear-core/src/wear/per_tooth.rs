@@ -41,7 +41,7 @@ pub const MAX_SOLUTIONS_PER_STEP: usize = 4_000_000;
 /// The wear depth of one tooth beyond the representative flank's [m], at the engagement
 /// nodes of the contact grid (node j: the tooth's flank point in contact at engagement angle
 /// j·T/N; for the gear this runs from its tip down, the reverse of its flank tables).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ToothWear {
     /// The gear of the tooth.
     pub member: Member,
