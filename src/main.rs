@@ -1,8 +1,32 @@
 //! gearwear: opens the app window (native), starts the app in the page (wasm32), or runs a
 //! command-line subcommand (`gearwear --help`).
 
+/// A panic (an internal error) is reported in one line, without a backtrace, and not at all
+/// when a file reader turns it into a message (`gearwear_core::io::guarded`).
+#[cfg(not(target_arch = "wasm32"))]
+fn install_panic_hook() {
+    std::panic::set_hook(Box::new(|info| {
+        if gearwear_core::io::panic_is_guarded() {
+            return;
+        }
+        let what = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown".into());
+        let at = info
+            .location()
+            .map_or(String::new(), |l| format!(" at {}:{}", l.file(), l.line()));
+        eprintln!(
+            "gearwear: internal error ({what}{at}); please report it with the command and input that caused it"
+        );
+    }));
+}
+
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> eframe::Result {
+    install_panic_hook();
     let start = match gearwear::cli::main_entry() {
         gearwear::cli::Entry::Exit(code) => std::process::exit(code),
         gearwear::cli::Entry::App(start) => start,

@@ -265,3 +265,105 @@ fn a_v73_file_written_by_h5py_reads_as_its_csv() {
         "{e}"
     );
 }
+
+/// The files of tests/data written by other writers (tests/data/make_mat_writers.py, each read
+/// back there by SciPy's loadmat, the independent reference).
+fn writers_file(name: &str) -> Vec<u8> {
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
+    std::fs::read(data.join(name)).unwrap()
+}
+
+/// The script's recording: 2048 samples at 20 480 Hz of sin(2π 475 t) + 0.25 sin(2π 950 t).
+fn script_signal() -> Vec<f64> {
+    (0..2048)
+        .map(|i| {
+            let t = i as f64 / 20480.0;
+            (std::f64::consts::TAU * 475.0 * t).sin()
+                + 0.25 * (std::f64::consts::TAU * 950.0 * t).sin()
+        })
+        .collect()
+}
+
+fn layout_data1() -> MatLayout {
+    MatLayout {
+        vib_var: Some("Data1".into()),
+        fs_var: Some("Head_1.SampFreq".into()),
+        ..MatLayout::default()
+    }
+}
+
+#[test]
+fn scipy_files_of_every_kind_read_compressed_or_not() {
+    for name in ["mat_scipy_kinds.mat", "mat_scipy_kinds_z.mat"] {
+        let bytes = writers_file(name);
+        let (rec, _) = read_mat(&bytes, &layout_data1()).unwrap();
+        assert_eq!(rec.sample_rate, 20480.0, "{name}");
+        let want = script_signal();
+        assert_eq!(rec.vibration.len(), want.len());
+        let err = rec.vibration.iter().zip(&want).map(|(a, b)| (a - b).abs());
+        assert!(err.fold(0.0, f64::max) < 1e-12, "{name}");
+        let e = mat_variables(&bytes).unwrap();
+        let find = |n: &str| {
+            e.iter()
+                .find(|v| v.name == n)
+                .unwrap_or_else(|| panic!("{n}: {e:?}"))
+        };
+        let fields = e
+            .iter()
+            .filter(|v| v.name.matches('.').count() == 1 && v.name.starts_with("Head_1."));
+        assert_eq!(fields.count(), 48, "{name}: the struct's 48 fields");
+        assert_eq!(find("Head_1.Sub.Gain").scalar, Some(2.5));
+        assert_eq!(find("Head_1.Unit").class, "char");
+        assert_eq!(find("Head_1.Empty").dims, [0, 0]);
+        assert_eq!(find("Head_1.Notes").class, "cell");
+        assert_eq!(find("Head_1.Flag").class, "logical");
+        assert_eq!(find("Head_1.Small").scalar, Some(-3.0));
+        assert_eq!(find("Head_1.Z").scalar, None, "complex: no real value");
+        assert_eq!(find("S").class, "sparse");
+        assert_eq!(
+            (find("Pair").class.as_str(), find("Pair").dims.as_slice()),
+            ("struct", &[1, 2][..])
+        );
+    }
+}
+
+#[test]
+fn a_libmatio_file_with_an_empty_field_and_a_variable_written_twice_reads_in_either_byte_order() {
+    for name in ["mat_libmatio_like.mat", "mat_big_endian.mat"] {
+        let bytes = writers_file(name);
+        let (rec, _) = read_mat(&bytes, &layout_data1()).unwrap();
+        assert_eq!(rec.sample_rate, 20480.0, "{name}");
+        assert_eq!(rec.vibration, script_signal(), "{name}: the last Data1");
+        let e = mat_variables(&bytes).unwrap();
+        assert_eq!(e.iter().filter(|v| v.name == "Data1").count(), 1);
+        let comment = e.iter().find(|v| v.name == "Head_1.Comment").unwrap();
+        assert_eq!(comment.dims, [0, 0], "{name}");
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(400))]
+    /// Damaged files (bytes changed, cut, or lengths overwritten) give a message or a reading,
+    /// never a panic: the reader checks every length against the bytes there are.
+    #[test]
+    fn damaged_mat_files_never_panic(
+        which in 0usize..4,
+        at in 0usize..20_000,
+        byte in 0u8..=255,
+        cut in 0usize..21_000,
+        word in proptest::num::u32::ANY,
+    ) {
+        let names = ["mat_scipy_kinds.mat", "mat_scipy_kinds_z.mat", "mat_libmatio_like.mat", "mat_big_endian.mat"];
+        let mut b = writers_file(names[which]);
+        if b.len() > 128 {
+            let i = 128 + at % (b.len() - 128);
+            b[i] = byte;
+            let j = 128 + (at * 7) % (b.len() - 128);
+            let end = (j + 4).min(b.len());
+            b[j..end].copy_from_slice(&word.to_le_bytes()[..end - j]);
+        }
+        b.truncate(cut.max(1));
+        let _ = mat_variables(&b);
+        let _ = read_mat(&b, &layout_data1());
+    }
+}

@@ -1349,6 +1349,10 @@ fn rig_train<'py>(
 /// The native module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // a panic reaches Python as pyo3's PanicException with its message; nothing is printed
+    // on the terminal beside it (no Rust backtrace note), and nothing at all for a file
+    // reader's panic that becomes an InputError (gearwear_core::io::guarded)
+    std::panic::set_hook(Box::new(|_| {}));
     m.add("InputError", m.py().get_type::<InputError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(scenario_toml, m)?)?;

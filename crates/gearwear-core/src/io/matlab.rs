@@ -1,6 +1,7 @@
 //! MATLAB MAT-files, read in pure Rust so the browser build reads them too: level 5 (the `-v6`
-//! and `-v7` formats, compressed or not, as MATLAB and `scipy.io.savemat` write them) with the
-//! `matrw` crate, and v7.3 (an HDF5 file behind MATLAB's 512-byte header) with `hdf5-pure`.
+//! and `-v7` formats, compressed or not, as MATLAB, `scipy.io.savemat` and libmatio write
+//! them) by [`super::mat5`], and v7.3 (an HDF5 file behind MATLAB's 512-byte header) with
+//! `hdf5-pure`.
 //! Both are read into one list of variables ([`Var`]), which the rest works on.
 //!
 //! Variables are named as in MATLAB, struct fields by dotted names (`Head_1.SampFreq`). A
@@ -53,101 +54,6 @@ pub fn is_mat_file(bytes: &[u8]) -> bool {
     bytes.starts_with(b"MATLAB 5.0 MAT-file") || bytes.starts_with(b"MATLAB 7.3 MAT-file")
 }
 
-fn parse(bytes: &[u8]) -> Result<matrw::MatFile, RecordingError> {
-    if bytes.is_empty() {
-        return Err(RecordingError::EmptyFile);
-    }
-    // (a v7.3 file never comes here: `vars` sends it to `vars_v73`)
-    if bytes.len() < 128 || !bytes.starts_with(b"MATLAB") {
-        return Err(RecordingError::Settings(
-            "not a MAT-file (it does not start with MATLAB's 128-byte header)".into(),
-        ));
-    }
-    // The header's first 116 bytes are descriptive text; the crate expects MATLAB's own
-    // wording ("MATLAB 5.0 MAT-file, Platform: …") where other writers differ (SciPy omits
-    // the comma), so the text is replaced by MATLAB's before parsing.
-    let mut owned = bytes.to_vec();
-    let text = b"MATLAB 5.0 MAT-file, Platform: any";
-    owned[..116].fill(b' ');
-    owned[..text.len()].copy_from_slice(text);
-    // the crate may panic on a damaged file; the panic is turned into an error
-    std::panic::catch_unwind(move || matrw::load_matfile_from_u8(&owned))
-        .map_err(|_| RecordingError::Settings("damaged MAT-file: it could not be parsed".into()))?
-        .map_err(|e| RecordingError::Settings(format!("MAT-file: {e}")))
-}
-
-fn class_of(v: &matrw::MatVariable) -> &'static str {
-    use matrw::{MatVariable as V, MatlabType as T};
-    match v {
-        V::NumericArray(a) => match a.numeric_type() {
-            T::U8(_) => "uint8",
-            T::I8(_) => "int8",
-            T::U16(_) => "uint16",
-            T::I16(_) => "int16",
-            T::U32(_) => "uint32",
-            T::I32(_) => "int32",
-            T::U64(_) => "uint64",
-            T::I64(_) => "int64",
-            T::F32(_) => "single",
-            T::F64(_) => "double",
-            T::UTF8(_) | T::UTF16(_) => "char",
-            T::BOOL(_) => "logical",
-        },
-        V::SparseArray(_) => "sparse",
-        V::Structure(_) | V::StructureArray(_) => "struct",
-        V::CellArray(_) => "cell",
-        V::Compressed(c) => class_of(&c.value),
-        V::Null | V::Unsupported => "unsupported",
-    }
-}
-
-/// The real values of a numeric array as `f64` (`None` for complex, char and other types).
-fn values(v: &matrw::MatVariable) -> Option<Vec<f64>> {
-    use matrw::{MatVariable as V, MatlabType as T};
-    let a = match v {
-        V::NumericArray(a) if !a.is_complex() => a,
-        V::Compressed(c) => return values(&c.value),
-        _ => return None,
-    };
-    Some(match a.numeric_type() {
-        T::U8(x) => x.iter().map(|&v| f64::from(v)).collect(),
-        T::I8(x) => x.iter().map(|&v| f64::from(v)).collect(),
-        T::U16(x) => x.iter().map(|&v| f64::from(v)).collect(),
-        T::I16(x) => x.iter().map(|&v| f64::from(v)).collect(),
-        T::U32(x) => x.iter().map(|&v| f64::from(v)).collect(),
-        T::I32(x) => x.iter().map(|&v| f64::from(v)).collect(),
-        T::U64(x) => x.iter().map(|&v| v as f64).collect(),
-        T::I64(x) => x.iter().map(|&v| v as f64).collect(),
-        T::F32(x) => x.iter().map(|&v| f64::from(v)).collect(),
-        T::F64(x) => x.clone(),
-        T::UTF8(_) | T::UTF16(_) | T::BOOL(_) => return None,
-    })
-}
-
-/// The fields of a struct (a 1×1 struct array too); `None` for anything else.
-fn fields(v: &matrw::MatVariable) -> Option<Vec<(&String, &matrw::MatVariable)>> {
-    use matrw::MatVariable as V;
-    match v {
-        V::Structure(s) => Some(s.value.iter().collect()),
-        V::StructureArray(a) if a.value.len() == 1 => fields(&a.value[0]),
-        V::Compressed(c) => fields(&c.value),
-        _ => None,
-    }
-}
-
-fn dims(v: &matrw::MatVariable) -> Vec<usize> {
-    use matrw::MatVariable as V;
-    match v {
-        V::NumericArray(a) => a.dim.clone(),
-        V::SparseArray(a) => a.dim.clone(),
-        V::StructureArray(a) => a.dim.clone(),
-        V::CellArray(a) => a.dim.clone(),
-        V::Structure(_) => vec![1, 1],
-        V::Compressed(c) => dims(&c.value),
-        V::Null | V::Unsupported => vec![0, 0],
-    }
-}
-
 /// A variable of either format: its dotted name, dimensions, class and, for a real numeric
 /// array, its values as `f64` (column-major, as MATLAB holds them).
 #[derive(Debug, Clone)]
@@ -169,25 +75,29 @@ impl Var {
     }
 }
 
-fn v5_into(prefix: &str, v: &matrw::MatVariable, out: &mut Vec<Var>) {
+fn v5_into(prefix: &str, v: &super::mat5::Node, out: &mut Vec<Var>) {
     out.push(Var {
         name: prefix.to_string(),
-        dims: dims(v),
-        class: class_of(v).to_string(),
-        values: values(v),
+        dims: v.dims.clone(),
+        class: v.class.to_string(),
+        values: v.values.clone(),
     });
-    for (name, f) in fields(v).into_iter().flatten() {
-        v5_into(&format!("{prefix}.{name}"), f, out);
+    for f in &v.fields {
+        v5_into(&format!("{prefix}.{}", f.name), f, out);
     }
 }
 
 /// The variables of a level-5 file, struct fields after their struct (a name written twice
-/// is the last one: the crate's map keeps the last value under the first position).
+/// keeps its first place and its last value, as MATLAB's `load`).
 fn vars_v5(bytes: &[u8]) -> Result<Vec<Var>, RecordingError> {
-    let m = parse(bytes)?;
+    if bytes.len() < 128 || !bytes.starts_with(b"MATLAB") {
+        return Err(RecordingError::Settings(
+            "not a MAT-file (it does not start with MATLAB's 128-byte header)".into(),
+        ));
+    }
     let mut out = Vec::new();
-    for (name, v) in m.iter() {
-        v5_into(name, v, &mut out);
+    for v in super::mat5::variables(bytes)? {
+        v5_into(&v.name, &v, &mut out);
     }
     Ok(out)
 }
@@ -274,8 +184,8 @@ fn vars_v73(bytes: &[u8]) -> Result<Vec<Var>, RecordingError> {
         ))
     };
     let owned = bytes.to_vec();
-    let f = std::panic::catch_unwind(move || hdf5_pure::File::from_bytes(owned))
-        .map_err(|_| bad("damaged: it could not be parsed".into()))?
+    let f = super::guarded(move || hdf5_pure::File::from_bytes(owned))
+        .ok_or_else(|| bad("damaged: it could not be parsed".into()))?
         .map_err(|e| bad(e.to_string()))?;
     let mut out = Vec::new();
     v73_into(&f.root(), "", &mut out).map_err(bad)?;
