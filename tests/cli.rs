@@ -655,7 +655,7 @@ fn diagnose_fits_the_recordings_chain_and_warns_of_a_wrong_one() {
         .map(|(f, n)| format!("{}@{n}", dir.join(format!("r-{f}.csv")).display()))
         .collect();
     let run = |extra: &[&str]| {
-        let mut args = vec!["diagnose"];
+        let mut args = vec!["diagnose", "--json"];
         for r in &recs {
             args.extend(["--record", r.as_str()]);
         }
@@ -1628,6 +1628,14 @@ fn a_folder_of_mixed_records_gives_one_row_per_file_and_exit_2() {
     let mut args = vec!["diagnose", "--record", &good, "--manifest"];
     args.push(manifest.to_str().unwrap());
     args.extend_from_slice(&SAMPLE_LAYOUT);
+    // by default a table: each recording with its 1×–3× and ±, then the fit
+    let (code, out, err) = gearwear(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("wear coefficient k") && out.contains(" ± ") && out.contains("a.csv"),
+        "{out}"
+    );
+    args.push("--json");
     let (code, out, err) = gearwear(&args);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();

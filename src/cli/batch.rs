@@ -9,11 +9,11 @@ use serde_json::json;
 use gearwear_core::GearwearError;
 use gearwear_core::pipeline::IoAction;
 
-use super::tsa::{TsaArgs, single, tsa_json, tsa_report, unit_of};
+use super::tsa::{TsaCommand, single, tsa_json, tsa_report, unit_of};
 
 /// Runs `gearwear tsa` on one file or a batch: the text for standard output and the exit code (2 when a file of a
 /// batch failed).
-pub(super) fn command(a: &TsaArgs) -> Result<(String, i32), GearwearError> {
+pub(super) fn command(a: &TsaCommand) -> Result<(String, i32), GearwearError> {
     if a.input.is_empty() {
         return Err(GearwearError::Input(
             "tsa: give the recording with --input FILE (or a folder, a glob, several files)".into(),
@@ -94,7 +94,8 @@ type Outcome = Result<serde_json::Value, String>;
 
 /// `gearwear tsa` over several files: the table or JSON lines, and exit code 2 when any
 /// failed. The files run in parallel (rayon), the output keeps their order.
-pub(super) fn tsa_batch(a: &TsaArgs, files: &[PathBuf]) -> Result<(String, i32), GearwearError> {
+pub(super) fn tsa_batch(c: &TsaCommand, files: &[PathBuf]) -> Result<(String, i32), GearwearError> {
+    let a = &c.settings;
     let results: Vec<Outcome> = files
         .par_iter()
         .map(|f| {
@@ -108,7 +109,7 @@ pub(super) fn tsa_batch(a: &TsaArgs, files: &[PathBuf]) -> Result<(String, i32),
                 })
         })
         .collect();
-    if let Some(path) = &a.summary {
+    if let Some(path) = &c.summary {
         std::fs::write(path, summary_csv(&unit_of(a), files, &results))
             .map_err(|e| GearwearError::io(IoAction::Write, path.display(), &e))?;
     }
@@ -193,6 +194,8 @@ pub(super) fn summary_csv(unit: &str, files: &[PathBuf], results: &[Outcome]) ->
         "revolutions_averaged [-]".into(),
     ];
     head.extend((1..=3).map(|h| format!("mesh_{h}x [{unit}]")));
+    // each harmonic's standard uncertainty (`tsa`'s ±), empty where the record gives none
+    head.extend((1..=3).map(|h| format!("mesh_{h}x_sigma [{unit}]")));
     head.extend(ind.iter().map(|(_, t)| t.clone()));
     head.push(format!("difference_rms [{unit}]"));
     head.push("error".into());
@@ -204,6 +207,7 @@ pub(super) fn summary_csv(unit: &str, files: &[PathBuf], results: &[Outcome]) ->
                 row.push(number(&v["speed_rpm"]["mean"]));
                 row.push(number(&v["revolutions_averaged"]));
                 row.extend((0..3).map(|h| number(&v["mesh_harmonics"][h])));
+                row.extend((0..3).map(|h| number(&v["mesh_harmonics_sigma"][h])));
                 row.extend(ind.iter().map(|(k, _)| number(&v["indicators"][k])));
                 row.push(number(&v["difference_rms"]));
                 row.push(String::new());
@@ -219,8 +223,8 @@ pub(super) fn summary_csv(unit: &str, files: &[PathBuf], results: &[Outcome]) ->
     out
 }
 
-/// The text table of a batch: a row per file (speed, 1×–3×, RMS, kurtosis, FM4), the error of
-/// a file that failed in its row.
+/// The text table of a batch: a row per file (speed, 1×–3× with their ±, RMS, kurtosis, FM4),
+/// the error of a file that failed in its row.
 fn table(unit: &str, files: &[PathBuf], results: &[Outcome]) -> String {
     let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
     let w = names
@@ -230,7 +234,7 @@ fn table(unit: &str, files: &[PathBuf], results: &[Outcome]) -> String {
         .unwrap_or(4)
         .max(4);
     let mut out = format!(
-        "{:<w$}  {:>9}  {:>11}  {:>11}  {:>11}  {:>11}  {:>8}  {:>8}\n",
+        "{:<w$}  {:>9}  {:>21}  {:>21}  {:>21}  {:>11}  {:>8}  {:>8}\n",
         "file", "rpm", "1x", "2x", "3x", "RMS", "kurtosis", "FM4"
     );
     for (n, r) in names.iter().zip(results) {
@@ -239,12 +243,17 @@ fn table(unit: &str, files: &[PathBuf], results: &[Outcome]) -> String {
                 let g = |x: &serde_json::Value, p: usize| {
                     x.as_f64().map_or("-".into(), |x| format!("{x:.p$}"))
                 };
+                // a harmonic and its standard uncertainty, `1.23456 ± 0.01234`
+                let pm = |h: usize| match v["mesh_harmonics_sigma"][h].as_f64() {
+                    Some(sd) => format!("{} ± {sd:.5}", g(&v["mesh_harmonics"][h], 5)),
+                    None => g(&v["mesh_harmonics"][h], 5),
+                };
                 out.push_str(&format!(
-                    "{n:<w$}  {:>9}  {:>11}  {:>11}  {:>11}  {:>11}  {:>8}  {:>8}\n",
+                    "{n:<w$}  {:>9}  {:>21}  {:>21}  {:>21}  {:>11}  {:>8}  {:>8}\n",
                     g(&v["speed_rpm"]["mean"], 1),
-                    g(&v["mesh_harmonics"][0], 5),
-                    g(&v["mesh_harmonics"][1], 5),
-                    g(&v["mesh_harmonics"][2], 5),
+                    pm(0),
+                    pm(1),
+                    pm(2),
                     g(&v["indicators"]["rms"], 5),
                     g(&v["indicators"]["kurtosis"], 3),
                     g(&v["indicators"]["fm4"], 3),
@@ -253,7 +262,9 @@ fn table(unit: &str, files: &[PathBuf], results: &[Outcome]) -> String {
             Err(e) => out.push_str(&format!("{n:<w$}  error: {e}\n")),
         }
     }
-    out.push_str(&format!("amplitudes in [{unit}]; indicators [-]\n"));
+    out.push_str(&format!(
+        "amplitudes in [{unit}], ± one standard uncertainty; indicators [-]\n"
+    ));
     out
 }
 

@@ -205,7 +205,11 @@ fn run_diagnose(
     } else {
         transfer
     });
-    let mut text = serde_json::to_string_pretty(&out).unwrap_or_default() + "\n";
+    let mut text = if a.json {
+        serde_json::to_string_pretty(&out).unwrap_or_default() + "\n"
+    } else {
+        diagnosis_table(&d, &obs, records, s.operating.speed_rpm)
+    };
     // the fit's warnings, and the recordings' TSA notes as `tsa` prints them, on standard error
     for w in &d.warnings {
         text.push_str(&format!("warning: {}\n", w.message));
@@ -214,4 +218,89 @@ fn run_diagnose(
         text.push_str(&format!("note: {w}\n"));
     }
     Ok(text)
+}
+
+/// Pinion revolutions as a number and, at `rpm`, in hours: `2.40e6 rev (26.7 h)`.
+fn revs_hours(n: f64, rpm: f64) -> String {
+    format!("{n:.3e} rev ({:.1} h)", n / 60.0 / rpm)
+}
+
+/// `diagnose`'s text: the recordings with their 1×–3× and ±, then the fit (k with its 90 %
+/// interval, the depth now, the life and what is left of it, χ²); `--json` gives the document.
+fn diagnosis_table(
+    d: &gearwear_core::pipeline::diagnose::Diagnosis,
+    obs: &[gearwear_core::pipeline::diagnose::Observation],
+    records: &[String],
+    rpm: f64,
+) -> String {
+    use std::fmt::Write as _;
+    let mut t = String::new();
+    let w = records
+        .iter()
+        .map(|r| r.chars().count())
+        .max()
+        .unwrap_or(9)
+        .max(9);
+    let _ = writeln!(
+        t,
+        "{:<w$}  {:>12}  {:>21}  {:>21}  {:>21}",
+        "recording", "age [rev]", "1x [m/s²]", "2x [m/s²]", "3x [m/s²]"
+    );
+    for (r, o) in records.iter().zip(obs) {
+        let pm = |h: usize| format!("{:.5} ± {:.5}", o.harmonics[h], o.sigma[h]);
+        let _ = writeln!(
+            t,
+            "{r:<w$}  {:>12.4e}  {:>21}  {:>21}  {:>21}",
+            o.revolutions,
+            pm(0),
+            pm(1),
+            pm(2)
+        );
+    }
+    let (lo, hi) = d.wear_coefficient_interval;
+    let _ = writeln!(
+        t,
+        "\nwear coefficient k   {:.3e} m²/N (90 % interval {lo:.3e} … {hi:.3e})",
+        d.wear_coefficient
+    );
+    if !d.identifiable {
+        let why = d
+            .not_identifiable_because
+            .as_deref()
+            .unwrap_or("the data do not tell k apart");
+        let _ = writeln!(t, "                     not identifiable: {why}");
+    }
+    let _ = writeln!(
+        t,
+        "deepest wear now     {:.2} µm at {} (limit {:.1} µm)",
+        d.current_max_depth_m * 1e6,
+        revs_hours(d.last_age_revolutions, rpm),
+        d.limit_depth_m * 1e6
+    );
+    let life = match (d.life_revolutions, d.limit_reached) {
+        (Some(n), true) => format!("the limit was reached at {}", revs_hours(n, rpm)),
+        (Some(n), false) => format!("{} of age", revs_hours(n, rpm)),
+        (None, _) => "beyond the model trend (4× the last age)".into(),
+    };
+    let _ = writeln!(t, "life to the limit    {life}");
+    if let Some(n) = d.remaining_life_revolutions {
+        let _ = writeln!(t, "remaining life       {}", revs_hours(n, rpm));
+    }
+    let _ = writeln!(
+        t,
+        "fit                  χ² {:.2} for {} degrees of freedom ({} data){}",
+        d.chi2,
+        d.dof,
+        d.data,
+        if d.interval_scale > 1.0 {
+            format!(
+                "; interval widened by √(χ²/dof) = {:.2}",
+                d.interval_scale.sqrt()
+            )
+        } else {
+            String::new()
+        }
+    );
+    let _ = writeln!(t, "(all figures: --json)");
+    t
 }

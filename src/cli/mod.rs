@@ -133,7 +133,7 @@ pub enum Command {
     /// Time Synchronous Averaging of a recorded vibration signal (tach channel, pulse file or
     /// the tacholess angle, one stage or a gear train):
     /// mesh harmonics, condition indicators and speed.
-    Tsa(tsa::TsaArgs),
+    Tsa(tsa::TsaCommand),
     /// Virtual test rig: simulate wear checkpoints and write what an accelerometer and a
     /// tachometer would record (speed fluctuation, noise, tones), as CSV or WAV.
     Rig(rig::Args),

@@ -9,9 +9,10 @@ use gearwear_core::GearwearError;
 use gearwear_core::io::recording::Column;
 use gearwear_core::pipeline::IoAction;
 
-/// Arguments of `gearwear tsa`.
+/// Arguments of `gearwear tsa`: the recordings, what a batch writes, and the layout and TSA
+/// settings ([`TsaArgs`], which `diagnose` shares).
 #[derive(Debug, Clone, Args)]
-pub struct TsaArgs {
+pub struct TsaCommand {
     /// Recording file(s) (`tsa`; `diagnose` takes `--record` instead): one file, several,
     /// a folder (its files) or a quoted glob such as "recordings/*.mat". More than one file
     /// gives one result per file (a table, or JSON lines with --json), computed on all cores;
@@ -22,6 +23,18 @@ pub struct TsaArgs {
     /// to this CSV file.
     #[arg(long)]
     pub(super) summary: Option<PathBuf>,
+    /// Also draw the record's amplitude spectrum (Hann window) in orders of the averaged
+    /// shaft to this PNG, every mesh's harmonics 1×–3× and every shaft's order marked.
+    #[arg(long)]
+    pub(super) spectrum_png: Option<std::path::PathBuf>,
+    /// Layout and TSA settings.
+    #[command(flatten)]
+    pub(super) settings: TsaArgs,
+}
+
+/// The layout of a recording and the TSA settings (of `tsa` and `diagnose`).
+#[derive(Debug, Clone, Args)]
+pub struct TsaArgs {
     /// File format: auto (by the extension .wav or .mat or the file's first bytes, else
     /// csv), csv (delimited text), phm09 (PHM 2009 gearbox, 3 columns, 66.67 kHz, 10
     /// pulses/rev), wav, mat (MATLAB -v6/-v7 and -v7.3).
@@ -153,16 +166,13 @@ pub struct TsaArgs {
     /// Print JSON (a batch: one document a line, each with its `file`).
     #[arg(long)]
     pub(super) json: bool,
-    /// Also draw the record's amplitude spectrum (Hann window) in orders of the averaged
-    /// shaft to this PNG, every mesh's harmonics 1×–3× and every shaft's order marked.
-    #[arg(long)]
-    pub(super) spectrum_png: Option<std::path::PathBuf>,
 }
 
 /// `gearwear tsa` on one recording `input`: the text for standard output.
-pub(super) fn single(a: &TsaArgs, input: &std::path::Path) -> Result<String, GearwearError> {
+pub(super) fn single(c: &TsaCommand, input: &std::path::Path) -> Result<String, GearwearError> {
+    let a = &c.settings;
     let (rec, r) = tsa_report(a, input)?;
-    if let Some(png) = &a.spectrum_png {
+    if let Some(png) = &c.spectrum_png {
         let name = input
             .file_name()
             .and_then(|n| n.to_str())

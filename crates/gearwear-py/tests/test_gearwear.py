@@ -344,7 +344,7 @@ def test_revolutions_must_be_a_sequence_of_numbers():
             f(s, 1e6)
         with pytest.raises(gw.InputError, match=r"revs\[1\]='2e6'"):
             f(s, [0, "2e6"])
-    with pytest.raises(gw.InputError, match="speeds_rpm='1000'"):
+    with pytest.raises(gw.InputError, match="speeds='1000'"):
         gw.operating_map(s, "1000")
     # numbers of any kind still do
     assert [c.revolutions for c in gw.wear(s, np.array([0, 1e6])).checkpoints] == [0.0, 1e6]
@@ -582,3 +582,20 @@ def test_ctrl_c_stops_a_diagnosis():
         gw.diagnose(slow, records)
     assert time.perf_counter() - start < 12.0
     timer.cancel()
+
+
+def test_a_preset_name_is_a_scenario_and_names_match_the_cli():
+    # a preset's name wherever a scenario goes; anything else that is not TOML names the presets
+    assert gw.Scenario("fzg-c").toml == gw.Scenario.preset("fzg-c").toml
+    assert len(gw.wear("default", [0.0]).checkpoints) == 1
+    with pytest.raises(gw.InputError, match="neither a preset .*default"):
+        gw.Scenario("defualt")
+    # the CLI's --speeds as speeds=, the older speeds_rpm= kept
+    a = gw.operating_map("default", speeds=[1000, 2000])
+    b = gw.operating_map("default", speeds_rpm=[1000, 2000])
+    assert [p.speed_rpm for p in a.points] == [p.speed_rpm for p in b.points] == [1000.0, 2000.0]
+    with pytest.raises(gw.InputError, match="once"):
+        gw.operating_map("default", speeds=[1000], speeds_rpm=[1000])
+    # the namespace holds the package's names, not the modules it uses
+    assert set(dir(gw)) == set(gw.__all__)
+    assert not {"np", "json", "Any", "Dict"} & set(dir(gw))

@@ -543,9 +543,21 @@ fn analyse_recording_or_speeds(
                 }
                 _ => Vec::new(),
             };
-            (format!("{}: {e}", f.name), speeds)
+            (format!("{}: {}", f.name, app_words(&e.to_string())), speeds)
         })?;
     Ok((rec, a))
+}
+
+/// A core message in the app's words: the command line's flags named as the TSA view's
+/// controls ("Give --nominal-rpm 756" → "Set nominal to 756").
+fn app_words(msg: &str) -> String {
+    msg.replace("Give --nominal-rpm", "Set nominal to")
+        .replace("give --nominal-rpm", "set nominal to")
+        .replace("--nominal-rpm", "nominal")
+        .replace("search with --speed-range", "tick search")
+        .replace("--speed-range", "search")
+        .replace("--teeth", "teeth")
+        .replace("--train", "the gear train")
 }
 
 /// The rig settings of the options (the sample rate is each state's output rate).

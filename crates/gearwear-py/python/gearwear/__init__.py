@@ -55,6 +55,11 @@ __all__ = [
 Value = Union[float, int, str, bool]
 
 
+def __dir__() -> List[str]:
+    """The package's public names only (not the modules and typing names it uses)."""
+    return sorted(__all__)
+
+
 class Result:
     """A result of the core: its fields as attributes or items (floats, NumPy arrays, nested
     results), and :meth:`to_dict` for the plain data."""
@@ -116,6 +121,18 @@ class Scenario:
     the core (``gearwear fields`` lists every key with its unit and range)."""
 
     def __init__(self, toml: str):
+        if not isinstance(toml, str):
+            raise InputError(f"a scenario is a preset's name or TOML text, not {toml!r}")
+        names = [n for n, _ in _core.presets()]
+        if toml.strip() in names:
+            # a preset's name where a scenario goes ("default", "fzg-c", …)
+            self.toml = _core.scenario_toml(preset=toml.strip())
+            return
+        if "\n" not in toml and "=" not in toml:
+            raise InputError(
+                f"scenario {toml!r}: neither a preset ({', '.join(names)}) nor TOML text; "
+                "for a file use Scenario.from_file(path)"
+            )
         self.toml = _core.scenario_toml(toml=toml)
 
     @classmethod
@@ -555,24 +572,30 @@ def _arrays(v: Any) -> Any:
 
 def operating_map(
     scenario: Union[Scenario, str, None],
-    speeds_rpm: Sequence[float],
+    speeds: Optional[Sequence[float]] = None,
     torques: Sequence[float] = (),
     revs: float = 0.0,
     sweep: str = "independent",
     progress: Optional[Callable[[int, int], Any]] = None,
     solver: Optional[str] = None,
+    speeds_rpm: Optional[Sequence[float]] = None,
 ) -> Result:
-    """The operating map over ``speeds_rpm`` [rpm] (and ``torques`` [N·m], default the
-    scenario's) at the wear state ``revs``: ``points`` (each ``speed_rpm``,
-    ``pinion_torque``, ``dynamic_factor``, ``dte_rms_m``, mesh harmonics, contact loss),
-    ``resonances`` and, with ``sweep="both"``, ``points_down``; on all cores.
-    ``progress(done, total)`` is called as points finish (from the calling thread). Ctrl-C
-    stops it (``KeyboardInterrupt``)."""
+    """The operating map over ``speeds`` [rpm] (the CLI's ``--speeds``; ``speeds_rpm`` is
+    the older name, still taken) and ``torques`` [N·m] (default the scenario's) at the wear
+    state ``revs``: ``points`` (each ``speed_rpm``, ``pinion_torque``, ``dynamic_factor``,
+    ``dte_rms_m``, mesh harmonics, contact loss), ``resonances`` and, with ``sweep="both"``,
+    ``points_down``; on all cores. ``progress(done, total)`` is called as points finish (from
+    the calling thread). Ctrl-C stops it (``KeyboardInterrupt``)."""
     if progress is not None and not callable(progress):
         raise InputError("progress: give a callable taking (done, total)")
+    if speeds is not None and speeds_rpm is not None:
+        raise InputError("give the speeds once: speeds= (speeds_rpm= is its older name)")
+    speeds_rpm = speeds if speeds is not None else speeds_rpm
+    if speeds_rpm is None:
+        raise InputError("operating_map: give the speeds [rpm], e.g. speeds=range(500, 6001, 250)")
     text = _core.map(
         _solved(scenario, solver),
-        _numbers("speeds_rpm", speeds_rpm),
+        _numbers("speeds", speeds_rpm),
         _numbers("torques", torques),
         float(revs),
         sweep,

@@ -317,6 +317,15 @@ fn times(k: f64) -> String {
 /// Stage 3a: the rival speeds of the nominal scored. A rival scoring [`DECISIVE_SCORE`] or more
 /// (lines of its own that stand out) refuses the nominal when it beats it by that much (naming
 /// the speed the record supports), or as ambiguous when it scores at least as high.
+/// A shaft's name in a sentence: "shaft 1" as it is, "input" as "the input shaft".
+fn shaft_phrase(name: &str) -> String {
+    if name.starts_with("shaft") {
+        name.to_string()
+    } else {
+        format!("the {name} shaft")
+    }
+}
+
 fn judge_nominal(
     spec: &speed::Spectrum,
     s: &TachoLess,
@@ -336,7 +345,7 @@ fn judge_nominal(
         .filter(|c| c.ratio != 1.0)
         .fold(cands[0], |a, b| if b.score > a.score { b } else { a });
     let nominal_rpm = s.nominal_rev_s * 60.0;
-    let shaft = s.train.shaft_name(s.speed_shaft);
+    let shaft = shaft_phrase(&s.train.shaft_name(s.speed_shaft));
     // a rival counts only with evidence of its own: lines that stand out at its speed
     if best.score < DECISIVE_SCORE {
         return Ok(cands);
@@ -349,7 +358,7 @@ fn judge_nominal(
         };
         return Err(TsaError::WrongSpeed {
             message: format!(
-                "the record's lines fit {:.0} rpm of the {shaft} shaft, not the nominal {nominal_rpm:.0} rpm (comb score {:.1} against {:.1}): {hint} Give --nominal-rpm {:.0}, or search with --speed-range",
+                "the record's lines fit {:.0} rpm of {shaft}, not the nominal {nominal_rpm:.0} rpm (comb score {:.1} against {:.1}): {hint} Give --nominal-rpm {:.0}, or search with --speed-range",
                 best.rpm, best.score, nominal, best.rpm
             ),
             candidates_rpm: vec![best.rpm],
@@ -358,7 +367,7 @@ fn judge_nominal(
     if best.score >= nominal {
         return Err(TsaError::WrongSpeed {
             message: format!(
-                "the record's lines fit {:.0} rpm of the {shaft} shaft ({} the nominal; comb score {:.1}) at least as well as the nominal {nominal_rpm:.0} rpm ({:.1}): the speed is ambiguous. Give the speed you know more exactly, or search with --speed-range",
+                "the record's lines fit {:.0} rpm of {shaft} ({} the nominal; comb score {:.1}) at least as well as the nominal {nominal_rpm:.0} rpm ({:.1}): the speed is ambiguous. Give the speed you know more exactly, or search with --speed-range",
                 best.rpm,
                 times(best.ratio),
                 best.score,
