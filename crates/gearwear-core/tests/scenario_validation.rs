@@ -329,3 +329,42 @@ fn auto_masses_round_trip_in_the_scenario_file() {
     let e = Scenario::from_toml_str("[system]\nmass_gear = \"heavy\"\n").unwrap_err();
     assert!(e.to_string().contains("system.mass_gear"), "{e}");
 }
+
+/// A torque far beyond elastic contact is refused naming the pressure, the largest torque the
+/// model represents for the pair and the unit slip that explains it; ordinary and heavy loads
+/// (the FZG C-type gear at its load stage 12, 534 N·m on the pinion) pass. The pressure is
+/// checked against Hertz's line contact by hand at the pitch point (Johnson 1985, eq. 4.45).
+#[test]
+fn a_torque_beyond_elastic_contact_is_refused_naming_the_unit_slip() {
+    use gearwear_core::scenario::Scenario;
+    let mut s = Scenario::default();
+    s.operating.pinion_torque = 60_000.0;
+    let e = s.validate().unwrap_err().to_string();
+    assert!(e.contains("operating.pinion_torque"), "{e}");
+    assert!(
+        e.contains("did you mean 60 N·m, the value given in N·mm"),
+        "{e}"
+    );
+    // by hand: F = T/r_b1, ρ_i = r_bi tan α_w, p0 = √(F E*/(π R′ W)), E* = E/(2(1 − ν²))
+    let pair = gearwear_core::geometry::GearPair::new(&s.gear);
+    let (rb1, rb2) = (pair.pinion.base_radius, pair.gear.base_radius);
+    let tw = pair.working_pressure_angle.tan();
+    let r_eq = rb1 * tw * rb2 * tw / (rb1 * tw + rb2 * tw);
+    let e_star = s.material.youngs_modulus / (2.0 * (1.0 - s.material.poisson_ratio.powi(2)));
+    let p0 = (60_000.0 / rb1 * e_star / (std::f64::consts::PI * r_eq * pair.face_width)).sqrt();
+    assert!(
+        e.contains(&format!("about {:.1} GPa", p0 / 1e9)),
+        "{e} (by hand {p0:e} Pa)"
+    );
+    // the largest torque it names is within the model: 1 % below it passes
+    let t_max = 60_000.0 * (10e9 / p0).powi(2);
+    s.operating.pinion_torque = 0.99 * t_max;
+    assert!(s.validate().is_ok());
+    // a torque without a likely slip names none
+    s.operating.pinion_torque = 1e9;
+    let e = s.validate().unwrap_err().to_string();
+    assert!(!e.contains("did you mean"), "{e}");
+    let mut fzg = Scenario::preset("fzg-c").unwrap();
+    fzg.operating.pinion_torque = 534.5;
+    assert!(fzg.validate().is_ok());
+}

@@ -81,6 +81,11 @@ impl Scenario {
                 }
             }
         }
+        if problems.is_empty()
+            && let Some(p) = beyond_elastic_contact(self, &pair)
+        {
+            problems.push(p);
+        }
         if problems.is_empty() && self.has_tooth_faults() {
             // the response with faulty teeth repeats over the hunting period
             let hunting = pair.hunting_cycles() / pair.pinion.teeth; // pinion revolutions
@@ -105,6 +110,57 @@ impl Scenario {
             Err(ScenarioError::Invalid(problems))
         }
     }
+}
+
+/// Peak Hertz pressure beyond which no result of the elastic contact model is a prediction
+/// [Pa]: hardened steel yields below the surface near p0 ≈ 3–4 GPa, gear contacts run at
+/// 0.5–2 GPa (physics reference §28, "inputs beyond the model").
+pub const P0_BEYOND_MODEL: f64 = 10e9;
+
+/// The torque as a problem when the Hertz pressure at the pitch point under the whole load on
+/// one tooth pair, p0 = √(F E*/(π R′ W)) with F = T/r_b1 and R′ = ρ1 ρ2/(ρ1 + ρ2),
+/// ρ_i = r_bi tan α_w (Johnson 1985, §4.2; docs/model.md §5.1), exceeds [`P0_BEYOND_MODEL`];
+/// it names the unit slip that explains it (N·mm typed as N·m) where the torque a thousand
+/// times smaller gives an ordinary gear contact.
+fn beyond_elastic_contact(s: &Scenario, pair: &GearPair) -> Option<crate::error::Problem> {
+    let t = s.operating.pinion_torque;
+    let tan_w = pair.working_pressure_angle.tan();
+    let (rho1, rho2) = (
+        pair.pinion.base_radius * tan_w,
+        pair.gear.base_radius * tan_w,
+    );
+    let r_eq = rho1 * rho2 / (rho1 + rho2);
+    let e_star =
+        crate::contact::effective_modulus(s.material.youngs_modulus, s.material.poisson_ratio);
+    let force = t / pair.pinion.base_radius;
+    let (_, p0) = crate::contact::hertz_line_contact(force, r_eq, pair.face_width, e_star);
+    if !(p0.is_finite() && p0 > P0_BEYOND_MODEL) {
+        return None;
+    }
+    // p0 grows as √T: the largest torque within the model, to 3 significant digits
+    let t_max = t * (P0_BEYOND_MODEL / p0).powi(2);
+    let digits3 = |x: f64| {
+        let step = 10f64.powf(x.abs().log10().floor() - 2.0);
+        (x / step).round() * step
+    };
+    let slip = if (0.3e9..=4e9).contains(&(p0 / 1000f64.sqrt())) {
+        format!(
+            " — did you mean {} N·m, the value given in N·mm?",
+            digits3(t / 1000.0)
+        )
+    } else {
+        String::new()
+    };
+    Some(crate::error::Problem::new(
+        "operating.pinion_torque",
+        t,
+        &format!(
+            "at most about {} N·m for this pair: at {} N·m the Hertz pressure at the pitch point is about {:.1} GPa, far beyond elastic contact (hardened steel yields near 3–4 GPa; gear contacts run at 0.5–2 GPa){slip}",
+            digits3(t_max),
+            digits3(t),
+            p0 / 1e9
+        ),
+    ))
 }
 
 /// [`Scenario::validate`] as a function.
