@@ -625,9 +625,11 @@ fn tsa_output(
         );
         match &an.tacho {
             Some(q) => {
+                // a speed the search found is not called a nominal: the user gave a range
+                let from_search = q.speed_candidates.iter().any(|c| c.ratio == 0.0);
                 let _ = writeln!(
                     t,
-                    "shaft angle without a tach: mesh {} harmonic {} at {:.1} Hz, band ±{:.2} orders (±{:.1} Hz), line SNR {:.1} dB, phase residual {:.3} rad, speed {:.1}–{:.1} rpm (nominal {:.1} rpm of {}, measured {:.1})",
+                    "shaft angle without a tach: mesh {} harmonic {} at {:.1} Hz, band ±{:.2} orders (±{:.1} Hz), line SNR {:.1} dB, phase residual {:.3} rad, speed {:.1}–{:.1} rpm ({} {:.1} rpm of {}, measured {:.1})",
                     q.stage + 1,
                     q.harmonic,
                     q.carrier_hz,
@@ -637,6 +639,7 @@ fn tsa_output(
                     q.phase_residual_rad,
                     q.min_rpm,
                     q.max_rpm,
+                    if from_search { "searched" } else { "nominal" },
                     q.nominal_rpm,
                     q.speed_shaft,
                     q.speed_shaft_rpm

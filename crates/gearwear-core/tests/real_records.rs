@@ -301,3 +301,71 @@ fn indicators_on_the_real_records() {
         }
     }
 }
+
+/// Every speed the tool suggests is one it accepts when the user takes it, on every record,
+/// with the right and with wrong tooth counts and nominals: a wrong tooth count (19 for 32,
+/// the app's default when a file is opened) is said to be the thing to check instead of a
+/// chain of sub-harmonics; a rough nominal (1500 for 1795 rpm) gets the speed the tool's own
+/// search finds and accepts; a range search never names a nominal.
+#[test]
+fn every_suggested_speed_holds_and_a_wrong_tooth_count_is_named() {
+    use gearwear_core::signal::tsa::TsaError;
+    let Some(dir) = data_dir() else { return };
+    let run = |rec: &Recording, teeth: u32, nominal: Option<f64>, range: Option<(f64, f64)>| {
+        let mut s = AnalysisSettings::gear(teeth);
+        s.nominal_rpm = nominal;
+        s.speed_range_rpm = range;
+        analyse_recording(rec, AngleSource::TachoLess, &s, None).map(|_| ())
+    };
+    for name in RECORDS {
+        let rec = record(&dir, name);
+        for teeth in [32, 19] {
+            for nominal in [1500.0, 900.0, 3600.0, 1200.0] {
+                match run(&rec, teeth, Some(nominal), None) {
+                    Ok(()) => {}
+                    Err(TsaError::WrongSpeed {
+                        candidates_rpm,
+                        message,
+                    }) => {
+                        assert!(!candidates_rpm.is_empty(), "{name}: {message}");
+                        for c in candidates_rpm {
+                            // the speed as the message prints it, as the user gives it
+                            let taken = run(&rec, teeth, Some(c.round()), None);
+                            assert!(
+                                taken.is_ok(),
+                                "{name} z{teeth} {nominal}: suggested {c:.0}: {message} → {taken:?}"
+                            );
+                        }
+                    }
+                    Err(e) => {
+                        let m = e.to_string();
+                        assert!(!m.contains("Give --nominal-rpm"), "{name}: {m}");
+                    }
+                }
+            }
+        }
+        // 19 teeth on the record the report came from (1795 rpm): nothing fits, and the
+        // message says what to check. (On h30hz90, 19 teeth at 3017 rpm put the mesh line
+        // where 32 teeth at 1791 rpm do, and the estimate accepts it: telling the two apart by
+        // the shaft orders is the tooth-count test not yet built.)
+        if name == "h30hz50" {
+            let m = run(&rec, 19, Some(1500.0), None).unwrap_err().to_string();
+            assert!(m.contains("Check the tooth count"), "{name}: {m}");
+            let m = run(&rec, 19, None, Some((300.0, 6000.0)))
+                .unwrap_err()
+                .to_string();
+            assert!(
+                m.contains("Check the tooth count") && !m.contains("nominal"),
+                "{name}: {m}"
+            );
+        }
+        // the rough nominal: the search's speed, within 0.2 % of the truth (≈ 1791–1800 rpm)
+        if let Err(TsaError::WrongSpeed { candidates_rpm, .. }) = run(&rec, 32, Some(1500.0), None)
+        {
+            assert!(
+                (1785.0..1805.0).contains(&candidates_rpm[0]),
+                "{name}: {candidates_rpm:?}"
+            );
+        }
+    }
+}

@@ -330,7 +330,10 @@ fn tacholess(rec: &Recording, s: &AnalysisSettings) -> Result<TachoEstimate, Tsa
                 lo,
                 hi,
             )?;
-            (pick_speed(&c)?, Some(c))
+            match pick_speed(&c) {
+                Ok(p) => (p, Some(c)),
+                Err(e) => return Err(search_undecided(rec, s, (lo, hi), &c, e)),
+            }
         }
         (None, None) => {
             return Err(TsaError::NoTach(
@@ -338,16 +341,188 @@ fn tacholess(rec: &Recording, s: &AnalysisSettings) -> Result<TachoEstimate, Tsa
             ));
         }
     };
-    let mut t = TachoLess::for_train(nominal, s.train.clone(), s.speed_shaft, s.shaft);
-    t.mesh = s.tacho.mesh;
-    t.harmonic = s.tacho.harmonic;
-    t.band_orders = s.tacho.band_orders;
-    t.search = s.tacho.search;
-    let mut e = tacholess_pulses(&rec.vibration, rec.sample_rate, &t)?;
+    let mut e = match estimate_at(rec, s, nominal) {
+        Ok(e) => e,
+        Err(err) => match &searched {
+            None => return Err(suggestion_that_holds(rec, s, nominal, err)),
+            Some(_) => searched_refused(rec, s, nominal, err)?,
+        },
+    };
     if let Some(c) = searched {
         e.speed_candidates = c;
     }
     Ok(e)
+}
+
+/// The tacholess estimate of `rec` with the speed shaft at `rpm` [rpm]: the test a speed the
+/// user gives goes through, and so the one every suggested speed is checked with first.
+fn estimate_at(rec: &Recording, s: &AnalysisSettings, rpm: f64) -> Result<TachoEstimate, TsaError> {
+    let mut t = TachoLess::for_train(rpm, s.train.clone(), s.speed_shaft, s.shaft);
+    t.mesh = s.tacho.mesh;
+    t.harmonic = s.tacho.harmonic;
+    t.band_orders = s.tacho.band_orders;
+    t.search = s.tacho.search;
+    tacholess_pulses(&rec.vibration, rec.sample_rate, &t)
+}
+
+/// Whether the estimate accepts `rpm` [rpm] as the speed shaft's speed.
+fn holds(rec: &Recording, s: &AnalysisSettings, rpm: f64) -> bool {
+    estimate_at(rec, s, rpm).is_ok()
+}
+
+/// The range the tool searches itself when a suggestion would fail: ¼ to 4 × the nominal.
+fn own_search_range(nominal: f64) -> (f64, f64) {
+    (nominal / 4.0, nominal * 4.0)
+}
+
+/// The speed a search of [`own_search_range`] finds and the estimate accepts, if one does.
+fn searched_speed_that_holds(rec: &Recording, s: &AnalysisSettings, nominal: f64) -> Option<f64> {
+    let (lo, hi) = own_search_range(nominal);
+    let c = speed_search(
+        &rec.vibration,
+        rec.sample_rate,
+        &s.train,
+        s.speed_shaft,
+        lo,
+        hi,
+    )
+    .ok()?;
+    let p = pick_speed(&c).ok()?;
+    holds(rec, s, p.round()).then_some(p)
+}
+
+/// What to tell a user whose nominal speed was refused with `err`: the refusal as it is when
+/// every speed it names passes the same test; only those that pass when some do; else the
+/// speed the tool's own search finds and the test accepts; else that no speed of the given
+/// teeth and train explains the record, and what to check — never a speed the tool would
+/// refuse in turn. A failure that is not about the speed (a setting) is returned as it is.
+fn suggestion_that_holds(
+    rec: &Recording,
+    s: &AnalysisSettings,
+    nominal: f64,
+    err: TsaError,
+) -> TsaError {
+    let named = match &err {
+        TsaError::WrongSpeed { candidates_rpm, .. } => candidates_rpm.clone(),
+        TsaError::NoTach(_) => Vec::new(),
+        _ => return err,
+    };
+    // the speeds as the message prints them, as the user will give them
+    let passing: Vec<f64> = named
+        .iter()
+        .copied()
+        .filter(|&c| holds(rec, s, c.round()))
+        .collect();
+    if !named.is_empty() && passing.len() == named.len() {
+        return err;
+    }
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|c| format!("{c:.0} rpm"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if !passing.is_empty() {
+        return TsaError::WrongSpeed {
+            message: format!(
+                "{err}; of the speeds named only {} passes the estimate's checks: give --nominal-rpm {:.0}",
+                list(&passing),
+                passing[0]
+            ),
+            candidates_rpm: passing,
+        };
+    }
+    let shaft = super::tacholess::shaft_phrase(&s.train.shaft_name(s.speed_shaft));
+    let (lo, hi) = own_search_range(nominal);
+    let refused = if named.is_empty() {
+        String::new()
+    } else {
+        format!(", nor {} (refused in turn by the same test)", list(&named))
+    };
+    match searched_speed_that_holds(rec, s, nominal) {
+        Some(p) if (p / nominal - 1.0).abs() > s.tacho.search => TsaError::WrongSpeed {
+            message: format!(
+                "the record's lines do not confirm the nominal {nominal:.0} rpm of {shaft}{refused} ({err}); a search from {lo:.0} to {hi:.0} rpm finds {p:.1} rpm, which the estimate accepts. Give --nominal-rpm {p:.0}"
+            ),
+            candidates_rpm: vec![p],
+        },
+        _ if named.is_empty() => TsaError::NoTach(format!(
+            "{err} (a search from {lo:.0} to {hi:.0} rpm found no speed the estimate accepts either: check the tooth count (--teeth), the gear train (--train) and the channel)"
+        )),
+        _ => TsaError::NoTach(format!(
+            "no speed of {shaft} explains the record's lines with these teeth: not the nominal {nominal:.0} rpm{refused}, and no speed a search from {lo:.0} to {hi:.0} rpm finds. Check the tooth count (--teeth), the gear train (--train) and the channel"
+        )),
+    }
+}
+
+/// A range search that cannot choose between its best speeds (`err`): the refusal as it is
+/// when the estimate accepts each speed it names; only those it accepts when some; else that
+/// no speed in the range explains the record with these teeth, and what to check.
+fn search_undecided(
+    rec: &Recording,
+    s: &AnalysisSettings,
+    (lo, hi): (f64, f64),
+    cands: &[super::tacholess::SpeedCandidate],
+    err: TsaError,
+) -> TsaError {
+    if !matches!(err, TsaError::WrongSpeed { .. }) {
+        return err;
+    }
+    // the two the message names
+    let named: Vec<f64> = cands.iter().take(2).map(|c| c.rpm).collect();
+    let passing: Vec<f64> = named
+        .iter()
+        .copied()
+        .filter(|&c| holds(rec, s, c.round()))
+        .collect();
+    if passing.len() == named.len() {
+        return err;
+    }
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|c| format!("{c:.1} rpm"))
+            .collect::<Vec<_>>()
+            .join(" and ")
+    };
+    match passing.first() {
+        Some(&p) => TsaError::WrongSpeed {
+            message: format!(
+                "the speed search from {lo:.0} to {hi:.0} rpm cannot tell {} apart by their lines, and the estimate accepts only {p:.1} rpm: give --nominal-rpm {p:.0}",
+                list(&named)
+            ),
+            candidates_rpm: vec![p],
+        },
+        None => TsaError::NoTach(format!(
+            "no speed from {lo:.0} to {hi:.0} rpm explains the record's lines with these teeth: the search's best, {}, are refused by the estimate. Check the tooth count (--teeth), the gear train (--train) and the channel",
+            list(&named)
+        )),
+    }
+}
+
+/// A speed the search found (`found` [rpm]) that the estimate refused with `err`: the speed
+/// the refusal names instead when the test accepts it (the search had picked a multiple of
+/// it), else a message that names the search, not a nominal the user never gave.
+fn searched_refused(
+    rec: &Recording,
+    s: &AnalysisSettings,
+    found: f64,
+    err: TsaError,
+) -> Result<TachoEstimate, TsaError> {
+    if let TsaError::WrongSpeed { candidates_rpm, .. } = &err
+        && let [c] = candidates_rpm.as_slice()
+        && let Ok(e) = estimate_at(rec, s, *c)
+    {
+        return Ok(e);
+    }
+    let shaft = super::tacholess::shaft_phrase(&s.train.shaft_name(s.speed_shaft));
+    let (lo, hi) = s.speed_range_rpm.unwrap_or((found, found));
+    Err(TsaError::NoTach(format!(
+        "the speed search from {lo:.0} to {hi:.0} rpm found {found:.1} rpm of {shaft}, which the record's lines do not confirm ({err}). Check the tooth count (--teeth), the gear train (--train) and the channel",
+        err = match &err {
+            TsaError::WrongSpeed { .. } => "a multiple of it fits as well or better".to_string(),
+            e => e.to_string(),
+        }
+    )))
 }
 
 /// The pulses' speed of the averaged shaft `avg_rpm` [rpm] against the kinematics: its mesh

@@ -318,7 +318,7 @@ fn times(k: f64) -> String {
 /// (lines of its own that stand out) refuses the nominal when it beats it by that much (naming
 /// the speed the record supports), or as ambiguous when it scores at least as high.
 /// A shaft's name in a sentence: "shaft 1" as it is, "input" as "the input shaft".
-fn shaft_phrase(name: &str) -> String {
+pub(crate) fn shaft_phrase(name: &str) -> String {
     if name.starts_with("shaft") {
         name.to_string()
     } else {
