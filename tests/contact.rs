@@ -111,3 +111,23 @@ fn contact_refuses_bad_input_with_exit_2() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("lubricant.pressure_viscosity"), "{err}");
 }
+
+/// A run that aborts (the overloaded pinion worn through) keeps the stress warnings it had:
+/// the error, then the unworn pair's contact check, in `wear` and `simulate`.
+#[test]
+fn an_aborted_run_still_names_the_overload() {
+    for cmd in [["wear", "--revs", "0,1e7"], ["simulate", "--revs", "0,1e7"]] {
+        let args: Vec<&str> = cmd
+            .iter()
+            .copied()
+            .chain(["--set", "operating.pinion_torque=5000"])
+            .collect();
+        let (code, _, err) = gearwear(&args);
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(err.contains("worn through"), "{args:?}: {err}");
+        assert!(
+            err.contains("contact stress σ_H") && err.contains("root stress σ_F"),
+            "{args:?}: {err}"
+        );
+    }
+}

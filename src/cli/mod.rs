@@ -324,6 +324,35 @@ fn view_tab(name: &str) -> crate::app::Tab {
     }
 }
 
+/// A run of `s` that aborted with `e` (a tooth worn through, the stiffness model failing):
+/// the error with the warnings the unworn pair's contact check gives (stress beyond its
+/// limits, a film too thin) on the lines after it, so an overload is still named when the
+/// run it makes impossible stops. Other errors, and a pair without warnings, pass unchanged.
+pub(crate) fn with_unworn_warnings(s: &Scenario, e: GearwearError) -> GearwearError {
+    if !matches!(e, GearwearError::Wear(_) | GearwearError::Tvms(_)) {
+        return e;
+    }
+    let Ok(rep) = s
+        .validate()
+        .map_err(GearwearError::from)
+        .and_then(|v| v.contact_report(0.0))
+    else {
+        return e;
+    };
+    let lines: Vec<String> = rep
+        .warnings
+        .iter()
+        .map(|w| format!("warning: {}", w.message))
+        .collect();
+    if lines.is_empty() {
+        return e;
+    }
+    GearwearError::Failed(format!(
+        "{e}\n(the unworn pair's contact check, before the run:)\n{}",
+        lines.join("\n")
+    ))
+}
+
 /// Runs one command, writing results to `out` and messages to `err`; returns the exit code.
 pub fn run(command: Command, out: &mut dyn Write, err: &mut dyn Write) -> i32 {
     let ok = |t: String| (t, 0);

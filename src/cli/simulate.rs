@@ -60,7 +60,8 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
             return super::train::simulate(&s, &revs, duration, fs, json);
         }
         resolves_the_harmonics(&s, duration, fs)?;
-        let r = gearwear_core::simulate_sweep(&s, &revs, duration, fs)?;
+        let r = gearwear_core::simulate_sweep(&s, &revs, duration, fs)
+            .map_err(|e| super::with_unworn_warnings(&s, e))?;
         if let Some(dir) = &csv {
             write_csv(dir, &r)
                 .map_err(|e| GearwearError::io(IoAction::Write, dir.display(), &e))?;

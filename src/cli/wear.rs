@@ -47,7 +47,7 @@ pub(super) fn command(a: Args) -> Result<String, GearwearError> {
         let life = s.validate()?.wear_life(&revs, limit, max_revs)?;
         return Ok(life_output(&s, &life, json));
     }
-    let r = gearwear_core::wear_run(&s, &revs)?;
+    let r = gearwear_core::wear_run(&s, &revs).map_err(|e| super::with_unworn_warnings(&s, e))?;
     Ok(if json {
         wear_json(&r)
     } else {
