@@ -100,7 +100,7 @@ pub(super) fn problems_footer(ui: &mut Ui, problems: &[Problem]) {
                 .color(ERROR_COLOUR),
             );
             for p in problems.iter().take(3) {
-                ui.label(RichText::new(format!("{p}")).color(ERROR_COLOUR).small());
+                ui.label(RichText::new(problem_text(p)).color(ERROR_COLOUR).small());
             }
             if problems.len() > 3 {
                 ui.label(
@@ -110,6 +110,59 @@ pub(super) fn problems_footer(ui: &mut Ui, problems: &[Problem]) {
                 );
             }
         });
+}
+
+/// A problem as the panel shows it: for a length typed in another unit than metres (mm),
+/// its value and every length in the message in that unit (`gear.bore_radius_pinion = 13.2
+/// mm: must be < r_f = 0.0264 mm`, not `= 0.0132: … 2.6400e-5 m` beside a field in mm).
+pub(crate) fn problem_text(p: &Problem) -> String {
+    match gearwear_core::scenario::fields::field(&p.field) {
+        Some(f) if f.unit == "m" && f.display_unit != "m" && !f.display_unit.is_empty() => {
+            format!(
+                "{} = {} {}: must be {}",
+                p.field,
+                crate::app::views::readable(p.value * f.display_factor),
+                f.display_unit,
+                lengths_in(&p.allowed, f.display_factor, f.display_unit)
+            )
+        }
+        _ => p.to_string(),
+    }
+}
+
+/// `text` with every length written as a number followed by ` m` converted by `factor` into
+/// `unit` (e.g. mm).
+fn lengths_in(text: &str, factor: f64, unit: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(i) = rest.find(" m") {
+        let (head, tail) = rest.split_at(i);
+        // " m" ends a length when a number stands before it and no letter follows it
+        let after = tail[2..].chars().next();
+        let start = head
+            .rfind(|c: char| !(c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '-' | '+')))
+            .map_or(0, |j| j + 1);
+        let number = head[start..]
+            .parse::<f64>()
+            .ok()
+            .filter(|_| start < head.len());
+        match (number, after) {
+            (Some(x), a) if a.is_none_or(|c| !c.is_alphanumeric()) => {
+                out.push_str(&head[..start]);
+                out.push_str(&format!(
+                    "{} {unit}",
+                    crate::app::views::readable(x * factor)
+                ));
+            }
+            _ => {
+                out.push_str(head);
+                out.push_str(" m");
+            }
+        }
+        rest = &tail[2..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// The control group whose messages show the problem of `field` (a dotted scenario key, a
@@ -510,7 +563,7 @@ fn mark_problems(ui: &Ui, control: &egui::Response, problems: &[Problem], key: &
     let mine: Vec<String> = problems
         .iter()
         .filter(|p| p.field == key)
-        .map(|p| p.to_string())
+        .map(problem_text)
         .collect();
     if mine.is_empty() {
         return;
@@ -582,5 +635,31 @@ mod tests {
         ] {
             assert_eq!(nearest_r10(x), want, "{x}");
         }
+    }
+}
+
+#[cfg(test)]
+mod problem_text_tests {
+    use super::*;
+
+    /// Lengths in a problem are shown in the field's unit; words with an "m" stay as they are.
+    #[test]
+    fn a_problem_speaks_in_the_unit_of_its_field() {
+        let p = Problem::new(
+            "gear.bore_radius_pinion",
+            0.0132,
+            "< r_f = 2.6400e-5 m (the root radius less 1 mm of rim; a module of 3 mm)",
+        );
+        let t = problem_text(&p);
+        assert!(
+            t.starts_with("gear.bore_radius_pinion = 13.2 mm: must be < r_f = 0.0264 mm"),
+            "{t}"
+        );
+        assert!(t.contains("a module of 3 mm"), "{t}");
+        assert_eq!(
+            lengths_in("at most 3 m and 5 mm, 2 m.", 1e3, "mm"),
+            "at most 3000 mm and 5 mm, 2000 mm."
+        );
+        assert_eq!(lengths_in("a mesh", 1e3, "mm"), "a mesh");
     }
 }
