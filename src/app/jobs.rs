@@ -200,12 +200,30 @@ impl std::fmt::Debug for WearJob {
 }
 
 impl WearJob {
-    /// Starts the sweep of `scenario` (wear, then the dynamics of every checkpoint).
+    /// Starts the sweep of `scenario` (wear, then the dynamics of every checkpoint): in the
+    /// browser in the page's worker.
     pub fn start(scenario: &Scenario, ctx: &egui::Context) -> Result<Self, GearwearError> {
+        Self::start_where(scenario, ctx, true)
+    }
+
+    /// [`WearJob::start`] for a second sweep beside the app's own (an A/B reference): in the
+    /// browser in the page's frame slices, not in the worker. (Two sweeps at once in the
+    /// worker left both unfinished in the browser test; until that is understood the
+    /// reference keeps the page's slices it always had.)
+    pub fn start_beside(scenario: &Scenario, ctx: &egui::Context) -> Result<Self, GearwearError> {
+        Self::start_where(scenario, ctx, false)
+    }
+
+    fn start_where(
+        scenario: &Scenario,
+        ctx: &egui::Context,
+        in_worker: bool,
+    ) -> Result<Self, GearwearError> {
         let started_at = ctx.input(|i| i.time);
         let valid = scenario.validate()?;
         #[cfg(not(target_arch = "wasm32"))]
         {
+            let _ = in_worker;
             let sim = Pipeline::new(&valid)?;
             use std::sync::atomic::Ordering;
             let (tx, rx) = std::sync::mpsc::channel();
@@ -264,7 +282,7 @@ impl WearJob {
         {
             ctx.request_repaint();
             let id = NEXT_JOB.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-            let remote = super::worker::submit(id, scenario, ctx).then_some(id);
+            let remote = (in_worker && super::worker::submit(id, scenario, ctx)).then_some(id);
             let sim = match remote {
                 Some(_) => None,
                 None => Some(Pipeline::new(&valid)?),

@@ -4,9 +4,10 @@
 //!
 //! A plain worker works on any static host: no cross-origin isolation, no shared memory. The
 //! page and the worker exchange MessagePack messages ([`ToWorker`], [`FromWorker`]) as
-//! transferred byte buffers. The worker advances its job in slices of about
-//! [`SLICE_MS`] and yields to its event loop between them (through a `MessageChannel`, which
-//! has no timer clamp), so a newer job or a cancel takes effect after at most one slice.
+//! transferred byte buffers. The worker holds the jobs it is given (the app's sweep, and an
+//! A/B reference's), advances the oldest in slices of about [`SLICE_MS`] and yields to its
+//! event loop between them (through a `MessageChannel`, which has no timer clamp), so a
+//! cancel takes effect after at most one slice.
 //!
 //! If the worker cannot start (a host that does not serve its script, a browser without
 //! workers) or stops (an internal error), [`super::jobs::WearJob`] falls back to the slices of
@@ -29,14 +30,14 @@ pub const PROGRESS_EVERY_MS: f64 = 100.0;
 /// What the page asks of the worker.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum ToWorker {
-    /// Run the app's sweep of this scenario (its TOML text); supersedes any running job.
+    /// Run the app's sweep of this scenario (its TOML text), after the jobs before it.
     Start {
         /// The job's number (the page's, increasing).
         id: u64,
         /// The scenario as the scenario file writes it.
         scenario_toml: String,
     },
-    /// Stop job `id` if it is the one running.
+    /// Drop job `id` (running or waiting).
     Cancel {
         /// The job's number.
         id: u64,
@@ -280,6 +281,8 @@ mod web {
         queue: Vec<Vec<u8>>,
         /// Messages received, for the jobs to take.
         inbox: Vec<FromWorker>,
+        /// The jobs submitted and neither done nor cancelled: their messages are kept.
+        live: std::collections::BTreeSet<u64>,
         /// Why the worker cannot be used (it failed to load, or stopped).
         broken: Option<String>,
         /// To wake the app when a message arrives.
@@ -409,36 +412,75 @@ mod web {
     /// Starts job `id` (the app's sweep of `scenario`) in the worker; false when there is no
     /// usable worker.
     pub fn submit(id: u64, scenario: &Scenario, ctx: &egui::Context) -> bool {
-        send(
+        let sent = send(
             &ToWorker::Start {
                 id,
                 scenario_toml: scenario.to_toml_string(),
             },
             Some(ctx),
-        )
+        );
+        if sent {
+            LINK.with_borrow(|link| {
+                if let Some(l) = link {
+                    l.shared.borrow_mut().live.insert(id);
+                }
+            });
+        }
+        sent
     }
 
-    /// Stops job `id` in the worker (at its next slice's end).
+    /// Stops job `id` in the worker (at its next slice's end) and drops its messages.
     pub fn cancel(id: u64) {
+        forget(id);
         let _ = send(&ToWorker::Cancel { id }, None);
     }
 
-    /// The messages of job `id` received so far (those of older jobs are dropped).
-    pub fn take(id: u64) -> Vec<FromWorker> {
+    /// No more messages of job `id` are kept.
+    fn forget(id: u64) {
         LINK.with_borrow(|link| {
+            if let Some(l) = link {
+                let mut s = l.shared.borrow_mut();
+                s.live.remove(&id);
+                s.inbox.retain(|m| job_of_message(m) != Some(id));
+            }
+        });
+    }
+
+    /// The job a message is about.
+    fn job_of_message(m: &FromWorker) -> Option<u64> {
+        match m {
+            FromWorker::Progress { id, .. }
+            | FromWorker::Wear { id, .. }
+            | FromWorker::Done { id, .. }
+            | FromWorker::Failed { id, .. } => Some(*id),
+            FromWorker::Ready | FromWorker::Panicked { .. } => None,
+        }
+    }
+
+    /// The messages of job `id` received so far; those of the other live jobs stay for them,
+    /// those of jobs no longer live are dropped. A job whose last message (done or failed) is
+    /// taken is no longer live.
+    pub fn take(id: u64) -> Vec<FromWorker> {
+        let mine = LINK.with_borrow(|link| {
             let Some(l) = link else { return Vec::new() };
-            let inbox = std::mem::take(&mut l.shared.borrow_mut().inbox);
-            inbox
+            let mut s = l.shared.borrow_mut();
+            let inbox = std::mem::take(&mut s.inbox);
+            let (mine, others): (Vec<_>, Vec<_>) = inbox
                 .into_iter()
-                .filter(|m| match m {
-                    FromWorker::Progress { id: i, .. }
-                    | FromWorker::Wear { id: i, .. }
-                    | FromWorker::Done { id: i, .. }
-                    | FromWorker::Failed { id: i, .. } => *i == id,
-                    FromWorker::Ready | FromWorker::Panicked { .. } => false,
-                })
-                .collect()
-        })
+                .partition(|m| job_of_message(m) == Some(id));
+            s.inbox = others
+                .into_iter()
+                .filter(|m| job_of_message(m).is_some_and(|j| s.live.contains(&j)))
+                .collect();
+            mine
+        });
+        if mine
+            .iter()
+            .any(|m| matches!(m, FromWorker::Done { .. } | FromWorker::Failed { .. }))
+        {
+            forget(id);
+        }
+        mine
     }
 
     /// Why the worker cannot be used, if it cannot (it failed to load, or stopped).
@@ -457,10 +499,10 @@ mod web {
         })
     }
 
-    /// The worker's state: its job and whether a slice is due.
+    /// The worker's state: its jobs (the oldest runs first) and whether a slice is due.
     #[derive(Default)]
     struct Serving {
-        job: Option<(u64, Pipeline)>,
+        jobs: std::collections::VecDeque<(u64, Pipeline)>,
         scheduled: bool,
         /// When the last progress message was posted [ms of `Date.now()`].
         reported: f64,
@@ -508,7 +550,7 @@ mod web {
         let mut guard = state.borrow_mut();
         let st = &mut *guard;
         st.scheduled = false;
-        let Some((id, sim)) = st.job.as_mut() else {
+        let Some((id, sim)) = st.jobs.front_mut() else {
             return false;
         };
         let id = *id;
@@ -520,18 +562,20 @@ mod web {
             }
             match step {
                 Ok(Some(r)) => {
-                    st.job = None;
+                    st.jobs.pop_front();
                     let report =
                         std::sync::Arc::try_unwrap(r.report).unwrap_or_else(|a| (*a).clone());
                     post_from_worker(scope, Wire::done(id, report, r.spectra, r.compute_ms));
-                    return false;
+                    st.scheduled = !st.jobs.is_empty();
+                    return st.scheduled;
                 }
                 Ok(None) => {}
                 Err(e) => {
-                    st.job = None;
+                    st.jobs.pop_front();
                     let message = e.to_string();
                     post_from_worker(scope, FromWorker::Failed { id, message });
-                    return false;
+                    st.scheduled = !st.jobs.is_empty();
+                    return st.scheduled;
                 }
             }
             let now = js_sys::Date::now();
@@ -592,20 +636,15 @@ mod web {
                 let mut s = st.borrow_mut();
                 match decode::<ToWorker>(&wire.fields) {
                     Ok(ToWorker::Start { id, scenario_toml }) => match job_of(&scenario_toml) {
-                        Ok(sim) => s.job = Some((id, sim)),
+                        Ok(sim) => s.jobs.push_back((id, sim)),
                         Err(message) => {
-                            s.job = None;
                             post_from_worker(&sc, FromWorker::Failed { id, message });
                         }
                     },
-                    Ok(ToWorker::Cancel { id }) => {
-                        if s.job.as_ref().is_some_and(|(j, _)| *j == id) {
-                            s.job = None;
-                        }
-                    }
+                    Ok(ToWorker::Cancel { id }) => s.jobs.retain(|(j, _)| *j != id),
                     Err(e) => log::error!("{e}"),
                 }
-                if s.job.is_some() && !s.scheduled {
+                if !s.jobs.is_empty() && !s.scheduled {
                     s.scheduled = true;
                     let _ = wake.post_message(&wasm_bindgen::JsValue::NULL);
                 }
