@@ -207,9 +207,11 @@ impl WearJob {
     }
 
     /// [`WearJob::start`] for a second sweep beside the app's own (an A/B reference): in the
-    /// browser in the page's frame slices, not in the worker. (Two sweeps at once in the
-    /// worker left both unfinished in the browser test; until that is understood the
-    /// reference keeps the page's slices it always had.)
+    /// browser in the page's frame slices, not in the worker. (A reference from a link is
+    /// started with a context that draws nothing, `apply_reference_hash`; a worker link it
+    /// created would wake that context, not the app's, and no frame would take the worker's
+    /// messages. Until the link takes the frame's context at every poll, the reference keeps
+    /// the page's slices it always had.)
     pub fn start_beside(scenario: &Scenario, ctx: &egui::Context) -> Result<Self, GearwearError> {
         Self::start_where(scenario, ctx, false)
     }

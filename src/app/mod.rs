@@ -1184,22 +1184,30 @@ impl eframe::App for GearwearApp {
     }
 }
 
-/// Appends `[ui_ms, previous_frame_cpu_ms]` to the page's `window.__gearwear_frames` (created
-/// on first use; at most 10 000 entries): the time of this frame's app logic and layout, and
-/// eframe's CPU time of the previous whole frame (logic, tessellation, painting). Read by the
-/// browser test to report where frame time goes.
+/// The page's array `window[key]` the browser test reads (created on first use).
 #[cfg(target_arch = "wasm32")]
-fn record_frame_time(ui_ms: f64, cpu_s: Option<f32>) {
+fn page_array(key: &str) -> Option<js_sys::Array> {
     use wasm_bindgen::{JsCast as _, JsValue};
-    let Some(w) = web_sys::window() else { return };
-    let key = JsValue::from_str("__gearwear_frames");
-    let arr = match js_sys::Reflect::get(&w, &key) {
+    let w = web_sys::window()?;
+    let key = JsValue::from_str(key);
+    Some(match js_sys::Reflect::get(&w, &key) {
         Ok(v) if js_sys::Array::is_array(&v) => v.unchecked_into::<js_sys::Array>(),
         _ => {
             let a = js_sys::Array::new();
             let _ = js_sys::Reflect::set(&w, &key, &a);
             a
         }
+    })
+}
+
+/// Appends `[ui_ms, previous_frame_cpu_ms]` to the page's `window.__gearwear_frames` (created
+/// on first use; at most 10 000 entries): the time of this frame's app logic and layout, and
+/// eframe's CPU time of the previous whole frame (logic, tessellation, painting). Read by the
+/// browser test to report where frame time goes.
+#[cfg(target_arch = "wasm32")]
+fn record_frame_time(ui_ms: f64, cpu_s: Option<f32>) {
+    let Some(arr) = page_array("__gearwear_frames") else {
+        return;
     };
     if arr.length() < 10_000 {
         let cpu = cpu_s.map_or(f64::NAN, |c| f64::from(c) * 1e3);
@@ -1213,16 +1221,8 @@ fn record_frame_time(ui_ms: f64, cpu_s: Option<f32>) {
 /// ("slider → all plots").
 #[cfg(target_arch = "wasm32")]
 fn record_update_time(ms: f64, compute_ms: f64) {
-    use wasm_bindgen::{JsCast as _, JsValue};
-    let Some(w) = web_sys::window() else { return };
-    let key = JsValue::from_str("__gearwear_updates");
-    let arr = match js_sys::Reflect::get(&w, &key) {
-        Ok(v) if js_sys::Array::is_array(&v) => v.unchecked_into::<js_sys::Array>(),
-        _ => {
-            let a = js_sys::Array::new();
-            let _ = js_sys::Reflect::set(&w, &key, &a);
-            a
-        }
+    let Some(arr) = page_array("__gearwear_updates") else {
+        return;
     };
     if arr.length() < 1_000 {
         arr.push(&js_sys::Array::of2(&ms.into(), &compute_ms.into()));

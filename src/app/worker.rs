@@ -133,25 +133,6 @@ impl Wire {
     }
 }
 
-/// The vectors of a record in the order [`pack`] and [`unpack`] use.
-fn record_vectors(r: &mut gearwear_core::dynamics::DynamicsResult) -> [&mut Vec<f64>; 13] {
-    [
-        &mut r.time_s,
-        &mut r.pinion_angle_rad,
-        &mut r.accel_pinion_y,
-        &mut r.accel_gear_y,
-        &mut r.accel_pinion_x,
-        &mut r.accel_gear_x,
-        &mut r.dte_m,
-        &mut r.mesh_force_n,
-        &mut r.friction_force_n,
-        &mut r.mu,
-        &mut r.k_mesh_n_per_m,
-        &mut r.speed_pinion,
-        &mut r.speed_gear,
-    ]
-}
-
 /// Appends `v` (its length, then its values) to `out` and empties it.
 fn push_vector(out: &mut Vec<f64>, v: &mut Vec<f64>) {
     out.push(v.len() as f64);
@@ -169,13 +150,18 @@ pub fn pack(m: &mut FromWorker) -> Vec<f64> {
             .map(|st| {
                 let r = &mut st.signals;
                 let n = r.pair_force_n.len() * gearwear_core::dynamics::MAX_PAIRS;
-                record_vectors(r).iter().map(|v| v.len() + 1).sum::<usize>() + n + 1
+                r.sample_vectors_mut()
+                    .iter()
+                    .map(|v| v.len() + 1)
+                    .sum::<usize>()
+                    + n
+                    + 1
             })
             .sum();
         out.reserve_exact(total);
         for st in &mut report.states {
             let r = &mut st.signals;
-            for v in record_vectors(r) {
+            for v in r.sample_vectors_mut() {
                 push_vector(&mut out, v);
             }
             let mut pairs: Vec<f64> = r.pair_force_n.drain(..).flatten().collect();
@@ -202,7 +188,7 @@ pub fn unpack(m: &mut FromWorker, samples: &[f64]) -> Result<(), String> {
     if let FromWorker::Done { report, .. } = m {
         for st in &mut report.states {
             let r = &mut st.signals;
-            for v in record_vectors(r) {
+            for v in r.sample_vectors_mut() {
                 *v = next()?;
             }
             let pairs = next()?;

@@ -222,21 +222,7 @@ impl DynamicsRun {
             warnings,
             ..DynamicsResult::default()
         };
-        for v in [
-            &mut r.time_s,
-            &mut r.pinion_angle_rad,
-            &mut r.accel_pinion_y,
-            &mut r.accel_gear_y,
-            &mut r.accel_pinion_x,
-            &mut r.accel_gear_x,
-            &mut r.dte_m,
-            &mut r.mesh_force_n,
-            &mut r.friction_force_n,
-            &mut r.mu,
-            &mut r.k_mesh_n_per_m,
-            &mut r.speed_pinion,
-            &mut r.speed_gear,
-        ] {
+        for v in r.sample_vectors_mut() {
             v.reserve_exact(n_out);
         }
         r.pair_force_n.reserve_exact(n_out);

@@ -52,6 +52,27 @@ pub struct DynamicsResult {
 }
 
 impl DynamicsResult {
+    /// The record's sampled vectors of one value a sample (all but the per-pair forces), in a
+    /// fixed order: for code that treats them alike (reserving, packing for the browser's
+    /// worker).
+    pub fn sample_vectors_mut(&mut self) -> [&mut Vec<f64>; 13] {
+        [
+            &mut self.time_s,
+            &mut self.pinion_angle_rad,
+            &mut self.accel_pinion_y,
+            &mut self.accel_gear_y,
+            &mut self.accel_pinion_x,
+            &mut self.accel_gear_x,
+            &mut self.dte_m,
+            &mut self.mesh_force_n,
+            &mut self.friction_force_n,
+            &mut self.mu,
+            &mut self.k_mesh_n_per_m,
+            &mut self.speed_pinion,
+            &mut self.speed_gear,
+        ]
+    }
+
     /// Mean pinion speed over the record, from its first and last samples: revolutions per
     /// second [Hz] (`None` for fewer than two samples or no time between them).
     pub fn mean_pinion_revolutions_per_s(&self) -> Option<f64> {

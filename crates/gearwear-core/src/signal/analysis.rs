@@ -322,14 +322,7 @@ fn tacholess(rec: &Recording, s: &AnalysisSettings) -> Result<TachoEstimate, Tsa
     let (nominal, searched) = match (s.nominal_rpm, s.speed_range_rpm) {
         (Some(n), _) => (n, None),
         (None, Some((lo, hi))) => {
-            let c = speed_search(
-                &rec.vibration,
-                rec.sample_rate,
-                &s.train,
-                s.speed_shaft,
-                lo,
-                hi,
-            )?;
+            let c = search(rec, s, (lo, hi))?;
             match pick_speed(&c) {
                 Ok(p) => (p, Some(c)),
                 Err(e) => return Err(search_undecided(rec, s, (lo, hi), &c, e)),
@@ -352,6 +345,22 @@ fn tacholess(rec: &Recording, s: &AnalysisSettings) -> Result<TachoEstimate, Tsa
         e.speed_candidates = c;
     }
     Ok(e)
+}
+
+/// The speed search of `rec` over `lo`–`hi` [rpm] of the settings' speed shaft.
+fn search(
+    rec: &Recording,
+    s: &AnalysisSettings,
+    (lo, hi): (f64, f64),
+) -> Result<Vec<super::tacholess::SpeedCandidate>, TsaError> {
+    speed_search(
+        &rec.vibration,
+        rec.sample_rate,
+        &s.train,
+        s.speed_shaft,
+        lo,
+        hi,
+    )
 }
 
 /// The tacholess estimate of `rec` with the speed shaft at `rpm` [rpm]: the test a speed the
@@ -378,15 +387,7 @@ fn own_search_range(nominal: f64) -> (f64, f64) {
 /// The speed a search of [`own_search_range`] finds and the estimate accepts, if one does.
 fn searched_speed_that_holds(rec: &Recording, s: &AnalysisSettings, nominal: f64) -> Option<f64> {
     let (lo, hi) = own_search_range(nominal);
-    let c = speed_search(
-        &rec.vibration,
-        rec.sample_rate,
-        &s.train,
-        s.speed_shaft,
-        lo,
-        hi,
-    )
-    .ok()?;
+    let c = search(rec, s, (lo, hi)).ok()?;
     let p = pick_speed(&c).ok()?;
     holds(rec, s, p.round()).then_some(p)
 }
